@@ -1,0 +1,68 @@
+# dualheading: absolute heading from two GNSS antennas on one rigid mount.
+cmake_minimum_required(VERSION 3.22)
+project(dualheading VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DUALHEADING_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(DUALHEADING_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(DUALHEADING_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+include(GNUInstallDirs)
+include(cmake/FindDependencies.cmake)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(DUALHEADING_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Adds one library target dualheading::<name> built from every .cpp in its
+# folder; headers install under include/dualheading/<name>/.
+function(dualheading_add_library name)
+  file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  file(GLOB _headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+  add_library(dualheading_${name} ${_sources} ${_headers})
+  add_library(dualheading::${name} ALIAS dualheading_${name})
+  set_target_properties(dualheading_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME dualheading_${name})
+  target_include_directories(dualheading_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/dualheading>)
+  install(FILES ${_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dualheading/${name})
+  install(TARGETS dualheading_${name} EXPORT dualheadingTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+
+add_subdirectory(io)
+add_subdirectory(solver)
+add_subdirectory(nav)
+add_subdirectory(apps)
+
+if(DUALHEADING_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DUALHEADING_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+include(CMakePackageConfigHelpers)
+set(_cfgdir ${CMAKE_INSTALL_LIBDIR}/cmake/dualheading)
+install(EXPORT dualheadingTargets NAMESPACE dualheading:: DESTINATION ${_cfgdir})
+configure_package_config_file(cmake/dualheadingConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/dualheadingConfig.cmake INSTALL_DESTINATION ${_cfgdir})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/dualheadingConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/dualheadingConfig.cmake
+  ${CMAKE_BINARY_DIR}/dualheadingConfigVersion.cmake
+  cmake/FindDependencies.cmake DESTINATION ${_cfgdir})

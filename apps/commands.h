@@ -1,0 +1,16 @@
+// Subcommands of the dualheading CLI. Each Register* adds its subcommand to
+// the app; the callback sets the process exit code through `exit_code`.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace dualheading::apps {
+
+// Exit codes: 0 ok, 1 runtime failure, 2 bad usage or unreadable input.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRuntime = 1;
+inline constexpr int kExitUsage = 2;
+
+void RegisterInfo(CLI::App& app, int& exit_code);
+
+}  // namespace dualheading::apps

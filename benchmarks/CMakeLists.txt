@@ -1,0 +1,10 @@
+# Google Benchmark programs for the hot paths; whole-run scripts live beside.
+find_package(benchmark REQUIRED)
+file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
+foreach(_src ${_benches})
+  get_filename_component(_name ${_src} NAME_WE)
+  add_executable(${_name} ${_src})
+  target_compile_definitions(${_name} PRIVATE DUALHEADING_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  target_link_libraries(${_name} PRIVATE dualheading::nav dualheading::solver dualheading::io
+    benchmark::benchmark_main)
+endforeach()

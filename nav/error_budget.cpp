@@ -1,0 +1,27 @@
+// ErrorBudget::Compute, eqs. 1-3 of the paper.
+#include "nav/error_budget.h"
+
+#include <cmath>
+
+#include "io/constants.h"
+
+namespace dualheading::nav {
+
+ErrorBudget ErrorBudget::Compute(const ErrorBudgetInput& in) {
+  using io::kDegToRad;
+  using io::kPi;
+  ErrorBudget out;
+  // The Allan minimum of a flicker bias sits sqrt(2 ln2 / pi) below B.
+  out.bias_instability_dph = in.bis_dph / std::sqrt(2.0 * std::log(2.0) / kPi);
+  const double n_rad_rts = in.arw_mdps_rthz * 1e-3 * kDegToRad;
+  const double b_radps = out.bias_instability_dph / 3600.0 * kDegToRad;
+  const double t = in.duration_s;
+  const double arw_term = 2.0 * n_rad_rts * std::pow(t, 1.5) / 3.0;
+  const double bias_term = b_radps * t * t / 2.0;
+  out.sigma_pos_gyro_m = in.speed_mps * std::hypot(arw_term, bias_term);
+  out.sigma_pos_heading_m = 2.0 * in.distance_m * std::sin(in.heading_sigma_deg * kDegToRad / 2.0);
+  out.sigma_pos_m = std::hypot(out.sigma_pos_gyro_m, out.sigma_pos_heading_m);
+  return out;
+}
+
+}  // namespace dualheading::nav

@@ -1,0 +1,26 @@
+// ErrorBudget: the paper's position error budget of gyro-aided odometry
+// (Blocher et al., eqs. 1-3): the error from the initial heading error and the
+// error from gyro angle random walk and bias instability over a run.
+#pragma once
+
+namespace dualheading::nav {
+
+struct ErrorBudgetInput {
+  double arw_mdps_rthz = 1.54;  // gyro angle random walk N [mdeg/s/sqrt(Hz)]
+  double bis_dph = 0.46;        // bias instability from the Allan minimum [deg/h]
+  double duration_s = 275.0;    // run duration t [s]
+  double speed_mps = 5.8;       // mean speed v [m/s]
+  double distance_m = 505.41;   // distance |u| from the start [m]
+  double heading_sigma_deg = 0.4;  // initial heading error sigma [deg]
+};
+
+struct ErrorBudget {
+  double bias_instability_dph = 0.0;  // B = BIS / sqrt(2 ln2 / pi) [deg/h]
+  double sigma_pos_heading_m = 0.0;   // eq. 1: 2|u| sin(sigma_psi / 2)
+  double sigma_pos_gyro_m = 0.0;      // eq. 2: v sqrt((2N t^1.5/3)^2 + (B t^2/2)^2)
+  double sigma_pos_m = 0.0;           // eq. 3: root sum of squares
+
+  static ErrorBudget Compute(const ErrorBudgetInput& input);
+};
+
+}  // namespace dualheading::nav

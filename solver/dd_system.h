@@ -1,0 +1,40 @@
+// DdSystem: the carrier-phase double-difference observation model of one
+// epoch, ready for the heading search. For row i
+//   dd_cycles[i] = h_enu_cpm[i] . b_enu_m + N[i] + noise,   noise ~ N(0, Q)
+// where b is the baseline rover - base in local ENU, h = -(e_sat - e_ref)/lambda
+// (e = unit line of sight receiver -> satellite) and N an integer.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "io/gnss_time.h"
+#include "io/sat_id.h"
+#include "io/signal.h"
+
+namespace dualheading::solver {
+
+struct DdRow {
+  io::SatId sat;
+  io::SatId ref;       // reference satellite of this row's group
+  io::Signal signal;   // the signal both receivers tracked
+  double wavelength_m = 0.0;
+  double dd_cycles = 0.0;  // observed minus computed-range DD phase
+  Eigen::Vector3d h_enu_cpm = Eigen::Vector3d::Zero();  // cycles per metre
+  double elevation_rad = 0.0;
+  double ref_elevation_rad = 0.0;
+  int group = 0;  // rows sharing one reference satellite and signal
+};
+
+struct DdSystem {
+  io::GnssTime time;
+  std::vector<DdRow> rows;
+  // Full DD covariance [cycles^2]: block per group, diag(s_k^2) + s_ref^2 11^T.
+  Eigen::MatrixXd covariance_cycles2;
+
+  int NumRows() const { return static_cast<int>(rows.size()); }
+  // Distinct satellites, reference satellites included.
+  int NumSatellites() const;
+};
+
+}  // namespace dualheading::solver

@@ -1,0 +1,34 @@
+# One GoogleTest executable per *_test.cpp, mirroring the source folders.
+find_package(GTest 1.12 REQUIRED)
+include(GoogleTest)
+
+file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+list(FILTER _tests EXCLUDE REGEX "/consumer/")
+foreach(_src ${_tests})
+  file(RELATIVE_PATH _rel ${CMAKE_CURRENT_SOURCE_DIR} ${_src})
+  get_filename_component(_dir ${_rel} DIRECTORY)
+  get_filename_component(_name ${_src} NAME_WE)
+  set(_target ${_dir}_${_name})
+  add_executable(${_target} ${_src} ${CMAKE_CURRENT_SOURCE_DIR}/test_paths.h)
+  set_target_properties(${_target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_include_directories(${_target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${_target} PRIVATE
+    DUALHEADING_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    DUALHEADING_CLI="$<TARGET_FILE:dualheading>"
+    DUALHEADING_TEST_TMP="${CMAKE_BINARY_DIR}/test_tmp")
+  target_link_libraries(${_target} PRIVATE dualheading::nav dualheading::solver dualheading::io
+    Ceres::ceres GTest::gtest_main GTest::gmock)
+  if(_dir STREQUAL "apps")
+    add_dependencies(${_target} dualheading)
+  endif()
+  gtest_discover_tests(${_target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endforeach()
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test_tmp)
+
+# The installed package works for a stranger's project: install into a scratch
+# prefix, then configure, build and run tests/consumer against it.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${CMAKE_BINARY_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
