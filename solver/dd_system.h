@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 #include "io/gnss_time.h"
@@ -20,6 +21,9 @@ struct DdRow {
   io::Signal signal;   // the signal both receivers tracked
   double wavelength_m = 0.0;
   double dd_cycles = 0.0;  // observed minus computed-range DD phase
+  // Observed minus computed DD pseudorange [m]; its model is
+  // wavelength_m * h_enu_cpm . b (no ambiguity). NaN when either code is missing.
+  double dd_code_m = std::numeric_limits<double>::quiet_NaN();
   Eigen::Vector3d h_enu_cpm = Eigen::Vector3d::Zero();  // cycles per metre
   double elevation_rad = 0.0;
   double ref_elevation_rad = 0.0;
@@ -31,6 +35,9 @@ struct DdSystem {
   std::vector<DdRow> rows;
   // Full DD covariance [cycles^2]: block per group, diag(s_k^2) + s_ref^2 11^T.
   Eigen::MatrixXd covariance_cycles2;
+  // DD pseudorange covariance [m^2], same structure; used by the float
+  // (LAMBDA) comparator only.
+  Eigen::MatrixXd code_covariance_m2;
 
   int NumRows() const { return static_cast<int>(rows.size()); }
   // Distinct satellites, reference satellites included.

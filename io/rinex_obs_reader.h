@@ -1,0 +1,75 @@
+// RinexObsReader: streaming reader for RINEX 2.10/2.11 and 3.02-3.05
+// observation files; holds one epoch at a time, so memory stays constant.
+#pragma once
+
+#include <Eigen/Core>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/diagnostics.h"
+#include "io/obs_source.h"
+
+namespace dualheading::io {
+
+struct RinexObsHeader {
+  double version = 0.0;
+  char file_type = 'O';
+  char satellite_system = 'G';  // 'M' for mixed
+  std::string program, run_by, marker_name, receiver_number, receiver_type, receiver_version;
+  std::string antenna_number, antenna_type;
+  Eigen::Vector3d approx_position_ecef_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d antenna_delta_hen_m = Eigen::Vector3d::Zero();  // height, east, north
+  // Observation codes per system as RINEX 3 three-character codes ("C1C",
+  // "L2W"); RINEX 2 types are mapped (L1->L1C, P2->C2W, ...).
+  std::map<GnssSystem, std::vector<std::string>> obs_types;
+  double interval_s = 0.0;  // 0 if absent
+  std::optional<GnssTime> first_obs, last_obs;
+  TimeScale time_system = TimeScale::kGps;
+  std::map<SatId, int> glonass_k;  // GLONASS slot -> frequency channel
+  struct PhaseShift {
+    GnssSystem system;
+    std::string code;
+    double cycles;
+  };
+  std::vector<PhaseShift> phase_shifts;
+  int leap_seconds = -1;
+  std::string signal_strength_unit;
+};
+
+class RinexObsReader : public ObsSource {
+ public:
+  // Opens `path` and reads the header. Throws ParseError naming file and line
+  // for a missing file, an unsupported version or a missing mandatory line.
+  // Per-epoch problems are counted in `warnings` (may be null).
+  explicit RinexObsReader(const std::string& path, WarningLog* warnings = nullptr);
+
+  const RinexObsHeader& header() const { return header_; }
+  // Next observation epoch (flags 0, 1 and 6). Event records (flags 2-5) and
+  // their header lines are consumed; a header-change event updates header().
+  // A malformed epoch is skipped with a warning; out-of-order epochs are
+  // skipped with a warning.
+  bool Next(ObsEpoch* epoch) override;
+  const std::string& name() const override { return path_; }
+  long line() const { return line_; }  // current 1-based line number
+  std::size_t events_seen() const { return events_seen_; }
+
+ private:
+  bool ReadLine(std::string* line);
+  void ReadHeader();
+  bool NextV2(ObsEpoch* epoch);
+  bool NextV3(ObsEpoch* epoch);
+  void Warn(const std::string& message);
+
+  std::string path_;
+  std::ifstream in_;
+  WarningLog* warnings_;
+  RinexObsHeader header_;
+  long line_ = 0;
+  std::size_t events_seen_ = 0;
+  std::optional<GnssTime> last_time_;
+};
+
+}  // namespace dualheading::io

@@ -1,0 +1,59 @@
+// EphemerisStore: broadcast ephemerides of all systems; picks the closest
+// healthy record inside its fit interval and evaluates satellite position,
+// velocity and clock (IS-GPS-200, Galileo OS SIS ICD, BeiDou ICD incl. GEO,
+// GLONASS ICD numerical integration).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "io/nav_data.h"
+
+namespace dualheading::solver {
+
+struct SatState {
+  // ECEF at the transmit instant (the caller applies Earth rotation during
+  // signal travel).
+  Eigen::Vector3d position_ecef_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_ecef_mps = Eigen::Vector3d::Zero();
+  double clock_bias_s = 0.0;     // incl. relativistic correction, excl. group delay
+  double clock_drift_sps = 0.0;
+  std::array<double, 2> group_delay_s = {0.0, 0.0};  // as in KeplerEphemeris
+  double accuracy_m = 0.0;
+  int iode = 0;
+  int glonass_k = 0;
+};
+
+class EphemerisStore {
+ public:
+  struct Options {
+    bool allow_unhealthy = false;  // use records flagged unhealthy
+    // Records further than this from t are ignored even inside the fit
+    // interval (GLONASS has no fit interval: 15 min each side of toe).
+    double max_glonass_age_s = 1800.0;
+  };
+
+  EphemerisStore() = default;
+  explicit EphemerisStore(const Options& options) : options_(options) {}
+
+  void Add(const io::NavData& nav);
+  // State of `sat` at transmit time t_tx (GPST); nullopt when no valid record.
+  std::optional<SatState> Compute(const io::SatId& sat, const io::GnssTime& t_tx) const;
+  bool Has(const io::SatId& sat) const;
+  const io::KlobucharParams& klobuchar() const { return klobuchar_; }
+  std::size_t size() const;
+
+ private:
+  const io::KeplerEphemeris* SelectKepler(const io::SatId& sat, const io::GnssTime& t) const;
+  const io::GlonassEphemeris* SelectGlonass(const io::SatId& sat, const io::GnssTime& t) const;
+
+  Options options_;
+  std::map<io::SatId, std::vector<io::KeplerEphemeris>> kepler_;
+  std::map<io::SatId, std::vector<io::GlonassEphemeris>> glonass_;
+  io::KlobucharParams klobuchar_;
+};
+
+}  // namespace dualheading::solver
