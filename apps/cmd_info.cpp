@@ -1,9 +1,107 @@
-// `dualheading info`: placeholder until the RINEX reader lands.
+// `dualheading info FILE...`: streams each observation file once and prints
+// what it contains (ObsSummary), as text or JSON.
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
 #include "apps/commands.h"
+#include "io/obs_summary.h"
+#include "io/rinex_obs_reader.h"
 
 namespace dualheading::apps {
-void RegisterInfo(CLI::App& app, int& exit_code) {
-  auto* cmd = app.add_subcommand("info", "Describe observation logs");
-  cmd->callback([&exit_code] { exit_code = kExitRuntime; });
+namespace {
+
+struct InfoArgs {
+  std::vector<std::string> files;
+  bool json = false;
+};
+
+nlohmann::json ToJson(const io::ObsSummary& s, const io::WarningLog& log) {
+  nlohmann::json j;
+  j["file"] = s.source().name;
+  j["format"] = s.source().format;
+  j["receiver"] = s.source().receiver;
+  j["marker"] = s.source().marker;
+  j["epochs"] = s.epoch_count();
+  if (s.first()) {
+    j["first_epoch_gpst"] = s.first()->ToString();
+    j["last_epoch_gpst"] = s.last()->ToString();
+  }
+  j["span_s"] = s.Span_s();
+  j["median_interval_s"] = s.MedianInterval_s();
+  j["rate_hz"] = s.Rate_hz();
+  j["gap_count"] = s.GapCount();
+  j["largest_gaps"] = nlohmann::json::array();
+  for (const auto& g : s.LargestGaps())
+    j["largest_gaps"].push_back({{"after_gpst", g.start.ToString()}, {"duration_s", g.duration_s}});
+  nlohmann::json systems = nlohmann::json::object();
+  for (const auto& [sys, st] : s.systems()) {
+    nlohmann::json js;
+    std::vector<std::string> sats, sigs;
+    for (const auto& id : st.satellites) sats.push_back(id.ToString());
+    for (const auto& sig : st.signals) sigs.push_back(sig.ToString());
+    js["satellites"] = sats;
+    js["signals"] = sigs;
+    js["phase_obs"] = st.phase_obs;
+    js["lli_slip"] = st.slip_flags;
+    js["lli_half_cycle"] = st.half_cycle_flags;
+    systems[std::string(1, io::SystemLetter(sys))] = js;
+  }
+  j["systems"] = systems;
+  j["events"] = s.events();
+  j["warnings"] = s.warnings();
+  j["warning_messages"] = log.messages();
+  return j;
 }
+
+int RunInfo(const InfoArgs& args) {
+  int code = kExitOk;
+  nlohmann::json all = nlohmann::json::array();
+  for (const auto& path : args.files) {
+    io::WarningLog log(20);
+    io::ObsSummary summary;
+    try {
+      io::RinexObsReader reader(path, &log);
+      const auto& h = reader.header();
+      char version[16];
+      std::snprintf(version, sizeof(version), "%.2f", h.version);
+      std::string receiver = h.receiver_type;
+      if (!h.receiver_version.empty()) receiver += " " + h.receiver_version;
+      summary.SetSource(
+          {path, std::string("RINEX ") + version + " observation (" + h.satellite_system + ")",
+           receiver, h.marker_name, h.interval_s});
+      io::ObsEpoch epoch;
+      while (reader.Next(&epoch)) summary.Add(epoch);
+      summary.SetEvents(reader.events_seen());
+      summary.SetWarnings(log.count());
+    } catch (const io::ParseError& e) {
+      std::cerr << "dualheading info: " << e.what() << "\n";
+      code = kExitUsage;
+      continue;
+    }
+    if (args.json) {
+      all.push_back(ToJson(summary, log));
+    } else {
+      std::cout << summary.Report();
+      for (const auto& m : log.messages()) std::cout << "  warning: " << m << "\n";
+      if (log.count() > log.messages().size())
+        std::cout << "  (" << log.count() - log.messages().size() << " more warnings)\n";
+    }
+  }
+  if (args.json) std::cout << all.dump(2) << "\n";
+  return code;
+}
+
+}  // namespace
+
+void RegisterInfo(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<InfoArgs>();
+  auto* cmd = app.add_subcommand("info", "Describe observation logs (RINEX 2.10-3.05)");
+  cmd->add_option("files", args->files, "Observation files")->required();
+  cmd->add_flag("--json", args->json, "Print a JSON array, one object per readable file");
+  cmd->callback([args, &exit_code] { exit_code = RunInfo(*args); });
+}
+
 }  // namespace dualheading::apps

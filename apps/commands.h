@@ -12,5 +12,7 @@ inline constexpr int kExitRuntime = 1;
 inline constexpr int kExitUsage = 2;
 
 void RegisterInfo(CLI::App& app, int& exit_code);
+void RegisterBudget(CLI::App& app, int& exit_code);
+void RegisterAllan(CLI::App& app, int& exit_code);
 
 }  // namespace dualheading::apps

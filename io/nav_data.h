@@ -29,9 +29,14 @@ struct KeplerEphemeris {
   // GPS: TGD; Galileo: BGD E1/E5a, BGD E1/E5b; BeiDou: TGD1 (B1I), TGD2 (B2I).
   std::array<double, 2> group_delay_s = {0.0, 0.0};
   int iode = 0, iodc = 0;
-  int health = 0;            // 0 = healthy (system specific bits, see readers)
-  double accuracy_m = 0.0;   // URA / SISA
-  double fit_interval_h = 4; // validity half-width is fit_interval_h / 2
+  int health = 0;             // 0 = healthy (system specific bits, see readers)
+  double accuracy_m = 0.0;    // URA / SISA
+  double fit_interval_h = 4;  // validity half-width is fit_interval_h / 2
+  // Galileo: the RINEX "data sources" bits (0/2 I/NAV, 1 F/NAV, 8/9 clock
+  // for E1,E5a / E1,E5b). Other systems: 0. Galileo and BeiDou messages carry
+  // no fit interval: readers set fit_interval_h = 0 and the store applies its
+  // own validity limit.
+  int data_sources = 0;
 };
 
 // GLONASS broadcast state vector in PZ-90 at toe (UTC(SU) based, stored as GPST).
@@ -39,8 +44,8 @@ struct GlonassEphemeris {
   SatId sat;
   GnssTime toe;
   std::array<double, 3> position_m{}, velocity_mps{}, acceleration_mps2{};
-  double tau_n_s = 0;     // -clock bias
-  double gamma_n = 0;     // relative frequency bias
+  double tau_n_s = 0;  // -clock bias
+  double gamma_n = 0;  // relative frequency bias
   int frequency_k = 0;
   int health = 0;
 };
@@ -57,6 +62,9 @@ struct NavData {
   std::vector<GlonassEphemeris> glonass;
   KlobucharParams klobuchar;
   int leap_seconds = -1;  // from the header, -1 if absent
+  // Numbers that could not be read in fields nobody uses (spares), tolerated
+  // without a warning; records with a bad used field are dropped and warned.
+  int ignored_bad_fields = 0;
 };
 
 }  // namespace dualheading::io

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <cstdint>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -57,10 +59,35 @@ class RinexObsReader : public ObsSource {
   std::size_t events_seen() const { return events_seen_; }
 
  private:
+  // Where each observation column of one system goes: signal index into
+  // `signals` and kind 'C' 'L' 'D' 'S', or 0 for types we do not keep (e.g.
+  // Septentrio's "X1" channel number).
+  struct Column {
+    int signal = -1;
+    char kind = 0;
+  };
+  struct Layout {
+    std::vector<Signal> signals;
+    std::vector<Column> columns;
+  };
+
   bool ReadLine(std::string* line);
   void ReadHeader();
+  // Parses one header line (also used for the header lines inside event
+  // records); returns false if the label is not one we know.
+  bool ParseHeaderLine(const std::string& line);
+  void BuildV2ObsTypes();
+  void BuildLayouts();
   bool NextV2(ObsEpoch* epoch);
   bool NextV3(ObsEpoch* epoch);
+  // Reads `count` event lines after an event epoch (flags 2-5), parsing
+  // recognised header lines. False at end of file.
+  bool ConsumeEventLines(int flag, int count);
+  // Parses the observation fields of one satellite from `text` (columns
+  // after the satellite id) into `sat`, starting at observation `first`.
+  // Returns false on a non-numeric field.
+  bool ParseFields(const char* text, std::size_t size, const Layout& layout, int first, int count,
+                   SatObs* sat);
   void Warn(const std::string& message);
 
   std::string path_;
@@ -70,6 +97,19 @@ class RinexObsReader : public ObsSource {
   long line_ = 0;
   std::size_t events_seen_ = 0;
   std::optional<GnssTime> last_time_;
+  int version_x100_ = 0;
+  std::string line_buf_;
+  std::string pending_line_;  // a line read ahead that starts the next epoch
+  bool has_pending_ = false;
+  bool resyncing_ = false;
+  // Header parsing state for continuation lines.
+  char obs_types_system_ = 0;
+  std::size_t obs_types_expected_ = 0;
+  std::vector<std::string> v2_types_;
+  std::size_t v2_types_expected_ = 0;
+  std::size_t glonass_slots_expected_ = 0;
+  std::array<Layout, 128> layouts_;  // by system letter
+  std::vector<SatId> v2_ids_;        // satellite list of the current RINEX 2 epoch
 };
 
 }  // namespace dualheading::io

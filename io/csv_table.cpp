@@ -1,0 +1,94 @@
+// CsvTable line reading and strict field parsing.
+#include "io/csv_table.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <set>
+
+namespace dualheading::io {
+namespace {
+
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> Split(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = line.find(',', start);
+    out.push_back(Trim(line.substr(start, comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+bool Skippable(const std::string& line) {
+  const std::string t = Trim(line);
+  return t.empty() || t[0] == '#';
+}
+
+}  // namespace
+
+CsvTable::CsvTable(const std::string& path) : path_(path), in_(path) {
+  if (!in_) throw ParseError(path, 0, "cannot open file");
+  std::string line;
+  while (std::getline(in_, line)) {
+    ++line_;
+    if (Skippable(line)) continue;
+    header_line_ = line_;
+    columns_ = Split(line);
+    std::set<std::string> seen;
+    for (const auto& c : columns_) {
+      if (c.empty()) throw ParseError(path, line_, "empty column name in header");
+      if (!seen.insert(c).second) throw ParseError(path, line_, "column repeated: " + c);
+    }
+    return;
+  }
+  throw ParseError(path, line_, "no header line");
+}
+
+int CsvTable::Find(const std::string& name) const {
+  for (std::size_t i = 0; i < columns_.size(); ++i)
+    if (columns_[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+bool CsvTable::Next(CsvRow* row) {
+  std::string line;
+  while (std::getline(in_, line)) {
+    ++line_;
+    if (Skippable(line)) continue;
+    row->line = line_;
+    row->fields = Split(line);
+    return true;
+  }
+  return false;
+}
+
+bool ParseFiniteDouble(const std::string& field, double* value) {
+  if (field.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(field.c_str(), &end);
+  if (end != field.c_str() + field.size() || errno == ERANGE || !std::isfinite(v)) return false;
+  *value = v;
+  return true;
+}
+
+bool ParseInt64(const std::string& field, long long* value) {
+  if (field.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(field.c_str(), &end, 10);
+  if (end != field.c_str() + field.size() || errno == ERANGE) return false;
+  *value = v;
+  return true;
+}
+
+}  // namespace dualheading::io

@@ -1,0 +1,128 @@
+// HeadingCsv: reading and writing the `solve` output format of heading_csv.h.
+#include "io/heading_csv.h"
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "io/constants.h"
+#include "io/csv_table.h"
+
+namespace dualheading::io {
+
+const char* HeadingStatusName(HeadingStatus s) {
+  switch (s) {
+    case HeadingStatus::kFixed:
+      return "fixed";
+    case HeadingStatus::kFloat:
+      return "float";
+    case HeadingStatus::kNone:
+      break;
+  }
+  return "none";
+}
+
+const char* HeadingCsv::kHeader =
+    "gps_week,tow_s,status,heading_deg,pitch_deg,sigma_heading_deg,sigma_pitch_deg,"
+    "baseline_e_m,baseline_n_m,baseline_u_m,length_m,num_sats,ratio";
+
+namespace {
+constexpr std::size_t kColumns = 13;
+const std::array<const char*, kColumns> kNames = {
+    "gps_week",        "tow_s",        "status",       "heading_deg",  "pitch_deg",
+    "sigma_heading_deg", "sigma_pitch_deg", "baseline_e_m", "baseline_n_m", "baseline_u_m",
+    "length_m",        "num_sats",     "ratio"};
+}  // namespace
+
+std::vector<HeadingRecord> HeadingCsv::Read(const std::string& path, WarningLog* warnings) {
+  CsvTable table(path);
+  std::array<std::size_t, kColumns> col{};
+  for (std::size_t i = 0; i < kColumns; ++i) {
+    const int c = table.Find(kNames[i]);
+    if (c < 0)
+      throw ParseError(path, table.header_line(), std::string("missing column ") + kNames[i]);
+    col[i] = static_cast<std::size_t>(c);
+  }
+  if (table.columns().size() != kColumns) {
+    for (const auto& c : table.columns()) {
+      bool known = false;
+      for (const char* n : kNames) known = known || c == n;
+      if (!known) throw ParseError(path, table.header_line(), "unknown column " + c);
+    }
+  }
+  const auto warn = [&](long line, const char* msg) {
+    if (warnings) warnings->Add(path, line, msg);
+  };
+
+  std::vector<HeadingRecord> out;
+  ReorderWindow<HeadingRecord> reorder(kReorderWindow, path, warnings);
+  CsvRow row;
+  while (table.Next(&row)) {
+    if (row.fields.size() != kColumns) {
+      warn(row.line, "wrong number of fields, row skipped");
+      continue;
+    }
+    const auto f = [&](std::size_t i) -> const std::string& { return row.fields[col[i]]; };
+    HeadingRecord r;
+    long long week = 0;
+    if (!ParseInt64(f(0), &week) || week < 0 || !ParseFiniteDouble(f(1), &r.tow_s)) {
+      warn(row.line, "bad gps_week or tow_s, row skipped");
+      continue;
+    }
+    const std::string& status = f(2);
+    if (status == "fixed") {
+      r.status = HeadingStatus::kFixed;
+    } else if (status == "float") {
+      r.status = HeadingStatus::kFloat;
+    } else if (status == "none") {
+      r.status = HeadingStatus::kNone;
+    } else {
+      warn(row.line, "unknown status, row skipped");
+      continue;
+    }
+    r.gps_week = static_cast<int>(week);
+    r.time_s = static_cast<double>(week) * kSecondsPerWeek + r.tow_s;
+    std::array<double*, 9> doubles = {&r.heading_deg,  &r.pitch_deg,    &r.sigma_heading_deg,
+                                      &r.sigma_pitch_deg, &r.baseline_e_m, &r.baseline_n_m,
+                                      &r.baseline_u_m, &r.length_m,     &r.ratio};
+    const std::array<std::size_t, 9> idx = {3, 4, 5, 6, 7, 8, 9, 10, 12};
+    bool ok = true;
+    for (std::size_t i = 0; i < doubles.size(); ++i) {
+      if (!ParseFiniteDouble(f(idx[i]), doubles[i])) {
+        *doubles[i] = std::numeric_limits<double>::quiet_NaN();
+        ok = false;
+      }
+    }
+    long long sats = 0;
+    if (ParseInt64(f(11), &sats) && sats >= 0)
+      r.num_sats = static_cast<int>(sats);
+    else
+      ok = false;
+    if (!ok && r.status != HeadingStatus::kNone) {
+      warn(row.line, "non-numeric or non-finite field in a solution row, row skipped");
+      continue;
+    }
+    if (r.status != HeadingStatus::kNone && !(r.sigma_heading_deg > 0.0)) {
+      warn(row.line, "sigma_heading_deg must be > 0, row skipped");
+      continue;
+    }
+    reorder.Push(r, row.line, &out);
+  }
+  reorder.Flush(&out);
+  return out;
+}
+
+bool HeadingCsv::Write(const std::string& path, const std::vector<HeadingRecord>& records) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return false;
+  std::fprintf(f, "%s\n", kHeader);
+  for (const auto& r : records)
+    std::fprintf(f, "%d,%.3f,%s,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.4f,%d,%.3f\n", r.gps_week,
+                 r.tow_s, HeadingStatusName(r.status), r.heading_deg, r.pitch_deg,
+                 r.sigma_heading_deg, r.sigma_pitch_deg, r.baseline_e_m, r.baseline_n_m,
+                 r.baseline_u_m, r.length_m, r.num_sats, r.ratio);
+  return std::fclose(f) == 0;
+}
+
+}  // namespace dualheading::io

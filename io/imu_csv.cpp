@@ -1,0 +1,82 @@
+// ImuCsv: reading and writing the IMU CSV format described in imu_csv.h.
+#include "io/imu_csv.h"
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+
+#include "io/constants.h"
+#include "io/csv_table.h"
+
+namespace dualheading::io {
+
+std::vector<ImuSample> ImuCsv::Read(const std::string& path, WarningLog* warnings) {
+  CsvTable table(path);
+  const bool dps = table.Find("gyro_x_dps") >= 0 || table.Find("gyro_y_dps") >= 0 ||
+                   table.Find("gyro_z_dps") >= 0;
+  const bool radps = table.Find("gyro_x_radps") >= 0 || table.Find("gyro_y_radps") >= 0 ||
+                     table.Find("gyro_z_radps") >= 0;
+  if (dps && radps)
+    throw ParseError(path, table.header_line(), "gyro columns mix _dps and _radps units");
+  const std::string g = radps ? "_radps" : "_dps";
+  const std::array<std::string, 7> names = {
+      "time_s",       "gyro_x" + g,   "gyro_y" + g,  "gyro_z" + g,
+      "accel_x_mps2", "accel_y_mps2", "accel_z_mps2"};
+  std::array<int, 7> col{};
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    col[i] = table.Find(names[i]);
+    if (col[i] < 0) throw ParseError(path, table.header_line(), "missing column " + names[i]);
+  }
+  if (table.columns().size() != names.size()) {
+    for (const auto& c : table.columns()) {
+      bool known = false;
+      for (const auto& n : names) known = known || c == n;
+      if (!known) throw ParseError(path, table.header_line(), "unknown column " + c);
+    }
+  }
+  const double to_radps = radps ? 1.0 : kDegToRad;
+
+  std::vector<ImuSample> out;
+  ReorderWindow<ImuSample> reorder(kReorderWindow, path, warnings);
+  CsvRow row;
+  while (table.Next(&row)) {
+    if (row.fields.size() != names.size()) {
+      if (warnings) warnings->Add(path, row.line, "wrong number of fields, row skipped");
+      continue;
+    }
+    std::array<double, 7> v{};
+    bool ok = true;
+    for (std::size_t i = 0; i < names.size() && ok; ++i)
+      ok = ParseFiniteDouble(row.fields[static_cast<std::size_t>(col[i])], &v[i]);
+    if (!ok) {
+      if (warnings) warnings->Add(path, row.line, "non-numeric or non-finite field, row skipped");
+      continue;
+    }
+    ImuSample s;
+    s.time_s = v[0];
+    s.gyro_radps = Eigen::Vector3d(v[1], v[2], v[3]) * to_radps;
+    s.accel_mps2 = Eigen::Vector3d(v[4], v[5], v[6]);
+    reorder.Push(s, row.line, &out);
+  }
+  reorder.Flush(&out);
+  return out;
+}
+
+bool ImuCsv::Write(const std::string& path, const std::vector<ImuSample>& samples,
+                   GyroUnit unit) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return false;
+  const bool dps = unit == GyroUnit::kDps;
+  const char* g = dps ? "dps" : "radps";
+  std::fprintf(f, "time_s,gyro_x_%s,gyro_y_%s,gyro_z_%s,accel_x_mps2,accel_y_mps2,accel_z_mps2\n",
+               g, g, g);
+  const double scale = dps ? kRadToDeg : 1.0;
+  for (const auto& s : samples) {
+    const Eigen::Vector3d w = s.gyro_radps * scale;
+    std::fprintf(f, "%.6f,%.9g,%.9g,%.9g,%.7g,%.7g,%.7g\n", s.time_s, w.x(), w.y(), w.z(),
+                 s.accel_mps2.x(), s.accel_mps2.y(), s.accel_mps2.z());
+  }
+  return std::fclose(f) == 0;
+}
+
+}  // namespace dualheading::io

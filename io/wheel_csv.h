@@ -1,0 +1,32 @@
+// Rear-wheel encoder ticks in CSV. Format (one header line):
+//   time_s,left_ticks,right_ticks
+// Tick counts are cumulative integers (they may decrease when reversing).
+// Columns may come in any order; all three are required and no others are
+// allowed. Blank and '#' lines are skipped; rows up to 16 lines out of time
+// order are re-sorted; rows with a non-integer tick, a non-finite time or a
+// wrong field count are skipped with a warning.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "io/diagnostics.h"
+
+namespace dualheading::io {
+
+struct WheelSample {
+  double time_s = 0.0;
+  long long left_ticks = 0;   // cumulative
+  long long right_ticks = 0;  // cumulative
+};
+
+class WheelCsv {
+ public:
+  static constexpr std::size_t kReorderWindow = 16;
+  // Throws ParseError on an unreadable file, missing header, missing or
+  // unknown column.
+  static std::vector<WheelSample> Read(const std::string& path, WarningLog* warnings = nullptr);
+  static bool Write(const std::string& path, const std::vector<WheelSample>& samples);
+};
+
+}  // namespace dualheading::io

@@ -1,0 +1,607 @@
+// GaoSmoother: step grid, standstill detection and alignment, the Ceres
+// factors and the batch / sliding-window solves.
+#include "nav/gao_smoother.h"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+
+#include "io/constants.h"
+
+namespace dualheading::nav {
+namespace {
+
+using io::kDegToRad;
+using io::kPi;
+using io::kRadToDeg;
+
+double WrapPi(double a) { return a - 2.0 * kPi * std::floor((a + kPi) / (2.0 * kPi)); }
+double Wrap360(double deg) {
+  const double w = std::fmod(deg, 360.0);
+  return w < 0.0 ? w + 360.0 : w;
+}
+
+// ---- Factors; every residual is whitened so ceres::Covariance is in units.
+
+// psi_{k+1} - psi_k - s (dtheta - b_k dt), sigma^2 = N^2 dt.
+struct GyroFactor {
+  double dtheta_rad, dt_s, sign, inv_sigma;
+  template <typename T>
+  bool operator()(const T* psi0, const T* psi1, const T* b0, T* r) const {
+    r[0] = (psi1[0] - psi0[0] - sign * (dtheta_rad - b0[0] * dt_s)) * inv_sigma;
+    return true;
+  }
+};
+
+// b_{k+1} - b_k, sigma^2 = q dt.
+struct DifferenceFactor {
+  double inv_sigma;
+  template <typename T>
+  bool operator()(const T* x0, const T* x1, T* r) const {
+    r[0] = (x1[0] - x0[0]) * inv_sigma;
+    return true;
+  }
+};
+
+template <int kDim>
+struct PriorFactor {
+  std::array<double, kDim> mean;
+  std::array<double, kDim> inv_sigma;
+  template <typename T>
+  bool operator()(const T* x, T* r) const {
+    for (int i = 0; i < kDim; ++i) r[i] = (x[i] - mean[i]) * inv_sigma[i];
+    return true;
+  }
+};
+
+// p_{k+1} - p_k - scale d [sin psi_mid, cos psi_mid] (east, north).
+struct OdometryFactor {
+  double distance_m, inv_sigma;
+  template <typename T>
+  bool operator()(const T* p0, const T* p1, const T* psi0, const T* psi1, const T* scale,
+                  T* r) const {
+    using std::cos;
+    using std::sin;
+    const T psi = 0.5 * (psi0[0] + psi1[0]);
+    const T d = scale[0] * distance_m;
+    r[0] = (p1[0] - p0[0] - d * sin(psi)) * inv_sigma;
+    r[1] = (p1[1] - p0[1] - d * cos(psi)) * inv_sigma;
+    return true;
+  }
+};
+
+// Interpolated position at a fix between steps k and k+1.
+struct PositionFactor {
+  double alpha, east_m, north_m, inv_sigma;
+  template <typename T>
+  bool operator()(const T* p0, const T* p1, T* r) const {
+    r[0] = ((1.0 - alpha) * p0[0] + alpha * p1[0] - east_m) * inv_sigma;
+    r[1] = ((1.0 - alpha) * p0[1] + alpha * p1[1] - north_m) * inv_sigma;
+    return true;
+  }
+};
+
+// Angle-wrapped heading residual at a fix between steps k and k+1; analytic
+// because the wrap has no useful autodiff.
+class HeadingFactor : public ceres::SizedCostFunction<1, 1, 1> {
+ public:
+  HeadingFactor(double alpha, double heading_rad, double sigma_rad)
+      : alpha_(alpha), z_(heading_rad), inv_sigma_(1.0 / sigma_rad) {}
+  bool Evaluate(double const* const* p, double* r, double** j) const override {
+    const double psi = (1.0 - alpha_) * p[0][0] + alpha_ * p[1][0];
+    r[0] = WrapPi(psi - z_) * inv_sigma_;
+    if (j != nullptr) {
+      if (j[0] != nullptr) j[0][0] = (1.0 - alpha_) * inv_sigma_;
+      if (j[1] != nullptr) j[1][0] = alpha_ * inv_sigma_;
+    }
+    return true;
+  }
+
+ private:
+  double alpha_, z_, inv_sigma_;
+};
+
+// ---- Preprocessed data.
+
+struct Step {  // from state k to state k+1
+  double dtheta_rad = 0.0;  // integrated z rate
+  double dt_s = 0.0;
+  double distance_m = 0.0;  // middle-wheel distance (before the scale state)
+  double gyro_std_radps = 0.0;
+  bool standstill = false;
+};
+
+struct Fix {
+  int k = 0;
+  double alpha = 0.0;
+  double value = 0.0, value2 = 0.0;  // heading [rad], or east/north [m]
+  double sigma = 0.0;
+};
+
+struct Prior {
+  double psi = 0.0, sigma_psi = 0.0;  // sigma_psi <= 0: no heading prior
+  double bias = 0.0, sigma_bias = 1.0;
+  double east = 0.0, north = 0.0, sigma_pos = 1e-3;
+};
+
+// Linear interpolation of a cumulative quantity sampled at `t`.
+double Interp(const std::vector<double>& t, const std::vector<double>& v, double x) {
+  if (x <= t.front()) return v.front();
+  if (x >= t.back()) return v.back();
+  const auto it = std::upper_bound(t.begin(), t.end(), x);
+  const std::size_t i = static_cast<std::size_t>(it - t.begin());
+  const double a = (x - t[i - 1]) / (t[i] - t[i - 1]);
+  return v[i - 1] + a * (v[i] - v[i - 1]);
+}
+
+struct Estimates {
+  std::vector<double> psi, bias;
+  std::vector<std::array<double, 2>> pos;
+  double scale = 1.0;
+};
+
+struct Chain {
+  const GaoSmootherOptions& opt;
+  const std::vector<double>& times;
+  const std::vector<Step>& steps;
+  const std::vector<Fix>& headings;
+  const std::vector<Fix>& positions;
+  double sign = -1.0;
+  double arw_rad_rts = 0.0;
+  double q_bias = 0.0;  // (rad/s)^2 / s
+  bool estimate_scale = false;
+};
+
+struct WindowOutcome {
+  bool converged = false;
+  int iterations = 0;
+  double initial_cost = 0.0, final_cost = 0.0;
+  bool covariance_ok = false;
+  std::vector<double> var_psi;  // per state in [k0, k1], NaN if not computed
+  Prior marginal;               // of state `marginal_k`
+  std::string message;
+};
+
+// Builds and solves the chain over states [k0, k1] with `prior` on k0, then
+// reads heading variances for [k0, k1] and the marginal of `marginal_k`.
+WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, int marginal_k,
+                          Estimates* est) {
+  WindowOutcome out;
+  ceres::Problem::Options popt;
+  ceres::Problem problem(popt);
+  const auto& o = pr.opt;
+  auto* psi = est->psi.data();
+  auto* bias = est->bias.data();
+  for (int k = k0; k <= k1; ++k) {
+    problem.AddParameterBlock(&psi[k], 1);
+    problem.AddParameterBlock(&bias[k], 1);
+    problem.AddParameterBlock(est->pos[static_cast<std::size_t>(k)].data(), 2);
+  }
+  problem.AddParameterBlock(&est->scale, 1);
+  if (!pr.estimate_scale) problem.SetParameterBlockConstant(&est->scale);
+
+  // Prior on the oldest state.
+  if (prior.sigma_psi > 0.0)
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
+                                 new PriorFactor<1>{{prior.psi}, {1.0 / prior.sigma_psi}}),
+                             nullptr, &psi[k0]);
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
+                               new PriorFactor<1>{{prior.bias}, {1.0 / prior.sigma_bias}}),
+                           nullptr, &bias[k0]);
+  problem.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<PriorFactor<2>, 2, 2>(new PriorFactor<2>{
+          {prior.east, prior.north}, {1.0 / prior.sigma_pos, 1.0 / prior.sigma_pos}}),
+      nullptr, est->pos[static_cast<std::size_t>(k0)].data());
+  if (pr.estimate_scale)
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
+                                 new PriorFactor<1>{{o.odometry_scale},
+                                                    {1.0 / o.odometry_scale_sigma}}),
+                             nullptr, &est->scale);
+
+  for (int k = k0; k < k1; ++k) {
+    const Step& s = pr.steps[static_cast<std::size_t>(k)];
+    const double sg = pr.arw_rad_rts * std::sqrt(s.dt_s);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<GyroFactor, 1, 1, 1, 1>(
+                                 new GyroFactor{s.dtheta_rad, s.dt_s, pr.sign, 1.0 / sg}),
+                             nullptr, &psi[k], &psi[k + 1], &bias[k]);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<DifferenceFactor, 1, 1, 1>(
+                                 new DifferenceFactor{1.0 / std::sqrt(pr.q_bias * s.dt_s)}),
+                             nullptr, &bias[k], &bias[k + 1]);
+    if (s.standstill)
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<DifferenceFactor, 1, 1, 1>(
+              new DifferenceFactor{1.0 / (o.zaru_sigma_dps * kDegToRad * s.dt_s)}),
+          nullptr, &psi[k], &psi[k + 1]);
+    const double so = std::hypot(o.odometry_sigma_per_m * s.distance_m, o.odometry_sigma_floor_m);
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<OdometryFactor, 2, 2, 2, 1, 1, 1>(
+            new OdometryFactor{s.distance_m, 1.0 / so}),
+        nullptr, est->pos[static_cast<std::size_t>(k)].data(),
+        est->pos[static_cast<std::size_t>(k + 1)].data(), &psi[k], &psi[k + 1], &est->scale);
+  }
+  for (const Fix& f : pr.headings) {
+    if (f.k < k0 || f.k + 1 > k1) continue;
+    ceres::LossFunction* loss = o.heading_huber > 0.0 ? new ceres::HuberLoss(o.heading_huber)
+                                                      : nullptr;
+    problem.AddResidualBlock(new HeadingFactor(f.alpha, f.value, f.sigma), loss, &psi[f.k],
+                             &psi[f.k + 1]);
+  }
+  for (const Fix& f : pr.positions) {
+    if (f.k < k0 || f.k + 1 > k1) continue;
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PositionFactor, 2, 2, 2>(
+                                 new PositionFactor{f.alpha, f.value, f.value2, 1.0 / f.sigma}),
+                             nullptr, est->pos[static_cast<std::size_t>(f.k)].data(),
+                             est->pos[static_cast<std::size_t>(f.k + 1)].data());
+  }
+
+  ceres::Solver::Options sopt;
+  sopt.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  sopt.logging_type = ceres::SILENT;
+  sopt.max_num_iterations = o.max_iterations;
+  sopt.num_threads = 1;
+  ceres::Solver::Summary sum;
+  ceres::Solve(sopt, &problem, &sum);
+  out.converged = sum.IsSolutionUsable();
+  out.iterations = static_cast<int>(sum.iterations.size());
+  out.initial_cost = sum.initial_cost;
+  out.final_cost = sum.final_cost;
+  if (!out.converged) out.message = "ceres: " + sum.message;
+
+  const int n = k1 - k0 + 1;
+  out.var_psi.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::quiet_NaN());
+  out.marginal.psi = psi[marginal_k];
+  out.marginal.bias = bias[marginal_k];
+  out.marginal.east = est->pos[static_cast<std::size_t>(marginal_k)][0];
+  out.marginal.north = est->pos[static_cast<std::size_t>(marginal_k)][1];
+  if (!o.compute_covariance && o.batch) return out;
+
+  ceres::Covariance::Options copt;
+  copt.algorithm_type = ceres::SPARSE_QR;
+  copt.num_threads = 1;
+  ceres::Covariance cov(copt);
+  std::vector<std::pair<const double*, const double*>> blocks;
+  if (o.compute_covariance)
+    for (int k = k0; k <= k1; ++k) blocks.emplace_back(&psi[k], &psi[k]);
+  double* pm = est->pos[static_cast<std::size_t>(marginal_k)].data();
+  if (o.compute_covariance || !o.batch) {
+    if (!o.compute_covariance) blocks.emplace_back(&psi[marginal_k], &psi[marginal_k]);
+    blocks.emplace_back(&bias[marginal_k], &bias[marginal_k]);
+    blocks.emplace_back(pm, pm);
+  }
+  if (!cov.Compute(blocks, &problem)) {
+    out.message += (out.message.empty() ? "" : "; ") + std::string("covariance failed");
+    out.marginal.sigma_psi = 10.0 * kDegToRad;
+    out.marginal.sigma_bias = pr.opt.initial_bias_sigma_dps * kDegToRad;
+    out.marginal.sigma_pos = 10.0;
+    return out;
+  }
+  out.covariance_ok = true;
+  double v = 0.0;
+  if (o.compute_covariance)
+    for (int k = k0; k <= k1; ++k) {
+      cov.GetCovarianceBlock(&psi[k], &psi[k], &v);
+      out.var_psi[static_cast<std::size_t>(k - k0)] = v;
+    }
+  cov.GetCovarianceBlock(&psi[marginal_k], &psi[marginal_k], &v);
+  out.marginal.sigma_psi = std::sqrt(v);
+  cov.GetCovarianceBlock(&bias[marginal_k], &bias[marginal_k], &v);
+  out.marginal.sigma_bias = std::sqrt(v);
+  double p2[4];
+  cov.GetCovarianceBlock(pm, pm, p2);
+  out.marginal.sigma_pos = std::sqrt(std::max(p2[0], p2[3]));
+  return out;
+}
+
+// Dead-reckons states (k_from, k_to] from state k_from.
+void Propagate(const Chain& pr, int k_from, int k_to, Estimates* est) {
+  for (int k = k_from; k < k_to; ++k) {
+    const Step& s = pr.steps[static_cast<std::size_t>(k)];
+    const auto uk = static_cast<std::size_t>(k);
+    est->bias[uk + 1] = est->bias[uk];
+    est->psi[uk + 1] = est->psi[uk] + pr.sign * (s.dtheta_rad - est->bias[uk] * s.dt_s);
+    const double mid = 0.5 * (est->psi[uk] + est->psi[uk + 1]);
+    const double d = est->scale * s.distance_m;
+    est->pos[uk + 1] = {est->pos[uk][0] + d * std::sin(mid), est->pos[uk][1] + d * std::cos(mid)};
+  }
+}
+
+}  // namespace
+
+bool GaoSmootherOptions::IsValid(std::string* why) const {
+  const auto fail = [why](const char* m) {
+    *why = m;
+    return false;
+  };
+  if (!(arw_mdps_rthz > 0.0)) return fail("arw_mdps_rthz must be > 0");
+  if (!(bis_dph > 0.0)) return fail("bis_dph must be > 0");
+  if (!(bias_correlation_time_s > 0.0)) return fail("bias_correlation_time_s must be > 0");
+  if (!(step_s > 0.0)) return fail("step_s must be > 0");
+  if (!(wheel_circumference_m > 0.0) || !(ticks_per_revolution > 0.0))
+    return fail("wheel_circumference_m and ticks_per_revolution must be > 0");
+  if (!(odometry_sigma_floor_m > 0.0) || odometry_sigma_per_m < 0.0)
+    return fail("odometry sigmas: floor > 0, per_m >= 0");
+  if (!(odometry_scale_sigma > 0.0)) return fail("odometry_scale_sigma must be > 0");
+  if (!(heading_sigma_floor_deg > 0.0)) return fail("heading_sigma_floor_deg must be > 0");
+  if (!(zaru_sigma_dps > 0.0)) return fail("zaru_sigma_dps must be > 0");
+  if (!(initial_bias_sigma_dps > 0.0)) return fail("initial_bias_sigma_dps must be > 0");
+  if (!batch && (window_steps < 2 || window_advance_steps < 1 ||
+                 window_advance_steps >= window_steps))
+    return fail("window: window_steps >= 2, 1 <= window_advance_steps < window_steps");
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  return true;
+}
+
+std::string GaoSmoother::Summary::BriefReport() const {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "GAO %s: %d steps, %d heading fixes (%d rejected), %d positions, %d standstills "
+                "(%.1f s)%s, %d solves, %d iterations, cost %.4g -> %.4g, scale %.4f%s%s%s",
+                usable ? "ok" : "FAILED", steps, heading_fixes_used, heading_fixes_rejected,
+                position_fixes_used, standstill_segments, standstill_duration_s,
+                aligned_at_standstill ? ", aligned at standstill" : "", solves, iterations,
+                initial_cost, final_cost, odometry_scale,
+                covariance_ok ? "" : ", no covariance", message.empty() ? "" : ": ",
+                message.c_str());
+  return buf;
+}
+
+GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
+                                     const std::vector<io::WheelSample>& wheels,
+                                     const std::vector<HeadingMeasurement>& headings,
+                                     const std::vector<PositionMeasurement>& positions) const {
+  Result result;
+  Summary& sm = result.summary;
+  const Options& o = options_;
+  if (!o.IsValid(&sm.message)) return result;
+  if (imu.size() < 2 || wheels.size() < 2) {
+    sm.message = "need at least 2 IMU and 2 wheel samples";
+    return result;
+  }
+  const double t0 = std::max(imu.front().time_s, wheels.front().time_s);
+  const double t1 = std::min(imu.back().time_s, wheels.back().time_s);
+  if (!(t1 - t0 >= o.step_s)) {
+    sm.message = "IMU and wheel data overlap less than one step";
+    return result;
+  }
+  const int num_states = static_cast<int>(std::floor((t1 - t0) / o.step_s + 1e-9)) + 1;
+  std::vector<double> times(static_cast<std::size_t>(num_states));
+  for (int k = 0; k < num_states; ++k) times[static_cast<std::size_t>(k)] = t0 + k * o.step_s;
+
+  // Cumulative gyro angle (zero-order hold of each sample) and ticks.
+  std::vector<double> ti(imu.size()), theta(imu.size(), 0.0);
+  for (std::size_t i = 0; i < imu.size(); ++i) ti[i] = imu[i].time_s;
+  for (std::size_t i = 1; i < imu.size(); ++i)
+    theta[i] = theta[i - 1] + imu[i - 1].gyro_radps.z() * (ti[i] - ti[i - 1]);
+  std::vector<double> tw(wheels.size()), left(wheels.size()), right(wheels.size());
+  for (std::size_t i = 0; i < wheels.size(); ++i) {
+    tw[i] = wheels[i].time_s;
+    left[i] = static_cast<double>(wheels[i].left_ticks);
+    right[i] = static_cast<double>(wheels[i].right_ticks);
+  }
+  std::vector<double> dts(ti.size() - 1);
+  for (std::size_t i = 1; i < ti.size(); ++i) dts[i - 1] = ti[i] - ti[i - 1];
+  std::nth_element(dts.begin(), dts.begin() + static_cast<std::ptrdiff_t>(dts.size() / 2),
+                   dts.end());
+  const double imu_hz = 1.0 / dts[dts.size() / 2];
+  const double arw_rad_rts = o.arw_mdps_rthz * 1e-3 * kDegToRad;
+  const double still_gyro_std =
+      o.standstill_gyro_std_dps > 0.0 ? o.standstill_gyro_std_dps * kDegToRad
+                                      : 4.0 * arw_rad_rts * std::sqrt(imu_hz);
+  const double m_per_tick = o.wheel_circumference_m / o.ticks_per_revolution;
+  // Flicker coefficient B = BIS / sqrt(2 ln2 / pi) [rad/s].
+  const double b_flicker = o.bis_dph / std::sqrt(2.0 * std::log(2.0) / kPi) / 3600.0 * kDegToRad;
+
+  std::vector<Step> steps(static_cast<std::size_t>(num_states - 1));
+  std::size_t i_imu = 0;
+  for (int k = 0; k + 1 < num_states; ++k) {
+    Step& s = steps[static_cast<std::size_t>(k)];
+    const double a = times[static_cast<std::size_t>(k)], b = times[static_cast<std::size_t>(k + 1)];
+    s.dt_s = b - a;
+    s.dtheta_rad = Interp(ti, theta, b) - Interp(ti, theta, a);
+    s.distance_m = 0.5 * ((Interp(tw, left, b) - Interp(tw, left, a)) +
+                          (Interp(tw, right, b) - Interp(tw, right, a))) *
+                   m_per_tick;
+    while (i_imu < imu.size() && imu[i_imu].time_s < a) ++i_imu;
+    double sum = 0.0, sum2 = 0.0;
+    int n = 0;
+    for (std::size_t i = i_imu; i < imu.size() && imu[i].time_s <= b; ++i, ++n) {
+      sum += imu[i].gyro_radps.z();
+      sum2 += imu[i].gyro_radps.z() * imu[i].gyro_radps.z();
+    }
+    s.gyro_std_radps = n > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1)))
+                             : std::numeric_limits<double>::infinity();
+    s.standstill = std::abs(s.distance_m) / s.dt_s < o.standstill_speed_mps &&
+                   s.gyro_std_radps < still_gyro_std;
+  }
+  // Keep only standstill runs long enough to trust.
+  int first_still_end = -1;  // step index one past the standstill that starts the run
+  for (std::size_t k = 0; k < steps.size();) {
+    if (!steps[k].standstill) {
+      ++k;
+      continue;
+    }
+    std::size_t e = k;
+    while (e < steps.size() && steps[e].standstill) ++e;
+    const double dur = times[e] - times[k];
+    if (dur + 1e-9 < o.standstill_min_duration_s) {
+      for (std::size_t j = k; j < e; ++j) steps[j].standstill = false;
+    } else {
+      ++sm.standstill_segments;
+      sm.standstill_duration_s += dur;
+      if (k == 0) first_still_end = static_cast<int>(e);
+    }
+    k = e;
+  }
+
+  // Fixes onto the step grid.
+  const auto locate = [&](double t, Fix* f) {
+    if (t < times.front() || t > times.back()) return false;
+    int k = static_cast<int>(std::floor((t - t0) / o.step_s));
+    k = std::clamp(k, 0, num_states - 2);
+    f->k = k;
+    f->alpha = std::clamp((t - times[static_cast<std::size_t>(k)]) / o.step_s, 0.0, 1.0);
+    return true;
+  };
+  std::vector<Fix> hfix, pfix;
+  std::vector<double> hfix_time;
+  std::vector<HeadingMeasurement> hs = headings;
+  std::sort(hs.begin(), hs.end(),
+            [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
+  for (const auto& h : hs) {
+    const bool status_ok = h.status == HeadingMeasurement::Status::kFixed ||
+                           (o.use_float_fixes && h.status == HeadingMeasurement::Status::kFloat);
+    Fix f;
+    if (!status_ok || !std::isfinite(h.heading_deg) || !(h.sigma_deg > 0.0) ||
+        !locate(h.time_s, &f)) {
+      ++sm.heading_fixes_rejected;
+      continue;
+    }
+    f.value = WrapPi((h.heading_deg - o.baseline_yaw_offset_deg) * kDegToRad);
+    f.sigma = std::max(h.sigma_deg, o.heading_sigma_floor_deg) * kDegToRad;
+    hfix.push_back(f);
+    hfix_time.push_back(h.time_s);
+  }
+  for (const auto& p : positions) {
+    Fix f;
+    if (!std::isfinite(p.east_m) || !std::isfinite(p.north_m) || !(p.sigma_m > 0.0) ||
+        !locate(p.time_s, &f))
+      continue;
+    f.value = p.east_m;
+    f.value2 = p.north_m;
+    f.sigma = p.sigma_m;
+    pfix.push_back(f);
+  }
+  sm.heading_fixes_used = static_cast<int>(hfix.size());
+  sm.position_fixes_used = static_cast<int>(pfix.size());
+
+  Chain pr{o, times, steps, hfix, pfix};
+  pr.sign = o.gyro_z_up ? -1.0 : 1.0;
+  pr.arw_rad_rts = arw_rad_rts;
+  pr.q_bias = b_flicker * b_flicker / o.bias_correlation_time_s;
+  pr.estimate_scale = !pfix.empty();
+
+  // Alignment at the opening standstill: gyro offset from the mean rate,
+  // roll and pitch from the mean specific force.
+  Prior prior;
+  prior.bias = 0.0;
+  prior.sigma_bias = o.initial_bias_sigma_dps * kDegToRad;
+  if (first_still_end > 0) {
+    const double ta = times.front(), tb = times[static_cast<std::size_t>(first_still_end)];
+    double sum_w = 0.0;
+    Eigen::Vector3d sum_f = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (const auto& s : imu) {
+      if (s.time_s < ta || s.time_s > tb) continue;
+      sum_w += s.gyro_radps.z();
+      sum_f += s.accel_mps2;
+      ++n;
+    }
+    if (n > 10) {
+      const Eigen::Vector3d f = sum_f / n;
+      sm.aligned_at_standstill = true;
+      prior.bias = sum_w / n;
+      // The mean of n white samples: sigma = N / sqrt(T); floor at the
+      // bias-instability level, which the mean cannot beat.
+      prior.sigma_bias = std::hypot(arw_rad_rts / std::sqrt(tb - ta), 0.1 * b_flicker);
+      sm.alignment_bias_dps = prior.bias * kRadToDeg;
+      sm.alignment_roll_deg = std::atan2(f.y(), f.z()) * kRadToDeg;
+      sm.alignment_pitch_deg = std::atan2(-f.x(), std::hypot(f.y(), f.z())) * kRadToDeg;
+    }
+  }
+  if (!pfix.empty()) {
+    prior.east = pfix.front().value;
+    prior.north = pfix.front().value2;
+    prior.sigma_pos = 1e3;  // the position factors anchor the track
+  }
+
+  // Initial values: dead reckoning from the first heading fix.
+  Estimates est;
+  est.psi.assign(static_cast<std::size_t>(num_states), 0.0);
+  est.bias.assign(static_cast<std::size_t>(num_states), prior.bias);
+  est.pos.assign(static_cast<std::size_t>(num_states), {prior.east, prior.north});
+  est.scale = o.odometry_scale;
+  Propagate(pr, 0, num_states - 1, &est);
+  if (!hfix.empty()) {
+    const Fix& f = hfix.front();
+    const auto uk = static_cast<std::size_t>(f.k);
+    const double at = (1.0 - f.alpha) * est.psi[uk] + f.alpha * est.psi[uk + 1];
+    est.psi[0] = f.value - at;  // psi_0 such that the first fix is met
+  } else {
+    sm.message = "no usable heading fixes: heading is relative to the start";
+    prior.sigma_psi = kPi;
+  }
+  Propagate(pr, 0, num_states - 1, &est);
+  prior.psi = est.psi[0];
+
+  result.states.resize(static_cast<std::size_t>(num_states));
+  std::vector<double> var_psi(static_cast<std::size_t>(num_states),
+                              std::numeric_limits<double>::quiet_NaN());
+  sm.steps = num_states;
+  sm.covariance_ok = o.compute_covariance;
+  bool all_converged = true;
+  if (o.batch) {
+    const WindowOutcome w = SolveWindow(pr, 0, num_states - 1, prior, 0, &est);
+    sm.solves = 1;
+    sm.iterations = w.iterations;
+    sm.initial_cost = w.initial_cost;
+    sm.final_cost = w.final_cost;
+    sm.covariance_ok = w.covariance_ok;
+    all_converged = w.converged;
+    var_psi = w.var_psi;
+    if (!w.message.empty()) sm.message += (sm.message.empty() ? "" : "; ") + w.message;
+  } else {
+    // Fixed-lag window: states leave the window with their estimate and
+    // sigma from the last window that held them.
+    int k0 = 0;
+    Prior window_prior = prior;
+    while (true) {
+      const int k1 = std::min(k0 + o.window_steps, num_states - 1);
+      const bool last = k1 == num_states - 1;
+      const int leave_end = last ? k1 + 1 : k0 + o.window_advance_steps;
+      const WindowOutcome w =
+          SolveWindow(pr, k0, k1, window_prior, last ? k1 : leave_end, &est);
+      ++sm.solves;
+      sm.iterations += w.iterations;
+      if (sm.solves == 1) sm.initial_cost = w.initial_cost;
+      sm.final_cost += w.final_cost;
+      all_converged = all_converged && w.converged;
+      sm.covariance_ok = sm.covariance_ok && w.covariance_ok;
+      for (int k = k0; k < leave_end; ++k)
+        var_psi[static_cast<std::size_t>(k)] = w.var_psi[static_cast<std::size_t>(k - k0)];
+      if (last) break;
+      // New states entering the next window start from dead reckoning.
+      Propagate(pr, k1, std::min(k1 + o.window_advance_steps, num_states - 1), &est);
+      window_prior = w.marginal;
+      window_prior.sigma_psi = std::max(window_prior.sigma_psi, 1e-9);
+      window_prior.sigma_bias = std::max(window_prior.sigma_bias, 1e-12);
+      window_prior.sigma_pos = std::max(window_prior.sigma_pos, 1e-6);
+      k0 = leave_end;
+    }
+    sm.message += std::string(sm.message.empty() ? "" : "; ") +
+                  "sliding window: marginals approximated by diagonal priors";
+  }
+  sm.odometry_scale = est.scale;
+  sm.usable = all_converged;
+  if (!all_converged && sm.message.find("ceres") == std::string::npos)
+    sm.message += "; a Ceres solve did not converge";
+
+  for (int k = 0; k < num_states; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    State& s = result.states[uk];
+    s.time_s = times[uk];
+    s.heading_deg = Wrap360(est.psi[uk] * kRadToDeg);
+    s.sigma_heading_deg = std::sqrt(var_psi[uk]) * kRadToDeg;
+    s.east_m = est.pos[uk][0];
+    s.north_m = est.pos[uk][1];
+    s.gyro_bias_dps = est.bias[uk] * kRadToDeg;
+    s.standstill = k < num_states - 1 ? steps[uk].standstill : steps[uk - 1].standstill;
+  }
+  return result;
+}
+
+}  // namespace dualheading::nav

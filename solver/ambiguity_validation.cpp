@@ -1,0 +1,120 @@
+// AmbiguityValidation: ratio, chi^2, pitch, length and row-count tests.
+#include "solver/ambiguity_validation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace dualheading::solver {
+
+double AmbiguityValidation::RegularizedGammaP(double a, double x) {
+  if (x <= 0.0) return 0.0;
+  const double log_prefactor = a * std::log(x) - x - std::lgamma(a);
+  if (x < a + 1.0) {
+    double term = 1.0 / a, sum = term;
+    for (int k = 1; k < 1000; ++k) {
+      term *= x / (a + k);
+      sum += term;
+      if (std::abs(term) < 1e-16 * std::abs(sum)) break;
+    }
+    return std::min(1.0, sum * std::exp(log_prefactor));
+  }
+  // Q(a, x) by the modified Lentz continued fraction.
+  constexpr double kTiny = 1e-300;
+  double b = x + 1.0 - a, c = 1.0 / kTiny, d = 1.0 / b, f = d;
+  for (int k = 1; k < 1000; ++k) {
+    const double an = -k * (k - a);
+    b += 2.0;
+    d = an * d + b;
+    if (std::abs(d) < kTiny) d = kTiny;
+    c = b + an / c;
+    if (std::abs(c) < kTiny) c = kTiny;
+    d = 1.0 / d;
+    const double delta = d * c;
+    f *= delta;
+    if (std::abs(delta - 1.0) < 1e-16) break;
+  }
+  return std::max(0.0, 1.0 - std::exp(log_prefactor) * f);
+}
+
+double AmbiguityValidation::Chi2Quantile(double probability, int dof) {
+  if (dof < 1 || !(probability > 0.0 && probability < 1.0)) return 0.0;
+  const double a = 0.5 * dof;
+  double lo = 0.0, hi = std::max(10.0, 2.0 * dof);
+  while (RegularizedGammaP(a, 0.5 * hi) < probability) hi *= 2.0;
+  for (int it = 0; it < 200 && hi - lo > 1e-12 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (RegularizedGammaP(a, 0.5 * mid) < probability ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+bool AmbiguityValidation::Options::IsValid(std::string* error) const {
+  auto fail = [&](const char* msg) {
+    if (error) *error = msg;
+    return false;
+  };
+  if (!(ratio_threshold >= 1.0)) return fail("ratio_threshold must be >= 1");
+  if (!(chi2_probability > 0.0 && chi2_probability < 1.0))
+    return fail("chi2_probability must be in (0, 1)");
+  if (!(pitch_min_deg < pitch_max_deg)) return fail("pitch_min_deg must be < pitch_max_deg");
+  if (!(length_sigma_factor > 0.0)) return fail("length_sigma_factor must be > 0");
+  if (min_rows < 3) return fail("min_rows must be >= 3 (two angles plus one redundancy)");
+  return true;
+}
+
+AmbiguityValidation::Result AmbiguityValidation::Validate(const Input& input,
+                                                          const Options& options) {
+  Result r;
+  std::string error;
+  if (!options.IsValid(&error)) {
+    r.message = "invalid options: " + error;
+    return r;
+  }
+  if (input.candidates.empty()) {
+    r.message = "no candidate";
+    return r;
+  }
+  std::vector<int> order(input.candidates.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return input.candidates[a].ssr < input.candidates[b].ssr;
+  });
+  r.best_index = order[0];
+  const ValidationCandidate& best = input.candidates[r.best_index];
+  r.ssr_best = best.ssr;
+  r.ssr_second = order.size() > 1 ? input.candidates[order[1]].ssr : input.fallback_second_ssr;
+  r.ssr_second = std::min(r.ssr_second, input.fallback_second_ssr);
+  r.ratio = r.ssr_best > 0.0 ? r.ssr_second / r.ssr_best
+                             : std::numeric_limits<double>::infinity();
+  r.dof = input.num_rows - 2;
+  r.rows_ok = input.num_rows >= options.min_rows;
+  r.chi2_threshold = r.dof >= 1 ? Chi2Quantile(options.chi2_probability, r.dof) : 0.0;
+  r.chi2_ok = r.dof >= 1 && r.ssr_best <= r.chi2_threshold;
+  r.ratio_ok = r.ratio >= options.ratio_threshold;
+  r.pitch_ok = best.pitch_deg >= options.pitch_min_deg && best.pitch_deg <= options.pitch_max_deg;
+  r.length_ok = input.length_sigma_m <= 0.0 ||
+                std::abs(best.length_m - input.nominal_length_m) <=
+                    options.length_sigma_factor * input.length_sigma_m;
+  r.passed = r.rows_ok && r.chi2_ok && r.ratio_ok && r.pitch_ok && r.length_ok;
+  std::ostringstream msg;
+  if (r.passed) {
+    msg << "passed";
+  } else {
+    const char* sep = "";
+    if (!r.rows_ok) msg << sep << "too few rows (" << input.num_rows << " < "
+                        << options.min_rows << ")", sep = "; ";
+    if (!r.chi2_ok) msg << sep << "chi2 " << r.ssr_best << " > " << r.chi2_threshold << " (dof "
+                        << r.dof << ")", sep = "; ";
+    if (!r.ratio_ok) msg << sep << "ratio " << r.ratio << " < " << options.ratio_threshold,
+        sep = "; ";
+    if (!r.pitch_ok) msg << sep << "pitch " << best.pitch_deg << " deg outside ["
+                         << options.pitch_min_deg << ", " << options.pitch_max_deg << "]",
+        sep = "; ";
+    if (!r.length_ok) msg << sep << "length " << best.length_m << " m off " << input.nominal_length_m;
+  }
+  r.message = msg.str();
+  return r;
+}
+
+}  // namespace dualheading::solver

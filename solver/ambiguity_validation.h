@@ -1,0 +1,75 @@
+// AmbiguityValidation: decides whether the best refined integer candidate of
+// the constrained search can be trusted ("fixed") or not ("float"). Tests:
+//   - rows:   at least min_rows DD rows (fewer leave too few degrees of freedom
+//             for any test to mean anything);
+//   - chi^2:  SSR_1 <= chi^2_{dof}(chi2_probability), dof = n - 2 (n rows,
+//             two attitude angles; with a free length the length prior row
+//             adds one residual and one parameter, so dof stays n - 2);
+//   - ratio:  SSR_2 / SSR_1 >= ratio_threshold, SSR_2 the second best distinct
+//             candidate or, if there is none, the caller's bound on it (the
+//             cost of the best search point outside the winner's basin);
+//   - pitch:  the pitch inside the prior band;
+//   - length: with a free length, | |b| - L | <= length_sigma_factor * sigma.
+// On the sphere a wrong candidate is far worse than the right one (the
+// constraint removes a whole dimension of freedom), so a ratio of 3 is both
+// safe and rarely rejects a right fix with >= 7 rows (tested).
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace dualheading::solver {
+
+struct ValidationCandidate {
+  double ssr = 0.0;  // chi^2 of the whitened residuals
+  double pitch_deg = 0.0;
+  double length_m = 0.0;  // |b-hat|
+};
+
+class AmbiguityValidation {
+ public:
+  struct Options {
+    double ratio_threshold = 3.0;
+    double chi2_probability = 0.999;
+    double pitch_min_deg = -30.0;
+    double pitch_max_deg = 30.0;
+    double length_sigma_factor = 3.0;
+    // 4 rows = 5 satellites of one system; tests with 5 satellites show the
+    // ratio test then rejects (no wrong fixes) rather than this gate.
+    int min_rows = 4;
+
+    bool IsValid(std::string* error) const;
+  };
+
+  struct Input {
+    std::vector<ValidationCandidate> candidates;  // distinct integer vectors, any order
+    // Bound on the second best candidate's SSR when candidates holds only one.
+    double fallback_second_ssr = std::numeric_limits<double>::infinity();
+    int num_rows = 0;
+    double nominal_length_m = 0.0;
+    double length_sigma_m = 0.0;  // 0: length fixed, no length test
+  };
+
+  struct Result {
+    bool passed = false;
+    int best_index = -1;  // into Input::candidates
+    double ssr_best = 0.0;
+    double ssr_second = std::numeric_limits<double>::infinity();
+    double ratio = 0.0;  // ssr_second / ssr_best (+inf if no second)
+    int dof = 0;
+    double chi2_threshold = 0.0;
+    bool rows_ok = false, chi2_ok = false, ratio_ok = false, pitch_ok = false, length_ok = false;
+    std::string message;  // the failed tests, or "passed"
+  };
+
+  static Result Validate(const Input& input, const Options& options);
+
+  // Quantile of the chi^2 distribution with dof degrees of freedom, via
+  // bisection on the regularised lower incomplete gamma P(dof/2, x/2).
+  static double Chi2Quantile(double probability, int dof);
+  // P(a, x), series for x < a + 1, Lentz continued fraction otherwise.
+  static double RegularizedGammaP(double a, double x);
+};
+
+}  // namespace dualheading::solver

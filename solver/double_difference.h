@@ -1,0 +1,70 @@
+// DoubleDifferencer: forms one epoch's carrier-phase (and code) double
+// differences of two receivers that keep their own clocks. Computed ranges
+// from the base's approximate position are removed at each receiver's own
+// sampling instant t = T - dt_r (time tag T, SPP clock bias dt_r), which
+// removes the (rho_dot^j - rho_dot^k) * dt error of unsynchronised sampling.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "io/obs_epoch.h"
+#include "solver/dd_system.h"
+#include "solver/ephemeris_store.h"
+#include "solver/spp.h"
+
+namespace dualheading::solver {
+
+class DoubleDifferencer {
+ public:
+  struct Options {
+    double elevation_mask_deg = 10.0;
+    // Systems differenced, each with its own reference satellite per band.
+    // GLONASS is off by default: FDMA wavelengths differ per satellite, so
+    // its double differences keep single-difference ambiguity terms.
+    std::vector<io::GnssSystem> systems = {io::GnssSystem::kGps, io::GnssSystem::kGalileo,
+                                           io::GnssSystem::kBeidou, io::GnssSystem::kQzss};
+    // RINEX band digits used per system; a system not listed uses every band
+    // both logs carry. E.g. {{kGps, "1"}} restricts GPS to L1.
+    std::map<io::GnssSystem, std::string> bands;
+    // Undifferenced zenith phase and code noise [m]; sigma(el) = sigma / sin(el).
+    double phase_sigma_m = 0.003;
+    double code_sigma_m = 0.3;
+    // Phases with the LLI slip bit are dropped too (their ambiguity restarts,
+    // which single-epoch solutions do not care about but tracking does).
+    bool exclude_slip_flagged = true;
+    double min_snr_dbhz = 0.0;  // drop weaker signals (0 = keep all)
+  };
+
+  struct Summary {
+    int common_satellites = 0;   // satellites both receivers observed
+    int below_mask = 0;
+    int no_ephemeris = 0;
+    int half_cycle_flagged = 0;  // signals dropped for the half-cycle bit
+    int slip_flagged = 0;
+    int groups = 0;              // (system, band) groups with >= 2 satellites
+    double sampling_offset_s = 0.0;  // t_rover - t_base, true sampling instants
+    // Largest disagreement [cycles] between the geometric alignment and a
+    // Doppler propagation of the rover phase to the base instant (DD level).
+    double doppler_check_max_cycles = 0.0;
+    std::string message;  // why the system is empty, if it is
+  };
+
+  DoubleDifferencer() = default;
+  explicit DoubleDifferencer(const Options& options) : options_(options) {}
+
+  // base_spp supplies the approximate position (its position_ecef_m, or
+  // `base_position_ecef_m` if given) and base clock; rover_spp the rover clock.
+  DdSystem Form(const io::ObsEpoch& base, const io::ObsEpoch& rover, const SppSolution& base_spp,
+                const SppSolution& rover_spp, const EphemerisStore& ephemeris,
+                Summary* summary = nullptr,
+                const Eigen::Vector3d* base_position_ecef_m = nullptr) const;
+
+  const Options& options() const { return options_; }
+
+ private:
+  Options options_;
+};
+
+}  // namespace dualheading::solver

@@ -1,0 +1,37 @@
+// EpochPairer: merge of two time-ordered streams by time tag.
+#include "solver/epoch_pairer.h"
+
+namespace dualheading::solver {
+
+bool EpochPairer::Next(io::ObsEpoch* base, std::optional<io::ObsEpoch>* rover) {
+  if (!base_.Next(base)) return false;
+  ++counts_.base_epochs;
+  rover->reset();
+  while (!rover_done_) {
+    if (!pending_rover_) {
+      io::ObsEpoch next;
+      if (!rover_.Next(&next)) {
+        rover_done_ = true;
+        break;
+      }
+      pending_rover_ = std::move(next);
+    }
+    const double dt = pending_rover_->time - base->time;
+    if (dt < -options_.max_tag_difference_s) {  // rover epoch with no base
+      ++counts_.rover_only;
+      pending_rover_.reset();
+      continue;
+    }
+    if (dt <= options_.max_tag_difference_s) {
+      *rover = std::move(pending_rover_);
+      pending_rover_.reset();
+      ++counts_.paired;
+      return true;
+    }
+    break;  // rover is ahead: this base epoch has no partner
+  }
+  ++counts_.base_only;
+  return true;
+}
+
+}  // namespace dualheading::solver

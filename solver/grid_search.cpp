@@ -1,0 +1,260 @@
+// GridSearch: Fibonacci lattice evaluation, local minima, polish, selection.
+#include "solver/grid_search.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "io/constants.h"
+#include "solver/wrapped_phase_cost.h"
+
+namespace dualheading::solver {
+namespace {
+
+constexpr double kGoldenAngle_rad = 2.399963229728653;  // pi (3 - sqrt 5)
+// Adding and subtracting 1.5 * 2^52 rounds a double to the nearest integer
+// with plain SSE2 arithmetic, which the compiler vectorises (std::round does
+// not without SSE4.1). Exact for |x| < 2^51, ample for DD cycles.
+constexpr double kRoundMagic = 6755399441055744.0;
+
+// Lattice index range [first, last] whose z lies in [z_min, z_max].
+void BandIndices(double z_min, double z_max, long long total, long long* first, long long* last) {
+  *first = std::max(0LL, static_cast<long long>(std::ceil((1.0 - z_max) * total / 2.0 - 0.5)));
+  *last = std::min(total - 1,
+                   static_cast<long long>(std::floor((1.0 - z_min) * total / 2.0 - 0.5)));
+}
+
+// Min ||y - A b||^2 over |b| = L by Gauss-Newton in the tangent plane, with
+// the integers rounded at the start point and re-rounded after convergence.
+struct Polisher {
+  const WrappedPhaseCost& cost;
+  Eigen::Matrix<double, Eigen::Dynamic, 3> a;  // W H
+  Eigen::Matrix3d ata;
+  double length_m;
+
+  Polisher(const WrappedPhaseCost& c, double length)
+      : cost(c), a(c.whitening().triangularView<Eigen::Lower>() * c.h()), length_m(length) {
+    ata = a.transpose() * a;
+  }
+
+  Eigen::Vector3d Run(const Eigen::Vector3d& u_start) const {
+    Eigen::Vector3d u = u_start.normalized();
+    Eigen::VectorXd n = cost.NearestIntegers(length_m * u);
+    for (int round = 0; round < 3; ++round) {
+      const Eigen::VectorXd y =
+          cost.whitening().triangularView<Eigen::Lower>() * (cost.dd() - n);
+      const Eigen::Vector3d aty = a.transpose() * y;
+      for (int it = 0; it < 8; ++it) {
+        // Tangent basis at u.
+        const Eigen::Vector3d any =
+            std::abs(u.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+        const Eigen::Vector3d t1 = u.cross(any).normalized();
+        const Eigen::Vector3d t2 = u.cross(t1);
+        Eigen::Matrix<double, 3, 2> t;
+        t << t1, t2;
+        const Eigen::Vector3d g = aty - ata * (length_m * u);  // A^T r
+        const Eigen::Matrix2d jtj = length_m * length_m * t.transpose() * ata * t;
+        const Eigen::Vector2d step = jtj.ldlt().solve(length_m * t.transpose() * g);
+        u = (u + t * step).normalized();
+        if (step.norm() < 1e-12) break;
+      }
+      const Eigen::VectorXd n_new = cost.NearestIntegers(length_m * u);
+      if (n_new == n) break;
+      n = n_new;
+    }
+    return length_m * u;
+  }
+};
+
+}  // namespace
+
+bool GridSearch::Options::IsValid(std::string* error) const {
+  auto fail = [&](const char* msg) {
+    if (error) *error = msg;
+    return false;
+  };
+  if (max_seeds < 1) return fail("max_seeds must be >= 1");
+  if (!(pitch_min_deg >= -90.0 && pitch_max_deg <= 90.0 && pitch_min_deg < pitch_max_deg))
+    return fail("need -90 <= pitch_min_deg < pitch_max_deg <= 90");
+  if (!(spacing_factor > 0.0 && spacing_factor <= 1.0)) return fail("spacing_factor in (0, 1]");
+  if (max_points < 16) return fail("max_points must be >= 16");
+  if (!(min_separation_spacings >= 0.0)) return fail("min_separation_spacings must be >= 0");
+  if (polish_candidates < 0) return fail("polish_candidates must be >= 0");
+  return true;
+}
+
+double GridSearch::CostPeriod_rad(const DdSystem& system, double length_m) {
+  double h_max = 0.0;
+  for (const auto& r : system.rows) h_max = std::max(h_max, r.h_enu_cpm.norm());
+  if (h_max <= 0.0 || length_m <= 0.0) return 0.0;
+  return 1.0 / (h_max * length_m);
+}
+
+void GridSearch::LatticePoint(long long i, long long total_points, double* azimuth_rad,
+                              double* elevation_rad) {
+  const double z = 1.0 - (2.0 * static_cast<double>(i) + 1.0) / static_cast<double>(total_points);
+  *elevation_rad = std::asin(std::clamp(z, -1.0, 1.0));
+  // i * golden angle mod 2 pi, reduced in integer steps to keep precision.
+  double az = std::fmod(static_cast<double>(i) * kGoldenAngle_rad, 2.0 * io::kPi);
+  if (az < 0) az += 2.0 * io::kPi;
+  *azimuth_rad = az;
+}
+
+GridSearch::Result GridSearch::Run(const DdSystem& system, double length_m,
+                                   const Options& options) {
+  Result result;
+  std::string error;
+  if (!options.IsValid(&error)) {
+    result.message = "invalid options: " + error;
+    return result;
+  }
+  if (system.NumRows() < 1 || !(length_m > 0.0)) {
+    result.message = "no DD rows or baseline length <= 0";
+    return result;
+  }
+  const WrappedPhaseCost cost(system);
+  const int n = cost.NumRows();
+  result.period_rad = CostPeriod_rad(system, length_m);
+
+  // Lattice size: area per point = spacing^2, whole sphere 4 pi.
+  const double z_min = std::sin(options.pitch_min_deg * io::kDegToRad);
+  const double z_max = std::sin(options.pitch_max_deg * io::kDegToRad);
+  double spacing = options.spacing_factor * result.period_rad;
+  long long total = static_cast<long long>(std::ceil(4.0 * io::kPi / (spacing * spacing)));
+  const double band_fraction = (z_max - z_min) / 2.0;
+  if (band_fraction * total > options.max_points) {
+    total = static_cast<long long>(options.max_points / band_fraction);
+  }
+  total = std::max(total, 16LL);
+  spacing = std::sqrt(4.0 * io::kPi / total);
+  result.spacing_rad = spacing;
+  long long first = 0, last = -1;
+  BandIndices(z_min, z_max, total, &first, &last);
+  const long long count = last - first + 1;
+  if (count <= 0) {
+    result.message = "pitch band holds no lattice point";
+    return result;
+  }
+  result.num_points = static_cast<int>(count);
+
+  // Cost of every lattice point, in blocks so that H B and W R are matrix
+  // products (the dominant cost is the n x n triangular whitening).
+  std::vector<double> costs(count);
+  // Unit vectors of the band's points, kept for the neighbour tests.
+  Eigen::Matrix<double, 3, Eigen::Dynamic> dirs(3, count);
+  const Eigen::MatrixXd w = cost.whitening();
+  const Eigen::Matrix<double, Eigen::Dynamic, 3> h_l = cost.h() * length_m;
+  const Eigen::VectorXd dd = cost.dd();
+  constexpr long long kBlock = 256;
+  // Threads only pay off on big lattices: below this a thread team's start-up
+  // and, on a loaded machine, its spin-waiting cost more than the work.
+  constexpr long long kMinParallelPoints = 16384;
+  const bool parallel = options.parallel && count >= kMinParallelPoints;
+  const long long num_blocks = (count + kBlock - 1) / kBlock;
+#pragma omp parallel if (parallel)
+  {
+    Eigen::MatrixXd r(n, kBlock);
+    Eigen::MatrixXd wr(n, kBlock);
+#pragma omp for schedule(static)
+    for (long long blk = 0; blk < num_blocks; ++blk) {
+      const long long i0 = first + blk * kBlock;
+      const int m = static_cast<int>(std::min(kBlock, last + 1 - i0));
+      for (int j = 0; j < m; ++j) {
+        const long long i = i0 + j;
+        const double z = 1.0 - (2.0 * static_cast<double>(i) + 1.0) / static_cast<double>(total);
+        const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+        const double az = std::fmod(static_cast<double>(i) * kGoldenAngle_rad, 2.0 * io::kPi);
+        dirs.col(i - first) << rho * std::sin(az), rho * std::cos(az), z;
+      }
+      auto rb = r.leftCols(m);
+      rb.noalias() = -h_l * dirs.middleCols(i0 - first, m);
+      rb.colwise() += dd;
+      rb.array() -= (rb.array() + kRoundMagic) - kRoundMagic;
+      auto wrb = wr.leftCols(m);
+      wrb.noalias() = w.triangularView<Eigen::Lower>() * rb;
+      for (int j = 0; j < m; ++j) costs[i0 - first + j] = wrb.col(j).squaredNorm();
+    }
+  }
+
+  // Local minima. Neighbours in a Fibonacci lattice sit at Fibonacci index
+  // offsets (its parastichies), so only those offsets need checking; a
+  // neighbour is one within 1.5 spacings.
+  std::vector<long long> fib;
+  for (long long a = 1, b = 2; a < total; std::swap(a, b), b += a) fib.push_back(a);
+  const double neighbour_chord2 = std::pow(1.5 * spacing, 2);
+  const double max_dz = 1.5 * spacing;
+  std::vector<char> is_min(count, 0);
+#pragma omp parallel for schedule(static) if (parallel)
+  for (long long k = 0; k < count; ++k) {
+    bool minimum = true;
+    for (long long f : fib) {
+      if (2.0 * f / total > max_dz) break;
+      for (long long j : {k - f, k + f}) {
+        if (j < 0 || j >= count) continue;
+        if (costs[j] >= costs[k]) continue;
+        if ((dirs.col(j) - dirs.col(k)).squaredNorm() <= neighbour_chord2) {
+          minimum = false;
+          break;
+        }
+      }
+      if (!minimum) break;
+    }
+    is_min[k] = minimum;
+  }
+  std::vector<long long> minima;
+  for (long long k = 0; k < count; ++k)
+    if (is_min[k]) minima.push_back(k);
+  result.num_local_minima = static_cast<int>(minima.size());
+  std::sort(minima.begin(), minima.end(),
+            [&](long long a, long long b) { return costs[a] < costs[b]; });
+
+  // Polish the best minima, then pick distinct ones by polished cost.
+  struct Candidate {
+    Eigen::Vector3d u;
+    double cost;
+  };
+  std::vector<Candidate> candidates;
+  const Polisher polisher(cost, length_m);
+  const std::size_t num_polish =
+      std::min<std::size_t>(minima.size(), static_cast<std::size_t>(options.polish_candidates));
+  for (std::size_t c = 0; c < minima.size(); ++c) {
+    Eigen::Vector3d u = dirs.col(minima[c]);
+    double c_cost = costs[minima[c]];
+    if (c < num_polish) {
+      const Eigen::Vector3d b = polisher.Run(u);
+      const double polished = cost(b);
+      if (polished <= c_cost) {
+        u = b.normalized();
+        c_cost = polished;
+      }
+    } else if (candidates.size() >= static_cast<std::size_t>(options.max_seeds) &&
+               c >= num_polish) {
+      break;
+    }
+    candidates.push_back({u, c_cost});
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+  const double min_sep = options.min_separation_spacings * spacing;
+  std::vector<Eigen::Vector3d> kept;
+  for (const Candidate& c : candidates) {
+    bool distinct = true;
+    for (const auto& k : kept)
+      if ((k - c.u).norm() <= min_sep) distinct = false;
+    if (!distinct) continue;
+    kept.push_back(c.u);
+    SearchSeed seed;
+    seed.azimuth_rad = std::atan2(c.u.x(), c.u.y());
+    if (seed.azimuth_rad < 0) seed.azimuth_rad += 2.0 * io::kPi;
+    seed.elevation_rad = std::asin(std::clamp(c.u.z(), -1.0, 1.0));
+    seed.cost = c.cost;
+    result.seeds.push_back(seed);
+    if (static_cast<int>(result.seeds.size()) >= options.max_seeds) break;
+  }
+  if (result.seeds.empty()) result.message = "no local minimum in the pitch band";
+  return result;
+}
+
+}  // namespace dualheading::solver

@@ -1,0 +1,249 @@
+// Tests of the RINEX 2/3 navigation reader on real files and damaged copies.
+#include "io/rinex_nav_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "test_paths.h"
+
+namespace dualheading::io {
+namespace {
+
+using test::DataPath;
+using test::TmpPath;
+
+std::vector<std::string> ReadLines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  std::string l;
+  while (std::getline(in, l)) lines.push_back(l);
+  return lines;
+}
+
+void WriteLines(const std::string& path, const std::vector<std::string>& lines) {
+  std::ofstream out(path);
+  for (const auto& l : lines) out << l << "\n";
+}
+
+std::map<GnssSystem, int> CountKepler(const NavData& nav) {
+  std::map<GnssSystem, int> n;
+  for (const auto& e : nav.kepler) ++n[e.sat.system];
+  return n;
+}
+
+const KeplerEphemeris* Find(const NavData& nav, const std::string& sat) {
+  for (const auto& e : nav.kepler) {
+    if (e.sat.ToString() == sat) return &e;
+  }
+  return nullptr;
+}
+
+TEST(RinexNavReader, Rinex304MixedCountsPerSystem) {
+  WarningLog warnings;
+  const NavData nav = ReadRinexNav(DataPath("real/septentrio_static_1m/base.nav"), &warnings);
+  EXPECT_EQ(warnings.count(), 0u);
+  const auto n = CountKepler(nav);
+  // Record header lines in the file: G 13, E 67, C 32, J 3, R 19 (S skipped).
+  EXPECT_EQ(n.at(GnssSystem::kGps), 13);
+  EXPECT_EQ(n.at(GnssSystem::kGalileo), 67);
+  EXPECT_EQ(n.at(GnssSystem::kBeidou), 32);
+  EXPECT_EQ(n.at(GnssSystem::kQzss), 3);
+  EXPECT_EQ(n.count(GnssSystem::kSbas), 0u);
+  EXPECT_EQ(nav.glonass.size(), 19u);
+  EXPECT_EQ(nav.leap_seconds, 18);
+  EXPECT_EQ(nav.ignored_bad_fields, 0);
+  int inav = 0, fnav = 0;
+  for (const auto& e : nav.kepler) {
+    if (e.type == NavMessageType::kGalileoInav) ++inav;
+    if (e.type == NavMessageType::kGalileoFnav) ++fnav;
+  }
+  EXPECT_EQ(inav, 39);  // data sources 517
+  EXPECT_EQ(fnav, 28);  // data sources 258
+}
+
+TEST(RinexNavReader, Rinex304FirstGpsRecordAndIono) {
+  const NavData nav = ReadRinexNav(DataPath("real/septentrio_static_1m/base.nav"));
+  ASSERT_TRUE(nav.klobuchar.valid);
+  EXPECT_DOUBLE_EQ(nav.klobuchar.alpha[0], 1.8626E-08);
+  EXPECT_DOUBLE_EQ(nav.klobuchar.alpha[1], 2.2352E-08);
+  EXPECT_DOUBLE_EQ(nav.klobuchar.alpha[2], -1.1921E-07);
+  EXPECT_DOUBLE_EQ(nav.klobuchar.alpha[3], -5.9605E-08);
+  EXPECT_DOUBLE_EQ(nav.klobuchar.beta[0], 1.2902E+05);
+  EXPECT_DOUBLE_EQ(nav.klobuchar.beta[1], 1.6384E+05);
+  EXPECT_DOUBLE_EQ(nav.klobuchar.beta[2], -1.9661E+05);
+  EXPECT_DOUBLE_EQ(nav.klobuchar.beta[3], -2.6214E+05);
+
+  const KeplerEphemeris* g05 = Find(nav, "G05");
+  ASSERT_NE(g05, nullptr);
+  EXPECT_EQ(g05->type, NavMessageType::kGpsLnav);
+  EXPECT_EQ(g05->toc.ToString(), "2024-06-24 10:00:00.000");
+  EXPECT_DOUBLE_EQ(g05->af0_s, -1.774230040610E-04);
+  EXPECT_DOUBLE_EQ(g05->af1_sps, -1.364242052659E-12);
+  EXPECT_DOUBLE_EQ(g05->sqrt_a_sqrtm, 5.153635631561E+03);
+  EXPECT_DOUBLE_EQ(g05->e, 5.927642923780E-03);
+  EXPECT_DOUBLE_EQ(g05->m0_rad, 1.714815412488E+00);
+  EXPECT_DOUBLE_EQ(g05->omega_dot_radps, -8.275344701323E-09);
+  EXPECT_EQ(g05->toe.Week(), 2320);
+  EXPECT_DOUBLE_EQ(g05->toe.Tow(), 1.224000000000E+05);
+  EXPECT_EQ(g05->iode, 72);
+  EXPECT_EQ(g05->iodc, 72);
+  EXPECT_EQ(g05->health, 0);
+  EXPECT_DOUBLE_EQ(g05->accuracy_m, 2.0);
+  EXPECT_DOUBLE_EQ(g05->group_delay_s[0], -1.071020960808E-08);
+  EXPECT_DOUBLE_EQ(g05->fit_interval_h, 4.0);
+  EXPECT_DOUBLE_EQ(g05->transmission_time.Tow(), 1.152180000000E+05);
+}
+
+TEST(RinexNavReader, Rinex304GalileoBeidouGlonassTimes) {
+  const NavData nav = ReadRinexNav(DataPath("real/septentrio_static_1m/base.nav"));
+  const KeplerEphemeris* e04 = Find(nav, "E04");
+  ASSERT_NE(e04, nullptr);
+  EXPECT_EQ(e04->type, NavMessageType::kGalileoInav);
+  EXPECT_EQ(e04->data_sources, 517);
+  // The RINEX 3 Galileo week is the GPS week: toe 08:00 GST = 08:00 GPST.
+  EXPECT_EQ(e04->toe.ToString(), "2024-06-24 08:00:00.000");
+  EXPECT_EQ(e04->toc, e04->toe);
+
+  const KeplerEphemeris* c01 = Find(nav, "C01");
+  ASSERT_NE(c01, nullptr);
+  EXPECT_EQ(c01->type, NavMessageType::kBeidouD2);
+  // toc 08:00:00 BDT; toe 115200 s of BDT week 964; both = 08:00:14 GPST.
+  EXPECT_EQ(c01->toc.ToString(), "2024-06-24 08:00:14.000");
+  EXPECT_EQ(c01->toe, c01->toc);
+  EXPECT_EQ(c01->toe.Week(TimeScale::kBeidou), 964);
+  EXPECT_DOUBLE_EQ(c01->group_delay_s[0], -4.9e-9);
+  EXPECT_DOUBLE_EQ(c01->group_delay_s[1], -1.0e-8);
+  const KeplerEphemeris* c06 = Find(nav, "C06");
+  ASSERT_NE(c06, nullptr);
+  EXPECT_EQ(c06->type, NavMessageType::kBeidouD1);
+
+  ASSERT_FALSE(nav.glonass.empty());
+  const GlonassEphemeris& r01 = nav.glonass.front();
+  EXPECT_EQ(r01.sat.ToString(), "R01");
+  // 08:15:00 UTC + 18 s.
+  EXPECT_EQ(r01.toe.ToString(), "2024-06-24 08:15:18.000");
+  EXPECT_DOUBLE_EQ(r01.position_m[0], -1.373688769531E+04 * 1e3);
+  EXPECT_DOUBLE_EQ(r01.velocity_mps[1], -2.458472251892E+00 * 1e3);
+  EXPECT_DOUBLE_EQ(r01.tau_n_s, -8.934084326029E-05);
+  EXPECT_DOUBLE_EQ(r01.gamma_n, 9.094947017729E-13);
+  EXPECT_EQ(r01.frequency_k, 1);
+  EXPECT_EQ(r01.health, 0);
+}
+
+TEST(RinexNavReader, Rinex2MalformedSparesAreTolerated) {
+  WarningLog warnings;
+  const NavData nav = ReadRinexNav(DataPath("nav/brdc3050.12n"), &warnings);
+  // 3392 lines - 8 header lines = 423 records of 8 lines; 38 of them carry
+  // two spares like "0.499063314480-269" (no exponent letter).
+  EXPECT_EQ(nav.kepler.size(), 423u);
+  EXPECT_EQ(warnings.count(), 0u);
+  EXPECT_EQ(nav.ignored_bad_fields, 76);
+  EXPECT_EQ(nav.leap_seconds, 16);
+  ASSERT_TRUE(nav.klobuchar.valid);
+  EXPECT_DOUBLE_EQ(nav.klobuchar.alpha[0], 0.1676e-7);
+  EXPECT_DOUBLE_EQ(nav.klobuchar.beta[3], 0.3277e6);
+  const KeplerEphemeris& first = nav.kepler.front();
+  EXPECT_EQ(first.sat.ToString(), "G01");
+  EXPECT_EQ(first.toc.ToString(), "2012-10-31 00:00:00.000");
+  EXPECT_DOUBLE_EQ(first.af0_s, 0.280183739960e-3);
+  EXPECT_EQ(first.toe.Week(), 1712);
+  EXPECT_DOUBLE_EQ(first.toe.Tow(), 0.2592e6);
+}
+
+TEST(RinexNavReader, Rinex2OtherFiles) {
+  WarningLog warnings;
+  const NavData a = ReadRinexNav(DataPath("orbit_check/brdc1820.10n"), &warnings);
+  EXPECT_EQ(a.kepler.size(), (3376u - 8u) / 8u);
+  EXPECT_EQ(a.leap_seconds, 15);
+  const NavData b = ReadRinexNav(DataPath("rinex2/07590920.05n"), &warnings);
+  EXPECT_EQ(b.kepler.size(), (1308u - 12u) / 8u);
+  EXPECT_EQ(b.leap_seconds, 13);
+  EXPECT_EQ(warnings.count(), 0u);
+  // The last record has no fit interval: 4 h; its transmission time is
+  // negative seconds of the toe week, i.e. in the previous week.
+  const KeplerEphemeris& last = b.kepler.back();
+  EXPECT_DOUBLE_EQ(last.fit_interval_h, 4.0);
+  EXPECT_NEAR(last.transmission_time - GnssTime::FromWeekTow(1317, 0.0), -2502.0, 1e-9);
+}
+
+class DamagedNav : public ::testing::Test {
+ protected:
+  std::vector<std::string> base_ = ReadLines(DataPath("real/septentrio_static_1m/base.nav"));
+};
+
+TEST_F(DamagedNav, TruncatedLastRecordIsDroppedWithWarning) {
+  auto lines = base_;
+  lines.resize(lines.size() - 2);  // J07 loses its last two lines
+  const std::string path = TmpPath("nav_truncated.nav");
+  WriteLines(path, lines);
+  WarningLog warnings;
+  const NavData nav = ReadRinexNav(path, &warnings);
+  EXPECT_EQ(warnings.count(), 1u);
+  EXPECT_EQ(CountKepler(nav).at(GnssSystem::kQzss), 2);
+  EXPECT_EQ(CountKepler(nav).at(GnssSystem::kGps), 13);
+  ASSERT_FALSE(warnings.messages().empty());
+  EXPECT_NE(warnings.messages()[0].find("truncated"), std::string::npos);
+}
+
+TEST_F(DamagedNav, BadNumberInUsedFieldRejectsOnlyThatRecord) {
+  auto lines = base_;
+  // Line 13 (1-based) is the third line of G05: sqrt(A) in the last column.
+  ASSERT_EQ(lines[12].substr(61, 19), " 5.153635631561E+03");
+  lines[12].replace(61, 19, " 5.153635631561X+03");
+  const std::string path = TmpPath("nav_bad_sqrta.nav");
+  WriteLines(path, lines);
+  WarningLog warnings;
+  const NavData nav = ReadRinexNav(path, &warnings);
+  EXPECT_EQ(warnings.count(), 1u);
+  ASSERT_EQ(warnings.messages().size(), 1u);
+  EXPECT_NE(warnings.messages()[0].find("nav_bad_sqrta.nav:13:"), std::string::npos)
+      << warnings.messages()[0];
+  EXPECT_EQ(CountKepler(nav).at(GnssSystem::kGps), 12);
+  EXPECT_EQ(Find(nav, "G05"), nullptr);
+  EXPECT_NE(Find(nav, "G06"), nullptr);
+}
+
+TEST_F(DamagedNav, BadSpareInRinex3IsTolerated) {
+  auto lines = base_;
+  // Line 18: G05 line 8, spare column after the fit interval (blank in file).
+  lines[17] += " 0.499063314480-269";
+  const std::string path = TmpPath("nav_bad_spare.nav");
+  WriteLines(path, lines);
+  WarningLog warnings;
+  const NavData nav = ReadRinexNav(path, &warnings);
+  EXPECT_EQ(warnings.count(), 0u);
+  EXPECT_EQ(nav.ignored_bad_fields, 1);
+  EXPECT_NE(Find(nav, "G05"), nullptr);
+}
+
+TEST_F(DamagedNav, FatalErrors) {
+  EXPECT_THROW(ReadRinexNav(TmpPath("does_not_exist.nav")), ParseError);
+  // An observation file is not a navigation file.
+  try {
+    ReadRinexNav(DataPath("real/septentrio_static_1m/base.obs"));
+    FAIL() << "expected ParseError";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.line(), 1);
+  }
+  // Unsupported version.
+  auto v4 = base_;
+  v4[0].replace(5, 4, "4.01");
+  WriteLines(TmpPath("nav_v4.nav"), v4);
+  EXPECT_THROW(ReadRinexNav(TmpPath("nav_v4.nav")), ParseError);
+  // No END OF HEADER.
+  auto no_end = base_;
+  no_end.resize(9);
+  WriteLines(TmpPath("nav_no_end.nav"), no_end);
+  EXPECT_THROW(ReadRinexNav(TmpPath("nav_no_end.nav")), ParseError);
+  // Not RINEX at all.
+  WriteLines(TmpPath("nav_garbage.nav"), {"hello", "world"});
+  EXPECT_THROW(ReadRinexNav(TmpPath("nav_garbage.nav")), ParseError);
+}
+
+}  // namespace
+}  // namespace dualheading::io

@@ -1,0 +1,446 @@
+// Tests of RinexObsReader on the bundled real RINEX 3.04 and 2.10 files and
+// on damaged copies of them.
+#include "io/rinex_obs_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "test_paths.h"
+
+namespace dualheading::io {
+namespace {
+
+const std::string kBase = test::DataPath("real/septentrio_static_1m/base.obs");
+const std::string kRover = test::DataPath("real/septentrio_static_1m/rover.obs");
+const std::string kRinex2 = test::DataPath("rinex2/07590920.05o");
+
+std::vector<std::string> ReadLines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  return lines;
+}
+
+std::string WriteLines(const std::string& name, const std::vector<std::string>& lines) {
+  const std::string path = test::TmpPath(name);
+  std::ofstream out(path);
+  for (const auto& l : lines) out << l << "\n";
+  return path;
+}
+
+// Index of the n-th (0-based) line starting with `prefix`.
+std::size_t FindNth(const std::vector<std::string>& lines, const std::string& prefix, int n) {
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    if (lines[i].rfind(prefix, 0) == 0 && n-- == 0) return i;
+  return lines.size();
+}
+
+std::vector<ObsEpoch> ReadAll(const std::string& path, WarningLog* log = nullptr,
+                              std::size_t* events = nullptr) {
+  RinexObsReader r(path, log);
+  std::vector<ObsEpoch> out;
+  ObsEpoch e;
+  while (r.Next(&e)) out.push_back(e);
+  if (events) *events = r.events_seen();
+  return out;
+}
+
+// Expects a ParseError naming `path` and `line`.
+void ExpectParseError(const std::string& path, long line, const std::string& fragment) {
+  try {
+    RinexObsReader r(path);
+    FAIL() << "no ParseError for " << path;
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.line(), line) << e.what();
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path + ":" + std::to_string(line) + ":"), std::string::npos) << what;
+    EXPECT_NE(what.find(fragment), std::string::npos) << what;
+  }
+}
+
+TEST(RinexObsReader, SeptentrioHeader) {
+  RinexObsReader r(kBase);
+  const auto& h = r.header();
+  EXPECT_DOUBLE_EQ(h.version, 3.04);
+  EXPECT_EQ(h.file_type, 'O');
+  EXPECT_EQ(h.satellite_system, 'M');
+  EXPECT_EQ(h.program, "sbf2rin-15.9.0");
+  EXPECT_EQ(h.marker_name, "SEPT");
+  EXPECT_EQ(h.receiver_number, "3605054");
+  EXPECT_EQ(h.receiver_type, "SEPT MOSAIC-X5");
+  EXPECT_EQ(h.receiver_version, "4.14.4");
+  EXPECT_DOUBLE_EQ(h.approx_position_ecef_m.x(), -3817680.7270);
+  EXPECT_DOUBLE_EQ(h.approx_position_ecef_m.z(), 3650159.2407);
+  EXPECT_EQ(h.obs_types.size(), 5u);
+  const auto& g = h.obs_types.at(GnssSystem::kGps);
+  ASSERT_EQ(g.size(), 17u);  // continuation line read
+  EXPECT_EQ(g[0], "X1");
+  EXPECT_EQ(g[1], "C1C");
+  EXPECT_EQ(g[16], "S5Q");
+  EXPECT_EQ(h.obs_types.at(GnssSystem::kGlonass).size(), 9u);
+  EXPECT_DOUBLE_EQ(h.interval_s, 1.0);
+  ASSERT_TRUE(h.first_obs && h.last_obs);
+  EXPECT_EQ(h.first_obs->ToString(), "2024-06-24 08:20:00.000");
+  EXPECT_DOUBLE_EQ(*h.last_obs - *h.first_obs, 300.0);
+  EXPECT_EQ(h.leap_seconds, 18);
+  EXPECT_EQ(h.signal_strength_unit, "DBHZ");
+  EXPECT_EQ(h.glonass_k.size(), 9u);
+  EXPECT_EQ(h.glonass_k.at(SatId{GnssSystem::kGlonass, 1}), 1);
+  EXPECT_EQ(h.glonass_k.at(SatId{GnssSystem::kGlonass, 2}), -4);
+  EXPECT_EQ(h.glonass_k.at(SatId{GnssSystem::kGlonass, 24}), 2);  // continuation line
+  ASSERT_EQ(h.phase_shifts.size(), 15u);
+  EXPECT_EQ(h.phase_shifts[0].code, "L1C");
+  EXPECT_TRUE(std::isnan(h.phase_shifts[0].cycles));  // blank = not given
+  EXPECT_EQ(h.phase_shifts[2].code, "L2L");
+  EXPECT_DOUBLE_EQ(h.phase_shifts[2].cycles, 0.0);
+}
+
+TEST(RinexObsReader, SeptentrioFirstEpochValues) {
+  RinexObsReader r(kBase);
+  ObsEpoch e;
+  ASSERT_TRUE(r.Next(&e));
+  EXPECT_EQ(e.time.ToString(), "2024-06-24 08:20:00.000");
+  EXPECT_EQ(e.flag, 0);
+  EXPECT_TRUE(std::isnan(e.receiver_clock_offset_s));
+  EXPECT_EQ(e.sats.size(), 57u);
+  const SatObs* g05 = e.Find(SatId{GnssSystem::kGps, 5});
+  ASSERT_NE(g05, nullptr);
+  const SignalObs* l1 = g05->Find(Signal{'1', 'C'});
+  ASSERT_NE(l1, nullptr);
+  EXPECT_DOUBLE_EQ(l1->pseudorange_m, 20437584.735);
+  EXPECT_DOUBLE_EQ(l1->phase_cycles, 107400233.901);
+  EXPECT_DOUBLE_EQ(l1->doppler_hz, 39.609);
+  EXPECT_DOUBLE_EQ(l1->snr_dbhz, 47.031);
+  EXPECT_EQ(l1->signal_strength, 7);
+  EXPECT_EQ(l1->phase_lli, 0);
+  const SignalObs* l2 = g05->Find(Signal{'2', 'W'});
+  ASSERT_NE(l2, nullptr);
+  EXPECT_DOUBLE_EQ(l2->phase_cycles, 83688469.715);
+  EXPECT_EQ(l2->signal_strength, 8);
+  for (const auto& s : g05->signals) EXPECT_NE(s.signal.band, 'X');  // X1 channel ignored
+
+  // C07: C2I present, L2I blank -> NaN, not 0.
+  const SatObs* c07 = e.Find(SatId{GnssSystem::kBeidou, 7});
+  ASSERT_NE(c07, nullptr);
+  const SignalObs* b1 = c07->Find(Signal{'7', 'I'});
+  ASSERT_NE(b1, nullptr);
+  EXPECT_DOUBLE_EQ(b1->pseudorange_m, 41173848.056);
+  EXPECT_TRUE(std::isnan(b1->phase_cycles));
+  EXPECT_FALSE(b1->HasPhase());
+  EXPECT_DOUBLE_EQ(b1->doppler_hz, -867.908);
+  // C23: the whole 7I column is blank, so that signal is absent.
+  const SatObs* c23 = e.Find(SatId{GnssSystem::kBeidou, 23});
+  ASSERT_NE(c23, nullptr);
+  EXPECT_EQ(c23->Find(Signal{'7', 'I'}), nullptr);
+  EXPECT_NE(c23->Find(Signal{'6', 'I'}), nullptr);
+  // GLONASS channel from the slot list.
+  const SatObs* r01 = e.Find(SatId{GnssSystem::kGlonass, 1});
+  ASSERT_NE(r01, nullptr);
+  EXPECT_EQ(r01->glonass_k, 1);
+  EXPECT_DOUBLE_EQ(r01->Find(Signal{'1', 'C'})->phase_cycles, 114065114.574);
+  EXPECT_EQ(r.events_seen(), 0u);
+}
+
+TEST(RinexObsReader, ReadsAllEpochsOfBothSeptentrioFiles) {
+  for (const auto& path : {kBase, kRover}) {
+    WarningLog log;
+    const auto epochs = ReadAll(path, &log);
+    ASSERT_EQ(epochs.size(), 301u) << path;
+    EXPECT_EQ(log.count(), 0u) << (log.messages().empty() ? "" : log.messages()[0]);
+    for (std::size_t i = 1; i < epochs.size(); ++i)
+      EXPECT_DOUBLE_EQ(epochs[i].time - epochs[i - 1].time, 1.0);
+    EXPECT_EQ(epochs.back().time.ToString(), "2024-06-24 08:25:00.000");
+  }
+}
+
+TEST(RinexObsReader, Rinex210WithEventRecords) {
+  WarningLog log;
+  RinexObsReader r(kRinex2, &log);
+  const auto& h = r.header();
+  EXPECT_DOUBLE_EQ(h.version, 2.10);
+  EXPECT_EQ(h.satellite_system, 'G');
+  EXPECT_EQ(h.receiver_type, "TRIMBLE 5700");
+  EXPECT_EQ(h.antenna_type, "TRM29659.00");
+  EXPECT_DOUBLE_EQ(h.interval_s, 30.0);
+  const std::vector<std::string> mapped = {"L1C", "C1C", "L2W", "C2W"};
+  EXPECT_EQ(h.obs_types.at(GnssSystem::kGps), mapped);
+  std::vector<ObsEpoch> epochs;
+  ObsEpoch e;
+  while (r.Next(&e)) epochs.push_back(e);
+  ASSERT_EQ(epochs.size(), 120u);
+  // The file is a splice: three flag-4 records with one COMMENT line each.
+  EXPECT_EQ(r.events_seen(), 3u);
+  EXPECT_EQ(log.count(), 0u);
+  EXPECT_EQ(epochs[0].time.ToString(), "2005-04-02 00:00:00.000");
+  ASSERT_EQ(epochs[0].sats.size(), 8u);
+  const SignalObs* l1 = epochs[0].Find(SatId{GnssSystem::kGps, 3})->Find(Signal{'1', 'C'});
+  ASSERT_NE(l1, nullptr);
+  EXPECT_DOUBLE_EQ(l1->phase_cycles, 55923622.160);
+  EXPECT_DOUBLE_EQ(l1->pseudorange_m, 24767686.375);
+  const SignalObs* l2 = epochs[0].Find(SatId{GnssSystem::kGps, 3})->Find(Signal{'2', 'W'});
+  ASSERT_NE(l2, nullptr);
+  EXPECT_DOUBLE_EQ(l2->phase_cycles, 43647388.242);
+  EXPECT_EQ(l2->phase_lli, kLliAntiSpoofing);
+  EXPECT_DOUBLE_EQ(l2->pseudorange_m, 24767684.822);
+  EXPECT_EQ(epochs.back().time.ToString(), "2005-04-02 00:59:30.005");
+  EXPECT_EQ(epochs.back().sats.size(), 9u);
+}
+
+// A RINEX 2.11 file with 14 satellites (satellite list continued) and 10
+// observation types (types header and per-satellite lines continued).
+TEST(RinexObsReader, Rinex2ContinuationLines) {
+  std::vector<std::string> lines = {
+      "     2.11           OBSERVATION DATA    M (MIXED)           RINEX VERSION / TYPE",
+      "  2024     6    24     8    20    0.0000000     GPS         TIME OF FIRST OBS",
+      "    10    L1    L2    C1    P2    D1    D2    S1    S2    L5# / TYPES OF OBSERV",
+      "          C5                                                # / TYPES OF OBSERV",
+      "                                                            END OF HEADER",
+  };
+  std::string epoch = " 24  6 24  8 20  0.0000000  0 14";
+  for (int i = 1; i <= 12; ++i) {
+    char b[4];
+    std::snprintf(b, sizeof(b), "G%02d", i);
+    epoch += b;
+  }
+  lines.push_back(epoch);
+  lines.push_back(std::string(32, ' ') + "R01R02");
+  for (int s = 0; s < 14; ++s) {
+    std::string a, b;
+    char f[32];
+    for (int k = 0; k < 5; ++k) {
+      std::snprintf(f, sizeof(f), "%14.3f%c%c", 1000.0 * s + k, k == 0 ? '1' : ' ', '6');
+      a += f;
+    }
+    for (int k = 5; k < 10; ++k) {
+      std::snprintf(f, sizeof(f), "%14.3f  ", 1000.0 * s + k);
+      b += f;
+    }
+    lines.push_back(a);
+    lines.push_back(b);
+  }
+  const std::string path = WriteLines("rinex2_continuation.obs", lines);
+  WarningLog log;
+  RinexObsReader r(path, &log);
+  EXPECT_EQ(r.header().obs_types.at(GnssSystem::kGps).size(), 10u);
+  EXPECT_EQ(r.header().obs_types.at(GnssSystem::kGps)[9], "C5Q");
+  // C2 absent, P2 present: L2 is the P(Y) phase.
+  EXPECT_EQ(r.header().obs_types.at(GnssSystem::kGps)[1], "L2W");
+  ObsEpoch e;
+  ASSERT_TRUE(r.Next(&e)) << (log.messages().empty() ? "" : log.messages()[0]);
+  EXPECT_EQ(e.time.ToString(), "2024-06-24 08:20:00.000");
+  ASSERT_EQ(e.sats.size(), 14u);
+  const SatObs* r02 = e.Find(SatId{GnssSystem::kGlonass, 2});
+  ASSERT_NE(r02, nullptr);
+  EXPECT_DOUBLE_EQ(r02->Find(Signal{'1', 'C'})->phase_cycles, 13000.0);
+  EXPECT_EQ(r02->Find(Signal{'1', 'C'})->phase_lli, kLliSlip);
+  EXPECT_EQ(r02->Find(Signal{'1', 'C'})->signal_strength, 6);
+  EXPECT_DOUBLE_EQ(r02->Find(Signal{'2', 'P'})->pseudorange_m, 13003.0);
+  const SatObs* g12 = e.Find(SatId{GnssSystem::kGps, 12});
+  ASSERT_NE(g12, nullptr);
+  EXPECT_DOUBLE_EQ(g12->Find(Signal{'5', 'Q'})->pseudorange_m, 11009.0);  // second line
+  EXPECT_DOUBLE_EQ(g12->Find(Signal{'5', 'Q'})->phase_cycles, 11008.0);
+  EXPECT_DOUBLE_EQ(g12->Find(Signal{'2', 'W'})->snr_dbhz, 11007.0);
+  EXPECT_FALSE(r.Next(&e));
+  EXPECT_EQ(log.count(), 0u);
+}
+
+TEST(RinexObsReader, MissingFileAndDirectory) {
+  ExpectParseError(test::TmpPath("does_not_exist.obs"), 0, "cannot open");
+  ExpectParseError(std::string(DUALHEADING_TEST_TMP), 0, "directory");
+}
+
+TEST(RinexObsReader, EmptyFile) {
+  const std::string path = WriteLines("empty.obs", {});
+  ExpectParseError(path, 1, "empty");
+}
+
+TEST(RinexObsReader, TruncatedHeader) {
+  auto lines = ReadLines(kBase);
+  lines.resize(10);
+  ExpectParseError(WriteLines("trunc_header.obs", lines), 10, "END OF HEADER");
+}
+
+TEST(RinexObsReader, WrongVersion) {
+  auto lines = ReadLines(kBase);
+  lines[0].replace(0, 9, "     1.00");
+  ExpectParseError(WriteLines("version1.obs", lines), 1, "unsupported RINEX version 1.00");
+}
+
+TEST(RinexObsReader, NavigationFileTypeRejected) {
+  auto lines = ReadLines(kBase);
+  lines[0][20] = 'N';
+  ExpectParseError(WriteLines("type_n.obs", lines), 1, "not an observation file");
+}
+
+TEST(RinexObsReader, MissingEndOfHeader) {
+  auto lines = ReadLines(kRinex2);
+  const std::size_t end =
+      FindNth(lines, "                                                            END", 0);
+  ASSERT_LT(end, lines.size());
+  lines.erase(lines.begin() + static_cast<long>(end));
+  ExpectParseError(WriteLines("no_end.obs", lines), static_cast<long>(lines.size()),
+                   "missing END OF HEADER");
+}
+
+TEST(RinexObsReader, MissingObsTypes) {
+  auto lines = ReadLines(kRinex2);
+  lines.erase(lines.begin() + 11);  // "# / TYPES OF OBSERV"
+  ExpectParseError(WriteLines("no_types.obs", lines), 16, "TYPES OF OBSERV");
+}
+
+TEST(RinexObsReader, TruncatedMidEpoch) {
+  auto lines = ReadLines(kBase);
+  const std::size_t third = FindNth(lines, ">", 2);
+  lines.resize(third + 10);  // epoch 3 announces 57 satellites
+  WarningLog log;
+  const auto epochs = ReadAll(WriteLines("trunc_epoch.obs", lines), &log);
+  EXPECT_EQ(epochs.size(), 2u);
+  ASSERT_EQ(log.count(), 1u);
+  EXPECT_NE(log.messages()[0].find("ends inside epoch"), std::string::npos);
+  EXPECT_NE(log.messages()[0].find("trunc_epoch.obs:"), std::string::npos);
+}
+
+TEST(RinexObsReader, TruncatedMidEpochRinex2) {
+  auto lines = ReadLines(kRinex2);
+  lines.resize(17 + 9 * 2 + 3);  // header, two epochs, three lines of the third
+  WarningLog log;
+  const auto epochs = ReadAll(WriteLines("trunc_epoch2.obs", lines), &log);
+  EXPECT_EQ(epochs.size(), 2u);
+  EXPECT_EQ(log.count(), 1u);
+}
+
+TEST(RinexObsReader, NonNumericFieldSkipsEpoch) {
+  auto lines = ReadLines(kBase);
+  const std::size_t first = FindNth(lines, ">", 0);
+  const std::size_t g05 = FindNth(lines, "G05", 0);
+  ASSERT_GT(g05, first);
+  const auto pos = lines[g05].find("20437584.735");
+  ASSERT_NE(pos, std::string::npos);
+  lines[g05].replace(pos, 12, "2043758X.735");
+  const std::string path = WriteLines("non_numeric.obs", lines);
+  WarningLog log;
+  const auto epochs = ReadAll(path, &log);
+  ASSERT_EQ(epochs.size(), 300u);
+  EXPECT_EQ(epochs[0].time.ToString(), "2024-06-24 08:20:01.000");
+  EXPECT_GE(log.count(), 1u);
+  EXPECT_NE(log.messages()[0].find(path + ":" + std::to_string(g05 + 1) + ":"), std::string::npos)
+      << log.messages()[0];
+}
+
+TEST(RinexObsReader, MalformedEpochLineResyncs) {
+  auto lines = ReadLines(kBase);
+  const std::size_t second = FindNth(lines, ">", 1);
+  lines[second].replace(7, 2, "xx");  // month
+  WarningLog log;
+  const auto epochs = ReadAll(WriteLines("bad_epoch_line.obs", lines), &log);
+  ASSERT_EQ(epochs.size(), 300u);
+  EXPECT_EQ(epochs[1].time.ToString(), "2024-06-24 08:20:02.000");
+  EXPECT_EQ(log.count(), 1u);
+}
+
+TEST(RinexObsReader, OutOfOrderAndDuplicateEpochsSkipped) {
+  auto lines = ReadLines(kBase);
+  const std::size_t e1 = FindNth(lines, ">", 1), e2 = FindNth(lines, ">", 2),
+                    e3 = FindNth(lines, ">", 3);
+  // Order 0, 2, 1, 3, ... : epoch 1 comes late and is skipped.
+  std::vector<std::string> reordered(lines.begin(), lines.begin() + static_cast<long>(e1));
+  reordered.insert(reordered.end(), lines.begin() + static_cast<long>(e2),
+                   lines.begin() + static_cast<long>(e3));
+  reordered.insert(reordered.end(), lines.begin() + static_cast<long>(e1),
+                   lines.begin() + static_cast<long>(e2));
+  // ... and epoch 2 again (duplicate).
+  reordered.insert(reordered.end(), lines.begin() + static_cast<long>(e2),
+                   lines.begin() + static_cast<long>(e3));
+  reordered.insert(reordered.end(), lines.begin() + static_cast<long>(e3), lines.end());
+  WarningLog log;
+  const auto epochs = ReadAll(WriteLines("out_of_order.obs", reordered), &log);
+  ASSERT_EQ(epochs.size(), 300u);
+  EXPECT_EQ(log.count(), 2u);
+  for (std::size_t i = 1; i < epochs.size(); ++i) EXPECT_GT(epochs[i].time, epochs[i - 1].time);
+  EXPECT_NE(log.messages()[0].find("out-of-order"), std::string::npos);
+  EXPECT_NE(log.messages()[1].find("duplicate"), std::string::npos);
+}
+
+TEST(RinexObsReader, GarbageBetweenEpochsAndEventRecord) {
+  auto lines = ReadLines(kBase);
+  const std::size_t e1 = FindNth(lines, ">", 1);
+  lines.insert(lines.begin() + static_cast<long>(e1),
+               {"this is not RINEX", "neither is this", ">                              4  2",
+                "some comment                                                COMMENT",
+                "  0.5000                                                    INTERVAL"});
+  WarningLog log;
+  std::size_t events = 0;
+  const std::string path = WriteLines("garbage.obs", lines);
+  RinexObsReader r(path, &log);
+  std::size_t n = 0;
+  ObsEpoch e;
+  while (r.Next(&e)) ++n;
+  EXPECT_EQ(n, 301u);
+  events = r.events_seen();
+  EXPECT_EQ(events, 1u);
+  EXPECT_EQ(log.count(), 1u);                    // one warning for the garbage block, not per line
+  EXPECT_DOUBLE_EQ(r.header().interval_s, 0.5);  // header line inside the event applied
+}
+
+TEST(RinexObsReader, ClockOffsetAndFlagSix) {
+  auto lines = ReadLines(kRinex2);
+  const std::vector<std::string> head(lines.begin(), lines.begin() + 17);
+  std::vector<std::string> out = head;
+  std::string epoch = " 05  4  2  0  0  0.0000000  0  1G 3";
+  epoch.resize(68, ' ');
+  out.push_back(epoch + " 0.000123456");  // F12.9 at columns 69-80
+  out.push_back("  55923622.160    24767686.375    43647388.2424   24767684.8224");
+  out.push_back(" 05  4  2  0  0  0.0000000  6  1G 3");
+  out.push_back("  55923622.1601");
+  WarningLog log;
+  const auto epochs = ReadAll(WriteLines("flag6.obs", out), &log);
+  ASSERT_EQ(epochs.size(), 2u);
+  EXPECT_DOUBLE_EQ(epochs[0].receiver_clock_offset_s, 0.000123456);
+  EXPECT_EQ(epochs[1].flag, 6);
+  EXPECT_EQ(epochs[1].sats[0].Find(Signal{'1', 'C'})->phase_lli, kLliSlip);
+  EXPECT_EQ(log.count(), 0u);
+}
+
+// Random damage anywhere in the file: the reader either throws ParseError (in
+// the header) or keeps reading in time order, never more epochs than exist.
+TEST(RinexObsReader, RandomDamageNeverCrashes) {
+  std::ifstream in(kRinex2, std::ios::binary);
+  const std::string original((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+  std::mt19937 rng(42);
+  const std::string chars = " 0123456789.-+GRECJXx>\n";
+  for (int trial = 0; trial < 60; ++trial) {
+    std::string damaged = original;
+    const int flips = 1 + trial % 30;
+    for (int k = 0; k < flips; ++k) {
+      const std::size_t pos = rng() % damaged.size();
+      damaged[pos] = chars[rng() % chars.size()];
+    }
+    if (trial % 7 == 0) damaged.resize(rng() % damaged.size());
+    const std::string path = test::TmpPath("damaged.obs");
+    std::ofstream(path, std::ios::binary) << damaged;
+    WarningLog log;
+    try {
+      const auto epochs = ReadAll(path, &log);
+      EXPECT_LE(epochs.size(), 120u);
+      for (std::size_t i = 1; i < epochs.size(); ++i) EXPECT_GT(epochs[i].time, epochs[i - 1].time);
+      for (const auto& e : epochs)
+        for (const auto& s : e.sats)
+          for (const auto& o : s.signals) EXPECT_NE(o.pseudorange_m, 0.0);
+    } catch (const ParseError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace dualheading::io
