@@ -58,12 +58,13 @@ int RunAllan(const AllanArgs& args) {
   j["warnings"] = warnings.count();
   if (!args.json)
     std::printf("%zu samples, tau0 %.6f s, %zu warnings\n%-5s %14s %10s %10s %10s  %s\n",
-                imu.size(), tau0_s, warnings.count(), "axis", "arw_mdps_rthz", "bis_dph",
-                "B_dph", "tau_min_s", "notes");
+                imu.size(), tau0_s, warnings.count(), "axis", "arw_mdps_rthz", "bis_dph", "B_dph",
+                "tau_min_s", "notes");
   const char* axes[3] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
     std::vector<double> rates_dps(imu.size());
-    for (std::size_t i = 0; i < imu.size(); ++i) rates_dps[i] = imu[i].gyro_radps[a] * io::kRadToDeg;
+    for (std::size_t i = 0; i < imu.size(); ++i)
+      rates_dps[i] = imu[i].gyro_radps[a] * io::kRadToDeg;
     const auto curve = nav::AllanDeviation::Compute(rates_dps, tau0_s);
     const auto fit = nav::AllanDeviation::Fit(curve);
     const double arw_mdps_rthz = fit.arw * 1e3;

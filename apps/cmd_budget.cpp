@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <string>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "apps/commands.h"
 #include "nav/error_budget.h"
@@ -66,10 +66,10 @@ void RegisterBudget(CLI::App& app, int& exit_code) {
       j["bias_instability_dph"] = b.bias_instability_dph;
       std::cout << j.dump(2) << "\n";
     } else {
-      std::printf("sigma_pos_gyro_m     %.3f\n", b.sigma_pos_gyro_m);
-      std::printf("sigma_pos_heading_m  %.3f\n", b.sigma_pos_heading_m);
-      std::printf("sigma_pos_m          %.3f\n", b.sigma_pos_m);
-      std::printf("bias_instability_dph %.3f\n", b.bias_instability_dph);
+      std::printf("sigma_pos_gyro_m     %.4f\n", b.sigma_pos_gyro_m);
+      std::printf("sigma_pos_heading_m  %.4f\n", b.sigma_pos_heading_m);
+      std::printf("sigma_pos_m          %.4f\n", b.sigma_pos_m);
+      std::printf("bias_instability_dph %.4f\n", b.bias_instability_dph);
     }
     exit_code = kExitOk;
   });

@@ -1,3 +1,7 @@
 # io: file formats in and out, and the GNSS value types they carry.
 dualheading_add_library(io)
-target_link_libraries(dualheading_io PUBLIC Eigen3::Eigen)
+find_package(nlohmann_json 3 REQUIRED)
+# Header-only and used only inside scenario_json.cpp: BUILD_INTERFACE keeps it
+# out of the installed package's link interface (consumers need not have it).
+target_link_libraries(dualheading_io PUBLIC Eigen3::Eigen
+  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)

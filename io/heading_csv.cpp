@@ -30,9 +30,9 @@ const char* HeadingCsv::kHeader =
 namespace {
 constexpr std::size_t kColumns = 13;
 const std::array<const char*, kColumns> kNames = {
-    "gps_week",        "tow_s",        "status",       "heading_deg",  "pitch_deg",
+    "gps_week",          "tow_s",           "status",       "heading_deg",  "pitch_deg",
     "sigma_heading_deg", "sigma_pitch_deg", "baseline_e_m", "baseline_n_m", "baseline_u_m",
-    "length_m",        "num_sats",     "ratio"};
+    "length_m",          "num_sats",        "ratio"};
 }  // namespace
 
 std::vector<HeadingRecord> HeadingCsv::Read(const std::string& path, WarningLog* warnings) {
@@ -83,9 +83,9 @@ std::vector<HeadingRecord> HeadingCsv::Read(const std::string& path, WarningLog*
     }
     r.gps_week = static_cast<int>(week);
     r.time_s = static_cast<double>(week) * kSecondsPerWeek + r.tow_s;
-    std::array<double*, 9> doubles = {&r.heading_deg,  &r.pitch_deg,    &r.sigma_heading_deg,
+    std::array<double*, 9> doubles = {&r.heading_deg,     &r.pitch_deg,    &r.sigma_heading_deg,
                                       &r.sigma_pitch_deg, &r.baseline_e_m, &r.baseline_n_m,
-                                      &r.baseline_u_m, &r.length_m,     &r.ratio};
+                                      &r.baseline_u_m,    &r.length_m,     &r.ratio};
     const std::array<std::size_t, 9> idx = {3, 4, 5, 6, 7, 8, 9, 10, 12};
     bool ok = true;
     for (std::size_t i = 0; i < doubles.size(); ++i) {

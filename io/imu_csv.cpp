@@ -19,9 +19,9 @@ std::vector<ImuSample> ImuCsv::Read(const std::string& path, WarningLog* warning
   if (dps && radps)
     throw ParseError(path, table.header_line(), "gyro columns mix _dps and _radps units");
   const std::string g = radps ? "_radps" : "_dps";
-  const std::array<std::string, 7> names = {
-      "time_s",       "gyro_x" + g,   "gyro_y" + g,  "gyro_z" + g,
-      "accel_x_mps2", "accel_y_mps2", "accel_z_mps2"};
+  const std::array<std::string, 7> names = {"time_s",      "gyro_x" + g,   "gyro_y" + g,
+                                            "gyro_z" + g,  "accel_x_mps2", "accel_y_mps2",
+                                            "accel_z_mps2"};
   std::array<int, 7> col{};
   for (std::size_t i = 0; i < names.size(); ++i) {
     col[i] = table.Find(names[i]);
@@ -62,8 +62,7 @@ std::vector<ImuSample> ImuCsv::Read(const std::string& path, WarningLog* warning
   return out;
 }
 
-bool ImuCsv::Write(const std::string& path, const std::vector<ImuSample>& samples,
-                   GyroUnit unit) {
+bool ImuCsv::Write(const std::string& path, const std::vector<ImuSample>& samples, GyroUnit unit) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) return false;
   const bool dps = unit == GyroUnit::kDps;

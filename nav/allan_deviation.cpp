@@ -85,8 +85,8 @@ AllanDeviation::NoiseFit AllanDeviation::Fit(const Curve& curve, const Options& 
     const std::size_t a = i == 0 ? 0 : i - 1;
     const std::size_t b = std::min(i + 1, n - 1);
     if (a == b) continue;
-    const double slope = std::log(curve.adev[b] / curve.adev[a]) /
-                         std::log(curve.tau_s[b] / curve.tau_s[a]);
+    const double slope =
+        std::log(curve.adev[b] / curve.adev[a]) / std::log(curve.tau_s[b] / curve.tau_s[a]);
     if (std::abs(slope + 0.5) > options.arw_slope_tolerance) continue;
     sum_log += std::log(curve.adev[i] * std::sqrt(curve.tau_s[i]));
     ++fit.arw_points;

@@ -28,9 +28,9 @@ class AllanDeviation {
   using Options = AllanDeviationOptions;
 
   struct Curve {
-    std::vector<double> tau_s;  // averaging time m * tau0 [s]
-    std::vector<double> adev;   // Allan deviation, in the units of the rates
-    std::vector<long> clusters; // cluster size m of each point
+    std::vector<double> tau_s;   // averaging time m * tau0 [s]
+    std::vector<double> adev;    // Allan deviation, in the units of the rates
+    std::vector<long> clusters;  // cluster size m of each point
   };
 
   // Noise terms read from a curve. With rates in deg/s: arw in deg/s*sqrt(s)

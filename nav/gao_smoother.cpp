@@ -108,7 +108,7 @@ class HeadingFactor : public ceres::SizedCostFunction<1, 1, 1> {
 
 // ---- Preprocessed data.
 
-struct Step {  // from state k to state k+1
+struct Step {               // from state k to state k+1
   double dtheta_rad = 0.0;  // integrated z rate
   double dt_s = 0.0;
   double distance_m = 0.0;  // middle-wheel distance (before the scale state)
@@ -198,10 +198,10 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
           {prior.east, prior.north}, {1.0 / prior.sigma_pos, 1.0 / prior.sigma_pos}}),
       nullptr, est->pos[static_cast<std::size_t>(k0)].data());
   if (pr.estimate_scale)
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
-                                 new PriorFactor<1>{{o.odometry_scale},
-                                                    {1.0 / o.odometry_scale_sigma}}),
-                             nullptr, &est->scale);
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
+            new PriorFactor<1>{{o.odometry_scale}, {1.0 / o.odometry_scale_sigma}}),
+        nullptr, &est->scale);
 
   for (int k = k0; k < k1; ++k) {
     const Step& s = pr.steps[static_cast<std::size_t>(k)];
@@ -218,16 +218,16 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
               new DifferenceFactor{1.0 / (o.zaru_sigma_dps * kDegToRad * s.dt_s)}),
           nullptr, &psi[k], &psi[k + 1]);
     const double so = std::hypot(o.odometry_sigma_per_m * s.distance_m, o.odometry_sigma_floor_m);
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<OdometryFactor, 2, 2, 2, 1, 1, 1>(
-            new OdometryFactor{s.distance_m, 1.0 / so}),
-        nullptr, est->pos[static_cast<std::size_t>(k)].data(),
-        est->pos[static_cast<std::size_t>(k + 1)].data(), &psi[k], &psi[k + 1], &est->scale);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<OdometryFactor, 2, 2, 2, 1, 1, 1>(
+                                 new OdometryFactor{s.distance_m, 1.0 / so}),
+                             nullptr, est->pos[static_cast<std::size_t>(k)].data(),
+                             est->pos[static_cast<std::size_t>(k + 1)].data(), &psi[k], &psi[k + 1],
+                             &est->scale);
   }
   for (const Fix& f : pr.headings) {
     if (f.k < k0 || f.k + 1 > k1) continue;
-    ceres::LossFunction* loss = o.heading_huber > 0.0 ? new ceres::HuberLoss(o.heading_huber)
-                                                      : nullptr;
+    ceres::LossFunction* loss =
+        o.heading_huber > 0.0 ? new ceres::HuberLoss(o.heading_huber) : nullptr;
     problem.AddResidualBlock(new HeadingFactor(f.alpha, f.value, f.sigma), loss, &psi[f.k],
                              &psi[f.k + 1]);
   }
@@ -329,8 +329,8 @@ bool GaoSmootherOptions::IsValid(std::string* why) const {
   if (!(heading_sigma_floor_deg > 0.0)) return fail("heading_sigma_floor_deg must be > 0");
   if (!(zaru_sigma_dps > 0.0)) return fail("zaru_sigma_dps must be > 0");
   if (!(initial_bias_sigma_dps > 0.0)) return fail("initial_bias_sigma_dps must be > 0");
-  if (!batch && (window_steps < 2 || window_advance_steps < 1 ||
-                 window_advance_steps >= window_steps))
+  if (!batch &&
+      (window_steps < 2 || window_advance_steps < 1 || window_advance_steps >= window_steps))
     return fail("window: window_steps >= 2, 1 <= window_advance_steps < window_steps");
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   return true;
@@ -344,9 +344,8 @@ std::string GaoSmoother::Summary::BriefReport() const {
                 usable ? "ok" : "FAILED", steps, heading_fixes_used, heading_fixes_rejected,
                 position_fixes_used, standstill_segments, standstill_duration_s,
                 aligned_at_standstill ? ", aligned at standstill" : "", solves, iterations,
-                initial_cost, final_cost, odometry_scale,
-                covariance_ok ? "" : ", no covariance", message.empty() ? "" : ": ",
-                message.c_str());
+                initial_cost, final_cost, odometry_scale, covariance_ok ? "" : ", no covariance",
+                message.empty() ? "" : ": ", message.c_str());
   return buf;
 }
 
@@ -389,9 +388,9 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
                    dts.end());
   const double imu_hz = 1.0 / dts[dts.size() / 2];
   const double arw_rad_rts = o.arw_mdps_rthz * 1e-3 * kDegToRad;
-  const double still_gyro_std =
-      o.standstill_gyro_std_dps > 0.0 ? o.standstill_gyro_std_dps * kDegToRad
-                                      : 4.0 * arw_rad_rts * std::sqrt(imu_hz);
+  const double still_gyro_std = o.standstill_gyro_std_dps > 0.0
+                                    ? o.standstill_gyro_std_dps * kDegToRad
+                                    : 4.0 * arw_rad_rts * std::sqrt(imu_hz);
   const double m_per_tick = o.wheel_circumference_m / o.ticks_per_revolution;
   // Flicker coefficient B = BIS / sqrt(2 ln2 / pi) [rad/s].
   const double b_flicker = o.bis_dph / std::sqrt(2.0 * std::log(2.0) / kPi) / 3600.0 * kDegToRad;
@@ -403,8 +402,9 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
     const double a = times[static_cast<std::size_t>(k)], b = times[static_cast<std::size_t>(k + 1)];
     s.dt_s = b - a;
     s.dtheta_rad = Interp(ti, theta, b) - Interp(ti, theta, a);
-    s.distance_m = 0.5 * ((Interp(tw, left, b) - Interp(tw, left, a)) +
-                          (Interp(tw, right, b) - Interp(tw, right, a))) *
+    s.distance_m = 0.5 *
+                   ((Interp(tw, left, b) - Interp(tw, left, a)) +
+                    (Interp(tw, right, b) - Interp(tw, right, a))) *
                    m_per_tick;
     while (i_imu < imu.size() && imu[i_imu].time_s < a) ++i_imu;
     double sum = 0.0, sum2 = 0.0;
@@ -450,8 +450,7 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
   std::vector<Fix> hfix, pfix;
   std::vector<double> hfix_time;
   std::vector<HeadingMeasurement> hs = headings;
-  std::sort(hs.begin(), hs.end(),
-            [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
+  std::sort(hs.begin(), hs.end(), [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
   for (const auto& h : hs) {
     const bool status_ok = h.status == HeadingMeasurement::Status::kFixed ||
                            (o.use_float_fixes && h.status == HeadingMeasurement::Status::kFloat);
@@ -563,8 +562,7 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
       const int k1 = std::min(k0 + o.window_steps, num_states - 1);
       const bool last = k1 == num_states - 1;
       const int leave_end = last ? k1 + 1 : k0 + o.window_advance_steps;
-      const WindowOutcome w =
-          SolveWindow(pr, k0, k1, window_prior, last ? k1 : leave_end, &est);
+      const WindowOutcome w = SolveWindow(pr, k0, k1, window_prior, last ? k1 : leave_end, &est);
       ++sm.solves;
       sm.iterations += w.iterations;
       if (sm.solves == 1) sm.initial_cost = w.initial_cost;

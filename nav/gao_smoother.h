@@ -68,9 +68,9 @@ struct GaoSmootherOptions {
   double odometry_scale_sigma = 0.02;  // prior 1-sigma on the scale
 
   // --- Heading fixes ---
-  bool use_float_fixes = false;        // fixed fixes always; float if true
-  double baseline_yaw_offset_deg = 0.0;  // vehicle heading = fix - offset
-  double heading_sigma_floor_deg = 0.01; // fixes' sigma is max(given, floor)
+  bool use_float_fixes = false;           // fixed fixes always; float if true
+  double baseline_yaw_offset_deg = 0.0;   // vehicle heading = fix - offset
+  double heading_sigma_floor_deg = 0.01;  // fixes' sigma is max(given, floor)
   // Huber loss width on the whitened heading residual; <= 0 disables.
   double heading_huber = 3.0;
 
@@ -126,7 +126,7 @@ class GaoSmoother {
     // Alignment from the first standstill, if one starts the run.
     bool aligned_at_standstill = false;
     double alignment_bias_dps = 0.0;
-    double alignment_roll_deg = 0.0;   // from the mean specific force
+    double alignment_roll_deg = 0.0;  // from the mean specific force
     double alignment_pitch_deg = 0.0;
     int solves = 0;  // 1 in batch mode
     int iterations = 0;

@@ -55,6 +55,7 @@ bool AmbiguityValidation::Options::IsValid(std::string* error) const {
     return false;
   };
   if (!(ratio_threshold >= 1.0)) return fail("ratio_threshold must be >= 1");
+  if (!(difference_threshold >= 0.0)) return fail("difference_threshold must be >= 0");
   if (!(chi2_probability > 0.0 && chi2_probability < 1.0))
     return fail("chi2_probability must be in (0, 1)");
   if (!(pitch_min_deg < pitch_max_deg)) return fail("pitch_min_deg must be < pitch_max_deg");
@@ -77,41 +78,48 @@ AmbiguityValidation::Result AmbiguityValidation::Validate(const Input& input,
   }
   std::vector<int> order(input.candidates.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return input.candidates[a].ssr < input.candidates[b].ssr;
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return input.candidates[a].ssr < input.candidates[b].ssr; });
   r.best_index = order[0];
   const ValidationCandidate& best = input.candidates[r.best_index];
   r.ssr_best = best.ssr;
   r.ssr_second = order.size() > 1 ? input.candidates[order[1]].ssr : input.fallback_second_ssr;
   r.ssr_second = std::min(r.ssr_second, input.fallback_second_ssr);
-  r.ratio = r.ssr_best > 0.0 ? r.ssr_second / r.ssr_best
-                             : std::numeric_limits<double>::infinity();
+  r.ratio = r.ssr_best > 0.0 ? r.ssr_second / r.ssr_best : std::numeric_limits<double>::infinity();
   r.dof = input.num_rows - 2;
   r.rows_ok = input.num_rows >= options.min_rows;
   r.chi2_threshold = r.dof >= 1 ? Chi2Quantile(options.chi2_probability, r.dof) : 0.0;
   r.chi2_ok = r.dof >= 1 && r.ssr_best <= r.chi2_threshold;
   r.ratio_ok = r.ratio >= options.ratio_threshold;
+  r.difference_ok = r.ssr_second - r.ssr_best >= options.difference_threshold;
   r.pitch_ok = best.pitch_deg >= options.pitch_min_deg && best.pitch_deg <= options.pitch_max_deg;
-  r.length_ok = input.length_sigma_m <= 0.0 ||
-                std::abs(best.length_m - input.nominal_length_m) <=
-                    options.length_sigma_factor * input.length_sigma_m;
-  r.passed = r.rows_ok && r.chi2_ok && r.ratio_ok && r.pitch_ok && r.length_ok;
+  r.length_ok =
+      input.length_sigma_m <= 0.0 || std::abs(best.length_m - input.nominal_length_m) <=
+                                         options.length_sigma_factor * input.length_sigma_m;
+  r.passed = r.rows_ok && r.chi2_ok && r.ratio_ok && r.difference_ok && r.pitch_ok && r.length_ok;
   std::ostringstream msg;
   if (r.passed) {
     msg << "passed";
   } else {
     const char* sep = "";
-    if (!r.rows_ok) msg << sep << "too few rows (" << input.num_rows << " < "
-                        << options.min_rows << ")", sep = "; ";
-    if (!r.chi2_ok) msg << sep << "chi2 " << r.ssr_best << " > " << r.chi2_threshold << " (dof "
-                        << r.dof << ")", sep = "; ";
-    if (!r.ratio_ok) msg << sep << "ratio " << r.ratio << " < " << options.ratio_threshold,
-        sep = "; ";
-    if (!r.pitch_ok) msg << sep << "pitch " << best.pitch_deg << " deg outside ["
-                         << options.pitch_min_deg << ", " << options.pitch_max_deg << "]",
-        sep = "; ";
-    if (!r.length_ok) msg << sep << "length " << best.length_m << " m off " << input.nominal_length_m;
+    if (!r.rows_ok)
+      msg << sep << "too few rows (" << input.num_rows << " < " << options.min_rows << ")",
+          sep = "; ";
+    if (!r.chi2_ok)
+      msg << sep << "chi2 " << r.ssr_best << " > " << r.chi2_threshold << " (dof " << r.dof << ")",
+          sep = "; ";
+    if (!r.ratio_ok)
+      msg << sep << "ratio " << r.ratio << " < " << options.ratio_threshold, sep = "; ";
+    if (!r.difference_ok)
+      msg << sep << "SSR difference " << r.ssr_second - r.ssr_best << " < "
+          << options.difference_threshold,
+          sep = "; ";
+    if (!r.pitch_ok)
+      msg << sep << "pitch " << best.pitch_deg << " deg outside [" << options.pitch_min_deg << ", "
+          << options.pitch_max_deg << "]",
+          sep = "; ";
+    if (!r.length_ok)
+      msg << sep << "length " << best.length_m << " m off " << input.nominal_length_m;
   }
   r.message = msg.str();
   return r;

@@ -26,7 +26,7 @@ Eigen::Matrix<double, 2, 3> CramerRao::HeadingPitchJacobian(const Eigen::Vector3
   const double rho = std::sqrt(rho2);
   const double r2 = rho2 + u * u;
   Eigen::Matrix<double, 2, 3> j;
-  j << n / rho2, -e / rho2, 0.0,  // heading = atan2(E, N)
+  j << n / rho2, -e / rho2, 0.0,                           // heading = atan2(E, N)
       -u * e / (rho * r2), -u * n / (rho * r2), rho / r2;  // pitch = atan2(U, rho)
   return j;
 }

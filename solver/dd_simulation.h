@@ -38,7 +38,8 @@ class DdSimulator {
   struct Options {
     // Carriers; each (system, carrier) pair forms one DD group with its own
     // reference satellite (the highest one). Default GPS L1 C/A.
-    std::vector<SimCarrier> carriers = {SimCarrier{io::Signal{'1', 'C'}, io::kSpeedOfLight_mps / io::kFreqGpsL1_hz}};
+    std::vector<SimCarrier> carriers = {
+        SimCarrier{io::Signal{'1', 'C'}, io::kSpeedOfLight_mps / io::kFreqGpsL1_hz}};
     // Zenith sigma0 of undifferenced carrier phase [m].
     double phase_sigma_m = 0.003;
     // Zenith sigma0 of undifferenced pseudorange [m]; <= 0 leaves dd_code_m NaN.

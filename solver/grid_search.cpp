@@ -22,8 +22,8 @@ constexpr double kRoundMagic = 6755399441055744.0;
 // Lattice index range [first, last] whose z lies in [z_min, z_max].
 void BandIndices(double z_min, double z_max, long long total, long long* first, long long* last) {
   *first = std::max(0LL, static_cast<long long>(std::ceil((1.0 - z_max) * total / 2.0 - 0.5)));
-  *last = std::min(total - 1,
-                   static_cast<long long>(std::floor((1.0 - z_min) * total / 2.0 - 0.5)));
+  *last =
+      std::min(total - 1, static_cast<long long>(std::floor((1.0 - z_min) * total / 2.0 - 0.5)));
 }
 
 // Min ||y - A b||^2 over |b| = L by Gauss-Newton in the tangent plane, with
@@ -43,8 +43,7 @@ struct Polisher {
     Eigen::Vector3d u = u_start.normalized();
     Eigen::VectorXd n = cost.NearestIntegers(length_m * u);
     for (int round = 0; round < 3; ++round) {
-      const Eigen::VectorXd y =
-          cost.whitening().triangularView<Eigen::Lower>() * (cost.dd() - n);
+      const Eigen::VectorXd y = cost.whitening().triangularView<Eigen::Lower>() * (cost.dd() - n);
       const Eigen::Vector3d aty = a.transpose() * y;
       for (int it = 0; it < 8; ++it) {
         // Tangent basis at u.

@@ -28,10 +28,6 @@ double Wrap360(double deg) {
   return h;
 }
 
-struct Refined {
-  SphereRefiner::Result r;
-};
-
 }  // namespace
 
 std::string ToString(SearchMethod method) {
@@ -98,7 +94,6 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
   std::string error;
   if (!options_.IsValid(&error)) return finish("invalid options: " + error);
   const double length = options_.baseline_length_m;
-  const bool free_length = options_.baseline_sigma_m > 0.0;
   AmbiguityValidation::Options vopt = options_.validation;
   vopt.ratio_threshold = options_.ratio_threshold;
   vopt.pitch_min_deg = options_.pitch_min_deg;
@@ -169,8 +164,7 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
       Eigen::Vector3d start = lam.fixed_baseline_enu_m;
       if (!(start.norm() > 0.0)) start = lam.float_baseline_enu_m;
       if (!(start.norm() > 0.0)) start = Eigen::Vector3d::UnitY();
-      add_candidate(
-          SphereRefiner::RefineWithIntegers(system, length, start, lam.integers, ropt));
+      add_candidate(SphereRefiner::RefineWithIntegers(system, length, start, lam.integers, ropt));
       if (lam.second_integers.size() == system.NumRows())
         add_candidate(
             SphereRefiner::RefineWithIntegers(system, length, start, lam.second_integers, ropt));
@@ -196,8 +190,8 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
   vin.num_rows = system.NumRows();
   vin.nominal_length_m = length;
   vin.length_sigma_m = options_.baseline_sigma_m;
-  vin.fallback_second_ssr = refined.size() > 1 ? std::numeric_limits<double>::infinity()
-                                               : fallback_second;
+  vin.fallback_second_ssr =
+      refined.size() > 1 ? std::numeric_limits<double>::infinity() : fallback_second;
   for (const auto& r : refined) {
     vin.candidates.push_back({r.ssr, r.pitch_deg - options_.mounting_pitch_deg, r.b_enu_m.norm()});
     Candidate c;
@@ -220,10 +214,10 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
   fix.length_m = win.b_enu_m.norm();
   fix.heading_deg = Wrap360(win.heading_deg - options_.mounting_yaw_deg);
   fix.pitch_deg = win.pitch_deg - options_.mounting_pitch_deg;
-  fix.covariance_deg2 = win.covariance_valid
-                            ? win.covariance_deg2
-                            : Eigen::Matrix2d(Eigen::Matrix2d::Constant(
-                                  std::numeric_limits<double>::quiet_NaN()));
+  fix.covariance_deg2 =
+      win.covariance_valid
+          ? win.covariance_deg2
+          : Eigen::Matrix2d(Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN()));
   fix.ssr = win.ssr;
   fix.ratio = summary.validation.ratio;
   fix.ambiguities = win.integers;
@@ -232,7 +226,6 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
     fix.crb_heading_deg = crb.sigma_heading_deg;
     fix.crb_pitch_deg = crb.sigma_pitch_deg;
   }
-  (void)free_length;
   if (summary.validation.passed && win.covariance_valid) {
     fix.status = FixStatus::kFixed;
     return finish("");
@@ -246,8 +239,8 @@ std::string HeadingSolver::Summary::BriefReport() const {
   std::ostringstream s;
   s << "HeadingSolver: " << ToString(status) << ", " << num_rows << " rows, " << num_sats
     << " sats, " << ToString(search) << " " << num_grid_points << " points, " << num_seeds
-    << " seeds, " << num_refined << " refined, ratio " << std::setprecision(4)
-    << validation.ratio << ", " << std::setprecision(3) << total_time_s * 1e3 << " ms";
+    << " seeds, " << num_refined << " refined, ratio " << std::setprecision(4) << validation.ratio
+    << ", " << std::setprecision(3) << total_time_s * 1e3 << " ms";
   if (!rejection.empty()) s << " (" << rejection << ")";
   return s.str();
 }

@@ -38,8 +38,9 @@ class HeadingSolver {
     // mounting_pitch_deg.
     double pitch_min_deg = -30.0;
     double pitch_max_deg = 30.0;
-    // SSR_2 / SSR_1 needed for a fix (copied into validation).
-    double ratio_threshold = 3.0;
+    // SSR_2 / SSR_1 needed for a fix (copied into validation; see
+    // ambiguity_validation.h for why 2 plus the difference test).
+    double ratio_threshold = 2.0;
     // Antenna axis -> vehicle axis: heading_vehicle = heading_baseline -
     // mounting_yaw_deg, pitch_vehicle = pitch_baseline - mounting_pitch_deg
     // (small-angle mount model; roll is not observable from one baseline).
@@ -49,8 +50,8 @@ class HeadingSolver {
     // Pitch bands inside these are overwritten from the fields above.
     GridSearch::Options grid;
     DirectSearch::Options direct;
-    SphereRefiner::Options refine;              // length_sigma_m from baseline_sigma_m
-    AmbiguityValidation::Options validation;    // ratio/pitch from the fields above
+    SphereRefiner::Options refine;            // length_sigma_m from baseline_sigma_m
+    AmbiguityValidation::Options validation;  // ratio/pitch from the fields above
     // Seeds refined (at least; more when they give < 2 distinct candidates).
     int num_refine = 4;
 
@@ -75,7 +76,7 @@ class HeadingSolver {
     double refine_time_s = 0.0;
     double total_time_s = 0.0;
     FixStatus status = FixStatus::kNone;
-    std::string rejection;  // why not fixed; empty when fixed
+    std::string rejection;              // why not fixed; empty when fixed
     std::vector<Candidate> candidates;  // distinct, best first
     AmbiguityValidation::Result validation;
 

@@ -66,7 +66,7 @@ void ConstrainLength(const Eigen::Vector3d& c, const Eigen::Matrix3d& w, double 
     j.col(0) = length_m * Eigen::Vector3d(ce * ca, -ce * sa, 0.0);
     j.col(1) = length_m * Eigen::Vector3d(-se * sa, -se * ca, ce);
     normal = j.transpose() * w * j;
-    const Eigen::Vector2d step = normal.ldlt().solve(-j.transpose() * w * (b - c));
+    const Eigen::Vector2d step = -(normal.inverse() * (j.transpose() * w * (b - c)));
     az += step(0);
     el += step(1);
     if (step.norm() < 1e-12) break;

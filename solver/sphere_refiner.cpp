@@ -26,8 +26,8 @@ class LinearResidual final : public ceres::CostFunction {
     const Eigen::Map<const Eigen::Vector3d> x(parameters[0]);
     Eigen::Map<Eigen::VectorXd>(residuals, y_.size()) = y_ - a_ * x;
     if (jacobians && jacobians[0]) {
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[0],
-                                                                            y_.size(), 3) = -a_;
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[0], y_.size(),
+                                                                            3) = -a_;
     }
     return true;
   }
@@ -47,8 +47,8 @@ class LengthPrior final : public ceres::SizedCostFunction<1, 3> {
     const double norm = b.norm();
     residuals[0] = (norm - length_m_) / sigma_m_;
     if (jacobians && jacobians[0]) {
-      const Eigen::Vector3d g = norm > 0 ? Eigen::Vector3d(b / (norm * sigma_m_))
-                                         : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d g =
+          norm > 0 ? Eigen::Vector3d(b / (norm * sigma_m_)) : Eigen::Vector3d::Zero();
       for (int k = 0; k < 3; ++k) jacobians[0][k] = g(k);
     }
     return true;
@@ -138,8 +138,9 @@ SphereRefiner::Result SphereRefiner::RefineWithIntegers(const DdSystem& system, 
   for (int pass = 0; pass <= options.max_reroundings; ++pass) {
     problem = std::make_unique<ceres::Problem>();
     const Eigen::VectorXd y = w * (dd - n_int);
-    problem->AddResidualBlock(new LinearResidual(fixed_length ? Eigen::MatrixXd(wh * length_m) : wh, y),
-                              nullptr, x.data());
+    problem->AddResidualBlock(
+        new LinearResidual(fixed_length ? Eigen::MatrixXd(wh * length_m) : wh, y), nullptr,
+        x.data());
     if (fixed_length) {
       problem->SetManifold(x.data(), new ceres::SphereManifold<3>());
     } else {
@@ -164,8 +165,8 @@ SphereRefiner::Result SphereRefiner::RefineWithIntegers(const DdSystem& system, 
   result.heading_deg = CramerRao::HeadingDeg(result.b_enu_m);
   result.pitch_deg = CramerRao::PitchDeg(result.b_enu_m);
   result.message = summary.BriefReport();
-  result.converged = summary.IsSolutionUsable() &&
-                     summary.termination_type == ceres::CONVERGENCE && stable;
+  result.converged =
+      summary.IsSolutionUsable() && summary.termination_type == ceres::CONVERGENCE && stable;
   if (!stable) result.message += "; integers still changing after re-rounding";
 
   if (options.compute_covariance && summary.IsSolutionUsable()) {

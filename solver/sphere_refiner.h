@@ -49,9 +49,9 @@ class SphereRefiner {
     bool covariance_valid = false;
     Eigen::Matrix2d covariance_deg2 = Eigen::Matrix2d::Zero();  // (heading, pitch)
     Eigen::Matrix3d covariance_b_m2 = Eigen::Matrix3d::Zero();  // ambient, rank 2 if fixed
-    int num_iterations = 0;   // Ceres iterations, all passes
-    int num_reroundings = 0;  // passes after the first
-    std::string message;      // Ceres' report of the last pass, or the failure
+    int num_iterations = 0;                                     // Ceres iterations, all passes
+    int num_reroundings = 0;                                    // passes after the first
+    std::string message;  // Ceres' report of the last pass, or the failure
   };
 
   // Refines from a seed direction (azimuth/elevation); integers are rounded there.

@@ -22,6 +22,9 @@ constexpr double kC = io::kSpeedOfLight_mps;
 constexpr double kCoarseDone_m = 1.0e3;
 // Position updates below this end a Gauss-Newton pass.
 constexpr double kConverged_m = 1.0e-4;
+// Heights [m] outside which a solution is rejected as implausible.
+constexpr double kMinHeight_m = -5.0e3;
+constexpr double kMaxHeight_m = 1.0e6;
 
 double OmegaEarth_radps(io::GnssSystem system) {
   switch (system) {
@@ -369,6 +372,14 @@ SppSolution SppSolver::Solve(const io::ObsEpoch& epoch, const SatStateFunction& 
   sol.pdop = std::sqrt(q(0, 0) + q(1, 1) + q(2, 2));
   if (!(sol.gdop <= options_.max_gdop)) {
     sol.message = "GDOP " + Fmt("%.1f", sol.gdop) + " exceeds max_gdop";
+    AppendMessage(&sol.message, notes);
+    return sol;
+  }
+  // Pseudorange equations also have a far-away mirror solution; a vehicle
+  // receiver is near the surface.
+  const double height_m = GeodeticFromEcef(pos).h_m;
+  if (!(height_m > kMinHeight_m && height_m < kMaxHeight_m)) {
+    sol.message = "implausible height " + Fmt("%.0f", height_m) + " m";
     AppendMessage(&sol.message, notes);
     return sol;
   }

@@ -24,7 +24,7 @@ TEST(HeadingCsv, ReadsStatusesAndTime) {
                            "2200,604799.0,fixed,359.5,1.0,0.2,0.4,-0.01,1.0,0.02,1.0,9,4.5\n"
                            "2201,0.0,float,0.5,1.0,0.8,1.2,0.01,1.0,0.02,1.0,7,1.5\n"
                            "2201,1.0,none,nan,nan,nan,nan,,,,,0,\n"
-                           "2201,2.0,bogus,1,1,1,1,1,1,1,1,1,1\n"       // line 5
+                           "2201,2.0,bogus,1,1,1,1,1,1,1,1,1,1\n"      // line 5
                            "2201,3.0,fixed,nan,1,0.2,1,1,1,1,1,8,3\n"  // line 6
                            "2201,4.0,fixed,10,1,0,1,1,1,1,1,8,3\n";    // zero sigma
   WarningLog w;
@@ -46,9 +46,9 @@ TEST(HeadingCsv, ReadsStatusesAndTime) {
 TEST(HeadingCsv, HeaderProblemsAreFatal) {
   EXPECT_THROW(HeadingCsv::Read(WriteFile("heading_bad.csv", "gps_week,tow_s,status\n")),
                ParseError);
-  EXPECT_THROW(HeadingCsv::Read(WriteFile("heading_unk.csv",
-                                          std::string(HeadingCsv::kHeader) + ",extra\n")),
-               ParseError);
+  EXPECT_THROW(
+      HeadingCsv::Read(WriteFile("heading_unk.csv", std::string(HeadingCsv::kHeader) + ",extra\n")),
+      ParseError);
 }
 
 TEST(HeadingCsv, RoundTrip) {

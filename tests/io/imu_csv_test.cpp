@@ -55,7 +55,7 @@ TEST(ImuCsv, TolerantToBlankReorderedAndBadRows) {
                                                    "0.00,0,0,1,0,0,9.8\n"
                                                    "\n"
                                                    "0.02,0,0,3,0,0,9.8\n"
-                                                   "0.01,0,0,2,0,0,9.8\n"   // reordered
+                                                   "0.01,0,0,2,0,0,9.8\n"    // reordered
                                                    "0.03,nan,0,4,0,0,9.8\n"  // line 8: NaN
                                                    "0.04,0,abc,5,0,0,9.8\n"  // line 9
                                                    "0.05,0,0,6,0,0\n"        // line 10: short

@@ -38,8 +38,8 @@ TEST(WheelCsv, ReadsTicksAndSkipsBadRows) {
 
 TEST(WheelCsv, DuplicateTimeIsWarned) {
   WarningLog w;
-  const auto s =
-      WheelCsv::Read(WriteFile("wheel_dup.csv", "right_ticks,time_s,left_ticks\n1,0,2\n3,0,4\n"), &w);
+  const auto s = WheelCsv::Read(
+      WriteFile("wheel_dup.csv", "right_ticks,time_s,left_ticks\n1,0,2\n3,0,4\n"), &w);
   ASSERT_EQ(s.size(), 1u);
   EXPECT_EQ(s[0].left_ticks, 2);
   EXPECT_EQ(s[0].right_ticks, 1);
@@ -48,8 +48,7 @@ TEST(WheelCsv, DuplicateTimeIsWarned) {
 
 TEST(WheelCsv, HeaderProblemsAreFatal) {
   EXPECT_THROW(WheelCsv::Read(WriteFile("wheel_nohdr.csv", "")), ParseError);
-  EXPECT_THROW(WheelCsv::Read(WriteFile("wheel_miss.csv", "time_s,left_ticks\n0,1\n")),
-               ParseError);
+  EXPECT_THROW(WheelCsv::Read(WriteFile("wheel_miss.csv", "time_s,left_ticks\n0,1\n")), ParseError);
   EXPECT_THROW(
       WheelCsv::Read(WriteFile("wheel_unk.csv", "time_s,left_ticks,right_ticks,speed_mps\n")),
       ParseError);

@@ -67,8 +67,7 @@ TEST(AllanDeviation, RateRandomWalkMakesAnInteriorMinimum) {
 }
 
 TEST(AllanDeviation, PureWhiteNoiseHasNoMinimumAndSaysSo) {
-  const auto fit = AllanDeviation::Fit(
-      AllanDeviation::Compute(WhiteRates(200000, kArw, 3), kTau0));
+  const auto fit = AllanDeviation::Fit(AllanDeviation::Compute(WhiteRates(200000, kArw, 3), kTau0));
   EXPECT_FALSE(fit.minimum_found);
   EXPECT_FALSE(fit.message.empty());
 }

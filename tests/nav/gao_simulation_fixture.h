@@ -36,7 +36,9 @@ struct GaoSimulation {
 
   // Speed profile: standstills at [0,10], [220,230], [285,end], 5 s ramps.
   double Speed(double t) const {
-    const auto ramp = [](double x) { return x <= 0 ? 0.0 : x >= 1 ? 1.0 : 0.5 - 0.5 * std::cos(io::kPi * x); };
+    const auto ramp = [](double x) {
+      return x <= 0 ? 0.0 : x >= 1 ? 1.0 : 0.5 - 0.5 * std::cos(io::kPi * x);
+    };
     const double up1 = ramp((t - 10.0) / 5.0), down1 = 1.0 - ramp((t - 215.0) / 5.0);
     const double up2 = ramp((t - 230.0) / 5.0), down2 = 1.0 - ramp((t - 280.0) / 5.0);
     if (t < 222.5) return cruise_mps * up1 * down1;
@@ -48,7 +50,7 @@ struct GaoSimulation {
   }
 
   // Truth on a fine grid (heading clockwise from north, radians; distance).
-  std::vector<double> fine_t, fine_psi, fine_dist;
+  std::vector<double> fine_t, fine_psi, fine_dist, fine_east, fine_north;
   double TrueHeadingRad(double t) const { return Lookup(fine_psi, t); }
   double TrueHeadingDeg(double t) const { return TrueHeadingRad(t) * io::kRadToDeg; }
 
@@ -58,6 +60,8 @@ struct GaoSimulation {
     fine_t.resize(n);
     fine_psi.resize(n);
     fine_dist.resize(n);
+    fine_east.assign(n, 0.0);
+    fine_north.assign(n, 0.0);
     fine_psi[0] = heading0_deg * io::kDegToRad;
     fine_dist[0] = 0.0;
     for (int i = 0; i < n; ++i) {
@@ -66,6 +70,9 @@ struct GaoSimulation {
       const double tm = (i - 0.5) * fine_dt;  // midpoint rule
       fine_psi[i] = fine_psi[i - 1] - YawRate(tm) * fine_dt;
       fine_dist[i] = fine_dist[i - 1] + Speed(tm) * fine_dt;
+      const double psi_mid = 0.5 * (fine_psi[i] + fine_psi[i - 1]);
+      fine_east[i] = fine_east[i - 1] + Speed(tm) * fine_dt * std::sin(psi_mid);
+      fine_north[i] = fine_north[i - 1] + Speed(tm) * fine_dt * std::cos(psi_mid);
     }
     std::mt19937 rng(seed);
     std::normal_distribution<double> g(0.0, 1.0);
@@ -76,10 +83,11 @@ struct GaoSimulation {
       s.time_s = i / imu_hz;
       // The gyro sample is the mean rate over its sample period, so the
       // zero-order hold integrates it exactly.
-      const double rate = -(Lookup(fine_psi, s.time_s + 1.0 / imu_hz) - Lookup(fine_psi, s.time_s)) * imu_hz;
-      s.gyro_radps = Eigen::Vector3d(0.001 * g(rng), 0.001 * g(rng),
-                                     rate + gyro_bias_dps * io::kDegToRad +
-                                         arw_rad_rts * std::sqrt(imu_hz) * g(rng));
+      const double rate =
+          -(Lookup(fine_psi, s.time_s + 1.0 / imu_hz) - Lookup(fine_psi, s.time_s)) * imu_hz;
+      s.gyro_radps = Eigen::Vector3d(
+          0.001 * g(rng), 0.001 * g(rng),
+          rate + gyro_bias_dps * io::kDegToRad + arw_rad_rts * std::sqrt(imu_hz) * g(rng));
       s.accel_mps2 = Eigen::Vector3d(0.02 * g(rng), 0.02 * g(rng), 9.81 + 0.02 * g(rng));
       imu.push_back(s);
     }
@@ -108,6 +116,10 @@ struct GaoSimulation {
       fixes.push_back(h);
     }
   }
+
+  // True position (east, north) relative to the start [m].
+  double TrueEast(double t) const { return Lookup(fine_east, t); }
+  double TrueNorth(double t) const { return Lookup(fine_north, t); }
 
   nav::GaoSmoother::Options SmootherOptions() const {
     nav::GaoSmoother::Options o;

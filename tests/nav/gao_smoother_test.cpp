@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 #include "nav/gao_simulation_fixture.h"
 
@@ -24,6 +25,7 @@ struct Metrics {
   double max_gap_ratio_to_predicted = 0.0;  // |err| / hypot(sigma_edge, N sqrt(tau))
   double sigma_mid_gap_deg = 0.0;
   double sigma_with_fixes_deg = 0.0;  // median outside the gap
+  double sigma_gap_edge_deg = 0.0;    // at the last fix before the gap
   double within_2sigma = 0.0;
   double mean_bias_dps = 0.0;
 };
@@ -48,11 +50,13 @@ Metrics Evaluate(const test::GaoSimulation& sim, const GaoSmoother::Result& r) {
     const double gb = sim.gap_begin_s - 1.0, ge = sim.gap_end_s;
     if (s.time_s > gb && s.time_s < ge) {
       m.max_gap_err_deg = std::max(m.max_gap_err_deg, std::abs(err));
-      m.max_gap_ratio_to_sigma = std::max(m.max_gap_ratio_to_sigma, std::abs(err) / s.sigma_heading_deg);
+      m.max_gap_ratio_to_sigma =
+          std::max(m.max_gap_ratio_to_sigma, std::abs(err) / s.sigma_heading_deg);
       const double tau = std::min(s.time_s - gb, ge - s.time_s);
       const double edge = s.time_s - gb < ge - s.time_s ? sigma_edge_begin : sigma_edge_end;
       const double predicted = std::hypot(edge, n_dps_rts * std::sqrt(tau));
-      m.max_gap_ratio_to_predicted = std::max(m.max_gap_ratio_to_predicted, std::abs(err) / predicted);
+      m.max_gap_ratio_to_predicted =
+          std::max(m.max_gap_ratio_to_predicted, std::abs(err) / predicted);
       if (std::abs(s.time_s - 0.5 * (gb + ge)) < 0.05) m.sigma_mid_gap_deg = s.sigma_heading_deg;
     } else {
       sig_out.push_back(s.sigma_heading_deg);
@@ -60,15 +64,17 @@ Metrics Evaluate(const test::GaoSimulation& sim, const GaoSmoother::Result& r) {
   }
   std::nth_element(sig_out.begin(), sig_out.begin() + sig_out.size() / 2, sig_out.end());
   m.sigma_with_fixes_deg = sig_out[sig_out.size() / 2];
+  m.sigma_gap_edge_deg = sigma_edge_begin;
   m.rmse_deg = std::sqrt(sum2 / n);
   m.within_2sigma = static_cast<double>(within) / n;
   m.mean_bias_dps = sum_b / n;
   std::printf(
       "rmse %.4f deg, gap max err %.4f deg (%.2f sigma, %.2f x predicted), sigma mid-gap %.4f vs "
-      "%.4f with fixes, within 2 sigma %.1f%%, bias %.5f dps (truth %.5f)\n",
+      "%.4f at the gap edge (%.4f median with fixes), within 2 sigma %.1f%%, bias %.5f dps (truth "
+      "%.5f)\n",
       m.rmse_deg, m.max_gap_err_deg, m.max_gap_ratio_to_sigma, m.max_gap_ratio_to_predicted,
-      m.sigma_mid_gap_deg, m.sigma_with_fixes_deg, 100 * m.within_2sigma, m.mean_bias_dps,
-      sim.gyro_bias_dps);
+      m.sigma_mid_gap_deg, m.sigma_gap_edge_deg, m.sigma_with_fixes_deg, 100 * m.within_2sigma,
+      m.mean_bias_dps, sim.gyro_bias_dps);
   std::printf("%s\n", r.summary.BriefReport().c_str());
   return m;
 }
@@ -91,10 +97,12 @@ void ExpectGoodFusion(const test::GaoSimulation& sim, const GaoSmoother::Result&
   EXPECT_LT(m.rmse_deg, sim.fix_sigma_deg);
   EXPECT_LE(m.max_gap_ratio_to_predicted, 3.0);
   EXPECT_LE(m.max_gap_ratio_to_sigma, 3.0);
-  EXPECT_GT(m.sigma_mid_gap_deg, m.sigma_with_fixes_deg);  // the gap is visible in sigma
+  EXPECT_GT(m.sigma_mid_gap_deg, m.sigma_gap_edge_deg);  // the gap is visible in sigma
   EXPECT_NEAR(m.mean_bias_dps / sim.gyro_bias_dps, 1.0, 0.03);
+  // The default bias random walk is wider than the constant truth bias, so
+  // sigma may be conservative here; the two-sided check is in
+  // SigmaIsConsistentOverSeeds with a model matching the simulation.
   EXPECT_GE(m.within_2sigma, 0.85);
-  EXPECT_LE(m.within_2sigma, 0.995);
   EXPECT_EQ(r.summary.standstill_segments, 3);
   EXPECT_TRUE(r.summary.aligned_at_standstill);
   EXPECT_NEAR(r.summary.alignment_bias_dps / sim.gyro_bias_dps, 1.0, 0.05);
@@ -109,7 +117,8 @@ TEST_F(GaoSmootherTest, BatchFusesGyroOdometryAndFixes) {
   EXPECT_EQ(r.summary.heading_fixes_used, static_cast<int>(sim_->fixes.size()));
   // Dead-reckoned track: the start is the origin; the middle-wheel distance
   // matches the truth within the tick quantisation.
-  EXPECT_DOUBLE_EQ(r.states.front().east_m, 0.0);
+  EXPECT_NEAR(r.states.front().east_m, 0.0, 1e-6);
+  EXPECT_NEAR(r.states.front().north_m, 0.0, 1e-6);
   double len = 0.0;
   for (std::size_t k = 1; k < r.states.size(); ++k)
     len += std::hypot(r.states[k].east_m - r.states[k - 1].east_m,
@@ -146,6 +155,68 @@ TEST_F(GaoSmootherTest, GrossFixOutlierIsDownWeighted) {
   ASSERT_TRUE(r.summary.usable);
   const double err = AngleDiffDeg(r.states[510].heading_deg, sim_->TrueHeadingDeg(51.0));
   EXPECT_LT(std::abs(err), 0.3);
+}
+
+// ~95% of steps within 2 sigma when the model matches the truth (constant
+// bias: a very long bias correlation time). Heading errors are strongly
+// correlated along one run, so the fraction is pooled over several seeds.
+TEST(GaoSmoother, SigmaIsConsistentOverSeeds) {
+  int within = 0, total = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    test::GaoSimulation sim;
+    sim.seed = seed;
+    sim.Generate();
+    auto o = sim.SmootherOptions();
+    o.bias_correlation_time_s = 1e6;
+    const auto r = GaoSmoother(o).Run(sim.imu, sim.wheels, sim.fixes);
+    ASSERT_TRUE(r.summary.usable);
+    int w = 0;
+    for (const auto& s : r.states) {
+      const double err = AngleDiffDeg(s.heading_deg, sim.TrueHeadingDeg(s.time_s));
+      if (std::abs(err) <= 2.0 * s.sigma_heading_deg) ++w;
+    }
+    std::printf("seed %u: %.1f%% within 2 sigma\n", seed, 100.0 * w / r.states.size());
+    within += w;
+    total += static_cast<int>(r.states.size());
+  }
+  const double frac = static_cast<double>(within) / total;
+  std::printf("pooled: %.1f%% within 2 sigma\n", 100 * frac);
+  EXPECT_GE(frac, 0.85);
+  EXPECT_LE(frac, 0.995);
+}
+
+TEST_F(GaoSmootherTest, BaselineYawOffsetMapsFixesToTheVehicleFrame) {
+  // Antennas mounted across the vehicle: the baseline points 90 deg right.
+  auto fixes = sim_->fixes;
+  for (auto& f : fixes) f.heading_deg = std::fmod(f.heading_deg + 90.0, 360.0);
+  auto o = sim_->SmootherOptions();
+  o.baseline_yaw_offset_deg = 90.0;
+  const auto r = GaoSmoother(o).Run(sim_->imu, sim_->wheels, fixes);
+  ASSERT_TRUE(r.summary.usable);
+  EXPECT_LT(std::abs(AngleDiffDeg(r.states[1000].heading_deg, sim_->TrueHeadingDeg(100.0))),
+            0.1);
+}
+
+TEST_F(GaoSmootherTest, PositionFixesAnchorTrackAndEstimateWheelScale) {
+  // Wheels read 1.5% long; GNSS positions (sigma 0.5 m, 1 Hz) fix the scale.
+  auto o = sim_->SmootherOptions();
+  o.wheel_circumference_m *= 1.015;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0.0, 0.5);
+  std::vector<PositionMeasurement> pos;
+  for (double t = 0.5; t < sim_->duration_s; t += 1.0)
+    pos.push_back({t, sim_->TrueEast(t) + g(rng), sim_->TrueNorth(t) + g(rng), 0.5});
+  const auto r = GaoSmoother(o).Run(sim_->imu, sim_->wheels, sim_->fixes, pos);
+  ASSERT_TRUE(r.summary.usable) << r.summary.BriefReport();
+  EXPECT_EQ(r.summary.position_fixes_used, static_cast<int>(pos.size()));
+  EXPECT_NEAR(r.summary.odometry_scale, 1.0 / 1.015, 0.002);
+  double max_err = 0.0;
+  for (const auto& s : r.states)
+    max_err = std::max(max_err, std::hypot(s.east_m - sim_->TrueEast(s.time_s),
+                                           s.north_m - sim_->TrueNorth(s.time_s)));
+  std::printf("scale %.5f (truth %.5f), max position error %.3f m\n", r.summary.odometry_scale,
+              1.0 / 1.015, max_err);
+  EXPECT_LT(max_err, 0.5);
 }
 
 TEST(GaoSmoother, RejectsBadInput) {

@@ -22,9 +22,9 @@ TEST(CramerRaoTest, HeadingPitchConventions) {
   for (int k = 0; k < 3; ++k) {
     Eigen::Vector3d d = Eigen::Vector3d::Zero();
     d(k) = 1e-7;
-    EXPECT_NEAR((CramerRao::HeadingDeg(b + d) - CramerRao::HeadingDeg(b - d)) * io::kDegToRad /
-                    2e-7,
-                j(0, k), 1e-6);
+    EXPECT_NEAR(
+        (CramerRao::HeadingDeg(b + d) - CramerRao::HeadingDeg(b - d)) * io::kDegToRad / 2e-7,
+        j(0, k), 1e-6);
     EXPECT_NEAR((CramerRao::PitchDeg(b + d) - CramerRao::PitchDeg(b - d)) * io::kDegToRad / 2e-7,
                 j(1, k), 1e-6);
   }
@@ -41,8 +41,8 @@ TEST(CramerRaoTest, ScalesWithNoiseAndInverseLength) {
   EXPECT_NEAR(crb2.sigma_heading_deg, crb1.sigma_heading_deg / 2, 1e-12);
   opt.phase_sigma_m = 0.006;
   const auto b = DdSimulator::Simulate(sky, DdSimulator::Baseline(1, 40, 0), opt, rng);
-  EXPECT_NEAR(CramerRao::Compute(b.system, b.b_enu_m).sigma_heading_deg,
-              2 * crb1.sigma_heading_deg, 1e-9);
+  EXPECT_NEAR(CramerRao::Compute(b.system, b.b_enu_m).sigma_heading_deg, 2 * crb1.sigma_heading_deg,
+              1e-9);
   // Order of magnitude: 3 mm phase on 1 m gives a few tenths of a degree.
   EXPECT_GT(crb1.sigma_heading_deg, 0.05);
   EXPECT_LT(crb1.sigma_heading_deg, 1.0);

@@ -27,8 +27,8 @@ TEST(SphereRefinerTest, KeepsLengthAndRecoversTruthWithoutNoise) {
   opt.add_noise = false;
   const auto sim = DdSimulator::Simulate(DdSimulator::RandomSky(10, 10, rng),
                                          DdSimulator::Baseline(1.0, 77, 8), opt, rng);
-  const auto r = SphereRefiner::Refine(sim.system, 1.0, SeedNear(sim.b_enu_m, 1.0),
-                                       SphereRefiner::Options{});
+  const auto r =
+      SphereRefiner::Refine(sim.system, 1.0, SeedNear(sim.b_enu_m, 1.0), SphereRefiner::Options{});
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_NEAR(r.b_enu_m.norm(), 1.0, 1e-12);
   EXPECT_LT((r.b_enu_m - sim.b_enu_m).norm(), 1e-7);
@@ -44,9 +44,9 @@ TEST(SphereRefinerTest, KeepsLengthAndRecoversTruthWithoutNoise) {
 TEST(SphereRefinerTest, CovarianceEqualsCramerRao) {
   std::mt19937 rng(2);
   for (double length : {0.32, 1.0, 2.0}) {
-    const auto sim = DdSimulator::Simulate(DdSimulator::RandomSky(11, 10, rng),
-                                           DdSimulator::Baseline(length, 200, -12),
-                                           DdSimulator::Options{}, rng);
+    const auto sim =
+        DdSimulator::Simulate(DdSimulator::RandomSky(11, 10, rng),
+                              DdSimulator::Baseline(length, 200, -12), DdSimulator::Options{}, rng);
     const auto r =
         SphereRefiner::RefineWithIntegers(sim.system, length, sim.b_enu_m, sim.true_integers, {});
     ASSERT_TRUE(r.converged) << r.message;
@@ -91,9 +91,9 @@ TEST(SphereRefinerTest, ReroundsWhenTheSeedGivesWrongIntegers) {
 
 TEST(SphereRefinerTest, FreeLengthWithPrior) {
   std::mt19937 rng(4);
-  const auto sim = DdSimulator::Simulate(DdSimulator::RandomSky(12, 10, rng),
-                                         DdSimulator::Baseline(1.0, 300, 15),
-                                         DdSimulator::Options{}, rng);
+  const auto sim =
+      DdSimulator::Simulate(DdSimulator::RandomSky(12, 10, rng),
+                            DdSimulator::Baseline(1.0, 300, 15), DdSimulator::Options{}, rng);
   SphereRefiner::Options opt;
   opt.length_sigma_m = 0.002;
   const auto r =

@@ -117,14 +117,16 @@ Scenario MakeScenario() {
 
 // Observations at receiver tag `tag`: light-time solved in the rotating
 // frame, plus clocks, group delay, ionosphere and troposphere. Doppler is the
-// numerical time derivative of the same model.
+// numerical time derivative of the same model without the atmosphere (whose
+// few-mm/s rates the solver does not model).
 io::ObsEpoch Simulate(const Scenario& sc, const io::GnssTime& tag, double code_noise_m,
                       double doppler_noise_mps, std::mt19937* rng) {
   std::normal_distribution<double> n01(0.0, 1.0);
   io::ObsEpoch epoch;
   epoch.time = tag;
   // Pseudorange as a function of the receiver tag (no noise).
-  auto model = [&](const SynthSat& s, const io::GnssTime& t_tag, double* elevation) {
+  auto model = [&](const SynthSat& s, const io::GnssTime& t_tag, double* elevation,
+                   bool atmosphere) {
     const double dt_r = sc.clock_s.at(s.sat.system) + sc.clock_drift_sps * (t_tag - tag);
     const io::GnssTime t_r = t_tag - dt_r;
     const Eigen::Vector3d rx = sc.rx0_m + sc.rx_vel_mps * (t_r - sc.t0);
@@ -147,13 +149,14 @@ io::ObsEpoch Simulate(const Scenario& sc, const io::GnssTime& tag, double code_n
     if (elevation) *elevation = azel.elevation_rad;
     const double sat_clock =
         SppSolver::SatelliteClockForBand_s(s.sat.system, Band(s.sat.system), *st);
-    return kSpeedOfLight_mps * (tau + dt_r - sat_clock) + iono + tropo;
+    return kSpeedOfLight_mps * (tau + dt_r - sat_clock) + (atmosphere ? iono + tropo : 0.0);
   };
   for (const auto& s : sc.sats) {
     double el = 0.0;
-    const double p = model(s, tag, &el);
+    const double p = model(s, tag, &el, true);
     const double h = 1e-3;
-    const double range_rate = (model(s, tag + h, nullptr) - model(s, tag - h, nullptr)) / (2 * h);
+    const double range_rate =
+        (model(s, tag + h, nullptr, false) - model(s, tag - h, nullptr, false)) / (2 * h);
     const double lambda = *io::Wavelength_m(s.sat.system, Band(s.sat.system));
     io::SatObs obs;
     obs.sat = s.sat;
@@ -190,7 +193,7 @@ TEST(SppSyntheticTest, NoiseFreeRecoversPositionClocksAndVelocity) {
   // The receiver sampled at tag - dt_r.
   const Eigen::Vector3d truth =
       sc.rx0_m + sc.rx_vel_mps * (tag - sc.clock_s.at(GnssSystem::kGps) - sc.t0);
-  EXPECT_LT((sol.position_ecef_m - truth).norm(), 0.01);
+  EXPECT_LT((sol.position_ecef_m - truth).norm(), 1e-3);
   for (const auto& [system, bias] : sc.clock_s) {
     ASSERT_TRUE(sol.clock_bias_s.count(system)) << io::SystemName(system);
     EXPECT_NEAR(sol.clock_bias_s.at(system), bias, 0.03 / kSpeedOfLight_mps);
@@ -204,7 +207,7 @@ TEST(SppSyntheticTest, NoiseFreeRecoversPositionClocksAndVelocity) {
   EXPECT_GT(sol.gdop, sol.pdop);
   EXPECT_LT(sol.pdop, 3.0);
   ASSERT_TRUE(sol.velocity_valid) << sol.message;
-  EXPECT_LT((sol.velocity_ecef_mps - sc.rx_vel_mps).norm(), 1e-3);
+  EXPECT_LT((sol.velocity_ecef_mps - sc.rx_vel_mps).norm(), 2e-4);
   EXPECT_NEAR(sol.clock_drift_sps, sc.clock_drift_sps, 1e-3 / kSpeedOfLight_mps);
 }
 

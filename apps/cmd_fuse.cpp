@@ -1,0 +1,128 @@
+// `dualheading fuse`: gyro-aided odometry (nav::GaoSmoother) over an IMU CSV,
+// a wheel-tick CSV and the heading CSV written by `solve`; writes one row per
+// smoother step.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apps/commands.h"
+#include "io/constants.h"
+#include "io/diagnostics.h"
+#include "io/heading_csv.h"
+#include "io/imu_csv.h"
+#include "io/wheel_csv.h"
+#include "nav/gao_smoother.h"
+
+namespace dualheading::apps {
+namespace {
+
+struct FuseArgs {
+  std::string imu_path, wheels_path, heading_path, output_path;
+  std::string heading_time = "tow";
+  nav::GaoSmoother::Options options;
+  bool batch = false;
+  bool gyro_z_down = false;
+};
+
+void PrintWarnings(const io::WarningLog& w) {
+  for (const auto& m : w.messages()) std::cerr << "warning: " << m << "\n";
+  if (w.count() > w.messages().size())
+    std::cerr << "warning: " << (w.count() - w.messages().size()) << " more warnings\n";
+}
+
+int RunFuse(FuseArgs args) {
+  io::WarningLog warnings;
+  std::vector<io::ImuSample> imu;
+  std::vector<io::WheelSample> wheels;
+  std::vector<io::HeadingRecord> records;
+  try {
+    imu = io::ImuCsv::Read(args.imu_path, &warnings);
+    wheels = io::WheelCsv::Read(args.wheels_path, &warnings);
+    records = io::HeadingCsv::Read(args.heading_path, &warnings);
+  } catch (const io::ParseError& e) {
+    std::cerr << "dualheading fuse: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  PrintWarnings(warnings);
+
+  // IMU and wheel time_s are GPS seconds of week by default ("tow"); weeks
+  // after the heading file's first week continue past 604800 s.
+  std::vector<nav::HeadingMeasurement> headings;
+  headings.reserve(records.size());
+  const int week0 = records.empty() ? 0 : records.front().gps_week;
+  for (const auto& r : records) {
+    nav::HeadingMeasurement h;
+    h.time_s = args.heading_time == "gps" ? r.time_s
+                                          : r.tow_s + (r.gps_week - week0) * io::kSecondsPerWeek;
+    h.heading_deg = r.heading_deg;
+    h.sigma_deg = r.sigma_heading_deg;
+    h.status = r.status == io::HeadingStatus::kFixed   ? nav::HeadingMeasurement::Status::kFixed
+               : r.status == io::HeadingStatus::kFloat ? nav::HeadingMeasurement::Status::kFloat
+                                                       : nav::HeadingMeasurement::Status::kNone;
+    headings.push_back(h);
+  }
+
+  args.options.batch = args.batch;
+  args.options.gyro_z_up = !args.gyro_z_down;
+  std::string why;
+  if (!args.options.IsValid(&why)) {
+    std::cerr << "dualheading fuse: " << why << "\n";
+    return kExitUsage;
+  }
+  const auto result = nav::GaoSmoother(args.options).Run(imu, wheels, headings);
+  std::cerr << result.summary.BriefReport() << "\n";
+  if (!result.summary.usable) return kExitRuntime;
+
+  std::FILE* f = std::fopen(args.output_path.c_str(), "w");
+  if (f == nullptr) {
+    std::cerr << "dualheading fuse: cannot write " << args.output_path << "\n";
+    return kExitRuntime;
+  }
+  std::fprintf(f, "time_s,heading_deg,sigma_heading_deg,east_m,north_m,gyro_bias_dps\n");
+  for (const auto& s : result.states)
+    std::fprintf(f, "%.4f,%.6f,%.6f,%.4f,%.4f,%.8f\n", s.time_s, s.heading_deg, s.sigma_heading_deg,
+                 s.east_m, s.north_m, s.gyro_bias_dps);
+  if (std::fclose(f) != 0) {
+    std::cerr << "dualheading fuse: error writing " << args.output_path << "\n";
+    return kExitRuntime;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterFuse(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<FuseArgs>();
+  auto& o = args->options;
+  auto* cmd = app.add_subcommand("fuse", "Gyro-aided odometry with dual-GNSS heading fixes");
+  cmd->add_option("--imu", args->imu_path, "IMU CSV")->required();
+  cmd->add_option("--wheels", args->wheels_path, "Wheel tick CSV")->required();
+  cmd->add_option("--heading", args->heading_path, "Heading CSV from `solve`")->required();
+  cmd->add_option("--output", args->output_path, "Output CSV")->required();
+  cmd->add_flag("--batch", args->batch, "One batch solve instead of the fixed-lag window");
+  cmd->add_option("--heading-time", args->heading_time,
+                  "Heading time scale matching IMU/wheel time_s: tow (seconds of week) or gps "
+                  "(week * 604800 + tow)")
+      ->check(CLI::IsMember({"tow", "gps"}))
+      ->capture_default_str();
+  cmd->add_option("--step-s", o.step_s, "Smoother step [s]")->capture_default_str();
+  cmd->add_option("--arw-mdps-rthz", o.arw_mdps_rthz, "Gyro z ARW [mdps/sqrt(Hz)]")
+      ->capture_default_str();
+  cmd->add_option("--bis-dph", o.bis_dph, "Gyro z bias instability [deg/h]")->capture_default_str();
+  cmd->add_option("--wheel-circumference-m", o.wheel_circumference_m, "Rear wheel circumference")
+      ->capture_default_str();
+  cmd->add_option("--ticks-per-rev", o.ticks_per_revolution, "Encoder ticks per revolution")
+      ->capture_default_str();
+  cmd->add_option("--baseline-yaw-offset-deg", o.baseline_yaw_offset_deg,
+                  "Antenna baseline yaw in the vehicle frame")
+      ->capture_default_str();
+  cmd->add_option("--window-steps", o.window_steps, "Sliding window length [steps]")
+      ->capture_default_str();
+  cmd->add_flag("--use-float", o.use_float_fixes, "Also use float heading solutions");
+  cmd->add_flag("--gyro-z-down", args->gyro_z_down, "IMU z axis points down (default up)");
+  cmd->callback([args, &exit_code] { exit_code = RunFuse(*args); });
+}
+
+}  // namespace dualheading::apps

@@ -1,0 +1,319 @@
+// Scenario JSON reader on nlohmann::json; every error names the key path.
+#include "io/scenario_json.h"
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "io/diagnostics.h"
+
+namespace dualheading::io {
+namespace {
+
+using nlohmann::json;
+
+class Reader {
+ public:
+  explicit Reader(std::string name) : name_(std::move(name)) {}
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
+    throw ParseError(name_, 0, "key '" + key + "': " + what);
+  }
+
+  // Rejects keys of object `j` (at path `key`) not in `allowed`.
+  void CheckKeys(const json& j, const std::string& key, const std::set<std::string>& allowed) const {
+    if (!j.is_object()) Fail(key, "must be an object");
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (!allowed.count(it.key())) Fail(Join(key, it.key()), "unknown key");
+  }
+
+  static std::string Join(const std::string& a, const std::string& b) {
+    return a.empty() ? b : a + "." + b;
+  }
+
+  void Number(const json& j, const std::string& path, const char* key, double* out) const {
+    if (!j.contains(key)) return;
+    const json& v = j.at(key);
+    if (!v.is_number() || !std::isfinite(v.get<double>()))
+      Fail(Join(path, key), "must be a finite number");
+    *out = v.get<double>();
+  }
+  void Positive(const json& j, const std::string& path, const char* key, double* out) const {
+    Number(j, path, key, out);
+    if (j.contains(key) && !(*out > 0.0)) Fail(Join(path, key), "must be > 0");
+  }
+  void NonNegative(const json& j, const std::string& path, const char* key, double* out) const {
+    Number(j, path, key, out);
+    if (j.contains(key) && !(*out >= 0.0)) Fail(Join(path, key), "must be >= 0");
+  }
+  void Bool(const json& j, const std::string& path, const char* key, bool* out) const {
+    if (!j.contains(key)) return;
+    if (!j.at(key).is_boolean()) Fail(Join(path, key), "must be true or false");
+    *out = j.at(key).get<bool>();
+  }
+  void Require(const json& j, const std::string& path, const char* key) const {
+    if (!j.contains(key)) Fail(Join(path, key), "missing");
+  }
+  std::string String(const json& j, const std::string& path, const char* key) const {
+    const json& v = j.at(key);
+    if (!v.is_string()) Fail(Join(path, key), "must be a string");
+    return v.get<std::string>();
+  }
+
+  ScenarioReceiver Receiver(const json& j, const std::string& path, bool allow_both) const {
+    if (!j.contains("receiver")) return allow_both ? ScenarioReceiver::kBoth : ScenarioReceiver::kRover;
+    const std::string r = String(j, path, "receiver");
+    if (r == "base") return ScenarioReceiver::kBase;
+    if (r == "rover") return ScenarioReceiver::kRover;
+    if (r == "both" && allow_both) return ScenarioReceiver::kBoth;
+    Fail(Join(path, "receiver"), allow_both ? "must be base, rover or both" : "must be base or rover");
+  }
+
+  SatId Sat(const json& j, const std::string& path) const {
+    Require(j, path, "sat");
+    const auto sat = SatId::Parse(String(j, path, "sat"));
+    if (!sat || sat->prn <= 0) Fail(Join(path, "sat"), "not a satellite id like G05");
+    return *sat;
+  }
+
+  static bool SignalText(const std::string& s, Signal* out) {
+    if (s.size() != 2 || s[0] < '1' || s[0] > '9' || !std::isalpha(static_cast<unsigned char>(s[1])))
+      return false;
+    *out = Signal{s[0], s[1]};
+    return true;
+  }
+
+  template <typename F>
+  void Array(const json& j, const char* key, F each) const {
+    if (!j.contains(key)) return;
+    const json& a = j.at(key);
+    if (!a.is_array()) Fail(key, "must be an array");
+    for (std::size_t i = 0; i < a.size(); ++i)
+      each(a[i], std::string(key) + "[" + std::to_string(i) + "]");
+  }
+
+  Scenario Parse(const json& root) const {
+    Scenario s;
+    CheckKeys(root, "", {"platform", "motion", "time", "receivers", "noise", "atmosphere",
+                         "elevation_mask_deg", "blockages", "slips", "half_cycles", "outages",
+                         "signals", "seed", "description"});
+    Require(root, "", "platform");
+    const json& p = root.at("platform");
+    CheckKeys(p, "platform", {"lat_deg", "lon_deg", "height_m", "baseline_length_m",
+                              "mounting_yaw_deg", "mounting_pitch_deg"});
+    for (const char* k : {"lat_deg", "lon_deg", "height_m"}) Require(p, "platform", k);
+    Number(p, "platform", "lat_deg", &s.lat_deg);
+    Number(p, "platform", "lon_deg", &s.lon_deg);
+    Number(p, "platform", "height_m", &s.height_m);
+    if (std::fabs(s.lat_deg) > 90.0) Fail("platform.lat_deg", "must be in [-90, 90]");
+    Positive(p, "platform", "baseline_length_m", &s.baseline_length_m);
+    Number(p, "platform", "mounting_yaw_deg", &s.mounting_yaw_deg);
+    Number(p, "platform", "mounting_pitch_deg", &s.mounting_pitch_deg);
+
+    if (root.contains("motion")) {
+      const json& m = root.at("motion");
+      CheckKeys(m, "motion", {"kind", "heading_deg", "pitch_deg", "rate_dps",
+                              "heading_amplitude_deg", "pitch_amplitude_deg", "period_s"});
+      if (m.contains("kind")) {
+        const std::string k = String(m, "motion", "kind");
+        if (k == "static")
+          s.motion.kind = ScenarioMotion::Kind::kStatic;
+        else if (k == "turntable")
+          s.motion.kind = ScenarioMotion::Kind::kTurntable;
+        else if (k == "sway")
+          s.motion.kind = ScenarioMotion::Kind::kSway;
+        else
+          Fail("motion.kind", "must be static, turntable or sway (got '" + k + "')");
+      }
+      Number(m, "motion", "heading_deg", &s.motion.heading_deg);
+      Number(m, "motion", "pitch_deg", &s.motion.pitch_deg);
+      Number(m, "motion", "rate_dps", &s.motion.rate_dps);
+      Number(m, "motion", "heading_amplitude_deg", &s.motion.heading_amplitude_deg);
+      Number(m, "motion", "pitch_amplitude_deg", &s.motion.pitch_amplitude_deg);
+      Positive(m, "motion", "period_s", &s.motion.period_s);
+      if (std::fabs(s.motion.pitch_deg) + std::fabs(s.motion.pitch_amplitude_deg) >= 90.0)
+        Fail("motion.pitch_deg", "pitch must stay inside (-90, 90)");
+    }
+
+    Require(root, "", "time");
+    const json& t = root.at("time");
+    CheckKeys(t, "time", {"start", "gps_week", "tow_s", "duration_s", "rate_hz"});
+    if (t.contains("start")) {
+      if (t.contains("gps_week") || t.contains("tow_s"))
+        Fail("time.start", "give either start or gps_week/tow_s, not both");
+      const std::string text = String(t, "time", "start");
+      CalendarTime c;
+      char sep = 0;
+      if (std::sscanf(text.c_str(), "%d-%d-%d%c%d:%d:%lf", &c.year, &c.month, &c.day, &sep,
+                      &c.hour, &c.minute, &c.second) != 7 ||
+          (sep != ' ' && sep != 'T') || c.month < 1 || c.month > 12 || c.day < 1 || c.day > 31 ||
+          c.hour < 0 || c.hour > 23 || c.minute < 0 || c.minute > 59 || c.second < 0 ||
+          c.second >= 60)
+        Fail("time.start", "must be \"YYYY-MM-DD hh:mm:ss\" (GPST), got '" + text + "'");
+      s.start = GnssTime::FromCalendar(c, TimeScale::kGps);
+    } else {
+      Require(t, "time", "gps_week");
+      Require(t, "time", "tow_s");
+      double week = 0, tow = 0;
+      NonNegative(t, "time", "gps_week", &week);
+      NonNegative(t, "time", "tow_s", &tow);
+      if (week != std::floor(week)) Fail("time.gps_week", "must be an integer");
+      s.start = GnssTime::FromWeekTow(static_cast<int>(week), tow);
+    }
+    Require(t, "time", "duration_s");
+    NonNegative(t, "time", "duration_s", &s.duration_s);
+    Positive(t, "time", "rate_hz", &s.rate_hz);
+    if (s.rate_hz > 100.0) Fail("time.rate_hz", "must be <= 100");
+
+    if (root.contains("receivers")) {
+      const json& r = root.at("receivers");
+      CheckKeys(r, "receivers", {"base", "rover"});
+      for (const char* who : {"base", "rover"}) {
+        if (!r.contains(who)) continue;
+        const std::string path = std::string("receivers.") + who;
+        ScenarioClock& c = std::string(who) == "base" ? s.base_clock : s.rover_clock;
+        CheckKeys(r.at(who), path, {"clock_offset_s", "clock_drift_sps"});
+        Number(r.at(who), path, "clock_offset_s", &c.offset_s);
+        Number(r.at(who), path, "clock_drift_sps", &c.drift_sps);
+        if (std::fabs(c.offset_s) > 1e-3) Fail(path + ".clock_offset_s", "must be within +-1 ms");
+        if (std::fabs(c.drift_sps) > 1e-5) Fail(path + ".clock_drift_sps", "must be within +-1e-5");
+      }
+    }
+
+    if (root.contains("noise")) {
+      const json& n = root.at("noise");
+      CheckKeys(n, "noise", {"phase_sigma_m", "code_sigma_m", "doppler_sigma_hz",
+                             "multipath_code_sigma_m", "multipath_phase_sigma_m",
+                             "multipath_correlation_s"});
+      NonNegative(n, "noise", "phase_sigma_m", &s.noise.phase_sigma_m);
+      NonNegative(n, "noise", "code_sigma_m", &s.noise.code_sigma_m);
+      NonNegative(n, "noise", "doppler_sigma_hz", &s.noise.doppler_sigma_hz);
+      NonNegative(n, "noise", "multipath_code_sigma_m", &s.noise.multipath_code_sigma_m);
+      NonNegative(n, "noise", "multipath_phase_sigma_m", &s.noise.multipath_phase_sigma_m);
+      Positive(n, "noise", "multipath_correlation_s", &s.noise.multipath_correlation_s);
+    }
+    if (root.contains("atmosphere")) {
+      const json& a = root.at("atmosphere");
+      CheckKeys(a, "atmosphere", {"ionosphere", "troposphere"});
+      Bool(a, "atmosphere", "ionosphere", &s.ionosphere);
+      Bool(a, "atmosphere", "troposphere", &s.troposphere);
+    }
+    Number(root, "", "elevation_mask_deg", &s.elevation_mask_deg);
+    if (s.elevation_mask_deg < 0.0 || s.elevation_mask_deg >= 90.0)
+      Fail("elevation_mask_deg", "must be in [0, 90)");
+
+    Array(root, "blockages", [&](const json& b, const std::string& path) {
+      CheckKeys(b, path, {"azimuth_min_deg", "azimuth_max_deg", "elevation_max_deg"});
+      ScenarioBlockage x;
+      for (const char* k : {"azimuth_min_deg", "azimuth_max_deg"}) Require(b, path, k);
+      Number(b, path, "azimuth_min_deg", &x.azimuth_min_deg);
+      Number(b, path, "azimuth_max_deg", &x.azimuth_max_deg);
+      Number(b, path, "elevation_max_deg", &x.elevation_max_deg);
+      s.blockages.push_back(x);
+    });
+    Array(root, "slips", [&](const json& b, const std::string& path) {
+      CheckKeys(b, path, {"receiver", "sat", "signal", "time_s", "cycles", "flagged"});
+      ScenarioSlip x;
+      x.receiver = Receiver(b, path, false);
+      x.sat = Sat(b, path);
+      if (b.contains("signal")) {
+        Signal sig;
+        if (!SignalText(String(b, path, "signal"), &sig))
+          Fail(Join(path, "signal"), "must be a RINEX 3 band+attribute like 1C");
+        x.signal = sig;
+      }
+      Require(b, path, "time_s");
+      NonNegative(b, path, "time_s", &x.time_s);
+      if (b.contains("cycles")) {
+        if (!b.at("cycles").is_number_integer()) Fail(Join(path, "cycles"), "must be an integer");
+        x.cycles = b.at("cycles").get<int>();
+      }
+      Bool(b, path, "flagged", &x.flagged);
+      s.slips.push_back(x);
+    });
+    Array(root, "half_cycles", [&](const json& b, const std::string& path) {
+      CheckKeys(b, path, {"receiver", "sat", "start_s", "end_s"});
+      ScenarioHalfCycle x;
+      x.receiver = Receiver(b, path, false);
+      x.sat = Sat(b, path);
+      Require(b, path, "start_s");
+      Require(b, path, "end_s");
+      NonNegative(b, path, "start_s", &x.start_s);
+      NonNegative(b, path, "end_s", &x.end_s);
+      if (x.end_s < x.start_s) Fail(Join(path, "end_s"), "must not be before start_s");
+      s.half_cycles.push_back(x);
+    });
+    Array(root, "outages", [&](const json& b, const std::string& path) {
+      CheckKeys(b, path, {"receiver", "start_s", "end_s"});
+      ScenarioOutage x;
+      x.receiver = Receiver(b, path, true);
+      Require(b, path, "start_s");
+      Require(b, path, "end_s");
+      NonNegative(b, path, "start_s", &x.start_s);
+      NonNegative(b, path, "end_s", &x.end_s);
+      if (x.end_s < x.start_s) Fail(Join(path, "end_s"), "must not be before start_s");
+      s.outages.push_back(x);
+    });
+
+    if (root.contains("signals")) {
+      const json& g = root.at("signals");
+      if (!g.is_object()) Fail("signals", "must be an object of system letter -> signal list");
+      for (auto it = g.begin(); it != g.end(); ++it) {
+        const std::string path = "signals." + it.key();
+        const auto sys = it.key().size() == 1 ? SystemFromLetter(it.key()[0]) : std::nullopt;
+        if (!sys || (*sys != GnssSystem::kGps && *sys != GnssSystem::kGalileo &&
+                     *sys != GnssSystem::kBeidou && *sys != GnssSystem::kQzss))
+          Fail(path, "system must be one of G, E, C, J");
+        if (!it.value().is_array() || it.value().empty())
+          Fail(path, "must be a non-empty array of signals like \"1C\"");
+        std::vector<Signal>& list = s.signals[*sys];
+        for (const auto& v : it.value()) {
+          Signal sig;
+          if (!v.is_string() || !SignalText(v.get<std::string>(), &sig) ||
+              !CarrierFrequency_hz(*sys, sig.band))
+            Fail(path, "not a known signal of this system: " + v.dump());
+          list.push_back(sig);
+        }
+      }
+    }
+    if (root.contains("seed")) {
+      if (!root.at("seed").is_number_unsigned()) Fail("seed", "must be a non-negative integer");
+      s.seed = root.at("seed").get<std::uint64_t>();
+    }
+    return s;
+  }
+
+ private:
+  std::string name_;
+};
+
+}  // namespace
+
+Scenario ParseScenarioJson(const std::string& text, const std::string& name) {
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    // Byte offset -> line number for the message.
+    long line = 1;
+    for (std::size_t i = 0; i < text.size() && i + 1 < e.byte; ++i)
+      if (text[i] == '\n') ++line;
+    throw ParseError(name, line, std::string("invalid JSON: ") + e.what());
+  }
+  return Reader(name).Parse(root);
+}
+
+Scenario ReadScenarioJson(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ParseError(path, 0, "cannot open file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ParseScenarioJson(ss.str(), path);
+}
+
+}  // namespace dualheading::io

@@ -1,0 +1,155 @@
+// Statistical tests of the whole constrained heading solver on synthetic
+// epochs: fix rate, no wrong fixes, accuracy at the Cramer-Rao bound, honest
+// sigma, weak geometry, baselines, mounting offset, search back-ends.
+#include "solver/heading_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "io/constants.h"
+#include "solver/dd_simulation.h"
+
+namespace dualheading::solver {
+namespace {
+
+double HeadingError(double a, double b) { return std::remainder(a - b, 360.0); }
+
+struct Stats {
+  int epochs = 0, fixed = 0, wrong_fixed = 0, within_2sigma = 0;
+  double sum_err2 = 0, sum_crb2 = 0;
+};
+
+Stats RunEpochs(double length_m, int min_sats, int max_sats, int epochs, unsigned seed,
+                HeadingSolver::Options opt = {}) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> heading(0, 360), pitch(-20, 20);
+  std::uniform_int_distribution<int> nsat(min_sats, max_sats);
+  opt.baseline_length_m = length_m;
+  const HeadingSolver solver(opt);
+  Stats s;
+  for (int e = 0; e < epochs; ++e) {
+    const double h = heading(rng), p = pitch(rng);
+    const auto sky = DdSimulator::RandomSky(nsat(rng), 10.0, rng);
+    const auto sim = DdSimulator::Simulate(sky, DdSimulator::Baseline(length_m, h, p),
+                                           DdSimulator::Options{}, rng);
+    HeadingSolver::Summary summary;
+    const HeadingFix fix = solver.Solve(sim.system, &summary);
+    ++s.epochs;
+    if (fix.status != FixStatus::kFixed) continue;
+    ++s.fixed;
+    const double err = HeadingError(fix.heading_deg + opt.mounting_yaw_deg, h);
+    // Wrong integers: beyond 3 deg, or beyond 5 Cramer-Rao sigmas on short
+    // baselines where 3 deg is within the noise (0.2 m: sigma ~ 1.6 deg).
+    if (std::abs(err) > std::max(3.0, 5.0 * fix.crb_heading_deg)) ++s.wrong_fixed;
+    if (std::abs(err) < 2.0 * fix.sigma_heading_deg()) ++s.within_2sigma;
+    s.sum_err2 += err * err;
+    s.sum_crb2 += fix.crb_heading_deg * fix.crb_heading_deg;
+    EXPECT_NEAR(fix.length_m, length_m, 1e-9);
+    EXPECT_GE(fix.heading_deg, 0.0);
+    EXPECT_LT(fix.heading_deg, 360.0);
+  }
+  return s;
+}
+
+TEST(HeadingSolverTest, OneMetreL1FixesAtTheCramerRaoBound) {
+  const Stats s = RunEpochs(1.0, 8, 12, 200, 1234);
+  // Single-epoch L1 at 1 m: the best candidate itself is wrong in ~2.5 % of
+  // such epochs, so 99 % fixed is out of reach; the defaults fix ~88 %.
+  EXPECT_GE(s.fixed, 160);
+  EXPECT_EQ(s.wrong_fixed, 0);
+  const double rmse = std::sqrt(s.sum_err2 / s.fixed);
+  const double crb = std::sqrt(s.sum_crb2 / s.fixed);
+  EXPECT_LT(rmse, 1.2 * crb) << "rmse " << rmse << " crb " << crb;
+  EXPECT_GT(rmse, 0.8 * crb);
+  const double frac = static_cast<double>(s.within_2sigma) / s.fixed;
+  EXPECT_GT(frac, 0.90);
+  EXPECT_LT(frac, 0.99);
+}
+
+TEST(HeadingSolverTest, ShortAndLongBaselines) {
+  for (double length : {0.2, 2.0}) {
+    const Stats s = RunEpochs(length, 8, 12, 60, 99);
+    EXPECT_GE(s.fixed, 40) << length;
+    EXPECT_EQ(s.wrong_fixed, 0) << length;
+  }
+}
+
+TEST(HeadingSolverTest, WeakGeometryGivesFloatOrNoneNotAWrongFix) {
+  const Stats s = RunEpochs(1.0, 4, 5, 100, 77);
+  EXPECT_EQ(s.wrong_fixed, 0);
+  // 3 sats: too few rows -> none.
+  std::mt19937 rng(3);
+  HeadingSolver::Options opt;
+  opt.baseline_length_m = 1.0;
+  const auto sim =
+      DdSimulator::Simulate(DdSimulator::RandomSky(3, 10, rng), DdSimulator::Baseline(1, 0, 0),
+                            DdSimulator::Options{}, rng);
+  HeadingSolver::Summary summary;
+  const auto fix = HeadingSolver(opt).Solve(sim.system, &summary);
+  EXPECT_EQ(fix.status, FixStatus::kNone);
+  EXPECT_FALSE(summary.IsSolutionUsable());
+  EXPECT_NE(summary.rejection.find("too few"), std::string::npos);
+}
+
+TEST(HeadingSolverTest, MountingOffsetIsApplied) {
+  std::mt19937 rng(5);
+  const auto sim =
+      DdSimulator::Simulate(DdSimulator::RandomSky(11, 10, rng),
+                            DdSimulator::Baseline(1.0, 10.0, 4.0), DdSimulator::Options{}, rng);
+  HeadingSolver::Options opt;
+  opt.baseline_length_m = 1.0;
+  const auto plain = HeadingSolver(opt).Solve(sim.system);
+  opt.mounting_yaw_deg = 25.0;
+  opt.mounting_pitch_deg = 2.0;
+  HeadingSolver::Summary summary;
+  const auto mounted = HeadingSolver(opt).Solve(sim.system, &summary);
+  ASSERT_EQ(plain.status, FixStatus::kFixed);
+  ASSERT_EQ(mounted.status, FixStatus::kFixed) << summary.FullReport();
+  EXPECT_NEAR(HeadingError(mounted.heading_deg, plain.heading_deg), -25.0, 1e-6);
+  EXPECT_NEAR(mounted.heading_deg, 345.0, 1.0);  // wrapped to [0, 360)
+  EXPECT_NEAR(mounted.pitch_deg, plain.pitch_deg - 2.0, 1e-6);
+  EXPECT_LT((mounted.baseline_enu_m - plain.baseline_enu_m).norm(), 1e-9);
+  EXPECT_FALSE(summary.BriefReport().empty());
+  EXPECT_NE(summary.FullReport().find("candidate 0"), std::string::npos);
+}
+
+TEST(HeadingSolverTest, FreeLengthAndOtherSearchBackEnds) {
+  for (SearchMethod m : {SearchMethod::kGrid, SearchMethod::kDirect, SearchMethod::kLambda}) {
+    HeadingSolver::Options opt;
+    opt.search = m;
+    if (m == SearchMethod::kGrid) opt.baseline_sigma_m = 0.003;
+    std::mt19937 rng(8);
+    opt.baseline_length_m = 1.0;
+    const HeadingSolver solver(opt);
+    int fixed = 0, wrong = 0;
+    for (int e = 0; e < 20; ++e) {
+      const double h = 18.0 * e;
+      const auto sim =
+          DdSimulator::Simulate(DdSimulator::RandomSky(12, 10, rng),
+                                DdSimulator::Baseline(1.0, h, 5), DdSimulator::Options{}, rng);
+      const auto fix = solver.Solve(sim.system);
+      if (fix.status != FixStatus::kFixed) continue;
+      ++fixed;
+      wrong += std::abs(HeadingError(fix.heading_deg, h)) > 3.0;
+    }
+    EXPECT_EQ(wrong, 0) << ToString(m);
+    if (m != SearchMethod::kLambda) {
+      EXPECT_GE(fixed, 16) << ToString(m);
+    }
+  }
+}
+
+TEST(HeadingSolverTest, InvalidOptions) {
+  HeadingSolver::Options opt;  // no length
+  std::string err;
+  EXPECT_FALSE(opt.IsValid(&err));
+  EXPECT_NE(err.find("baseline_length_m"), std::string::npos);
+  HeadingSolver::Summary summary;
+  const auto fix = HeadingSolver(opt).Solve(DdSystem{}, &summary);
+  EXPECT_EQ(fix.status, FixStatus::kNone);
+  EXPECT_EQ(ToString(FixStatus::kFloat), "float");
+}
+
+}  // namespace
+}  // namespace dualheading::solver
