@@ -168,9 +168,10 @@ struct WindowOutcome {
 };
 
 // Builds and solves the chain over states [k0, k1] with `prior` on k0, then
-// reads heading variances for [k0, k1] and the marginal of `marginal_k`.
+// reads heading variances for [k0, k1] (if `psi_variances`) and the marginal
+// of state `marginal_k` (if >= 0).
 WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, int marginal_k,
-                          Estimates* est) {
+                          bool psi_variances, Estimates* est) {
   WindowOutcome out;
   ceres::Problem::Options popt;
   ceres::Problem problem(popt);
@@ -254,22 +255,25 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
 
   const int n = k1 - k0 + 1;
   out.var_psi.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::quiet_NaN());
-  out.marginal.psi = psi[marginal_k];
-  out.marginal.bias = bias[marginal_k];
-  out.marginal.east = est->pos[static_cast<std::size_t>(marginal_k)][0];
-  out.marginal.north = est->pos[static_cast<std::size_t>(marginal_k)][1];
-  if (!o.compute_covariance && o.batch) return out;
+  const bool marginal = marginal_k >= 0;
+  if (!psi_variances && !marginal) return out;
+  if (marginal) {
+    out.marginal.psi = psi[marginal_k];
+    out.marginal.bias = bias[marginal_k];
+    out.marginal.east = est->pos[static_cast<std::size_t>(marginal_k)][0];
+    out.marginal.north = est->pos[static_cast<std::size_t>(marginal_k)][1];
+  }
 
   ceres::Covariance::Options copt;
   copt.algorithm_type = ceres::SPARSE_QR;
   copt.num_threads = 1;
   ceres::Covariance cov(copt);
   std::vector<std::pair<const double*, const double*>> blocks;
-  if (o.compute_covariance)
+  if (psi_variances)
     for (int k = k0; k <= k1; ++k) blocks.emplace_back(&psi[k], &psi[k]);
-  double* pm = est->pos[static_cast<std::size_t>(marginal_k)].data();
-  if (o.compute_covariance || !o.batch) {
-    if (!o.compute_covariance) blocks.emplace_back(&psi[marginal_k], &psi[marginal_k]);
+  double* pm = marginal ? est->pos[static_cast<std::size_t>(marginal_k)].data() : nullptr;
+  if (marginal) {
+    if (!psi_variances) blocks.emplace_back(&psi[marginal_k], &psi[marginal_k]);
     blocks.emplace_back(&bias[marginal_k], &bias[marginal_k]);
     blocks.emplace_back(pm, pm);
   }
@@ -282,11 +286,12 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
   }
   out.covariance_ok = true;
   double v = 0.0;
-  if (o.compute_covariance)
+  if (psi_variances)
     for (int k = k0; k <= k1; ++k) {
       cov.GetCovarianceBlock(&psi[k], &psi[k], &v);
       out.var_psi[static_cast<std::size_t>(k - k0)] = v;
     }
+  if (!marginal) return out;
   cov.GetCovarianceBlock(&psi[marginal_k], &psi[marginal_k], &v);
   out.marginal.sigma_psi = std::sqrt(v);
   cov.GetCovarianceBlock(&bias[marginal_k], &bias[marginal_k], &v);
@@ -544,7 +549,8 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
   sm.covariance_ok = o.compute_covariance;
   bool all_converged = true;
   if (o.batch) {
-    const WindowOutcome w = SolveWindow(pr, 0, num_states - 1, prior, 0, &est);
+    const WindowOutcome w =
+        SolveWindow(pr, 0, num_states - 1, prior, -1, o.compute_covariance, &est);
     sm.solves = 1;
     sm.iterations = w.iterations;
     sm.initial_cost = w.initial_cost;
@@ -555,31 +561,46 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
     if (!w.message.empty()) sm.message += (sm.message.empty() ? "" : "; ") + w.message;
   } else {
     // Fixed-lag window: states leave the window with their estimate and
-    // sigma from the last window that held them.
+    // sigma from the last window that held them. The prior on the next
+    // window's first state is its marginal given only the factors before it
+    // (a second, short solve over the leaving steps), so no measurement is
+    // counted twice; it is kept diagonal in (psi, b, p), dropping their
+    // correlations.
+    Estimates out = est;
     int k0 = 0;
     Prior window_prior = prior;
     while (true) {
       const int k1 = std::min(k0 + o.window_steps, num_states - 1);
       const bool last = k1 == num_states - 1;
       const int leave_end = last ? k1 + 1 : k0 + o.window_advance_steps;
-      const WindowOutcome w = SolveWindow(pr, k0, k1, window_prior, last ? k1 : leave_end, &est);
+      const WindowOutcome w = SolveWindow(pr, k0, k1, window_prior, -1, o.compute_covariance, &est);
       ++sm.solves;
       sm.iterations += w.iterations;
       if (sm.solves == 1) sm.initial_cost = w.initial_cost;
       sm.final_cost += w.final_cost;
       all_converged = all_converged && w.converged;
       sm.covariance_ok = sm.covariance_ok && w.covariance_ok;
-      for (int k = k0; k < leave_end; ++k)
-        var_psi[static_cast<std::size_t>(k)] = w.var_psi[static_cast<std::size_t>(k - k0)];
+      for (int k = k0; k < leave_end; ++k) {
+        const auto uk = static_cast<std::size_t>(k);
+        var_psi[uk] = w.var_psi[static_cast<std::size_t>(k - k0)];
+        out.psi[uk] = est.psi[uk];
+        out.bias[uk] = est.bias[uk];
+        out.pos[uk] = est.pos[uk];
+      }
       if (last) break;
+      const WindowOutcome m = SolveWindow(pr, k0, leave_end, window_prior, leave_end, false, &est);
+      all_converged = all_converged && m.converged;
+      sm.covariance_ok = sm.covariance_ok && m.covariance_ok;
       // New states entering the next window start from dead reckoning.
       Propagate(pr, k1, std::min(k1 + o.window_advance_steps, num_states - 1), &est);
-      window_prior = w.marginal;
+      window_prior = m.marginal;
       window_prior.sigma_psi = std::max(window_prior.sigma_psi, 1e-9);
       window_prior.sigma_bias = std::max(window_prior.sigma_bias, 1e-12);
       window_prior.sigma_pos = std::max(window_prior.sigma_pos, 1e-6);
       k0 = leave_end;
     }
+    out.scale = est.scale;
+    est = out;
     sm.message += std::string(sm.message.empty() ? "" : "; ") +
                   "sliding window: marginals approximated by diagonal priors";
   }

@@ -88,10 +88,12 @@ struct GaoSmootherOptions {
   // --- Solve ---
   bool batch = true;  // false: fixed-lag sliding window
   // Sliding window: W steps per solve; the window advances by
-  // window_advance_steps, and states leaving it are output and replaced by a
-  // diagonal Gaussian prior (the window's marginal sigma of psi, b, p) on the
-  // new oldest state. This drops cross-correlations - an approximation that
-  // slightly over-states confidence after long windows.
+  // window_advance_steps and the states leaving it are output (a fixed-lag
+  // smoother with lag W - advance .. W). The next window gets a Gaussian
+  // prior on its first state: that state's marginal given only the factors
+  // before it, from a short extra solve over the leaving steps. The prior is
+  // diagonal in (psi, b, p) - dropping their correlations is the
+  // approximation; the odometry scale is shared by all windows.
   int window_steps = 300;
   int window_advance_steps = 75;
   int max_iterations = 50;

@@ -216,8 +216,6 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
       const double drift_r = (r == 0 ? s.base_clock : s.rover_clock).drift_sps;
       const io::GnssTime t = T - dt_r;
       const Eigen::Vector3d rx = antenna(r, t);
-      const Geodetic geo = GeodeticFromEcef(rx);
-      const double rlat = geo.lat_deg * io::kDegToRad, rlon = geo.lon_deg * io::kDegToRad;
       io::ObsEpoch epoch;
       epoch.time = T;
       std::mt19937_64& rng = noise_rng[r];
@@ -227,17 +225,34 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
           if (!rs) continue;
           const AzEl ae = AzimuthElevation(rx, rs->sat_ecef_m);
           if (ae.elevation_rad * io::kRadToDeg < s.elevation_mask_deg || Blocked(s, ae)) continue;
-          // Range rate by a central difference (receiver motion included).
-          constexpr double h = 0.01;
-          const auto rp = Range(store_, sat, antenna(r, t + h), t + h);
-          const auto rm = Range(store_, sat, antenna(r, t - h), t - h);
-          if (!rp || !rm) continue;
-          const double range_rate = (rp->range_m - rm->range_m) / (2.0 * h);
           const double sin_el = std::sin(ae.elevation_rad);
-          const double iono_l1 =
-              s.ionosphere ? KlobucharDelayL1_m(klob, t, rlat, rlon, ae.azimuth_rad, ae.elevation_rad)
+          // Delays at the receiver for a satellite seen at `sat_ecef`.
+          auto delays = [&](const Eigen::Vector3d& at, const Eigen::Vector3d& sat_ecef,
+                            const io::GnssTime& when, double* iono_l1, double* tropo) {
+            const Geodetic g = GeodeticFromEcef(at);
+            const double la = g.lat_deg * io::kDegToRad, lo = g.lon_deg * io::kDegToRad;
+            const AzEl a = AzimuthElevation(at, sat_ecef);
+            *iono_l1 = s.ionosphere
+                           ? KlobucharDelayL1_m(klob, when, la, lo, a.azimuth_rad, a.elevation_rad)
                            : 0.0;
-          const double tropo = s.troposphere ? SaastamoinenDelay_m(rlat, geo.h_m, ae.elevation_rad) : 0.0;
+            *tropo = s.troposphere ? SaastamoinenDelay_m(la, g.h_m, a.elevation_rad) : 0.0;
+          };
+          double iono_l1 = 0.0, tropo = 0.0;
+          delays(rx, rs->sat_ecef_m, t, &iono_l1, &tropo);
+          // The Doppler is the carrier phase rate: range, troposphere and
+          // (phase-advancing) ionosphere rates by central differences, with
+          // the receiver's motion included.
+          constexpr double h = 0.01;
+          const Eigen::Vector3d rx_p = antenna(r, t + h), rx_m = antenna(r, t - h);
+          const auto rp = Range(store_, sat, rx_p, t + h);
+          const auto rm = Range(store_, sat, rx_m, t - h);
+          if (!rp || !rm) continue;
+          double ip = 0, tp = 0, im = 0, tm = 0;
+          delays(rx_p, rp->sat_ecef_m, t + h, &ip, &tp);
+          delays(rx_m, rm->sat_ecef_m, t - h, &im, &tm);
+          const double range_rate = (rp->range_m - rm->range_m) / (2.0 * h);
+          const double tropo_rate = (tp - tm) / (2.0 * h);
+          const double iono_l1_rate = (ip - im) / (2.0 * h);
           io::SatObs so;
           so.sat = sat;
           for (const auto& sig : sigs) {
@@ -285,8 +300,10 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
                               m_phase + s.noise.phase_sigma_m / sin_el * e_phase) /
                                  lambda +
                              amb->second + slip_cycles + half;
-            o.doppler_hz =
-                -(range_rate + kC * (drift_r - rs->state.clock_drift_sps)) / lambda +
+            const double g = (io::kFreqGpsL1_hz / f) * (io::kFreqGpsL1_hz / f);
+            o.doppler_hz = -(range_rate + tropo_rate - g * iono_l1_rate +
+                             kC * (drift_r - rs->state.clock_drift_sps)) /
+                               lambda +
                 s.noise.doppler_sigma_hz / sin_el * e_dopp;
             o.snr_dbhz = options_.snr_horizon_dbhz +
                          (options_.snr_zenith_dbhz - options_.snr_horizon_dbhz) * sin_el;

@@ -49,8 +49,8 @@ Files WriteInputs(const test::GaoSimulation& sim) {
   none.gps_week = kWeek;
   none.tow_s = kTow0 + 150.5;
   none.status = io::HeadingStatus::kNone;
-  const auto pos = std::find_if(recs.begin(), recs.end(),
-                               [&](const auto& r) { return r.tow_s > none.tow_s; });
+  const auto pos =
+      std::find_if(recs.begin(), recs.end(), [&](const auto& r) { return r.tow_s > none.tow_s; });
   recs.insert(pos, none);
   EXPECT_TRUE(io::ImuCsv::Write(f.imu, imu));
   EXPECT_TRUE(io::WheelCsv::Write(f.wheels, wheels));

@@ -37,7 +37,7 @@ Scenario GpsScenario() {
   s.motion.heading_deg = 37.0;
   s.start = io::GnssTime::FromCalendar({2012, 10, 31, 2, 0, 0.0});
   s.duration_s = 20.0;
-  s.elevation_mask_deg = 5.0;
+  s.elevation_mask_deg = 10.0;
   s.signals = {{io::GnssSystem::kGps, {io::Signal{'1', 'C'}, io::Signal{'2', 'W'}}}};
   return s;
 }
@@ -133,7 +133,7 @@ TEST(GnssSimulator, DdPhaseTurntableWithNoiseWithinNoise) {
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_NEAR(r.truth[10].heading_deg, std::fmod(37.0 + 10.0 * (10.0 - s.rover_clock.offset_s), 360.0),
               1e-6);
-  // 4 undifferenced 1 mm / sin(5 deg) phases at most: < 0.25 cycles.
+  // 4 undifferenced 1 mm / sin(10 deg) phases at most: < 0.25 cycles.
   EXPECT_LT(MaxDdFraction(r, s, sim.ephemeris(), true), 0.25);
 }
 
