@@ -64,7 +64,8 @@ int Run(const SimulateArgs& a) {
   std::error_code ec;
   std::filesystem::create_directories(a.out_dir, ec);
   if (ec) {
-    std::cerr << "dualheading simulate: cannot create " << a.out_dir << ": " << ec.message() << "\n";
+    std::cerr << "dualheading simulate: cannot create " << a.out_dir << ": " << ec.message()
+              << "\n";
     return kExitRuntime;
   }
   try {

@@ -11,7 +11,7 @@
 #include "io/constants.h"
 #include "io/heading_writer.h"
 #include "io/rinex_nav_reader.h"
-#include "io/rinex_obs_reader.h"
+#include "io/obs_source_factory.h"
 #include "solver/epoch_pairer.h"
 #include "solver/heading_pipeline.h"
 
@@ -99,16 +99,16 @@ int RunSolve(const SolveArgs& a) {
 
   io::WarningLog warnings;
   solver::EphemerisStore ephemeris;
-  std::unique_ptr<io::RinexObsReader> base, rover;
+  std::unique_ptr<io::ObsSource> base, rover;
   try {
     for (const auto& path : a.nav) ephemeris.Add(io::ReadRinexNav(path, &warnings));
-    base = std::make_unique<io::RinexObsReader>(a.base, &warnings);
-    rover = std::make_unique<io::RinexObsReader>(a.rover, &warnings);
+    base = io::OpenObsSource(a.base, &warnings);
+    rover = io::OpenObsSource(a.rover, &warnings);
   } catch (const io::ParseError& e) {
     std::cerr << "solve: " << e.what() << "\n";
     return kExitUsage;
   }
-  if (ephemeris.size() == 0) {
+  if (!a.nav.empty() && ephemeris.size() == 0) {
     std::cerr << "solve: no usable ephemeris in the --nav files\n";
     return kExitUsage;
   }
@@ -131,6 +131,11 @@ int RunSolve(const SolveArgs& a) {
   const bool progress = !a.quiet && isatty(STDERR_FILENO);
   try {
     while (pairer.Next(&base_epoch, &rover_epoch)) {
+      // Logs that carry their own ephemerides (UBX SFRBX, RTCM) feed the store.
+      io::NavData streamed;
+      base->DrainNavData(&streamed);
+      rover->DrainNavData(&streamed);
+      if (!streamed.kepler.empty() || !streamed.glonass.empty()) ephemeris.Add(streamed);
       const auto result = pipeline.Process(base_epoch, rover_epoch ? &*rover_epoch : nullptr);
       writer->Write(ToRecord(result.fix));
       ++epochs;
@@ -181,8 +186,10 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
       ->required()->check(CLI::ExistingFile);
   cmd->add_option("--rover", args->rover, "Rover (antenna 2) observation file, RINEX 2/3")
       ->required()->check(CLI::ExistingFile);
-  cmd->add_option("--nav", args->nav, "Navigation file(s), RINEX 2/3 (repeatable)")
-      ->required()->check(CLI::ExistingFile);
+  cmd->add_option("--nav", args->nav,
+                  "Navigation file(s), RINEX 2/3 (repeatable; optional when the logs carry "
+                  "ephemerides)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--baseline-length", args->baseline_length_m, "Antenna separation [m]")
       ->required()->check(CLI::PositiveNumber);
   cmd->add_option("--output", args->output, "Output file, - for stdout")->capture_default_str();

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "io/nav_data.h"
 #include "io/obs_epoch.h"
 
 namespace dualheading::io {
@@ -16,6 +17,10 @@ class ObsSource {
   virtual bool Next(ObsEpoch* epoch) = 0;
   // Name of the underlying file or stream, for messages.
   virtual const std::string& name() const = 0;
+  // Moves navigation data decoded from the stream since the last call (UBX
+  // SFRBX, RTCM ephemeris messages) into `out`; formats without any add
+  // nothing.
+  virtual void DrainNavData(NavData* /*out*/) {}
 };
 
 }  // namespace dualheading::io

@@ -26,7 +26,8 @@ class Reader {
   }
 
   // Rejects keys of object `j` (at path `key`) not in `allowed`.
-  void CheckKeys(const json& j, const std::string& key, const std::set<std::string>& allowed) const {
+  void CheckKeys(const json& j, const std::string& key,
+                 const std::set<std::string>& allowed) const {
     if (!j.is_object()) Fail(key, "must be an object");
     for (auto it = j.begin(); it != j.end(); ++it)
       if (!allowed.count(it.key())) Fail(Join(key, it.key()), "unknown key");
@@ -66,12 +67,14 @@ class Reader {
   }
 
   ScenarioReceiver Receiver(const json& j, const std::string& path, bool allow_both) const {
-    if (!j.contains("receiver")) return allow_both ? ScenarioReceiver::kBoth : ScenarioReceiver::kRover;
+    if (!j.contains("receiver"))
+      return allow_both ? ScenarioReceiver::kBoth : ScenarioReceiver::kRover;
     const std::string r = String(j, path, "receiver");
     if (r == "base") return ScenarioReceiver::kBase;
     if (r == "rover") return ScenarioReceiver::kRover;
     if (r == "both" && allow_both) return ScenarioReceiver::kBoth;
-    Fail(Join(path, "receiver"), allow_both ? "must be base, rover or both" : "must be base or rover");
+    Fail(Join(path, "receiver"),
+         allow_both ? "must be base, rover or both" : "must be base or rover");
   }
 
   SatId Sat(const json& j, const std::string& path) const {
@@ -82,7 +85,8 @@ class Reader {
   }
 
   static bool SignalText(const std::string& s, Signal* out) {
-    if (s.size() != 2 || s[0] < '1' || s[0] > '9' || !std::isalpha(static_cast<unsigned char>(s[1])))
+    if (s.size() != 2 || s[0] < '1' || s[0] > '9' ||
+        !std::isalpha(static_cast<unsigned char>(s[1])))
       return false;
     *out = Signal{s[0], s[1]};
     return true;
@@ -99,13 +103,15 @@ class Reader {
 
   Scenario Parse(const json& root) const {
     Scenario s;
-    CheckKeys(root, "", {"platform", "motion", "time", "receivers", "noise", "atmosphere",
-                         "elevation_mask_deg", "blockages", "slips", "half_cycles", "outages",
-                         "signals", "seed", "description"});
+    CheckKeys(
+        root, "",
+        {"platform", "motion", "time", "receivers", "noise", "atmosphere", "elevation_mask_deg",
+         "blockages", "slips", "half_cycles", "outages", "signals", "seed", "description"});
     Require(root, "", "platform");
     const json& p = root.at("platform");
-    CheckKeys(p, "platform", {"lat_deg", "lon_deg", "height_m", "baseline_length_m",
-                              "mounting_yaw_deg", "mounting_pitch_deg"});
+    CheckKeys(p, "platform",
+              {"lat_deg", "lon_deg", "height_m", "baseline_length_m", "mounting_yaw_deg",
+               "mounting_pitch_deg"});
     for (const char* k : {"lat_deg", "lon_deg", "height_m"}) Require(p, "platform", k);
     Number(p, "platform", "lat_deg", &s.lat_deg);
     Number(p, "platform", "lon_deg", &s.lon_deg);
@@ -117,8 +123,9 @@ class Reader {
 
     if (root.contains("motion")) {
       const json& m = root.at("motion");
-      CheckKeys(m, "motion", {"kind", "heading_deg", "pitch_deg", "rate_dps",
-                              "heading_amplitude_deg", "pitch_amplitude_deg", "period_s"});
+      CheckKeys(m, "motion",
+                {"kind", "heading_deg", "pitch_deg", "rate_dps", "heading_amplitude_deg",
+                 "pitch_amplitude_deg", "period_s"});
       if (m.contains("kind")) {
         const std::string k = String(m, "motion", "kind");
         if (k == "static")
@@ -149,8 +156,8 @@ class Reader {
       const std::string text = String(t, "time", "start");
       CalendarTime c;
       char sep = 0;
-      if (std::sscanf(text.c_str(), "%d-%d-%d%c%d:%d:%lf", &c.year, &c.month, &c.day, &sep,
-                      &c.hour, &c.minute, &c.second) != 7 ||
+      if (std::sscanf(text.c_str(), "%d-%d-%d%c%d:%d:%lf", &c.year, &c.month, &c.day, &sep, &c.hour,
+                      &c.minute, &c.second) != 7 ||
           (sep != ' ' && sep != 'T') || c.month < 1 || c.month > 12 || c.day < 1 || c.day > 31 ||
           c.hour < 0 || c.hour > 23 || c.minute < 0 || c.minute > 59 || c.second < 0 ||
           c.second >= 60)
@@ -187,9 +194,9 @@ class Reader {
 
     if (root.contains("noise")) {
       const json& n = root.at("noise");
-      CheckKeys(n, "noise", {"phase_sigma_m", "code_sigma_m", "doppler_sigma_hz",
-                             "multipath_code_sigma_m", "multipath_phase_sigma_m",
-                             "multipath_correlation_s"});
+      CheckKeys(n, "noise",
+                {"phase_sigma_m", "code_sigma_m", "doppler_sigma_hz", "multipath_code_sigma_m",
+                 "multipath_phase_sigma_m", "multipath_correlation_s"});
       NonNegative(n, "noise", "phase_sigma_m", &s.noise.phase_sigma_m);
       NonNegative(n, "noise", "code_sigma_m", &s.noise.code_sigma_m);
       NonNegative(n, "noise", "doppler_sigma_hz", &s.noise.doppler_sigma_hz);

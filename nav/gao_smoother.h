@@ -130,7 +130,7 @@ class GaoSmoother {
     double alignment_bias_dps = 0.0;
     double alignment_roll_deg = 0.0;  // from the mean specific force
     double alignment_pitch_deg = 0.0;
-    int solves = 0;  // 1 in batch mode
+    int solves = 0;  // window solves: 1 in batch mode (extra marginal solves not counted)
     int iterations = 0;
     double initial_cost = 0.0;
     double final_cost = 0.0;

@@ -28,6 +28,14 @@ struct DdRow {
   double elevation_rad = 0.0;
   double ref_elevation_rad = 0.0;
   int group = 0;  // rows sharing one reference satellite and signal
+  // LLI slip bit of the satellite's (resp. the reference's) phase on either
+  // receiver; only set when the builder keeps slip-flagged phases
+  // (DoubleDifferencer::Options::exclude_slip_flagged = false) for tracking.
+  bool slip = false;
+  bool ref_slip = false;
+  // DD Doppler [Hz] (rover - base, satellite - reference); NaN when a Doppler
+  // is missing. d(dd_cycles)/dt = -dd_doppler_hz.
+  double dd_doppler_hz = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct DdSystem {

@@ -42,6 +42,8 @@ struct SingleDifference {
   double sd_phase_cycles;
   double sd_code_m;         // NaN if either code is missing
   double doppler_mismatch_cycles;  // geometric minus Doppler alignment, rover
+  double sd_doppler_hz;            // rover - base Doppler, NaN if either is missing
+  bool slip;                       // LLI slip bit on either receiver
 };
 
 bool Usable(const io::SignalObs* o, const DoubleDifferencer::Options& opt,
@@ -51,9 +53,9 @@ bool Usable(const io::SignalObs* o, const DoubleDifferencer::Options& opt,
     ++s->half_cycle_flagged;
     return false;
   }
-  if (opt.exclude_slip_flagged && (o->phase_lli & io::kLliSlip)) {
+  if (o->phase_lli & io::kLliSlip) {
     ++s->slip_flagged;
-    return false;
+    if (opt.exclude_slip_flagged) return false;
   }
   if (opt.min_snr_dbhz > 0 && !(o->snr_dbhz >= opt.min_snr_dbhz)) return false;
   return true;
@@ -128,6 +130,9 @@ DdSystem DoubleDifferencer::Form(const io::ObsEpoch& base, const io::ObsEpoch& r
           orv->HasDoppler()
               ? (*rho_r - *rho_b) / *lambda + orv->doppler_hz * summary.sampling_offset_s
               : io::kMissing;
+      sd.sd_doppler_hz =
+          ob.HasDoppler() && orv->HasDoppler() ? orv->doppler_hz - ob.doppler_hz : io::kMissing;
+      sd.slip = ((ob.phase_lli | orv->phase_lli) & io::kLliSlip) != 0;
       candidates[{sb.sat.system, ob.signal.band}][ob.signal.attribute].push_back(sd);
     }
   }
@@ -166,6 +171,9 @@ DdSystem DoubleDifferencer::Form(const io::ObsEpoch& base, const io::ObsEpoch& r
       row.elevation_rad = sd.elevation_rad;
       row.ref_elevation_rad = ref.elevation_rad;
       row.group = group;
+      row.slip = sd.slip;
+      row.ref_slip = ref.slip;
+      row.dd_doppler_hz = sd.sd_doppler_hz - ref.sd_doppler_hz;
       dd.rows.push_back(row);
       var_phase.push_back(sd_var(options_.phase_sigma_m, sd.elevation_rad, lambda));
       ref_var_phase.push_back(sd_var(options_.phase_sigma_m, ref.elevation_rad, lambda));

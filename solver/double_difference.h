@@ -33,6 +33,7 @@ class DoubleDifferencer {
     double code_sigma_m = 0.3;
     // Phases with the LLI slip bit are dropped too (their ambiguity restarts,
     // which single-epoch solutions do not care about but tracking does).
+    // false: they are kept and marked in DdRow::slip / ref_slip instead.
     bool exclude_slip_flagged = true;
     double min_snr_dbhz = 0.0;  // drop weaker signals (0 = keep all)
   };
@@ -42,7 +43,7 @@ class DoubleDifferencer {
     int below_mask = 0;
     int no_ephemeris = 0;
     int half_cycle_flagged = 0;  // signals dropped for the half-cycle bit
-    int slip_flagged = 0;
+    int slip_flagged = 0;         // dropped, or kept and marked in DdRow::slip
     int groups = 0;              // (system, band) groups with >= 2 satellites
     double sampling_offset_s = 0.0;  // t_rover - t_base, true sampling instants
     // Largest disagreement [cycles] between the geometric alignment and a

@@ -23,7 +23,7 @@ constexpr double kC = io::kSpeedOfLight_mps;
 struct RangeState {
   double range_m = 0.0;
   Eigen::Vector3d sat_ecef_m = Eigen::Vector3d::Zero();  // in the frame of reception
-  SatState state;  // at transmit time
+  SatState state;                                        // at transmit time
 };
 
 // Geometric range from a receiver at `rx` (ECEF, true instant t) to `sat`,
@@ -66,10 +66,12 @@ bool Applies(io::ScenarioReceiver who, int receiver) {
 // depend on the order in which satellites appear.
 std::mt19937_64 KeyedRng(std::uint64_t seed, int receiver, const io::SatId& sat,
                          const io::Signal& sig) {
-  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+  std::seed_seq seq{static_cast<std::uint32_t>(seed),
+                    static_cast<std::uint32_t>(seed >> 32),
                     static_cast<std::uint32_t>(receiver),
                     static_cast<std::uint32_t>(static_cast<unsigned char>(sat.system)),
-                    static_cast<std::uint32_t>(sat.prn), static_cast<std::uint32_t>(sig.band),
+                    static_cast<std::uint32_t>(sat.prn),
+                    static_cast<std::uint32_t>(sig.band),
                     static_cast<std::uint32_t>(sig.attribute)};
   return std::mt19937_64(seq);
 }
@@ -184,7 +186,8 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
   }
 
   const long n_epochs = static_cast<long>(std::floor(s.duration_s * s.rate_hz + 1e-9));
-  std::mt19937_64 noise_rng[2] = {std::mt19937_64(s.seed * 2 + 11), std::mt19937_64(s.seed * 2 + 12)};
+  std::mt19937_64 noise_rng[2] = {std::mt19937_64(s.seed * 2 + 11),
+                                  std::mt19937_64(s.seed * 2 + 12)};
   std::normal_distribution<double> n01(0.0, 1.0);
   GaussMarkov mp_code, mp_phase;
   std::map<Key, int> ambiguity;
@@ -275,7 +278,8 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
                 continue;
               if (sl.time_s <= offset_s + 1e-9) {
                 slip_cycles += sl.cycles;
-                const bool since_last = last == last_report_s.end() || sl.time_s > last->second + 1e-9;
+                const bool since_last =
+                    last == last_report_s.end() || sl.time_s > last->second + 1e-9;
                 if (sl.flagged && since_last) lli |= io::kLliSlip;
               }
             }
@@ -288,14 +292,18 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
               }
             const double e_code = n01(rng), e_phase = n01(rng), e_dopp = n01(rng);
             const double m_code = mp_code.Next(key, offset_s, s.noise.multipath_code_sigma_m,
-                                               s.noise.multipath_correlation_s, rng) / sin_el;
+                                               s.noise.multipath_correlation_s, rng) /
+                                  sin_el;
             const double m_phase = mp_phase.Next(key, offset_s, s.noise.multipath_phase_sigma_m,
-                                                 s.noise.multipath_correlation_s, rng) / sin_el;
+                                                 s.noise.multipath_correlation_s, rng) /
+                                   sin_el;
             if (out) continue;  // the noise streams advance through outages
             io::SignalObs o;
             o.signal = sig;
-            o.pseudorange_m = rs->range_m + kC * (dt_r - SppSolver::SatelliteClockForBand_s(sys, sig.band, rs->state)) +
-                              iono + tropo + m_code + s.noise.code_sigma_m / sin_el * e_code;
+            o.pseudorange_m =
+                rs->range_m +
+                kC * (dt_r - SppSolver::SatelliteClockForBand_s(sys, sig.band, rs->state)) + iono +
+                tropo + m_code + s.noise.code_sigma_m / sin_el * e_code;
             o.phase_cycles = (rs->range_m + kC * (dt_r - rs->state.clock_bias_s) - iono + tropo +
                               m_phase + s.noise.phase_sigma_m / sin_el * e_phase) /
                                  lambda +
@@ -304,11 +312,12 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
             o.doppler_hz = -(range_rate + tropo_rate - g * iono_l1_rate +
                              kC * (drift_r - rs->state.clock_drift_sps)) /
                                lambda +
-                s.noise.doppler_sigma_hz / sin_el * e_dopp;
+                           s.noise.doppler_sigma_hz / sin_el * e_dopp;
             o.snr_dbhz = options_.snr_horizon_dbhz +
                          (options_.snr_zenith_dbhz - options_.snr_horizon_dbhz) * sin_el;
             o.snr_dbhz = std::round(o.snr_dbhz * 1000.0) / 1000.0;
-            o.signal_strength = static_cast<std::uint8_t>(std::clamp(static_cast<int>(o.snr_dbhz / 6.0), 1, 9));
+            o.signal_strength =
+                static_cast<std::uint8_t>(std::clamp(static_cast<int>(o.snr_dbhz / 6.0), 1, 9));
             o.phase_lli = lli;
             so.signals.push_back(o);
             last_report_s[key] = offset_s;
@@ -339,7 +348,7 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
     }
     truth.num_sats = static_cast<int>(common.size());
     DdSystem dd;
-    std::vector<double> sd_var;  // per row, and the reference's, per group
+    std::vector<double> sd_var;               // per row, and the reference's, per group
     std::vector<std::pair<int, int>> blocks;  // first row, count
     for (auto& [g, list] : groups) {
       if (list.size() < 2) continue;

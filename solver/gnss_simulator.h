@@ -37,7 +37,7 @@ struct SimTruthEpoch {
   Eigen::Vector3d b_enu_m = Eigen::Vector3d::Zero();  // rover - base antenna
   Eigen::Vector3d base_ecef_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d rover_ecef_m = Eigen::Vector3d::Zero();
-  double base_clock_s = 0.0;   // dt_r(T) of each receiver: t = T - dt_r
+  double base_clock_s = 0.0;  // dt_r(T) of each receiver: t = T - dt_r
   double rover_clock_s = 0.0;
   // Satellites both receivers report at T (0 when either has an outage).
   int num_sats = 0;
@@ -66,8 +66,8 @@ class GnssSimulator {
     bool ok = false;
     std::string message;  // why not ok; notes (e.g. systems without ephemeris)
     io::RinexObsHeader base_header, rover_header;
-    std::vector<io::ObsEpoch> base, rover;  // epochs each receiver reports
-    std::vector<SimTruthEpoch> truth;       // every nominal epoch
+    std::vector<io::ObsEpoch> base, rover;                      // epochs each receiver reports
+    std::vector<SimTruthEpoch> truth;                           // every nominal epoch
     std::map<io::GnssSystem, std::vector<io::Signal>> signals;  // what was simulated
   };
 

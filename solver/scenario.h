@@ -45,8 +45,8 @@ inline ScenarioPose PoseAt(const Scenario& s, double t_s) {
 // Baseline rover - base [m] in ENU for a pose: R(heading, pitch) [0, L, 0].
 inline Eigen::Vector3d BaselineEnu(double length_m, const ScenarioPose& pose) {
   const double y = pose.heading_deg * io::kDegToRad, p = pose.pitch_deg * io::kDegToRad;
-  return length_m * Eigen::Vector3d(std::cos(p) * std::sin(y), std::cos(p) * std::cos(y),
-                                    std::sin(p));
+  return length_m *
+         Eigen::Vector3d(std::cos(p) * std::sin(y), std::cos(p) * std::cos(y), std::sin(p));
 }
 
 // Default signals per system: GPS L1 C/A, L2 P(Y), L5 Q; Galileo E1 C, E5a Q,

@@ -3,8 +3,8 @@
 // recovering the simulated baseline from the written RINEX files.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -22,14 +22,16 @@ std::string Slurp(const std::string& path, bool skip_date_line = false) {
   std::ifstream in(path, std::ios::binary);
   std::string line, out;
   while (std::getline(in, line))
-    if (!skip_date_line || line.find("PGM / RUN BY / DATE") == std::string::npos) out += line + "\n";
+    if (!skip_date_line || line.find("PGM / RUN BY / DATE") == std::string::npos)
+      out += line + "\n";
   return out;
 }
 
 std::string Simulate(const std::string& nav, const std::string& scenario, const std::string& dir,
                      int* exit_code) {
   std::filesystem::remove_all(dir);
-  const CliRun r = RunCli("simulate --nav " + nav + " --scenario " + scenario + " --out-dir " + dir);
+  const CliRun r =
+      RunCli("simulate --nav " + nav + " --scenario " + scenario + " --out-dir " + dir);
   *exit_code = r.exit_code;
   return r.out;
 }
@@ -37,8 +39,8 @@ std::string Simulate(const std::string& nav, const std::string& scenario, const 
 TEST(SimulateCli, WritesObsAndTruth) {
   const std::string dir = TmpPath("sim_static");
   int code = -1;
-  const std::string out = Simulate(DataPath("nav/brdc3050.12n"),
-                                   DataPath("scenarios/static_1m.json"), dir, &code);
+  const std::string out =
+      Simulate(DataPath("nav/brdc3050.12n"), DataPath("scenarios/static_1m.json"), dir, &code);
   ASSERT_EQ(code, 0) << out;
   EXPECT_NE(out.find("epochs base 60 rover 60"), std::string::npos) << out;
   const std::string truth = Slurp(dir + "/truth.csv");
@@ -119,8 +121,8 @@ TEST(SimulateCli, RtklibMovingBaseRecoversBaseline) {
                                      "out-solformat =enu\n"
                                      "out-outhead =on\n";
   const std::string cmd = "rnx2rtkp -k " + dir + "/mb.conf -o " + dir + "/out.pos " + dir +
-                          "/out/rover.obs " + dir + "/out/base.obs " + DataPath("nav/brdc3050.12n") +
-                          " > /dev/null 2>&1";
+                          "/out/rover.obs " + dir + "/out/base.obs " +
+                          DataPath("nav/brdc3050.12n") + " > /dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   std::ifstream pos(dir + "/out.pos");
   std::string line;

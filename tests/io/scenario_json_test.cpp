@@ -57,7 +57,8 @@ TEST(ScenarioJson, FullDocument) {
     "outages": [{"start_s": 5, "end_s": 6}, {"receiver": "rover", "start_s": 9, "end_s": 10}],
     "signals": {"G": ["1C", "2W"], "C": ["2I"]},
     "seed": 77
-  })", "full.json");
+  })",
+                                       "full.json");
   EXPECT_DOUBLE_EQ(s.baseline_length_m, 0.5);
   EXPECT_DOUBLE_EQ(s.mounting_yaw_deg, 90);
   EXPECT_EQ(s.motion.kind, ScenarioMotion::Kind::kSway);
@@ -107,9 +108,9 @@ TEST(ScenarioJson, ErrorsNameFileAndKey) {
   EXPECT_NE(unknown.find("x.json"), std::string::npos) << unknown;
   EXPECT_NE(unknown.find("platform.baseline_lenght_m"), std::string::npos) << unknown;
 
-  EXPECT_NE(ErrorOf(R"({"time": {"start": "2012-10-31 02:00:00", "duration_s": 1}})")
-                .find("'platform'"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf(R"({"time": {"start": "2012-10-31 02:00:00", "duration_s": 1}})").find("'platform'"),
+      std::string::npos);
   const std::string base = R"("platform": {"lat_deg": 1, "lon_deg": 2, "height_m": 3},)";
   const std::string time = R"("time": {"start": "2012-10-31 02:00:00", "duration_s": 1})";
   EXPECT_NE(ErrorOf("{" + base + R"("motion": {"kind": "spin"},)" + time + "}").find("motion.kind"),
@@ -122,9 +123,9 @@ TEST(ScenarioJson, ErrorsNameFileAndKey) {
   EXPECT_NE(ErrorOf("{" + base + R"("slips": [{"sat": "X99", "time_s": 1}],)" + time + "}")
                 .find("slips[0].sat"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("{" + base + R"("slips": [{"sat": "G01"}],)" + time + "}")
-                .find("slips[0].time_s"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf("{" + base + R"("slips": [{"sat": "G01"}],)" + time + "}").find("slips[0].time_s"),
+      std::string::npos);
   EXPECT_NE(ErrorOf("{" + base + R"("signals": {"G": ["7Q"]},)" + time + "}").find("signals.G"),
             std::string::npos);
   EXPECT_NE(ErrorOf("{" + base + R"("noise": {"phase_sigma_m": -1},)" + time + "}")

@@ -189,6 +189,39 @@ TEST_P(GaoConsistency, SigmaIsConsistentOverSeeds) {
 }
 INSTANTIATE_TEST_SUITE_P(BatchAndWindow, GaoConsistency, ::testing::Bool());
 
+TEST_F(GaoSmootherTest, BaselineYawOffsetMapsFixesToTheVehicleFrame) {
+  // Antennas mounted across the vehicle: the baseline points 90 deg right.
+  auto fixes = sim_->fixes;
+  for (auto& f : fixes) f.heading_deg = std::fmod(f.heading_deg + 90.0, 360.0);
+  auto o = sim_->SmootherOptions();
+  o.baseline_yaw_offset_deg = 90.0;
+  const auto r = GaoSmoother(o).Run(sim_->imu, sim_->wheels, fixes);
+  ASSERT_TRUE(r.summary.usable);
+  EXPECT_LT(std::abs(AngleDiffDeg(r.states[1000].heading_deg, sim_->TrueHeadingDeg(100.0))), 0.1);
+}
+
+TEST_F(GaoSmootherTest, PositionFixesAnchorTrackAndEstimateWheelScale) {
+  // Wheels read 1.5% long; GNSS positions (sigma 0.5 m, 1 Hz) fix the scale.
+  auto o = sim_->SmootherOptions();
+  o.wheel_circumference_m *= 1.015;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0.0, 0.5);
+  std::vector<PositionMeasurement> pos;
+  for (double t = 0.5; t < sim_->duration_s; t += 1.0)
+    pos.push_back({t, sim_->TrueEast(t) + g(rng), sim_->TrueNorth(t) + g(rng), 0.5});
+  const auto r = GaoSmoother(o).Run(sim_->imu, sim_->wheels, sim_->fixes, pos);
+  ASSERT_TRUE(r.summary.usable) << r.summary.BriefReport();
+  EXPECT_EQ(r.summary.position_fixes_used, static_cast<int>(pos.size()));
+  EXPECT_NEAR(r.summary.odometry_scale, 1.0 / 1.015, 0.002);
+  double max_err = 0.0;
+  for (const auto& s : r.states)
+    max_err = std::max(max_err, std::hypot(s.east_m - sim_->TrueEast(s.time_s),
+                                           s.north_m - sim_->TrueNorth(s.time_s)));
+  std::printf("scale %.5f (truth %.5f), max position error %.3f m\n", r.summary.odometry_scale,
+              1.0 / 1.015, max_err);
+  EXPECT_LT(max_err, 0.5);
+}
+
 TEST(GaoSmoother, RejectsBadInput) {
   GaoSmoother::Options o;
   o.step_s = 0.0;

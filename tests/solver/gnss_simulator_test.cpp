@@ -70,7 +70,8 @@ const io::SignalObs* Find(const io::ObsEpoch& e, const io::SatId& sat, io::Signa
 double MaxDdFraction(const GnssSimulator::Result& r, const Scenario& s, const EphemerisStore& store,
                      bool own_sampling_instants) {
   const Eigen::Vector3d base = GnssSimulator::BaseEcef(s);
-  const Eigen::Matrix3d R = RotationEnuFromEcef(s.lat_deg * io::kDegToRad, s.lon_deg * io::kDegToRad);
+  const Eigen::Matrix3d R =
+      RotationEnuFromEcef(s.lat_deg * io::kDegToRad, s.lon_deg * io::kDegToRad);
   const io::Signal l1{'1', 'C'};
   const double lambda = kC / io::kFreqGpsL1_hz;
   double worst = 0.0;
@@ -131,8 +132,8 @@ TEST(GnssSimulator, DdPhaseTurntableWithNoiseWithinNoise) {
   const GnssSimulator sim(GpsNav());
   const auto r = sim.Run(s);
   ASSERT_TRUE(r.ok) << r.message;
-  EXPECT_NEAR(r.truth[10].heading_deg, std::fmod(37.0 + 10.0 * (10.0 - s.rover_clock.offset_s), 360.0),
-              1e-6);
+  EXPECT_NEAR(r.truth[10].heading_deg,
+              std::fmod(37.0 + 10.0 * (10.0 - s.rover_clock.offset_s), 360.0), 1e-6);
   // 4 undifferenced 1 mm / sin(10 deg) phases at most: < 0.25 cycles.
   EXPECT_LT(MaxDdFraction(r, s, sim.ephemeris(), true), 0.25);
 }

@@ -1,0 +1,24 @@
+// OpenObsSource: opens an observation log of any supported format, chosen by
+// its content (not its name): RINEX 2/3 observation files so far.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "io/diagnostics.h"
+#include "io/obs_source.h"
+
+namespace dualheading::io {
+
+enum class ObsFormat { kRinex, kUbx, kRtcm3, kUnknown };
+const char* ObsFormatName(ObsFormat format);
+
+// Looks at the first bytes of `path`. Throws ParseError (line 0) if it
+// cannot be opened.
+ObsFormat DetectObsFormat(const std::string& path);
+
+// Throws ParseError naming the file when it cannot be read or the format is
+// unknown.
+std::unique_ptr<ObsSource> OpenObsSource(const std::string& path, WarningLog* warnings);
+
+}  // namespace dualheading::io
