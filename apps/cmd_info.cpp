@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "io/obs_source_factory.h"
 #include "io/obs_summary.h"
 #include "io/rinex_obs_reader.h"
 
@@ -63,19 +64,29 @@ int RunInfo(const InfoArgs& args) {
     io::WarningLog log(20);
     io::ObsSummary summary;
     try {
-      io::RinexObsReader reader(path, &log);
-      const auto& h = reader.header();
-      char version[16];
-      std::snprintf(version, sizeof(version), "%.2f", h.version);
-      std::string receiver = h.receiver_type;
-      if (!h.receiver_version.empty()) receiver += " " + h.receiver_version;
-      summary.SetSource(
-          {path, std::string("RINEX ") + version + " observation (" + h.satellite_system + ")",
-           receiver, h.marker_name, h.interval_s});
-      io::ObsEpoch epoch;
-      while (reader.Next(&epoch)) summary.Add(epoch);
-      summary.SetEvents(reader.events_seen());
-      summary.SetWarnings(log.count());
+      if (io::DetectObsFormat(path) != io::ObsFormat::kRinex) {
+        // Binary logs (UBX, ...) carry no header: describe what the epochs show.
+        auto source = io::OpenObsSource(path, &log);
+        summary.SetSource({path, std::string(io::ObsFormatName(io::DetectObsFormat(path))) + " log",
+                           "", "", 0.0});
+        io::ObsEpoch epoch;
+        while (source->Next(&epoch)) summary.Add(epoch);
+        summary.SetWarnings(log.count());
+      } else {
+        io::RinexObsReader reader(path, &log);
+        const auto& h = reader.header();
+        char version[16];
+        std::snprintf(version, sizeof(version), "%.2f", h.version);
+        std::string receiver = h.receiver_type;
+        if (!h.receiver_version.empty()) receiver += " " + h.receiver_version;
+        summary.SetSource(
+            {path, std::string("RINEX ") + version + " observation (" + h.satellite_system + ")",
+             receiver, h.marker_name, h.interval_s});
+        io::ObsEpoch epoch;
+        while (reader.Next(&epoch)) summary.Add(epoch);
+        summary.SetEvents(reader.events_seen());
+        summary.SetWarnings(log.count());
+      }
     } catch (const io::ParseError& e) {
       std::cerr << "dualheading info: " << e.what() << "\n";
       code = kExitUsage;
@@ -98,7 +109,7 @@ int RunInfo(const InfoArgs& args) {
 
 void RegisterInfo(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<InfoArgs>();
-  auto* cmd = app.add_subcommand("info", "Describe observation logs (RINEX 2.10-3.05)");
+  auto* cmd = app.add_subcommand("info", "Describe observation logs (RINEX 2.10-3.05, UBX)");
   cmd->add_option("files", args->files, "Observation files")->required();
   cmd->add_flag("--json", args->json, "Print a JSON array, one object per readable file");
   cmd->callback([args, &exit_code] { exit_code = RunInfo(*args); });

@@ -1,5 +1,6 @@
 // `dualheading simulate`: a navigation file plus a JSON scenario -> base.obs,
-// rover.obs (RINEX 3.04) and truth.csv in an output folder.
+// rover.obs (RINEX 3.04) and truth.csv in an output folder; for vehicle
+// motion also trajectory.csv and, on request, the IMU and wheel-tick CSVs.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,17 +10,31 @@
 
 #include "apps/commands.h"
 #include "io/diagnostics.h"
+#include "io/imu_csv.h"
 #include "io/rinex_nav_reader.h"
 #include "io/rinex_obs_writer.h"
 #include "io/scenario_json.h"
+#include "io/wheel_csv.h"
 #include "solver/gnss_simulator.h"
 
 namespace dualheading::apps {
 namespace {
 
 struct SimulateArgs {
-  std::string nav, scenario, out_dir;
+  std::string nav, scenario, out_dir, imu_out, wheels_out;
 };
+
+// Vehicle path at the GNSS epochs (base antenna = vehicle reference point).
+bool WriteTrajectory(const std::string& path, const std::vector<solver::SimTruthEpoch>& truth) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) return false;
+  std::fprintf(f, "gps_week,tow_s,east_m,north_m,up_m,speed_mps,heading_deg\n");
+  for (const auto& t : truth)
+    std::fprintf(f, "%d,%.3f,%.4f,%.4f,%.4f,%.4f,%.6f\n", t.time.Week(), t.time.Tow(),
+                 t.base_enu_m.x(), t.base_enu_m.y(), t.base_enu_m.z(), t.speed_mps, t.heading_deg);
+  const bool ok = std::ferror(f) == 0;
+  return std::fclose(f) == 0 && ok;
+}
 
 bool WriteTruth(const std::string& path, const std::vector<solver::SimTruthEpoch>& truth) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
@@ -55,6 +70,11 @@ int Run(const SimulateArgs& a) {
     std::cerr << "dualheading simulate: " << e.what() << "\n";
     return kExitUsage;
   }
+  const bool vehicle = scenario.motion.kind == io::ScenarioMotion::Kind::kVehicle;
+  if (!vehicle && (!a.imu_out.empty() || !a.wheels_out.empty())) {
+    std::cerr << "dualheading simulate: --imu-out / --wheels-out need motion kind vehicle\n";
+    return kExitUsage;
+  }
   const solver::GnssSimulator sim(nav);
   const solver::GnssSimulator::Result r = sim.Run(scenario);
   if (!r.ok) {
@@ -83,6 +103,25 @@ int Run(const SimulateArgs& a) {
     std::cerr << "dualheading simulate: cannot write " << a.out_dir << "/truth.csv\n";
     return kExitRuntime;
   }
+  if (vehicle) {
+    const std::string imu_path = !a.imu_out.empty()   ? a.imu_out
+                                 : scenario.imu.write ? a.out_dir + "/imu.csv"
+                                                      : "";
+    const std::string wheels_path = !a.wheels_out.empty()   ? a.wheels_out
+                                    : scenario.wheels.write ? a.out_dir + "/wheels.csv"
+                                                            : "";
+    bool ok = WriteTrajectory(a.out_dir + "/trajectory.csv", r.truth);
+    if (ok && !imu_path.empty())
+      ok = io::ImuCsv::Write(imu_path, r.imu, io::ImuCsv::GyroUnit::kDps);
+    if (ok && !wheels_path.empty()) ok = io::WheelCsv::Write(wheels_path, r.wheels);
+    if (!ok) {
+      std::cerr << "dualheading simulate: cannot write the trajectory, IMU or wheel CSV\n";
+      return kExitRuntime;
+    }
+    std::printf("vehicle imu %zu samples%s, wheels %zu samples%s\n", r.imu.size(),
+                imu_path.empty() ? " (not written)" : "", r.wheels.size(),
+                wheels_path.empty() ? " (not written)" : "");
+  }
   std::string systems;
   for (const auto& [sys, sigs] : r.signals) {
     systems += io::SystemLetter(sys);
@@ -106,6 +145,12 @@ void RegisterSimulate(CLI::App& app, int& exit_code) {
   cmd->add_option("--scenario", args->scenario, "Scenario JSON file")->required();
   cmd->add_option("--out-dir", args->out_dir, "Output folder for base.obs, rover.obs, truth.csv")
       ->required();
+  cmd->add_option("--imu-out", args->imu_out,
+                  "IMU CSV to write (vehicle motion; default: out-dir/imu.csv when the "
+                  "scenario's imu.write is true)");
+  cmd->add_option("--wheels-out", args->wheels_out,
+                  "Wheel-tick CSV to write (vehicle motion; default: out-dir/wheels.csv when the "
+                  "scenario's wheels.write is true)");
   cmd->callback([args, &exit_code] { exit_code = Run(*args); });
 }
 

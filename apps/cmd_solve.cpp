@@ -20,7 +20,7 @@ namespace {
 
 struct SolveArgs {
   std::string base, rover, output = "-", format = "csv", systems = "GECJ", frequencies = "all";
-  std::string search = "grid", mode = "instantaneous";
+  std::string search = "grid", mode = "continuous";
   std::vector<std::string> nav;
   double baseline_length_m = 0.0, baseline_sigma_m = 0.0;
   double elevation_mask_deg = 10.0, ratio_threshold = -1.0, pitch_range_deg = 30.0;
@@ -80,6 +80,8 @@ int RunSolve(const SolveArgs& a) {
     for (auto s : options.dd.systems)
       options.dd.bands[s] = s == io::GnssSystem::kBeidou ? "2" : "1";
   }
+  options.mode = a.mode == "instantaneous" ? solver::HeadingMode::kInstantaneous
+                                           : solver::HeadingMode::kContinuous;
   auto& h = options.heading;
   h.baseline_length_m = a.baseline_length_m;
   h.baseline_sigma_m = a.baseline_sigma_m;
@@ -217,8 +219,10 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
                   "Antenna axis pitch relative to the vehicle axis [deg]")->capture_default_str();
   cmd->add_option("--phase-sigma-m", args->phase_sigma_m, "Zenith carrier-phase noise [m]")
       ->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--mode", args->mode, "instantaneous: every epoch on its own")
-      ->check(CLI::IsMember({"instantaneous"}))->capture_default_str();
+  cmd->add_option("--mode", args->mode,
+                  "continuous: integers kept across epochs (slips re-resolved); "
+                  "instantaneous: every epoch on its own")
+      ->check(CLI::IsMember({"continuous", "instantaneous"}))->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No summary on stderr");
   cmd->callback([args, &exit_code] { exit_code = RunSolve(*args); });
 }

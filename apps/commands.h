@@ -13,9 +13,11 @@ inline constexpr int kExitUsage = 2;
 
 void RegisterInfo(CLI::App& app, int& exit_code);
 void RegisterSolve(CLI::App& app, int& exit_code);
+void RegisterZeroBaseline(CLI::App& app, int& exit_code);
 void RegisterBudget(CLI::App& app, int& exit_code);
 void RegisterAllan(CLI::App& app, int& exit_code);
 void RegisterFuse(CLI::App& app, int& exit_code);
 void RegisterSimulate(CLI::App& app, int& exit_code);
+void RegisterPlot(CLI::App& app, int& exit_code);
 
 }  // namespace dualheading::apps

@@ -13,10 +13,12 @@ int main(int argc, char** argv) {
   int exit_code = kExitOk;
   RegisterInfo(app, exit_code);
   RegisterSolve(app, exit_code);
+  RegisterZeroBaseline(app, exit_code);
   RegisterBudget(app, exit_code);
   RegisterAllan(app, exit_code);
   RegisterFuse(app, exit_code);
   RegisterSimulate(app, exit_code);
+  RegisterPlot(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

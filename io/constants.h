@@ -48,4 +48,7 @@ inline constexpr double kBdtMinusGpst_s = -14.0;  // BDT = GPST - 14 s.
 inline constexpr double kSecondsPerWeek = 604800.0;
 inline constexpr double kSecondsPerDay = 86400.0;
 
+// Standard gravity (CGPM 1901), for simulated accelerometers.
+inline constexpr double kStandardGravity_mps2 = 9.80665;
+
 }  // namespace dualheading::io

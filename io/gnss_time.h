@@ -45,6 +45,7 @@ class GnssTime {
   GnssTime operator+(double dt_s) const;
   GnssTime operator-(double dt_s) const { return *this + (-dt_s); }
   GnssTime& operator+=(double dt_s) { return *this = *this + dt_s; }
+  GnssTime& operator-=(double dt_s) { return *this = *this + (-dt_s); }
   double operator-(const GnssTime& other) const;  // seconds
   auto operator<=>(const GnssTime& other) const = default;
   bool operator==(const GnssTime& other) const = default;

@@ -4,6 +4,8 @@
 #include <fstream>
 
 #include "io/rinex_obs_reader.h"
+#include "io/ubx_reader.h"
+#include "io/rtcm3_reader.h"
 
 namespace dualheading::io {
 
@@ -41,12 +43,14 @@ std::unique_ptr<ObsSource> OpenObsSource(const std::string& path, WarningLog* wa
   switch (DetectObsFormat(path)) {
     case ObsFormat::kRinex:
       return std::make_unique<RinexObsReader>(path, warnings);
-    case ObsFormat::kUbx:
     case ObsFormat::kRtcm3:
+      return std::make_unique<Rtcm3Reader>(path, warnings);
+    case ObsFormat::kUbx:
+      return std::make_unique<UbxReader>(path, warnings);
     case ObsFormat::kUnknown:
       break;
   }
-  throw ParseError(path, 0, "not a supported observation format (RINEX 2/3)");
+  throw ParseError(path, 0, "not a supported observation format (RINEX 2/3, UBX)");
 }
 
 }  // namespace dualheading::io

@@ -1,5 +1,5 @@
 // OpenObsSource: opens an observation log of any supported format, chosen by
-// its content (not its name): RINEX 2/3 observation files so far.
+// its content (not its name): RINEX 2/3 observation files and u-blox UBX logs.
 #pragma once
 
 #include <memory>

@@ -21,8 +21,8 @@ bool Fail(std::string* error, const std::string& message) {
 // GPS URA / BeiDou URAI index to metres (IS-GPS-200 20.3.3.3.1.3, upper
 // bounds; 15 means no accuracy prediction).
 double UraToMetres(int index) {
-  static constexpr std::array<double, 16> kUra = {2.4,   3.4,   4.85,   6.85,   9.65,  13.65,
-                                                  24.0,  48.0,  96.0,   192.0,  384.0, 768.0,
+  static constexpr std::array<double, 16> kUra = {2.4,   3.4,   4.85,   6.85,  9.65,  13.65,
+                                                  24.0,  48.0,  96.0,   192.0, 384.0, 768.0,
                                                   1536., 3072., 6144.0, 6144.0};
   return kUra[static_cast<std::size_t>(index & 15)];
 }
@@ -91,37 +91,48 @@ int RtcmMessageNumber(const std::uint8_t* payload, std::size_t size) {
 std::optional<Signal> MsmSignal(GnssSystem system, int id) {
   // Index = signal ID 1..32; "" marks reserved rows.
   static constexpr std::array<const char*, 33> kGps = {
-      "",   "",   "1C", "1P", "1W", "",   "",   "",   "2C", "2P", "2W", "",   "",   "",   "",   "2S",
-      "2L", "2X", "",   "",   "",   "",   "5I", "5Q", "5X", "",   "",   "",   "",   "",   "1S", "1L",
-      "1X"};
+      "",   "",   "1C", "1P", "1W", "",   "",   "", "2C", "2P", "2W",
+      "",   "",   "",   "",   "2S", "2L", "2X", "", "",   "",   "",
+      "5I", "5Q", "5X", "",   "",   "",   "",   "", "1S", "1L", "1X"};
   static constexpr std::array<const char*, 33> kGlonass = {
       "", "", "1C", "1P", "", "", "", "", "2C", "2P", "", "", "", "", "", "", "",
       "", "", "",   "",   "", "", "", "", "",   "",   "", "", "", "", "", ""};
   static constexpr std::array<const char*, 33> kGalileo = {
-      "",   "",   "1C", "1A", "1B", "1X", "1Z", "",   "6C", "6A", "6B", "6X", "6Z", "",   "7I", "7Q",
-      "7X", "",   "8I", "8Q", "8X", "",   "5I", "5Q", "5X", "",   "",   "",   "",   "",   "",   "",
-      ""};
+      "",   "",   "1C", "1A", "1B", "1X", "1Z", "",   "6C", "6A", "6B",
+      "6X", "6Z", "",   "7I", "7Q", "7X", "",   "8I", "8Q", "8X", "",
+      "5I", "5Q", "5X", "",   "",   "",   "",   "",   "",   "",   ""};
   static constexpr std::array<const char*, 33> kQzss = {
-      "",   "",   "1C", "",   "",   "",   "",   "",   "",   "6S", "6L", "6X", "",   "",   "",   "2S",
-      "2L", "2X", "",   "",   "",   "",   "5I", "5Q", "5X", "",   "",   "",   "",   "",   "1S", "1L",
-      "1X"};
+      "",   "", "1C", "", "", "",   "",   "",   "", "6S", "6L", "6X", "", "",   "",   "2S", "2L",
+      "2X", "", "",   "", "", "5I", "5Q", "5X", "", "",   "",   "",   "", "1S", "1L", "1X"};
   static constexpr std::array<const char*, 33> kBeidou = {
-      "",   "",   "2I", "2Q", "2X", "",   "",   "",   "6I", "6Q", "6X", "",   "",   "",   "7I", "7Q",
-      "7X", "",   "",   "",   "",   "",   "5D", "5P", "5X", "7D", "",   "",   "",   "",   "1D", "1P",
-      "1X"};
+      "", "", "2I", "2Q", "2X", "",   "",   "",   "6I", "6Q", "6X", "", "", "",   "7I", "7Q", "7X",
+      "", "", "",   "",   "",   "5D", "5P", "5X", "7D", "",   "",   "", "", "1D", "1P", "1X"};
   static constexpr std::array<const char*, 33> kSbas = {
-      "", "", "1C", "", "", "", "", "", "", "", "", "", "", "", "", "", "",
+      "", "", "1C", "", "", "", "",   "",   "",   "", "", "", "", "", "", "", "",
       "", "", "",   "", "", "", "5I", "5Q", "5X", "", "", "", "", "", "", ""};
   if (id < 1 || id > 32) return std::nullopt;
   const char* code = "";
   switch (system) {
-    case GnssSystem::kGps: code = kGps[static_cast<std::size_t>(id)]; break;
-    case GnssSystem::kGlonass: code = kGlonass[static_cast<std::size_t>(id)]; break;
-    case GnssSystem::kGalileo: code = kGalileo[static_cast<std::size_t>(id)]; break;
-    case GnssSystem::kQzss: code = kQzss[static_cast<std::size_t>(id)]; break;
-    case GnssSystem::kBeidou: code = kBeidou[static_cast<std::size_t>(id)]; break;
-    case GnssSystem::kSbas: code = kSbas[static_cast<std::size_t>(id)]; break;
-    case GnssSystem::kIrnss: break;
+    case GnssSystem::kGps:
+      code = kGps[static_cast<std::size_t>(id)];
+      break;
+    case GnssSystem::kGlonass:
+      code = kGlonass[static_cast<std::size_t>(id)];
+      break;
+    case GnssSystem::kGalileo:
+      code = kGalileo[static_cast<std::size_t>(id)];
+      break;
+    case GnssSystem::kQzss:
+      code = kQzss[static_cast<std::size_t>(id)];
+      break;
+    case GnssSystem::kBeidou:
+      code = kBeidou[static_cast<std::size_t>(id)];
+      break;
+    case GnssSystem::kSbas:
+      code = kSbas[static_cast<std::size_t>(id)];
+      break;
+    case GnssSystem::kIrnss:
+      break;
   }
   if (code[0] == '\0') return std::nullopt;
   return Signal{code[0], code[1]};
@@ -150,12 +161,24 @@ std::optional<MsmMessage> DecodeMsm(const std::uint8_t* payload, std::size_t siz
   const int base = m.message_number / 10 * 10;
   m.msm_type = m.message_number % 10;
   switch (base) {
-    case 1070: m.system = GnssSystem::kGps; break;
-    case 1080: m.system = GnssSystem::kGlonass; break;
-    case 1090: m.system = GnssSystem::kGalileo; break;
-    case 1100: m.system = GnssSystem::kSbas; break;
-    case 1110: m.system = GnssSystem::kQzss; break;
-    case 1120: m.system = GnssSystem::kBeidou; break;
+    case 1070:
+      m.system = GnssSystem::kGps;
+      break;
+    case 1080:
+      m.system = GnssSystem::kGlonass;
+      break;
+    case 1090:
+      m.system = GnssSystem::kGalileo;
+      break;
+    case 1100:
+      m.system = GnssSystem::kSbas;
+      break;
+    case 1110:
+      m.system = GnssSystem::kQzss;
+      break;
+    case 1120:
+      m.system = GnssSystem::kBeidou;
+      break;
     default:
       Fail(error, "message " + std::to_string(m.message_number) + " is not an MSM");
       return std::nullopt;
@@ -310,17 +333,17 @@ std::optional<KeplerEphemeris> DecodeKeplerEphemeris(const std::uint8_t* payload
   const int ref_week = reference.Week(TimeScale::kGps);
   if (type == 1019 || type == 1044) {
     if (type == 1019) {
-      e.sat = {GnssSystem::kGps, static_cast<int>(r.U(6))};                    // DF009
-      week = ResolveWeek(static_cast<int>(r.U(10)), 1024, ref_week);           // DF076
-      e.accuracy_m = UraToMetres(static_cast<int>(r.U(4)));                    // DF077
-      r.Skip(2);                                                               // DF078
-      e.idot_radps = static_cast<double>(r.S(14)) * P2(-43) * sc;              // DF079
-      e.iode = static_cast<int>(r.U(8));                                       // DF071
-      toc_s = static_cast<double>(r.U(16)) * 16.0;                             // DF081
-      e.af2_sps2 = static_cast<double>(r.S(8)) * P2(-55);                      // DF082
-      e.af1_sps = static_cast<double>(r.S(16)) * P2(-43);                      // DF083
-      e.af0_s = static_cast<double>(r.S(22)) * P2(-31);                        // DF084
-      e.iodc = static_cast<int>(r.U(10));                                      // DF085
+      e.sat = {GnssSystem::kGps, static_cast<int>(r.U(6))};           // DF009
+      week = ResolveWeek(static_cast<int>(r.U(10)), 1024, ref_week);  // DF076
+      e.accuracy_m = UraToMetres(static_cast<int>(r.U(4)));           // DF077
+      r.Skip(2);                                                      // DF078
+      e.idot_radps = static_cast<double>(r.S(14)) * P2(-43) * sc;     // DF079
+      e.iode = static_cast<int>(r.U(8));                              // DF071
+      toc_s = static_cast<double>(r.U(16)) * 16.0;                    // DF081
+      e.af2_sps2 = static_cast<double>(r.S(8)) * P2(-55);             // DF082
+      e.af1_sps = static_cast<double>(r.S(16)) * P2(-43);             // DF083
+      e.af0_s = static_cast<double>(r.S(22)) * P2(-31);               // DF084
+      e.iodc = static_cast<int>(r.U(10));                             // DF085
     } else {
       const int id = static_cast<int>(r.U(4));  // DF429: PRN - 192
       e.sat = {GnssSystem::kQzss, id};
@@ -353,14 +376,14 @@ std::optional<KeplerEphemeris> DecodeKeplerEphemeris(const std::uint8_t* payload
       r.Skip(1);                                                   // DF103
       fit_flag = static_cast<int>(r.U(1));                         // DF137
     } else {
-      e.idot_radps = static_cast<double>(r.S(14)) * P2(-43) * sc;      // DF450
-      r.Skip(2);                                                       // DF451
-      week = ResolveWeek(static_cast<int>(r.U(10)), 1024, ref_week);   // DF452
-      e.accuracy_m = UraToMetres(static_cast<int>(r.U(4)));            // DF453
-      e.health = static_cast<int>(r.U(6));                             // DF454
-      e.group_delay_s[0] = static_cast<double>(r.S(8)) * P2(-31);      // DF455
-      e.iodc = static_cast<int>(r.U(10));                              // DF456
-      fit_flag = static_cast<int>(r.U(1));                             // DF457
+      e.idot_radps = static_cast<double>(r.S(14)) * P2(-43) * sc;     // DF450
+      r.Skip(2);                                                      // DF451
+      week = ResolveWeek(static_cast<int>(r.U(10)), 1024, ref_week);  // DF452
+      e.accuracy_m = UraToMetres(static_cast<int>(r.U(4)));           // DF453
+      e.health = static_cast<int>(r.U(6));                            // DF454
+      e.group_delay_s[0] = static_cast<double>(r.S(8)) * P2(-31);     // DF455
+      e.iodc = static_cast<int>(r.U(10));                             // DF456
+      fit_flag = static_cast<int>(r.U(1));                            // DF457
     }
     // IS-GPS-200 20.3.4.4: flag 0 = 4 h; flag 1 = longer, 6 h for the
     // usual IODC values. QZSS: 0 = 2 h, 1 = more than 2 h (IS-QZSS).
@@ -374,65 +397,65 @@ std::optional<KeplerEphemeris> DecodeKeplerEphemeris(const std::uint8_t* payload
     e.sat = {GnssSystem::kBeidou, prn};
     // GEO satellites (C01-C05, C59+) broadcast D2, the others D1.
     e.type = (prn <= 5 || prn >= 59) ? NavMessageType::kBeidouD2 : NavMessageType::kBeidouD1;
-    week = static_cast<int>(r.U(13));                                    // DF489 (BDT week)
-    e.accuracy_m = UraToMetres(static_cast<int>(r.U(4)));                // DF490
-    e.idot_radps = static_cast<double>(r.S(14)) * P2(-43) * sc;          // DF491
-    e.iode = static_cast<int>(r.U(5));                                   // DF492 AODE
-    toc_s = static_cast<double>(r.U(17)) * 8.0;                          // DF493
-    e.af2_sps2 = static_cast<double>(r.S(11)) * P2(-66);                 // DF494
-    e.af1_sps = static_cast<double>(r.S(22)) * P2(-50);                  // DF495
-    e.af0_s = static_cast<double>(r.S(24)) * P2(-33);                    // DF496
-    e.iodc = static_cast<int>(r.U(5));                                   // DF497 AODC
-    e.crs_m = static_cast<double>(r.S(18)) * P2(-6);                     // DF498
-    e.delta_n_radps = static_cast<double>(r.S(16)) * P2(-43) * sc;       // DF499
-    e.m0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;              // DF500
-    e.cuc_rad = static_cast<double>(r.S(18)) * P2(-31);                  // DF501
-    e.e = static_cast<double>(r.U(32)) * P2(-33);                        // DF502
-    e.cus_rad = static_cast<double>(r.S(18)) * P2(-31);                  // DF503
-    e.sqrt_a_sqrtm = static_cast<double>(r.U(32)) * P2(-19);             // DF504
-    toe_s = static_cast<double>(r.U(17)) * 8.0;                          // DF505
-    e.cic_rad = static_cast<double>(r.S(18)) * P2(-31);                  // DF506
-    e.omega0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;          // DF507
-    e.cis_rad = static_cast<double>(r.S(18)) * P2(-31);                  // DF508
-    e.i0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;              // DF509
-    e.crc_m = static_cast<double>(r.S(18)) * P2(-6);                     // DF510
-    e.omega_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;           // DF511
-    e.omega_dot_radps = static_cast<double>(r.S(24)) * P2(-43) * sc;     // DF512
-    e.group_delay_s[0] = static_cast<double>(r.S(10)) * 1e-10;           // DF513 TGD1
-    e.group_delay_s[1] = static_cast<double>(r.S(10)) * 1e-10;           // DF514 TGD2
-    e.health = static_cast<int>(r.U(1));                                 // DF515
+    week = static_cast<int>(r.U(13));                                 // DF489 (BDT week)
+    e.accuracy_m = UraToMetres(static_cast<int>(r.U(4)));             // DF490
+    e.idot_radps = static_cast<double>(r.S(14)) * P2(-43) * sc;       // DF491
+    e.iode = static_cast<int>(r.U(5));                                // DF492 AODE
+    toc_s = static_cast<double>(r.U(17)) * 8.0;                       // DF493
+    e.af2_sps2 = static_cast<double>(r.S(11)) * P2(-66);              // DF494
+    e.af1_sps = static_cast<double>(r.S(22)) * P2(-50);               // DF495
+    e.af0_s = static_cast<double>(r.S(24)) * P2(-33);                 // DF496
+    e.iodc = static_cast<int>(r.U(5));                                // DF497 AODC
+    e.crs_m = static_cast<double>(r.S(18)) * P2(-6);                  // DF498
+    e.delta_n_radps = static_cast<double>(r.S(16)) * P2(-43) * sc;    // DF499
+    e.m0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;           // DF500
+    e.cuc_rad = static_cast<double>(r.S(18)) * P2(-31);               // DF501
+    e.e = static_cast<double>(r.U(32)) * P2(-33);                     // DF502
+    e.cus_rad = static_cast<double>(r.S(18)) * P2(-31);               // DF503
+    e.sqrt_a_sqrtm = static_cast<double>(r.U(32)) * P2(-19);          // DF504
+    toe_s = static_cast<double>(r.U(17)) * 8.0;                       // DF505
+    e.cic_rad = static_cast<double>(r.S(18)) * P2(-31);               // DF506
+    e.omega0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;       // DF507
+    e.cis_rad = static_cast<double>(r.S(18)) * P2(-31);               // DF508
+    e.i0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;           // DF509
+    e.crc_m = static_cast<double>(r.S(18)) * P2(-6);                  // DF510
+    e.omega_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;        // DF511
+    e.omega_dot_radps = static_cast<double>(r.S(24)) * P2(-43) * sc;  // DF512
+    e.group_delay_s[0] = static_cast<double>(r.S(10)) * 1e-10;        // DF513 TGD1
+    e.group_delay_s[1] = static_cast<double>(r.S(10)) * 1e-10;        // DF514 TGD2
+    e.health = static_cast<int>(r.U(1));                              // DF515
     e.fit_interval_h = 0.0;
   } else if (type == 1045 || type == 1046) {
     scale = TimeScale::kGalileo;
-    e.sat = {GnssSystem::kGalileo, static_cast<int>(r.U(6))};            // DF252
-    week = static_cast<int>(r.U(12));                                    // DF289 (GST week)
-    e.iode = static_cast<int>(r.U(10));                                  // DF290 IODnav
+    e.sat = {GnssSystem::kGalileo, static_cast<int>(r.U(6))};  // DF252
+    week = static_cast<int>(r.U(12));                          // DF289 (GST week)
+    e.iode = static_cast<int>(r.U(10));                        // DF290 IODnav
     e.iodc = e.iode;
-    e.accuracy_m = SisaToMetres(static_cast<int>(r.U(8)));               // DF291
-    e.idot_radps = static_cast<double>(r.S(14)) * P2(-43) * sc;          // DF292
-    toc_s = static_cast<double>(r.U(14)) * 60.0;                         // DF293
-    e.af2_sps2 = static_cast<double>(r.S(6)) * P2(-59);                  // DF294
-    e.af1_sps = static_cast<double>(r.S(21)) * P2(-46);                  // DF295
-    e.af0_s = static_cast<double>(r.S(31)) * P2(-34);                    // DF296
-    e.crs_m = static_cast<double>(r.S(16)) * P2(-5);                     // DF297
-    e.delta_n_radps = static_cast<double>(r.S(16)) * P2(-43) * sc;       // DF298
-    e.m0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;              // DF299
-    e.cuc_rad = static_cast<double>(r.S(16)) * P2(-29);                  // DF300
-    e.e = static_cast<double>(r.U(32)) * P2(-33);                        // DF301
-    e.cus_rad = static_cast<double>(r.S(16)) * P2(-29);                  // DF302
-    e.sqrt_a_sqrtm = static_cast<double>(r.U(32)) * P2(-19);             // DF303
-    toe_s = static_cast<double>(r.U(14)) * 60.0;                         // DF304
-    e.cic_rad = static_cast<double>(r.S(16)) * P2(-29);                  // DF305
-    e.omega0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;          // DF306
-    e.cis_rad = static_cast<double>(r.S(16)) * P2(-29);                  // DF307
-    e.i0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;              // DF308
-    e.crc_m = static_cast<double>(r.S(16)) * P2(-5);                     // DF309
-    e.omega_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;           // DF310
-    e.omega_dot_radps = static_cast<double>(r.S(24)) * P2(-43) * sc;     // DF311
-    e.group_delay_s[0] = static_cast<double>(r.S(10)) * P2(-32);         // DF312 BGD E1/E5a
+    e.accuracy_m = SisaToMetres(static_cast<int>(r.U(8)));            // DF291
+    e.idot_radps = static_cast<double>(r.S(14)) * P2(-43) * sc;       // DF292
+    toc_s = static_cast<double>(r.U(14)) * 60.0;                      // DF293
+    e.af2_sps2 = static_cast<double>(r.S(6)) * P2(-59);               // DF294
+    e.af1_sps = static_cast<double>(r.S(21)) * P2(-46);               // DF295
+    e.af0_s = static_cast<double>(r.S(31)) * P2(-34);                 // DF296
+    e.crs_m = static_cast<double>(r.S(16)) * P2(-5);                  // DF297
+    e.delta_n_radps = static_cast<double>(r.S(16)) * P2(-43) * sc;    // DF298
+    e.m0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;           // DF299
+    e.cuc_rad = static_cast<double>(r.S(16)) * P2(-29);               // DF300
+    e.e = static_cast<double>(r.U(32)) * P2(-33);                     // DF301
+    e.cus_rad = static_cast<double>(r.S(16)) * P2(-29);               // DF302
+    e.sqrt_a_sqrtm = static_cast<double>(r.U(32)) * P2(-19);          // DF303
+    toe_s = static_cast<double>(r.U(14)) * 60.0;                      // DF304
+    e.cic_rad = static_cast<double>(r.S(16)) * P2(-29);               // DF305
+    e.omega0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;       // DF306
+    e.cis_rad = static_cast<double>(r.S(16)) * P2(-29);               // DF307
+    e.i0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;           // DF308
+    e.crc_m = static_cast<double>(r.S(16)) * P2(-5);                  // DF309
+    e.omega_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;        // DF310
+    e.omega_dot_radps = static_cast<double>(r.S(24)) * P2(-43) * sc;  // DF311
+    e.group_delay_s[0] = static_cast<double>(r.S(10)) * P2(-32);      // DF312 BGD E1/E5a
     if (type == 1045) {
       e.type = NavMessageType::kGalileoFnav;
-      const int e5a_hs = static_cast<int>(r.U(2));  // DF314
+      const int e5a_hs = static_cast<int>(r.U(2));   // DF314
       const int e5a_dvs = static_cast<int>(r.U(1));  // DF315
       // RINEX health bits: 3 E5a DVS, 4-5 E5a HS.
       e.health = (e5a_dvs << 3) | (e5a_hs << 4);
@@ -440,10 +463,10 @@ std::optional<KeplerEphemeris> DecodeKeplerEphemeris(const std::uint8_t* payload
     } else {
       e.type = NavMessageType::kGalileoInav;
       e.group_delay_s[1] = static_cast<double>(r.S(10)) * P2(-32);  // DF313 BGD E1/E5b
-      const int e5b_hs = static_cast<int>(r.U(2));                   // DF316
-      const int e5b_dvs = static_cast<int>(r.U(1));                  // DF317
-      const int e1_hs = static_cast<int>(r.U(2));                    // DF287
-      const int e1_dvs = static_cast<int>(r.U(1));                   // DF288
+      const int e5b_hs = static_cast<int>(r.U(2));                  // DF316
+      const int e5b_dvs = static_cast<int>(r.U(1));                 // DF317
+      const int e1_hs = static_cast<int>(r.U(2));                   // DF287
+      const int e1_dvs = static_cast<int>(r.U(1));                  // DF288
       // RINEX health bits: 0 E1-B DVS, 1-2 E1-B HS, 6 E5b DVS, 7-8 E5b HS.
       e.health = e1_dvs | (e1_hs << 1) | (e5b_dvs << 6) | (e5b_hs << 7);
       e.data_sources = (1 << 0) | (1 << 2) | (1 << 9);  // I/NAV E1-B + E5b, clock E5b,E1
@@ -454,8 +477,8 @@ std::optional<KeplerEphemeris> DecodeKeplerEphemeris(const std::uint8_t* payload
     return std::nullopt;
   }
   if (r.overrun()) {
-    Fail(error, "ephemeris " + std::to_string(type) + " truncated (" + std::to_string(size) +
-                    " bytes)");
+    Fail(error,
+         "ephemeris " + std::to_string(type) + " truncated (" + std::to_string(size) + " bytes)");
     return std::nullopt;
   }
   if (e.sat.prn <= 0) {
@@ -505,18 +528,18 @@ std::optional<GlonassEphemeris> DecodeGlonassEphemeris(const std::uint8_t* paylo
     g.acceleration_mps2[static_cast<std::size_t>(axis)] =
         static_cast<double>(r.SM(5)) * P2(-30) * 1e3;
   }
-  r.Skip(1);                                               // DF120 P3
-  g.gamma_n = static_cast<double>(r.SM(11)) * P2(-40);     // DF121
-  r.Skip(2 + 1);                                           // DF122 P, DF123 ln
-  g.tau_n_s = static_cast<double>(r.SM(22)) * P2(-30);     // DF124
+  r.Skip(1);                                            // DF120 P3
+  g.gamma_n = static_cast<double>(r.SM(11)) * P2(-40);  // DF121
+  r.Skip(2 + 1);                                        // DF122 P, DF123 ln
+  g.tau_n_s = static_cast<double>(r.SM(22)) * P2(-30);  // DF124
   r.Skip(5 + 5 + 1 + 4 + 11 + 2 + 1 + 11 + 32 + 5 + 22 + 1 + 7);
   if (r.overrun()) {
     Fail(error, "ephemeris 1020 truncated (" + std::to_string(size) + " bytes)");
     return std::nullopt;
   }
   if (g.sat.prn <= 0 || g.frequency_k < -7 || g.frequency_k > 6) {
-    Fail(error, "ephemeris 1020 with satellite " + std::to_string(g.sat.prn) +
-                    " / channel " + std::to_string(g.frequency_k) + " out of range");
+    Fail(error, "ephemeris 1020 with satellite " + std::to_string(g.sat.prn) + " / channel " +
+                    std::to_string(g.frequency_k) + " out of range");
     return std::nullopt;
   }
   // tb counts 15-minute steps of the UTC(SU) + 3 h day: take the instant
@@ -539,13 +562,13 @@ std::optional<StationPosition> DecodeStationPosition(const std::uint8_t* payload
     return std::nullopt;
   }
   StationPosition p;
-  p.station_id = static_cast<int>(r.U(12));  // DF003
-  r.Skip(6 + 1 + 1 + 1 + 1);                 // DF021-DF142
-  p.arp_ecef_m.x() = static_cast<double>(r.S(38)) * 1e-4;  // DF025
-  r.Skip(1 + 1);                                           // DF142, reserved
-  p.arp_ecef_m.y() = static_cast<double>(r.S(38)) * 1e-4;  // DF026
-  r.Skip(2);                                               // DF364
-  p.arp_ecef_m.z() = static_cast<double>(r.S(38)) * 1e-4;  // DF027
+  p.station_id = static_cast<int>(r.U(12));                                    // DF003
+  r.Skip(6 + 1 + 1 + 1 + 1);                                                   // DF021-DF142
+  p.arp_ecef_m.x() = static_cast<double>(r.S(38)) * 1e-4;                      // DF025
+  r.Skip(1 + 1);                                                               // DF142, reserved
+  p.arp_ecef_m.y() = static_cast<double>(r.S(38)) * 1e-4;                      // DF026
+  r.Skip(2);                                                                   // DF364
+  p.arp_ecef_m.z() = static_cast<double>(r.S(38)) * 1e-4;                      // DF027
   if (type == 1006) p.antenna_height_m = static_cast<double>(r.U(16)) * 1e-4;  // DF028
   if (r.overrun()) {
     Fail(error, "station position truncated");

@@ -63,7 +63,7 @@ struct MsmCell {
   double pseudorange_ms = std::numeric_limits<double>::quiet_NaN();
   double phaserange_ms = std::numeric_limits<double>::quiet_NaN();
   double phaserange_rate_mps = std::numeric_limits<double>::quiet_NaN();  // MSM5/7
-  int lock_indicator = 0;  // DF402 or DF407 as sent
+  int lock_indicator = 0;                                                 // DF402 or DF407 as sent
   bool half_cycle = false;  // DF420: half-cycle ambiguity unresolved
   double cnr_dbhz = std::numeric_limits<double>::quiet_NaN();  // NaN if 0 (not computed)
 };

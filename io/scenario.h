@@ -19,6 +19,70 @@ namespace dualheading::io {
 // Which antenna/receiver an event applies to.
 enum class ScenarioReceiver { kBase, kRover, kBoth };
 
+// A standstill of the vehicle `at_m` metres along the path (an intersection).
+struct ScenarioStop {
+  double at_m = 0.0;
+  double duration_s = 0.0;
+};
+
+// Vehicle motion: a closed city loop shaped as a rounded rectangle, started in
+// the middle of one side with heading motion.heading_deg, the vehicle
+// reference point (the middle of the rear axle, where the base antenna sits)
+// following the path. The defaults are the paper's experiment: 1600 m in
+// 275 s (5.8 m/s mean, stops included) with the farthest point 505 m from the
+// start. Speed: as fast as the limits allow up to a cruise speed solved for so
+// that the loop takes drive_time_s; accelerations limited, corners taken at
+// sqrt(lateral_accel_max * radius) at most.
+struct ScenarioVehicle {
+  double loop_length_m = 1600.0;
+  double max_distance_m = 505.0;  // farthest point of the loop from the start
+  double corner_radius_m = 20.0;
+  bool clockwise = true;        // right turns
+  double drive_time_s = 275.0;  // from leaving the start to arriving back, stops included
+  double start_wait_s = 0.0;    // standstill before driving off
+  double accel_max_mps2 = 1.5;
+  double decel_max_mps2 = 2.0;
+  double lateral_accel_max_mps2 = 2.0;
+  // Road grade (rise / run) g(s) = grade_amplitude sin(2 pi s / loop_length):
+  // pitch = atan(g), height returns to the start at the end of the loop.
+  double grade_amplitude = 0.0;
+  // Standstills; unset = two intersections, 8 s at 28 % and 6 s at 66 % of
+  // the loop.
+  std::optional<std::vector<ScenarioStop>> stops;
+};
+
+// Simulated strapdown IMU on the vehicle (body x forward, y left, z up),
+// written for vehicle motion only. Gyro: white rate noise (angle random walk)
+// plus a first-order Gauss-Markov bias per axis whose Allan-deviation maximum
+// (0.617 sigma at 1.89 tau) equals the bias instability; defaults are the
+// paper's Table I; each rate sample is the mean true rate over the interval
+// before it (as an integrating gyro reports). Accelerometer: specific force
+// (gravity included) at the sample instant plus white noise and a constant
+// bias.
+struct ScenarioImu {
+  double rate_hz = 200.0;
+  double gyro_arw_mdps_rthz[3] = {2.06, 2.36, 1.54};
+  double gyro_bis_dph[3] = {0.40, 0.68, 0.46};
+  double gyro_bias_correlation_s = 300.0;
+  double gyro_turn_on_bias_dps[3] = {0.0, 0.0, 0.0};  // constant part of the bias
+  double accel_noise_mps2_rthz = 1e-3;                // about 100 ug/sqrt(Hz)
+  double accel_bias_mps2[3] = {0.0, 0.0, 0.0};
+  bool earth_rate = false;  // add the Earth's rotation to the gyro rates
+  bool write = false;       // `simulate` writes imu.csv into the output folder
+};
+
+// Rear-wheel encoders (cumulative ticks, rounded down) of the vehicle.
+struct ScenarioWheels {
+  double rate_hz = 50.0;
+  double track_width_m = 1.6;
+  double circumference_m = 2.0;
+  double ticks_per_revolution = 1000.0;
+  // Relative scale error of each wheel's distance (e.g. tyre pressure).
+  double scale_error_left = 0.0;
+  double scale_error_right = 0.0;
+  bool write = false;  // `simulate` writes wheels.csv into the output folder
+};
+
 struct ScenarioMotion {
   enum class Kind { kStatic, kTurntable, kSway, kVehicle };
   Kind kind = Kind::kStatic;
@@ -32,6 +96,8 @@ struct ScenarioMotion {
   double heading_amplitude_deg = 0.0;
   double pitch_amplitude_deg = 0.0;
   double period_s = 10.0;
+  // Vehicle: the loop (heading_deg is its initial direction, pitch_deg adds).
+  ScenarioVehicle vehicle;
 };
 
 // One receiver's free-running clock: dt_r(T) = offset + drift (T - start).
@@ -122,6 +188,9 @@ struct Scenario {
   // Systems and signals simulated; empty = every system among G/E/C/J that
   // the nav file has ephemerides for, with the default signals per system.
   std::map<GnssSystem, std::vector<Signal>> signals;
+  // Inertial and odometry sensors (vehicle motion only).
+  ScenarioImu imu;
+  ScenarioWheels wheels;
   std::uint64_t seed = 1;
 };
 

@@ -101,12 +101,101 @@ class Reader {
       each(a[i], std::string(key) + "[" + std::to_string(i) + "]");
   }
 
+  void ParseVehicle(const json& v, ScenarioVehicle* out) const {
+    const std::string p = "motion.vehicle";
+    CheckKeys(v, p,
+              {"loop_length_m", "max_distance_m", "corner_radius_m", "clockwise", "drive_time_s",
+               "start_wait_s", "accel_max_mps2", "decel_max_mps2", "lateral_accel_max_mps2",
+               "grade_amplitude", "stops"});
+    Positive(v, p, "loop_length_m", &out->loop_length_m);
+    Positive(v, p, "max_distance_m", &out->max_distance_m);
+    Positive(v, p, "corner_radius_m", &out->corner_radius_m);
+    Bool(v, p, "clockwise", &out->clockwise);
+    Positive(v, p, "drive_time_s", &out->drive_time_s);
+    NonNegative(v, p, "start_wait_s", &out->start_wait_s);
+    Positive(v, p, "accel_max_mps2", &out->accel_max_mps2);
+    Positive(v, p, "decel_max_mps2", &out->decel_max_mps2);
+    Positive(v, p, "lateral_accel_max_mps2", &out->lateral_accel_max_mps2);
+    Number(v, p, "grade_amplitude", &out->grade_amplitude);
+    if (std::fabs(out->grade_amplitude) > 0.3) Fail(p + ".grade_amplitude", "must be within 0.3");
+    if (v.contains("stops")) {
+      const json& a = v.at("stops");
+      if (!a.is_array()) Fail(p + ".stops", "must be an array");
+      std::vector<ScenarioStop> stops;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        const std::string q = p + ".stops[" + std::to_string(i) + "]";
+        CheckKeys(a[i], q, {"at_m", "duration_s"});
+        Require(a[i], q, "at_m");
+        Require(a[i], q, "duration_s");
+        ScenarioStop st;
+        Positive(a[i], q, "at_m", &st.at_m);
+        NonNegative(a[i], q, "duration_s", &st.duration_s);
+        if (st.at_m >= out->loop_length_m) Fail(q + ".at_m", "must be inside the loop");
+        stops.push_back(st);
+      }
+      out->stops = stops;
+    }
+  }
+
+  // An array of three numbers (x, y, z) or one number for all three axes.
+  void Triple(const json& j, const std::string& path, const char* key, double out[3],
+              bool non_negative) const {
+    if (!j.contains(key)) return;
+    const json& v = j.at(key);
+    const std::string q = Join(path, key);
+    auto one = [&](const json& x) {
+      if (!x.is_number() || !std::isfinite(x.get<double>()))
+        Fail(q, "must be a number or an array of 3 numbers");
+      if (non_negative && x.get<double>() < 0.0) Fail(q, "must be >= 0");
+      return x.get<double>();
+    };
+    if (v.is_array()) {
+      if (v.size() != 3) Fail(q, "must have 3 entries (x, y, z)");
+      for (int i = 0; i < 3; ++i) out[i] = one(v[i]);
+    } else {
+      out[0] = out[1] = out[2] = one(v);
+    }
+  }
+
+  void ParseImu(const json& j, ScenarioImu* out) const {
+    CheckKeys(j, "imu",
+              {"rate_hz", "gyro_arw_mdps_rthz", "gyro_bis_dph", "gyro_bias_correlation_s",
+               "gyro_turn_on_bias_dps", "accel_noise_mps2_rthz", "accel_bias_mps2", "earth_rate",
+               "write"});
+    Positive(j, "imu", "rate_hz", &out->rate_hz);
+    if (out->rate_hz > 2000.0) Fail("imu.rate_hz", "must be <= 2000");
+    Triple(j, "imu", "gyro_arw_mdps_rthz", out->gyro_arw_mdps_rthz, true);
+    Triple(j, "imu", "gyro_bis_dph", out->gyro_bis_dph, true);
+    Positive(j, "imu", "gyro_bias_correlation_s", &out->gyro_bias_correlation_s);
+    Triple(j, "imu", "gyro_turn_on_bias_dps", out->gyro_turn_on_bias_dps, false);
+    NonNegative(j, "imu", "accel_noise_mps2_rthz", &out->accel_noise_mps2_rthz);
+    Triple(j, "imu", "accel_bias_mps2", out->accel_bias_mps2, false);
+    Bool(j, "imu", "earth_rate", &out->earth_rate);
+    Bool(j, "imu", "write", &out->write);
+  }
+
+  void ParseWheels(const json& j, ScenarioWheels* out) const {
+    CheckKeys(j, "wheels",
+              {"rate_hz", "track_width_m", "circumference_m", "ticks_per_revolution",
+               "scale_error_left", "scale_error_right", "write"});
+    Positive(j, "wheels", "rate_hz", &out->rate_hz);
+    if (out->rate_hz > 1000.0) Fail("wheels.rate_hz", "must be <= 1000");
+    Positive(j, "wheels", "track_width_m", &out->track_width_m);
+    Positive(j, "wheels", "circumference_m", &out->circumference_m);
+    Positive(j, "wheels", "ticks_per_revolution", &out->ticks_per_revolution);
+    Number(j, "wheels", "scale_error_left", &out->scale_error_left);
+    Number(j, "wheels", "scale_error_right", &out->scale_error_right);
+    for (double e : {out->scale_error_left, out->scale_error_right})
+      if (std::fabs(e) >= 0.5) Fail("wheels.scale_error_left", "scale errors must be within 0.5");
+    Bool(j, "wheels", "write", &out->write);
+  }
+
   Scenario Parse(const json& root) const {
     Scenario s;
-    CheckKeys(
-        root, "",
-        {"platform", "motion", "time", "receivers", "noise", "atmosphere", "elevation_mask_deg",
-         "blockages", "slips", "half_cycles", "outages", "signals", "seed", "description"});
+    CheckKeys(root, "",
+              {"platform", "motion", "time", "receivers", "noise", "atmosphere",
+               "elevation_mask_deg", "blockages", "slips", "half_cycles", "outages", "signals",
+               "imu", "wheels", "seed", "description"});
     Require(root, "", "platform");
     const json& p = root.at("platform");
     CheckKeys(p, "platform",
@@ -125,7 +214,7 @@ class Reader {
       const json& m = root.at("motion");
       CheckKeys(m, "motion",
                 {"kind", "heading_deg", "pitch_deg", "rate_dps", "heading_amplitude_deg",
-                 "pitch_amplitude_deg", "period_s"});
+                 "pitch_amplitude_deg", "period_s", "vehicle"});
       if (m.contains("kind")) {
         const std::string k = String(m, "motion", "kind");
         if (k == "static")
@@ -134,8 +223,10 @@ class Reader {
           s.motion.kind = ScenarioMotion::Kind::kTurntable;
         else if (k == "sway")
           s.motion.kind = ScenarioMotion::Kind::kSway;
+        else if (k == "vehicle")
+          s.motion.kind = ScenarioMotion::Kind::kVehicle;
         else
-          Fail("motion.kind", "must be static, turntable or sway (got '" + k + "')");
+          Fail("motion.kind", "must be static, turntable, sway or vehicle (got '" + k + "')");
       }
       Number(m, "motion", "heading_deg", &s.motion.heading_deg);
       Number(m, "motion", "pitch_deg", &s.motion.pitch_deg);
@@ -145,6 +236,11 @@ class Reader {
       Positive(m, "motion", "period_s", &s.motion.period_s);
       if (std::fabs(s.motion.pitch_deg) + std::fabs(s.motion.pitch_amplitude_deg) >= 90.0)
         Fail("motion.pitch_deg", "pitch must stay inside (-90, 90)");
+      if (m.contains("vehicle")) {
+        if (s.motion.kind != ScenarioMotion::Kind::kVehicle)
+          Fail("motion.vehicle", "only with kind \"vehicle\"");
+        ParseVehicle(m.at("vehicle"), &s.motion.vehicle);
+      }
     }
 
     Require(root, "", "time");
@@ -288,6 +384,11 @@ class Reader {
         }
       }
     }
+    if (root.contains("imu")) ParseImu(root.at("imu"), &s.imu);
+    if (root.contains("wheels")) ParseWheels(root.at("wheels"), &s.wheels);
+    if ((root.contains("imu") || root.contains("wheels")) &&
+        s.motion.kind != ScenarioMotion::Kind::kVehicle)
+      Fail(root.contains("imu") ? "imu" : "wheels", "simulated for motion kind vehicle only");
     if (root.contains("seed")) {
       if (!root.at("seed").is_number_unsigned()) Fail("seed", "must be a non-negative integer");
       s.seed = root.at("seed").get<std::uint64_t>();

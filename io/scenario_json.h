@@ -4,8 +4,17 @@
 //   {
 //     "platform": {"lat_deg", "lon_deg", "height_m", "baseline_length_m",
 //                  "mounting_yaw_deg", "mounting_pitch_deg"},        (required)
-//     "motion": {"kind": "static"|"turntable"|"sway", "heading_deg", "pitch_deg",
-//                "rate_dps", "heading_amplitude_deg", "pitch_amplitude_deg", "period_s"},
+//     "motion": {"kind": "static"|"turntable"|"sway"|"vehicle", "heading_deg", "pitch_deg",
+//                "rate_dps", "heading_amplitude_deg", "pitch_amplitude_deg", "period_s",
+//                "vehicle": {"loop_length_m", "max_distance_m", "corner_radius_m",
+//                            "clockwise", "drive_time_s", "start_wait_s", "accel_max_mps2",
+//                            "decel_max_mps2", "lateral_accel_max_mps2", "grade_amplitude",
+//                            "stops": [{"at_m", "duration_s"}]}},   (vehicle only)
+//     "imu": {"rate_hz", "gyro_arw_mdps_rthz", "gyro_bis_dph" (number or [x, y, z]),
+//             "gyro_bias_correlation_s", "gyro_turn_on_bias_dps", "accel_noise_mps2_rthz",
+//             "accel_bias_mps2", "earth_rate", "write"},              (vehicle only)
+//     "wheels": {"rate_hz", "track_width_m", "circumference_m", "ticks_per_revolution",
+//                "scale_error_left", "scale_error_right", "write"},  (vehicle only)
 //     "time": {"start": "YYYY-MM-DD hh:mm:ss" (GPST) | "gps_week" + "tow_s",
 //              "duration_s", "rate_hz"},                              (required)
 //     "receivers": {"base"|"rover": {"clock_offset_s", "clock_drift_sps"}},

@@ -69,8 +69,7 @@ struct UbxRawx {
 
 // Decodes an RXM-RAWX payload; false (with `error`) if its length does not
 // match numMeas.
-bool DecodeRawx(const std::uint8_t* payload, std::size_t length, UbxRawx* out,
-                std::string* error);
+bool DecodeRawx(const std::uint8_t* payload, std::size_t length, UbxRawx* out, std::string* error);
 
 // Turns successive RAWX messages into ObsEpochs and keeps, per signal, the
 // previous lock time so that a reset of the lock counter sets the slip bit.
@@ -101,7 +100,7 @@ class RawxEpochBuilder {
 // NAV-PVT: the receiver's own navigation solution.
 struct UbxNavPvt {
   std::uint32_t itow_ms = 0;
-  GnssTime time;  // itow on GPST; the week comes from the reader's last RAWX (or UTC date)
+  GnssTime time;     // itow on GPST; the week comes from the reader's last RAWX (or UTC date)
   int fix_type = 0;  // 0 none, 2 2D, 3 3D, 4 GNSS+DR, 5 time only
   bool gnss_fix_ok = false;
   int carr_soln = 0;  // 0 none, 1 float, 2 fixed
@@ -116,6 +115,7 @@ bool DecodeNavPvt(const std::uint8_t* payload, std::size_t length, UbxNavPvt* ou
 struct UbxRelPosNed {
   int version = 0;
   std::uint32_t itow_ms = 0;
+  GnssTime time;  // iTOW on GPST with the week of the reader's last RAWX
   int ref_station_id = 0;
   double rel_pos_ned_m[3] = {0, 0, 0};  // cm part + 0.1 mm high-precision part
   double rel_pos_length_m = 0;          // version 1 only

@@ -89,17 +89,19 @@ class AmbiguityTracker {
   struct Summary {
     State state_before = State::kSearch;
     State state_after = State::kSearch;
-    bool searched = false;      // HeadingSolver ran this epoch
-    std::string search_reason;  // why (first epoch, gap, too many outliers, ...)
+    bool searched = false;          // HeadingSolver ran this epoch
+    std::string search_reason;      // why (first epoch, gap, too many outliers, ...)
     HeadingSolver::Summary search;  // valid when searched
     bool time_gap = false;
     bool reference_changed = false;  // some group's reference differs from the last epoch
     int held_rows = 0;               // rows whose integers were carried over
     int resolved_rows = 0;           // integers resolved with the others held
     int unresolved_rows = 0;         // rows left out this epoch
+    // Integers forgotten for an LLI slip bit, a Doppler-predicted jump or a
+    // residual outlier; (satellite, signal)s new or back since the last epoch.
     int lli_slips = 0, doppler_slips = 0, residual_slips = 0, returned_sats = 0;
     std::vector<io::SatId> reresolved;  // satellites given a new integer (tracking)
-    bool temporal_ok = true;  // a searched fix agreed with the previous heading / prior
+    bool temporal_ok = true;            // a searched fix agreed with the previous heading / prior
     double ssr = 0.0;
     double chi2_threshold = 0.0;
     double total_time_s = 0.0;

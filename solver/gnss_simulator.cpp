@@ -14,6 +14,7 @@
 #include "solver/dd_system.h"
 #include "solver/geodesy.h"
 #include "solver/spp.h"
+#include "solver/trajectory.h"
 
 namespace dualheading::solver {
 namespace {
@@ -124,10 +125,6 @@ Eigen::Vector3d GnssSimulator::BaseEcef(const Scenario& s) {
 
 GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
   Result result;
-  if (s.motion.kind == io::ScenarioMotion::Kind::kVehicle) {
-    result.message = "vehicle motion is not simulated yet";
-    return result;
-  }
   if (!(s.rate_hz > 0.0) || !(s.duration_s >= 0.0) || !(s.baseline_length_m > 0.0)) {
     result.message = "rate_hz and baseline_length_m must be > 0, duration_s >= 0";
     return result;
@@ -156,10 +153,27 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
   const Eigen::Matrix3d R_ecef_enu = R_enu_ecef.transpose();
   const io::KlobucharParams& klob = store_.klobuchar();
 
+  // Vehicle motion: the base antenna rides on the vehicle reference point.
+  const bool vehicle = s.motion.kind == io::ScenarioMotion::Kind::kVehicle;
+  std::optional<VehicleTrajectory> trajectory;
+  if (vehicle) {
+    trajectory.emplace(s.motion.vehicle, s.motion.heading_deg);
+    if (!trajectory->ok()) {
+      result.message += trajectory->message();
+      return result;
+    }
+  }
+  auto pose_at = [&](double t_s) {
+    return vehicle ? VehiclePose(s, trajectory->StateAt(t_s)) : PoseAt(s, t_s);
+  };
   // Antenna position at true instant t.
   auto antenna = [&](int receiver, const io::GnssTime& t) -> Eigen::Vector3d {
-    if (receiver == 0) return base_ecef;
-    return base_ecef + R_ecef_enu * BaselineEnu(s.baseline_length_m, PoseAt(s, t - s.start));
+    const double t_s = t - s.start;
+    const Eigen::Vector3d base =
+        vehicle ? Eigen::Vector3d(base_ecef + R_ecef_enu * trajectory->StateAt(t_s).pos_enu_m)
+                : base_ecef;
+    if (receiver == 0) return base;
+    return base + R_ecef_enu * BaselineEnu(s.baseline_length_m, pose_at(t_s));
   };
 
   // Headers.
@@ -201,12 +215,17 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
     truth.base_clock_s = ReceiverClock_s(s, false, T);
     truth.rover_clock_s = ReceiverClock_s(s, true, T);
     const io::GnssTime t_rover = T - truth.rover_clock_s;
-    const ScenarioPose pose = PoseAt(s, t_rover - s.start);
+    const ScenarioPose pose = pose_at(t_rover - s.start);
     truth.heading_deg = pose.heading_deg;
     truth.pitch_deg = pose.pitch_deg;
     truth.b_enu_m = BaselineEnu(s.baseline_length_m, pose);
-    truth.base_ecef_m = base_ecef;
+    truth.base_ecef_m = antenna(0, t_rover);
     truth.rover_ecef_m = antenna(1, t_rover);
+    if (vehicle) {
+      const VehicleState vs = trajectory->StateAt(t_rover - s.start);
+      truth.base_enu_m = vs.pos_enu_m;
+      truth.speed_mps = vs.speed_mps;
+    }
 
     // Elevation and line of sight (ENU, from the base) of what each receiver reports.
     std::map<std::pair<io::SatId, io::Signal>, std::pair<double, Eigen::Vector3d>> seen[2];
@@ -393,6 +412,10 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
       }
     }
     result.truth.push_back(truth);
+  }
+  if (vehicle) {
+    result.imu = SimulateImu(*trajectory, s.imu, s.start.Tow(), s.duration_s, s.lat_deg, s.seed);
+    result.wheels = SimulateWheels(*trajectory, s.wheels, s.start.Tow(), s.duration_s);
   }
   if (!result.truth.empty()) {
     result.base_header.last_obs = result.rover_header.last_obs = result.truth.back().time;

@@ -14,6 +14,8 @@
 // with I_f the Klobuchar delay scaled by (f_L1/f)^2, Saastamoinen troposphere,
 // N a random integer per receiver, satellite and signal (changed by slips),
 // noise sigmas sigma0 / sin(el), multipath a first-order Gauss-Markov process.
+// Vehicle motion (solver/trajectory.h) moves both antennas along a city loop
+// and adds the vehicle's IMU and wheel-tick samples.
 #pragma once
 
 #include <Eigen/Core>
@@ -21,9 +23,11 @@
 #include <string>
 #include <vector>
 
+#include "io/imu_csv.h"
 #include "io/nav_data.h"
 #include "io/obs_epoch.h"
 #include "io/rinex_obs_reader.h"
+#include "io/wheel_csv.h"
 #include "solver/ephemeris_store.h"
 #include "solver/scenario.h"
 
@@ -37,6 +41,10 @@ struct SimTruthEpoch {
   Eigen::Vector3d b_enu_m = Eigen::Vector3d::Zero();  // rover - base antenna
   Eigen::Vector3d base_ecef_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d rover_ecef_m = Eigen::Vector3d::Zero();
+  // Vehicle motion: base antenna (vehicle reference point) from the start
+  // point in ENU, and its horizontal speed; zero otherwise.
+  Eigen::Vector3d base_enu_m = Eigen::Vector3d::Zero();
+  double speed_mps = 0.0;
   double base_clock_s = 0.0;  // dt_r(T) of each receiver: t = T - dt_r
   double rover_clock_s = 0.0;
   // Satellites both receivers report at T (0 when either has an outage).
@@ -69,6 +77,10 @@ class GnssSimulator {
     std::vector<io::ObsEpoch> base, rover;                      // epochs each receiver reports
     std::vector<SimTruthEpoch> truth;                           // every nominal epoch
     std::map<io::GnssSystem, std::vector<io::Signal>> signals;  // what was simulated
+    // Vehicle motion only: IMU and rear-wheel samples over the whole run
+    // (time_s = GPS seconds of week, as `fuse` reads them).
+    std::vector<io::ImuSample> imu;
+    std::vector<io::WheelSample> wheels;
   };
 
   explicit GnssSimulator(const io::NavData& nav);

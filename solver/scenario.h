@@ -15,7 +15,8 @@ namespace dualheading::solver {
 using Scenario = io::Scenario;
 
 // Antenna-axis heading (clockwise from north) and pitch at `t_s` seconds after
-// the start, mounting offset included.
+// the start, mounting offset included. Vehicle motion needs its trajectory:
+// see VehiclePose in solver/trajectory.h (here it gives the initial pose).
 struct ScenarioPose {
   double heading_deg = 0.0;  // [0, 360)
   double pitch_deg = 0.0;

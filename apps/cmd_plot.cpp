@@ -1,0 +1,710 @@
+// `dualheading plot <kind>`: figures (PNG or SVG by extension) of heading
+// solutions, their errors against truth, one epoch's solution space, a fused
+// trajectory and Allan deviation curves.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "apps/commands.h"
+#include "io/constants.h"
+#include "io/csv_table.h"
+#include "io/heading_csv.h"
+#include "io/obs_source_factory.h"
+#include "io/plot.h"
+#include "io/rinex_nav_reader.h"
+#include "io/truth_csv.h"
+#include "solver/double_difference.h"
+#include "solver/epoch_pairer.h"
+#include "solver/heading_solver.h"
+#include "solver/spp.h"
+#include "solver/wrapped_phase_cost.h"
+
+namespace dualheading::apps {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct PlotArgs {
+  std::string output, title, input, truth, reference;
+  int width_px = 1000, height_px = 600;
+  double truth_heading_deg = kNaN;
+  // solution-space
+  std::string base, rover, systems = "GECJ";
+  std::vector<std::string> nav;
+  double baseline_length_m = 0.0, elevation_mask_deg = 10.0, pitch_range_deg = 30.0;
+  double grid_step_deg = 0.5;
+  int epoch_index = 0;
+};
+
+// Angle difference folded to [-180, 180).
+double Wrap180(double deg) { return deg - 360.0 * std::floor((deg + 180.0) / 360.0); }
+
+// Heading series made continuous (no 0/360 jumps), starting in [0, 360);
+// NaN entries stay NaN and do not break the unwrapping.
+std::vector<double> Unwrap(const std::vector<double>& heading_deg) {
+  std::vector<double> out(heading_deg.size(), kNaN);
+  double prev = kNaN;
+  for (std::size_t i = 0; i < heading_deg.size(); ++i) {
+    const double h = heading_deg[i];
+    if (!std::isfinite(h)) continue;
+    out[i] = std::isfinite(prev) ? prev + Wrap180(h - prev) : h;
+    prev = out[i];
+  }
+  return out;
+}
+
+io::Figure::Options FigureOptions(const PlotArgs& a, const std::string& default_title) {
+  io::Figure::Options o;
+  o.width_px = a.width_px;
+  o.height_px = a.height_px;
+  o.title = a.title.empty() ? default_title : a.title;
+  return o;
+}
+
+int SaveFigure(const io::Figure& figure, const std::string& output, const char* kind) {
+  std::string error;
+  if (!figure.Save(output, &error)) {
+    std::cerr << "plot " << kind << ": " << error << "\n";
+    return kExitRuntime;
+  }
+  std::printf("wrote %s (%d x %d px)\n", output.c_str(), figure.options().width_px,
+              figure.options().height_px);
+  return kExitOk;
+}
+
+std::string BaseName(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+std::vector<io::HeadingRecord> ReadHeadings(const std::string& path, const char* kind, int* rc) {
+  io::WarningLog warnings;
+  std::vector<io::HeadingRecord> records;
+  try {
+    records = io::HeadingCsv::Read(path, &warnings);
+  } catch (const io::ParseError& e) {
+    std::cerr << "plot " << kind << ": " << e.what() << "\n";
+    *rc = kExitUsage;
+    return {};
+  }
+  if (warnings.count() > 0)
+    std::fprintf(stderr, "plot %s: %zu warnings reading %s\n", kind, warnings.count(),
+                 path.c_str());
+  if (records.empty()) {
+    std::cerr << "plot " << kind << ": no heading rows in " << path << "\n";
+    *rc = kExitUsage;
+  }
+  return records;
+}
+
+// Points of one status as a scatter series (NaN where the status differs).
+io::ScatterSeries StatusPoints(const std::vector<double>& t, const std::vector<double>& y,
+                               const std::vector<io::HeadingRecord>& r, io::HeadingStatus status) {
+  io::ScatterSeries s;
+  s.x = t;
+  s.y = y;
+  for (std::size_t i = 0; i < r.size(); ++i)
+    if (r[i].status != status) s.y[i] = kNaN;
+  s.color = status == io::HeadingStatus::kFixed ? io::plot_colors::kFixed
+                                                : io::plot_colors::kFloat;
+  s.label = io::HeadingStatusName(status);
+  return s;
+}
+
+// One time-series panel: value +- 2 sigma band, a thin line through the
+// solutions (broken at epochs without one) and points coloured by status.
+void StatusPanel(io::Axes* ax, const std::vector<double>& t, const std::vector<double>& y,
+                 const std::vector<double>& sigma, const std::vector<io::HeadingRecord>& r,
+                 const std::string& band_label) {
+  io::BandSeries band;
+  band.x = t;
+  band.lower.resize(y.size());
+  band.upper.resize(y.size());
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    band.lower[i] = y[i] - 2 * sigma[i];
+    band.upper[i] = y[i] + 2 * sigma[i];
+  }
+  band.color = io::plot_colors::kBlue;
+  band.label = band_label;
+  ax->AddBand(band);
+  io::LineSeries line;
+  line.x = t;
+  line.y = y;
+  line.color = io::plot_colors::kGray;
+  line.width_px = 1.0;
+  ax->AddLine(line);
+  ax->AddScatter(StatusPoints(t, y, r, io::HeadingStatus::kFixed));
+  ax->AddScatter(StatusPoints(t, y, r, io::HeadingStatus::kFloat));
+}
+
+struct Counts {
+  long fixed = 0, floats = 0, none = 0;
+};
+Counts CountStatus(const std::vector<io::HeadingRecord>& r) {
+  Counts c;
+  for (const auto& x : r)
+    (x.status == io::HeadingStatus::kFixed   ? c.fixed
+     : x.status == io::HeadingStatus::kFloat ? c.floats
+                                             : c.none)++;
+  return c;
+}
+
+std::string TimeLabel(const io::HeadingRecord& first) {
+  char b[96];
+  std::snprintf(b, sizeof b, "time since GPS week %d, TOW %.1f s [s]", first.gps_week,
+                first.tow_s);
+  return b;
+}
+
+int RunHeading(const PlotArgs& a) {
+  int rc = kExitOk;
+  const auto r = ReadHeadings(a.input, "heading", &rc);
+  if (rc != kExitOk) return rc;
+  std::vector<double> t(r.size()), heading(r.size()), pitch(r.size()), sh(r.size()), sp(r.size());
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    t[i] = r[i].time_s - r.front().time_s;
+    const bool ok = r[i].status != io::HeadingStatus::kNone;
+    heading[i] = ok ? r[i].heading_deg : kNaN;
+    pitch[i] = ok ? r[i].pitch_deg : kNaN;
+    sh[i] = ok ? r[i].sigma_heading_deg : kNaN;
+    sp[i] = ok ? r[i].sigma_pitch_deg : kNaN;
+  }
+  heading = Unwrap(heading);
+  const Counts c = CountStatus(r);
+  char title[256];
+  std::snprintf(title, sizeof title, "%s: %zu epochs, fixed %ld, float %ld, none %ld",
+                BaseName(a.input).c_str(), r.size(), c.fixed, c.floats, c.none);
+  io::Figure fig(FigureOptions(a, title));
+  auto& ah = fig.AddAxes();
+  ah.SetYLabel("heading [deg]");
+  StatusPanel(&ah, t, heading, sh, r, "heading +-2 sigma");
+  auto& ap = fig.AddAxes();
+  ap.SetYLabel("pitch [deg]");
+  ap.SetXLabel(TimeLabel(r.front()));
+  StatusPanel(&ap, t, pitch, sp, r, "pitch +-2 sigma");
+  return SaveFigure(fig, a.output, "heading");
+}
+
+int RunError(const PlotArgs& a) {
+  const bool have_truth_file = !a.truth.empty();
+  if (have_truth_file == std::isfinite(a.truth_heading_deg)) {
+    std::cerr << "plot error: give exactly one of --truth and --truth-heading-deg\n";
+    return kExitUsage;
+  }
+  int rc = kExitOk;
+  const auto r = ReadHeadings(a.input, "error", &rc);
+  if (rc != kExitOk) return rc;
+  std::map<long long, io::TruthRecord> truth;  // by time in ms
+  if (have_truth_file) {
+    io::WarningLog warnings;
+    try {
+      for (const auto& t : io::TruthCsv::Read(a.truth, &warnings))
+        truth[std::llround(t.time_s * 1e3)] = t;
+    } catch (const io::ParseError& e) {
+      std::cerr << "plot error: " << e.what() << "\n";
+      return kExitUsage;
+    }
+  }
+  const std::size_t n = r.size();
+  std::vector<double> t(n), eh(n, kNaN), ep(n, kNaN), sh(n, kNaN), sp(n, kNaN);
+  std::vector<double> crb_h(n, kNaN), crb_p(n, kNaN);
+  std::vector<double> zero(n, 0.0);
+  long matched = 0, fixed = 0;
+  double sum2 = 0, max_abs = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    t[i] = r[i].time_s - r.front().time_s;
+    double truth_heading = a.truth_heading_deg, truth_pitch = kNaN;
+    if (have_truth_file) {
+      const auto it = truth.find(std::llround(r[i].time_s * 1e3));
+      if (it == truth.end()) continue;
+      truth_heading = it->second.heading_deg;
+      truth_pitch = it->second.pitch_deg;
+      crb_h[i] = 2 * it->second.crb_heading_deg;
+      crb_p[i] = 2 * it->second.crb_pitch_deg;
+    }
+    ++matched;
+    if (r[i].status == io::HeadingStatus::kNone) continue;
+    eh[i] = Wrap180(r[i].heading_deg - truth_heading);
+    ep[i] = r[i].pitch_deg - truth_pitch;
+    sh[i] = r[i].sigma_heading_deg;
+    sp[i] = r[i].sigma_pitch_deg;
+    if (r[i].status == io::HeadingStatus::kFixed) {
+      ++fixed;
+      sum2 += eh[i] * eh[i];
+      max_abs = std::max(max_abs, std::fabs(eh[i]));
+    }
+  }
+  if (matched == 0) {
+    std::cerr << "plot error: no heading epoch has a truth epoch at the same time\n";
+    return kExitUsage;
+  }
+  const double rms = fixed ? std::sqrt(sum2 / fixed) : kNaN;
+  std::printf("epochs %zu  with truth %ld  fixed %ld  heading error rms %.4f deg  max %.4f deg\n",
+              n, matched, fixed, rms, max_abs);
+
+  const auto panel = [&](io::Axes* ax, const std::vector<double>& err,
+                         const std::vector<double>& sigma, const std::vector<double>& crb2,
+                         const char* what) {
+    io::BandSeries band;
+    band.x = t;
+    band.lower.resize(n);
+    band.upper.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      band.lower[i] = -2 * sigma[i];
+      band.upper[i] = 2 * sigma[i];
+    }
+    band.label = "+-2 sigma (solver)";
+    ax->AddBand(band);
+    bool any_crb = false;
+    for (double v : crb2) any_crb = any_crb || std::isfinite(v);
+    if (any_crb) {
+      io::LineSeries up, down;
+      up.x = down.x = t;
+      up.y = crb2;
+      down.y.resize(n);
+      for (std::size_t i = 0; i < n; ++i) down.y[i] = -crb2[i];
+      up.color = down.color = io::plot_colors::kPurple;
+      up.dashed = down.dashed = true;
+      up.label = "+-2 sigma Cramer-Rao bound";
+      ax->AddLine(up);
+      ax->AddLine(down);
+    }
+    io::LineSeries axis0;
+    axis0.x = t;
+    axis0.y = zero;
+    axis0.color = io::plot_colors::kBlack;
+    axis0.width_px = 0.8;
+    ax->AddLine(axis0);
+    ax->AddScatter(StatusPoints(t, err, r, io::HeadingStatus::kFixed));
+    ax->AddScatter(StatusPoints(t, err, r, io::HeadingStatus::kFloat));
+    ax->SetYLabel(what);
+  };
+  char title[256];
+  std::snprintf(title, sizeof title, "%s: heading error, fixed rms %.3f deg (%ld epochs)",
+                BaseName(a.input).c_str(), rms, fixed);
+  io::Figure fig(FigureOptions(a, title));
+  auto& ah = fig.AddAxes();
+  panel(&ah, eh, sh, crb_h, "heading error [deg]");
+  if (have_truth_file) {
+    auto& ap = fig.AddAxes();
+    panel(&ap, ep, sp, crb_p, "pitch error [deg]");
+    ap.SetXLabel(TimeLabel(r.front()));
+  } else {
+    ah.SetXLabel(TimeLabel(r.front()));
+  }
+  return SaveFigure(fig, a.output, "error");
+}
+
+int RunSolutionSpace(const PlotArgs& a) {
+  solver::SppSolver::Options spp_options;
+  solver::DoubleDifferencer::Options dd_options;
+  dd_options.systems.clear();
+  for (char c : a.systems) {
+    if (c == ',' || c == ' ') continue;
+    const auto s = io::SystemFromLetter(c);
+    if (!s) {
+      std::cerr << "plot solution-space: --systems must be letters of G E C J R\n";
+      return kExitUsage;
+    }
+    dd_options.systems.push_back(*s);
+  }
+  spp_options.systems = dd_options.systems;
+  spp_options.elevation_mask_deg = dd_options.elevation_mask_deg = a.elevation_mask_deg;
+  solver::HeadingSolver::Options h;
+  h.baseline_length_m = a.baseline_length_m;
+  h.pitch_min_deg = -a.pitch_range_deg;
+  h.pitch_max_deg = a.pitch_range_deg;
+  std::string error;
+  if (!h.IsValid(&error)) {
+    std::cerr << "plot solution-space: " << error << "\n";
+    return kExitUsage;
+  }
+
+  io::WarningLog warnings;
+  solver::EphemerisStore ephemeris;
+  std::unique_ptr<io::ObsSource> base, rover;
+  try {
+    for (const auto& path : a.nav) ephemeris.Add(io::ReadRinexNav(path, &warnings));
+    base = io::OpenObsSource(a.base, &warnings);
+    rover = io::OpenObsSource(a.rover, &warnings);
+  } catch (const io::ParseError& e) {
+    std::cerr << "plot solution-space: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  solver::EpochPairer pairer(*base, *rover);
+  io::ObsEpoch base_epoch;
+  std::optional<io::ObsEpoch> rover_epoch;
+  int index = -1;
+  try {
+    while (index < a.epoch_index && pairer.Next(&base_epoch, &rover_epoch)) {
+      io::NavData streamed;
+      base->DrainNavData(&streamed);
+      rover->DrainNavData(&streamed);
+      if (!streamed.kepler.empty() || !streamed.glonass.empty()) ephemeris.Add(streamed);
+      ++index;
+    }
+  } catch (const io::ParseError& e) {
+    std::cerr << "plot solution-space: " << e.what() << "\n";
+    return kExitRuntime;
+  }
+  if (index < a.epoch_index) {
+    std::cerr << "plot solution-space: the base log has only " << index + 1 << " epochs\n";
+    return kExitUsage;
+  }
+  if (!rover_epoch) {
+    std::cerr << "plot solution-space: base epoch " << a.epoch_index << " has no rover epoch\n";
+    return kExitRuntime;
+  }
+  // The same sequence as HeadingPipeline::Process, keeping the DD system.
+  const solver::SppSolver spp(spp_options);
+  const auto base_spp = spp.Solve(base_epoch, ephemeris);
+  const auto rover_spp = spp.Solve(*rover_epoch, ephemeris);
+  if (!base_spp.valid || !rover_spp.valid) {
+    std::cerr << "plot solution-space: single-point position failed: "
+              << (base_spp.valid ? rover_spp.message : base_spp.message) << "\n";
+    return kExitRuntime;
+  }
+  solver::DoubleDifferencer::Summary dd_summary;
+  const solver::DdSystem dd = solver::DoubleDifferencer(dd_options)
+                                  .Form(base_epoch, *rover_epoch, base_spp, rover_spp, ephemeris,
+                                        &dd_summary);
+  if (dd.NumRows() < 3) {
+    std::cerr << "plot solution-space: " << dd.NumRows() << " double differences ("
+              << dd_summary.message << "); need at least 3\n";
+    return kExitRuntime;
+  }
+  solver::HeadingSolver::Summary summary;
+  const solver::HeadingFix fix = solver::HeadingSolver(h).Solve(dd, &summary);
+
+  const solver::WrappedPhaseCost cost(dd);
+  io::ImageSeries im;
+  im.nx = static_cast<int>(std::lround(360.0 / a.grid_step_deg));
+  im.ny = static_cast<int>(std::lround(180.0 / a.grid_step_deg));
+  im.x_min = 0.0;
+  im.x_max = 360.0;
+  im.y_min = -90.0;
+  im.y_max = 90.0;
+  im.values.resize(std::size_t(im.nx) * im.ny);
+  im.log_scale = true;
+  im.colorbar_label = "wrapped-phase cost (log10)";
+  double best = std::numeric_limits<double>::infinity(), best_az = 0, best_el = 0;
+  for (int iy = 0; iy < im.ny; ++iy) {
+    const double el = -90.0 + (iy + 0.5) * 180.0 / im.ny;
+    for (int ix = 0; ix < im.nx; ++ix) {
+      const double az = (ix + 0.5) * 360.0 / im.nx;
+      const double c = cost(a.baseline_length_m *
+                            solver::WrappedPhaseCost::Direction(az * io::kDegToRad,
+                                                                el * io::kDegToRad));
+      im.values[std::size_t(iy) * im.nx + ix] = c;
+      if (c < best) {
+        best = c;
+        best_az = az;
+        best_el = el;
+      }
+    }
+  }
+
+  std::printf("epoch %d  GPS week %d TOW %.3f  %d double differences, %d satellites\n",
+              a.epoch_index, base_epoch.time.Week(), base_epoch.time.Tow(), dd.NumRows(),
+              dd.NumSatellites());
+  std::printf("grid minimum over the whole sphere: cost %.3f at azimuth %.2f elevation %.2f deg\n",
+              best, best_az, best_el);
+  io::MarkerSeries cands;
+  cands.shape = io::MarkerShape::kCircle;
+  cands.color = io::Rgb{1.0, 1.0, 1.0};
+  cands.size_px = 9;
+  cands.label = "refined minima (candidates)";
+  for (std::size_t k = 0; k < summary.candidates.size(); ++k) {
+    const auto& c = summary.candidates[k];
+    const double az = c.heading_deg - 360.0 * std::floor(c.heading_deg / 360.0);
+    cands.x.push_back(az);
+    cands.y.push_back(c.pitch_deg);
+    std::printf("candidate %zu: heading %.3f pitch %.3f deg ssr %.3f%s\n", k + 1, az, c.pitch_deg,
+                c.ssr, c.converged ? "" : " (not converged)");
+  }
+  std::printf("status %s  heading %.3f pitch %.3f deg  ratio %.2f%s%s\n",
+              solver::ToString(fix.status).c_str(), fix.heading_deg, fix.pitch_deg, fix.ratio,
+              summary.rejection.empty() ? "" : "  ", summary.rejection.c_str());
+
+  char title[256];
+  std::snprintf(title, sizeof title,
+                "Solution space, epoch %d (TOW %.1f s): %d DDs, %d satellites, L = %.4f m, %s",
+                a.epoch_index, base_epoch.time.Tow(), dd.NumRows(), dd.NumSatellites(),
+                a.baseline_length_m, solver::ToString(fix.status).c_str());
+  io::Figure fig(FigureOptions(a, title));
+  auto& ax = fig.AddAxes();
+  ax.AddImage(im);
+  ax.SetXLimits(0.0, 360.0);
+  ax.SetYLimits(-90.0, 90.0);
+  ax.SetXTickStep(30.0);
+  ax.SetYTickStep(30.0);
+  ax.SetXLabel("azimuth of the baseline [deg, clockwise from north]");
+  ax.SetYLabel("elevation [deg]");
+  for (double p : {-a.pitch_range_deg, a.pitch_range_deg}) {
+    io::LineSeries band_edge;
+    band_edge.x = {0.0, 360.0};
+    band_edge.y = {p, p};
+    band_edge.color = io::Rgb{1.0, 1.0, 1.0};
+    band_edge.dashed = true;
+    band_edge.width_px = 1.0;
+    if (p > 0) band_edge.label = "searched pitch band";
+    ax.AddLine(band_edge);
+  }
+  ax.AddMarkers(cands);
+  if (fix.status != solver::FixStatus::kNone) {
+    io::MarkerSeries winner;
+    winner.shape = io::MarkerShape::kStar;
+    winner.color = fix.status == solver::FixStatus::kFixed ? io::plot_colors::kFixed
+                                                           : io::plot_colors::kFloat;
+    winner.size_px = 14;
+    winner.x = {fix.heading_deg};
+    winner.y = {fix.pitch_deg};
+    winner.label = std::string("solution (") + solver::ToString(fix.status) + ")";
+    ax.AddMarkers(winner);
+  }
+  return SaveFigure(fig, a.output, "solution-space");
+}
+
+// Reads named numeric columns of a CSV; `optional` ones may be absent
+// (returned empty). Rows with a bad field in a present column are skipped.
+bool ReadColumns(const std::string& path, const std::vector<std::string>& required,
+                 const std::vector<std::string>& optional,
+                 std::map<std::string, std::vector<double>>* out, std::string* error) {
+  try {
+    io::CsvTable table(path);
+    std::vector<std::pair<std::string, int>> cols;
+    for (const auto& name : required) {
+      const int c = table.Find(name);
+      if (c < 0) {
+        *error = path + ": missing column " + name;
+        return false;
+      }
+      cols.push_back({name, c});
+    }
+    for (const auto& name : optional)
+      if (table.Find(name) >= 0) cols.push_back({name, table.Find(name)});
+    io::CsvRow row;
+    while (table.Next(&row)) {
+      std::vector<double> v(cols.size());
+      bool ok = row.fields.size() == table.columns().size();
+      for (std::size_t k = 0; ok && k < cols.size(); ++k)
+        ok = io::ParseFiniteDouble(row.fields[std::size_t(cols[k].second)], &v[k]);
+      if (!ok) continue;
+      for (std::size_t k = 0; k < cols.size(); ++k) (*out)[cols[k].first].push_back(v[k]);
+    }
+    for (const auto& c : cols) (*out)[c.first];  // present even with no rows
+  } catch (const io::ParseError& e) {
+    *error = e.what();
+    return false;
+  }
+  if (out->empty() || out->begin()->second.empty()) {
+    *error = path + ": no data rows";
+    return false;
+  }
+  return true;
+}
+
+int RunTrajectory(const PlotArgs& a) {
+  std::map<std::string, std::vector<double>> g, ref;
+  std::string error;
+  if (!ReadColumns(a.input, {"time_s", "heading_deg", "sigma_heading_deg", "east_m", "north_m"},
+                   {}, &g, &error) ||
+      (!a.reference.empty() &&
+       !ReadColumns(a.reference, {"east_m", "north_m"}, {"time_s", "heading_deg"}, &ref, &error))) {
+    std::cerr << "plot trajectory: " << error << "\n";
+    return kExitUsage;
+  }
+  io::Figure::Options o = FigureOptions(a, "GAO trajectory: " + BaseName(a.input));
+  io::Figure fig(o);
+  auto& map = fig.AddAxes();
+  map.SetXLabel("east [m]");
+  map.SetYLabel("north [m]");
+  io::LineSeries path;
+  path.x = g["east_m"];
+  path.y = g["north_m"];
+  path.color = io::plot_colors::kBlue;
+  path.width_px = 2.0;
+  path.label = "GAO (fused)";
+  map.AddLine(path);
+  if (!a.reference.empty()) {
+    io::LineSeries r;
+    r.x = ref["east_m"];
+    r.y = ref["north_m"];
+    r.color = io::plot_colors::kRed;
+    r.dashed = true;
+    r.label = "GNSS reference";
+    map.AddLine(r);
+  }
+  io::MarkerSeries start;
+  start.x = {g["east_m"].front()};
+  start.y = {g["north_m"].front()};
+  start.color = io::plot_colors::kFixed;
+  start.label = "start";
+  map.AddMarkers(start);
+
+  auto& hd = fig.AddAxes();
+  const auto& t = g["time_s"];
+  std::vector<double> tt(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) tt[i] = t[i] - t.front();
+  const auto heading = Unwrap(g["heading_deg"]);
+  io::BandSeries band;
+  band.x = tt;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    band.lower.push_back(heading[i] - 2 * g["sigma_heading_deg"][i]);
+    band.upper.push_back(heading[i] + 2 * g["sigma_heading_deg"][i]);
+  }
+  band.label = "+-2 sigma";
+  hd.AddBand(band);
+  io::LineSeries hl;
+  hl.x = tt;
+  hl.y = heading;
+  hl.label = "GAO heading";
+  hd.AddLine(hl);
+  if (!a.reference.empty() && !ref["time_s"].empty() && !ref["heading_deg"].empty()) {
+    io::LineSeries rh;
+    for (double v : ref["time_s"]) rh.x.push_back(v - t.front());
+    rh.y = Unwrap(ref["heading_deg"]);
+    // Same turn count as the fused heading at the start, so the curves overlay.
+    if (!rh.y.empty()) {
+      const double shift = 360.0 * std::round((heading.front() - rh.y.front()) / 360.0);
+      for (auto& v : rh.y) v += shift;
+    }
+    rh.color = io::plot_colors::kRed;
+    rh.dashed = true;
+    rh.label = "GNSS reference";
+    hd.AddLine(rh);
+  }
+  hd.SetXLabel("time since start [s]");
+  hd.SetYLabel("heading [deg]");
+  return SaveFigure(fig, a.output, "trajectory");
+}
+
+int RunAllan(const PlotArgs& a) {
+  std::vector<std::string> names;
+  std::string tau_name;
+  try {
+    io::CsvTable table(a.input);
+    for (const auto& c : table.columns()) {
+      if (tau_name.empty() && (c == "tau_s" || c == "tau"))
+        tau_name = c;
+      else
+        names.push_back(c);
+    }
+  } catch (const io::ParseError& e) {
+    std::cerr << "plot allan: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  if (tau_name.empty() || names.empty()) {
+    std::cerr << "plot allan: " << a.input
+              << " needs a tau_s (or tau) column and at least one deviation column\n";
+    return kExitUsage;
+  }
+  std::map<std::string, std::vector<double>> cols;
+  std::vector<std::string> required = names;
+  required.push_back(tau_name);
+  std::string error;
+  if (!ReadColumns(a.input, required, {}, &cols, &error)) {
+    std::cerr << "plot allan: " << error << "\n";
+    return kExitUsage;
+  }
+  io::Figure fig(FigureOptions(a, "Allan deviation: " + BaseName(a.input)));
+  auto& ax = fig.AddAxes();
+  ax.SetLogX(true);
+  ax.SetLogY(true);
+  ax.SetXLabel("averaging time tau [s]");
+  ax.SetYLabel("Allan deviation");
+  const io::Rgb palette[] = {io::plot_colors::kBlue, io::plot_colors::kRed,
+                             io::plot_colors::kFixed, io::plot_colors::kPurple,
+                             io::plot_colors::kFloat};
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    io::LineSeries s;
+    s.x = cols[tau_name];
+    s.y = cols[names[k]];
+    s.color = palette[k % 5];
+    s.width_px = 2.0;
+    s.label = names[k];
+    ax.AddLine(s);
+  }
+  return SaveFigure(fig, a.output, "allan");
+}
+
+void CommonOptions(CLI::App* cmd, PlotArgs* a) {
+  cmd->add_option("--output", a->output, "Output image, .png or .svg")->required();
+  cmd->add_option("--width-px", a->width_px, "Image width [pixels]")
+      ->check(CLI::Range(64, 16384))->capture_default_str();
+  cmd->add_option("--height-px", a->height_px, "Image height [pixels]")
+      ->check(CLI::Range(64, 16384))->capture_default_str();
+  cmd->add_option("--title", a->title, "Figure title (default: describes the data)");
+}
+
+}  // namespace
+
+void RegisterPlot(CLI::App& app, int& exit_code) {
+  auto* plot = app.add_subcommand("plot", "Figures (PNG or SVG) of solutions and diagnostics");
+  plot->require_subcommand(1);
+
+  auto ha = std::make_shared<PlotArgs>();
+  auto* heading = plot->add_subcommand("heading", "Heading and pitch over time, +-2 sigma bands");
+  heading->add_option("--input", ha->input, "Heading CSV from `solve`")
+      ->required()->check(CLI::ExistingFile);
+  CommonOptions(heading, ha.get());
+  heading->callback([ha, &exit_code] { exit_code = RunHeading(*ha); });
+
+  auto ea = std::make_shared<PlotArgs>();
+  auto* err = plot->add_subcommand("error", "Heading (and pitch) error against truth");
+  err->add_option("--input", ea->input, "Heading CSV from `solve`")
+      ->required()->check(CLI::ExistingFile);
+  err->add_option("--truth", ea->truth, "Truth CSV from `simulate`")->check(CLI::ExistingFile);
+  err->add_option("--truth-heading-deg", ea->truth_heading_deg, "Constant true heading [deg]");
+  CommonOptions(err, ea.get());
+  err->callback([ea, &exit_code] { exit_code = RunError(*ea); });
+
+  auto sa = std::make_shared<PlotArgs>();
+  sa->height_px = 560;
+  auto* space = plot->add_subcommand(
+      "solution-space", "Wrapped-phase cost over azimuth/elevation for one epoch, with minima");
+  space->add_option("--base", sa->base, "Base observation file")
+      ->required()->check(CLI::ExistingFile);
+  space->add_option("--rover", sa->rover, "Rover observation file")
+      ->required()->check(CLI::ExistingFile);
+  space->add_option("--nav", sa->nav, "Navigation file(s), RINEX (repeatable)")
+      ->check(CLI::ExistingFile);
+  space->add_option("--baseline-length", sa->baseline_length_m, "Antenna separation [m]")
+      ->required()->check(CLI::PositiveNumber);
+  space->add_option("--epoch-index", sa->epoch_index, "0-based index of the base epoch")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  space->add_option("--systems", sa->systems, "Systems to difference: letters of G E C J")
+      ->capture_default_str();
+  space->add_option("--elevation-mask-deg", sa->elevation_mask_deg, "Elevation mask [deg]")
+      ->check(CLI::Range(0.0, 60.0))->capture_default_str();
+  space->add_option("--pitch-range-deg", sa->pitch_range_deg, "Searched band |pitch| <= this")
+      ->check(CLI::Range(0.0, 90.0))->capture_default_str();
+  space->add_option("--grid-step-deg", sa->grid_step_deg, "Heat-map cell size [deg]")
+      ->check(CLI::Range(0.05, 10.0))->capture_default_str();
+  CommonOptions(space, sa.get());
+  space->callback([sa, &exit_code] { exit_code = RunSolutionSpace(*sa); });
+
+  auto ta = std::make_shared<PlotArgs>();
+  ta->height_px = 900;
+  auto* traj = plot->add_subcommand("trajectory", "Fused (GAO) track and heading vs reference");
+  traj->add_option("--input", ta->input,
+                   "Output CSV of `fuse` (time_s,heading_deg,sigma_heading_deg,east_m,north_m,...)")
+      ->required()->check(CLI::ExistingFile);
+  traj->add_option("--reference", ta->reference,
+                   "Reference CSV with east_m,north_m (optional time_s,heading_deg)")
+      ->check(CLI::ExistingFile);
+  CommonOptions(traj, ta.get());
+  traj->callback([ta, &exit_code] { exit_code = RunTrajectory(*ta); });
+
+  auto aa = std::make_shared<PlotArgs>();
+  auto* allan = plot->add_subcommand("allan", "Allan deviation curves, log-log");
+  allan->add_option("--input", aa->input, "CSV with tau_s and one deviation column per axis")
+      ->required()->check(CLI::ExistingFile);
+  CommonOptions(allan, aa.get());
+  allan->callback([aa, &exit_code] { exit_code = RunAllan(*aa); });
+}
+
+}  // namespace dualheading::apps

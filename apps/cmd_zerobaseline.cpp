@@ -1,0 +1,97 @@
+// `dualheading zerobaseline`: one antenna split to two receivers; every
+// double difference must be an integer. Prints residual statistics per
+// system and signal and the half-cycle residuals found.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "apps/commands.h"
+#include "io/obs_source_factory.h"
+#include "io/rinex_nav_reader.h"
+#include "solver/epoch_pairer.h"
+#include "solver/pair_differencer.h"
+#include "solver/zero_baseline.h"
+
+namespace dualheading::apps {
+namespace {
+
+struct ZeroBaselineArgs {
+  std::string a, b;
+  std::vector<std::string> nav;
+  double elevation_mask_deg = 10.0;
+};
+
+int RunZeroBaseline(const ZeroBaselineArgs& args) {
+  io::WarningLog warnings;
+  solver::EphemerisStore ephemeris;
+  std::unique_ptr<io::ObsSource> a, b;
+  try {
+    for (const auto& path : args.nav) ephemeris.Add(io::ReadRinexNav(path, &warnings));
+    a = io::OpenObsSource(args.a, &warnings);
+    b = io::OpenObsSource(args.b, &warnings);
+  } catch (const io::ParseError& e) {
+    std::cerr << "zerobaseline: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  solver::PairDifferencer::Options options;
+  options.spp.elevation_mask_deg = args.elevation_mask_deg;
+  options.dd.elevation_mask_deg = args.elevation_mask_deg;
+  // Slip-flagged phases are still integers; only half-cycle flags matter here.
+  options.dd.exclude_slip_flagged = false;
+  solver::PairDifferencer differencer(options, ephemeris);
+  solver::ZeroBaselineCheck check;
+  solver::EpochPairer pairer(*a, *b);
+  io::ObsEpoch ea;
+  std::optional<io::ObsEpoch> eb;
+  long failed = 0, flagged = 0;
+  double max_offset_s = 0.0;
+  try {
+    while (pairer.Next(&ea, &eb)) {
+      io::NavData streamed;
+      a->DrainNavData(&streamed);
+      b->DrainNavData(&streamed);
+      if (!streamed.kepler.empty() || !streamed.glonass.empty()) ephemeris.Add(streamed);
+      if (!eb) continue;
+      const auto result = differencer.Difference(ea, *eb);
+      if (!result.ok) {
+        ++failed;
+        continue;
+      }
+      flagged += result.dd_summary.half_cycle_flagged;
+      max_offset_s = std::max(max_offset_s, std::abs(result.dd_summary.sampling_offset_s));
+      check.Add(result.dd);
+    }
+  } catch (const io::ParseError& e) {
+    std::cerr << "zerobaseline: " << e.what() << "\n";
+    return kExitRuntime;
+  }
+  std::printf("epochs paired %ld, differenced %ld, SPP failed %ld\n", pairer.counts().paired,
+              check.epochs(), failed);
+  std::printf("largest sampling offset between the receivers %.3f ms\n", 1e3 * max_offset_s);
+  std::printf("half-cycle flagged phases excluded %ld; warnings %zu\n", flagged,
+              warnings.count());
+  std::printf("%s", check.Report().c_str());
+  std::printf("%s\n", check.AllInteger()
+                          ? "all double differences are integers"
+                          : "NOT all double differences are integers (see half-cycle/outliers)");
+  return check.epochs() > 0 ? kExitOk : kExitRuntime;
+}
+
+}  // namespace
+
+void RegisterZeroBaseline(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<ZeroBaselineArgs>();
+  auto* cmd = app.add_subcommand(
+      "zerobaseline", "Check two receivers on one antenna: double differences must be integers");
+  cmd->add_option("--a", args->a, "First receiver's observation log")
+      ->required()->check(CLI::ExistingFile);
+  cmd->add_option("--b", args->b, "Second receiver's observation log")
+      ->required()->check(CLI::ExistingFile);
+  cmd->add_option("--nav", args->nav, "Navigation file(s), RINEX 2/3")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--elevation-mask-deg", args->elevation_mask_deg, "Elevation mask [deg]")
+      ->check(CLI::Range(0.0, 60.0))->capture_default_str();
+  cmd->callback([args, &exit_code] { exit_code = RunZeroBaseline(*args); });
+}
+
+}  // namespace dualheading::apps
