@@ -21,6 +21,9 @@ include(GNUInstallDirs)
 include(cmake/FindDependencies.cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Our matrices are small: Eigen's own OpenMP threading of products only adds
+# thread start-up and contention (the grid search parallelises explicitly).
+add_compile_definitions(EIGEN_DONT_PARALLELIZE)
 if(DUALHEADING_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -1,6 +1,7 @@
 // `dualheading plot <kind>`: figures (PNG or SVG by extension) of heading
 // solutions, their errors against truth, one epoch's solution space, a fused
 // trajectory and Allan deviation curves.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -42,7 +43,7 @@ struct PlotArgs {
 // Angle difference folded to [-180, 180).
 double Wrap180(double deg) { return deg - 360.0 * std::floor((deg + 180.0) / 360.0); }
 
-// Heading series made continuous (no 0/360 jumps), starting in [0, 360);
+// Heading series made continuous (no 0/360 jumps), its median in [0, 360);
 // NaN entries stay NaN and do not break the unwrapping.
 std::vector<double> Unwrap(const std::vector<double>& heading_deg) {
   std::vector<double> out(heading_deg.size(), kNaN);
@@ -53,6 +54,14 @@ std::vector<double> Unwrap(const std::vector<double>& heading_deg) {
     out[i] = std::isfinite(prev) ? prev + Wrap180(h - prev) : h;
     prev = out[i];
   }
+  // Whole turns chosen so the median lies in [0, 360).
+  std::vector<double> finite;
+  for (double v : out)
+    if (std::isfinite(v)) finite.push_back(v);
+  if (finite.empty()) return out;
+  std::nth_element(finite.begin(), finite.begin() + finite.size() / 2, finite.end());
+  const double shift = 360.0 * std::floor(finite[finite.size() / 2] / 360.0);
+  for (double& v : out) v -= shift;
   return out;
 }
 
@@ -108,9 +117,10 @@ io::ScatterSeries StatusPoints(const std::vector<double>& t, const std::vector<d
   s.y = y;
   for (std::size_t i = 0; i < r.size(); ++i)
     if (r[i].status != status) s.y[i] = kNaN;
-  s.color = status == io::HeadingStatus::kFixed ? io::plot_colors::kFixed
-                                                : io::plot_colors::kFloat;
-  s.label = io::HeadingStatusName(status);
+  s.color = status == io::HeadingStatus::kFixed ? io::plot_colors::kFixed : io::plot_colors::kFloat;
+  // Only statuses that occur get a legend entry.
+  for (std::size_t i = 0; i < r.size() && s.label.empty(); ++i)
+    if (r[i].status == status) s.label = io::HeadingStatusName(status);
   return s;
 }
 
@@ -154,8 +164,7 @@ Counts CountStatus(const std::vector<io::HeadingRecord>& r) {
 
 std::string TimeLabel(const io::HeadingRecord& first) {
   char b[96];
-  std::snprintf(b, sizeof b, "time since GPS week %d, TOW %.1f s [s]", first.gps_week,
-                first.tow_s);
+  std::snprintf(b, sizeof b, "time since GPS week %d, TOW %.1f s [s]", first.gps_week, first.tow_s);
   return b;
 }
 
@@ -368,9 +377,9 @@ int RunSolutionSpace(const PlotArgs& a) {
     return kExitRuntime;
   }
   solver::DoubleDifferencer::Summary dd_summary;
-  const solver::DdSystem dd = solver::DoubleDifferencer(dd_options)
-                                  .Form(base_epoch, *rover_epoch, base_spp, rover_spp, ephemeris,
-                                        &dd_summary);
+  const solver::DdSystem dd =
+      solver::DoubleDifferencer(dd_options)
+          .Form(base_epoch, *rover_epoch, base_spp, rover_spp, ephemeris, &dd_summary);
   if (dd.NumRows() < 3) {
     std::cerr << "plot solution-space: " << dd.NumRows() << " double differences ("
               << dd_summary.message << "); need at least 3\n";
@@ -395,9 +404,8 @@ int RunSolutionSpace(const PlotArgs& a) {
     const double el = -90.0 + (iy + 0.5) * 180.0 / im.ny;
     for (int ix = 0; ix < im.nx; ++ix) {
       const double az = (ix + 0.5) * 360.0 / im.nx;
-      const double c = cost(a.baseline_length_m *
-                            solver::WrappedPhaseCost::Direction(az * io::kDegToRad,
-                                                                el * io::kDegToRad));
+      const double c = cost(a.baseline_length_m * solver::WrappedPhaseCost::Direction(
+                                                      az * io::kDegToRad, el * io::kDegToRad));
       im.values[std::size_t(iy) * im.nx + ix] = c;
       if (c < best) {
         best = c;
@@ -447,7 +455,7 @@ int RunSolutionSpace(const PlotArgs& a) {
     io::LineSeries band_edge;
     band_edge.x = {0.0, 360.0};
     band_edge.y = {p, p};
-    band_edge.color = io::Rgb{1.0, 1.0, 1.0};
+    band_edge.color = io::Rgb{0.3, 0.3, 0.3};
     band_edge.dashed = true;
     band_edge.width_px = 1.0;
     if (p > 0) band_edge.label = "searched pitch band";
@@ -457,8 +465,8 @@ int RunSolutionSpace(const PlotArgs& a) {
   if (fix.status != solver::FixStatus::kNone) {
     io::MarkerSeries winner;
     winner.shape = io::MarkerShape::kStar;
-    winner.color = fix.status == solver::FixStatus::kFixed ? io::plot_colors::kFixed
-                                                           : io::plot_colors::kFloat;
+    winner.color =
+        fix.status == solver::FixStatus::kFixed ? io::plot_colors::kFixed : io::plot_colors::kFloat;
     winner.size_px = 14;
     winner.x = {fix.heading_deg};
     winner.y = {fix.pitch_deg};
@@ -510,8 +518,8 @@ bool ReadColumns(const std::string& path, const std::vector<std::string>& requir
 int RunTrajectory(const PlotArgs& a) {
   std::map<std::string, std::vector<double>> g, ref;
   std::string error;
-  if (!ReadColumns(a.input, {"time_s", "heading_deg", "sigma_heading_deg", "east_m", "north_m"},
-                   {}, &g, &error) ||
+  if (!ReadColumns(a.input, {"time_s", "heading_deg", "sigma_heading_deg", "east_m", "north_m"}, {},
+                   &g, &error) ||
       (!a.reference.empty() &&
        !ReadColumns(a.reference, {"east_m", "north_m"}, {"time_s", "heading_deg"}, &ref, &error))) {
     std::cerr << "plot trajectory: " << error << "\n";
@@ -616,9 +624,8 @@ int RunAllan(const PlotArgs& a) {
   ax.SetLogY(true);
   ax.SetXLabel("averaging time tau [s]");
   ax.SetYLabel("Allan deviation");
-  const io::Rgb palette[] = {io::plot_colors::kBlue, io::plot_colors::kRed,
-                             io::plot_colors::kFixed, io::plot_colors::kPurple,
-                             io::plot_colors::kFloat};
+  const io::Rgb palette[] = {io::plot_colors::kBlue, io::plot_colors::kRed, io::plot_colors::kFixed,
+                             io::plot_colors::kPurple, io::plot_colors::kFloat};
   for (std::size_t k = 0; k < names.size(); ++k) {
     io::LineSeries s;
     s.x = cols[tau_name];
@@ -634,9 +641,11 @@ int RunAllan(const PlotArgs& a) {
 void CommonOptions(CLI::App* cmd, PlotArgs* a) {
   cmd->add_option("--output", a->output, "Output image, .png or .svg")->required();
   cmd->add_option("--width-px", a->width_px, "Image width [pixels]")
-      ->check(CLI::Range(64, 16384))->capture_default_str();
+      ->check(CLI::Range(64, 16384))
+      ->capture_default_str();
   cmd->add_option("--height-px", a->height_px, "Image height [pixels]")
-      ->check(CLI::Range(64, 16384))->capture_default_str();
+      ->check(CLI::Range(64, 16384))
+      ->capture_default_str();
   cmd->add_option("--title", a->title, "Figure title (default: describes the data)");
 }
 
@@ -649,14 +658,16 @@ void RegisterPlot(CLI::App& app, int& exit_code) {
   auto ha = std::make_shared<PlotArgs>();
   auto* heading = plot->add_subcommand("heading", "Heading and pitch over time, +-2 sigma bands");
   heading->add_option("--input", ha->input, "Heading CSV from `solve`")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   CommonOptions(heading, ha.get());
   heading->callback([ha, &exit_code] { exit_code = RunHeading(*ha); });
 
   auto ea = std::make_shared<PlotArgs>();
   auto* err = plot->add_subcommand("error", "Heading (and pitch) error against truth");
   err->add_option("--input", ea->input, "Heading CSV from `solve`")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   err->add_option("--truth", ea->truth, "Truth CSV from `simulate`")->check(CLI::ExistingFile);
   err->add_option("--truth-heading-deg", ea->truth_heading_deg, "Constant true heading [deg]");
   CommonOptions(err, ea.get());
@@ -667,23 +678,30 @@ void RegisterPlot(CLI::App& app, int& exit_code) {
   auto* space = plot->add_subcommand(
       "solution-space", "Wrapped-phase cost over azimuth/elevation for one epoch, with minima");
   space->add_option("--base", sa->base, "Base observation file")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   space->add_option("--rover", sa->rover, "Rover observation file")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   space->add_option("--nav", sa->nav, "Navigation file(s), RINEX (repeatable)")
       ->check(CLI::ExistingFile);
   space->add_option("--baseline-length", sa->baseline_length_m, "Antenna separation [m]")
-      ->required()->check(CLI::PositiveNumber);
+      ->required()
+      ->check(CLI::PositiveNumber);
   space->add_option("--epoch-index", sa->epoch_index, "0-based index of the base epoch")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   space->add_option("--systems", sa->systems, "Systems to difference: letters of G E C J")
       ->capture_default_str();
   space->add_option("--elevation-mask-deg", sa->elevation_mask_deg, "Elevation mask [deg]")
-      ->check(CLI::Range(0.0, 60.0))->capture_default_str();
+      ->check(CLI::Range(0.0, 60.0))
+      ->capture_default_str();
   space->add_option("--pitch-range-deg", sa->pitch_range_deg, "Searched band |pitch| <= this")
-      ->check(CLI::Range(0.0, 90.0))->capture_default_str();
+      ->check(CLI::Range(0.0, 90.0))
+      ->capture_default_str();
   space->add_option("--grid-step-deg", sa->grid_step_deg, "Heat-map cell size [deg]")
-      ->check(CLI::Range(0.05, 10.0))->capture_default_str();
+      ->check(CLI::Range(0.05, 10.0))
+      ->capture_default_str();
   CommonOptions(space, sa.get());
   space->callback([sa, &exit_code] { exit_code = RunSolutionSpace(*sa); });
 
@@ -692,7 +710,8 @@ void RegisterPlot(CLI::App& app, int& exit_code) {
   auto* traj = plot->add_subcommand("trajectory", "Fused (GAO) track and heading vs reference");
   traj->add_option("--input", ta->input,
                    "Output CSV of `fuse` (time_s,heading_deg,sigma_heading_deg,east_m,north_m,...)")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   traj->add_option("--reference", ta->reference,
                    "Reference CSV with east_m,north_m (optional time_s,heading_deg)")
       ->check(CLI::ExistingFile);
@@ -702,7 +721,8 @@ void RegisterPlot(CLI::App& app, int& exit_code) {
   auto aa = std::make_shared<PlotArgs>();
   auto* allan = plot->add_subcommand("allan", "Allan deviation curves, log-log");
   allan->add_option("--input", aa->input, "CSV with tau_s and one deviation column per axis")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   CommonOptions(allan, aa.get());
   allan->callback([aa, &exit_code] { exit_code = RunAllan(*aa); });
 }

@@ -11,7 +11,7 @@ count, motion, slips, multipath) the script writes a scenario JSON, runs
 and scores each run against truth.csv. Standard library only (python3).
 See benchmarks/ACCURACY.md.
 
-  python3 benchmarks/accuracy.py                 # default matrix, ~10 min on 2 cores
+  python3 benchmarks/accuracy.py                 # default matrix, ~3 min on 2 cores
   python3 benchmarks/accuracy.py --full          # larger matrix
   python3 benchmarks/accuracy.py --filter static # scenarios whose name contains it
 """
@@ -56,7 +56,7 @@ RTK_METHODS = ["rtklib", "rtklib_baselen"]
 
 
 def scenario(name, sky="multi", signals="multi", mask=10.0, length=1.0, sigma=0.003,
-             motion=None, slips=None, multipath=0.0, blockages=None, duration=60.0, rate=1.0,
+             motion=None, slips=None, multipath=0.0, blockages=None, duration=120.0, rate=1.0,
              seed=1):
     return {"name": name, "sky": sky, "signals": signals, "mask": mask, "length": length,
             "sigma": sigma, "motion": motion or {"kind": "static", "heading_deg": 37.0},
@@ -67,10 +67,10 @@ def scenario(name, sky="multi", signals="multi", mask=10.0, length=1.0, sigma=0.
 TURNTABLE = {"kind": "turntable", "heading_deg": 0.0, "rate_dps": 6.0}
 SWAY = {"kind": "sway", "heading_deg": 120.0, "pitch_deg": 1.0, "heading_amplitude_deg": 10.0,
         "pitch_amplitude_deg": 3.0, "period_s": 8.0}
-# 60 s of the paper's loop from the start (start wait 5 s, first corner, a stop).
+# The first 120 s of the paper's loop (start wait 5 s, two corners, a stop).
 VEHICLE = {"kind": "vehicle", "heading_deg": 80.0,
            "vehicle": {"start_wait_s": 5.0, "stops": [{"at_m": 150.0, "duration_s": 6.0},
-                                                      {"at_m": 1050.0, "duration_s": 8.0}]}}
+                                                      {"at_m": 500.0, "duration_s": 8.0}]}}
 # Half the sky behind buildings: low satellites in the west are gone.
 URBAN = [{"azimuth_min_deg": 180.0, "azimuth_max_deg": 360.0, "elevation_max_deg": 45.0}]
 
@@ -153,11 +153,20 @@ def wrap180(d):
     return (d + 180.0) % 360.0 - 180.0
 
 
-def read_truth(path):
+def total_sigma(sc):
+    """Zenith phase sigma of one epoch: white noise and the multipath process together (the
+    multipath is time-correlated, but each epoch's error has this variance)."""
+    return math.hypot(sc["sigma"], sc["multipath"])
+
+
+def read_truth(path, crb_scale=1.0):
+    """truth.csv; its CRB is for the white phase noise alone, crb_scale rescales it (the bound
+    is linear in the zenith sigma)."""
     truth = {}
     with open(path) as f:
         for r in csv.DictReader(f):
-            crb = float(r["crb_heading_deg"]) if r["crb_heading_deg"] != "nan" else float("nan")
+            crb = float(r["crb_heading_deg"]) * crb_scale \
+                if r["crb_heading_deg"] != "nan" else float("nan")
             truth[round(float(r["tow_s"]), 3)] = (float(r["heading_deg"]), crb,
                                                   int(r["num_sats"]))
     return truth
@@ -281,7 +290,7 @@ def run_scenario(sc, args):
     p, _ = run([args.cli, "simulate", "--nav", nav, "--scenario", sj, "--out-dir", d], log=log)
     if p.returncode != 0:
         return sc, None, log
-    truth = read_truth(os.path.join(d, "truth.csv"))
+    truth = read_truth(os.path.join(d, "truth.csv"), total_sigma(sc) / sc["sigma"])
     sats = [v[2] for v in truth.values() if v[2] > 0]
     info = {"mean_sats": sum(sats) / len(sats) if sats else 0.0,
             "min_sats": min(sats) if sats else 0}
@@ -294,7 +303,7 @@ def run_scenario(sc, args):
             cmd = [args.cli, "solve", "--base", base, "--rover", rover, "--nav", nav,
                    "--baseline-length", f"{sc['length']}", "--search", m, "--output", out,
                    "--systems", systems_of(sc), "--elevation-mask-deg", f"{sc['mask']}",
-                   "--phase-sigma-m", f"{sc['sigma']}", "--quiet"]
+                   "--phase-sigma-m", f"{total_sigma(sc):.6f}", "--quiet"]
             p, dt = run(cmd, env=env, log=log)
             results[m] = score(truth, read_dualheading(out), dt) if p.returncode == 0 else None
         elif m in RTK_METHODS and args.rtklib:
@@ -383,11 +392,11 @@ def main():
     args = ap.parse_args()
     args.methods = [m for m in args.methods.split(",") if m]
     if args.cli is None:
-        for b in ("build", "build-acc", "build-lead"):
-            c = os.path.join(ROOT, b, "apps", "dualheading")
-            if os.path.exists(c):
-                args.cli = c
-                break
+        for b in ("build", "build-lead", "build-acc"):
+            for sub in ("bin", "apps"):
+                c = os.path.join(ROOT, b, sub, "dualheading")
+                if args.cli is None and os.path.exists(c):
+                    args.cli = c
     if not args.cli or not os.path.exists(args.cli):
         raise SystemExit("dualheading binary not found; pass --cli")
     if args.rtklib and shutil.which(args.rnx2rtkp) is None:
@@ -430,7 +439,8 @@ def write_report(args, done, total_s):
          "**RMSE** over the correct fixes; **/CRB** RMSE ÷ RMS Cramér–Rao bound (known "
          "integers, known length) of those epochs; **TTFF** first fix after the first epoch; "
          "**2σ** share of correct fixes within twice the reported σ; **time** wall time of "
-         "the run. dualheading gets the scenario's true zenith phase σ as --phase-sigma-m.", ""]
+         "the run. dualheading gets the scenario's true zenith phase σ as --phase-sigma-m (white "
+         "noise and multipath combined, √(σ² + σ_mp²)); the CRB is scaled to that σ.", ""]
     L.append("| scenario | sats (min) | method | avail | wrong | RMSE [°] | CRB [°] | /CRB | "
              "TTFF [s] | 2σ | time [s] |")
     L.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")

@@ -57,7 +57,7 @@ solver::HeadingPipeline::Options PipelineOptions(bool all) {
   solver::HeadingPipeline::Options o;
   if (!all) {
     o.dd.systems = {io::GnssSystem::kGps};
-    o.dd.bands[io::GnssSystem::kGps] = "1";
+    o.dd.bands.emplace(io::GnssSystem::kGps, std::string(1, '1'));
   }
   o.spp.systems = o.dd.systems;
   o.heading.baseline_length_m = kRealBaselineM;
@@ -94,9 +94,9 @@ void BM_HeadingSolveReal(benchmark::State& state) {
   const auto& r = Real();
   const auto o = PipelineOptions(state.range(0) != 0);
   const solver::SppSolver spp(o.spp);
-  const auto system = solver::DoubleDifferencer(o.dd).Form(
-      r.base, r.rover, spp.Solve(r.base, r.ephemeris), spp.Solve(r.rover, r.ephemeris),
-      r.ephemeris);
+  const auto system =
+      solver::DoubleDifferencer(o.dd).Form(r.base, r.rover, spp.Solve(r.base, r.ephemeris),
+                                           spp.Solve(r.rover, r.ephemeris), r.ephemeris);
   const solver::HeadingSolver solver(o.heading);
   solver::HeadingSolver::Summary summary;
   solver::HeadingFix fix;

@@ -195,7 +195,9 @@ void DrawMarker(cairo_t* cr, const MarkerSeries& m, double x, double y) {
   }
   SetColor(cr, m.color);
   cairo_fill_preserve(cr);
-  SetColor(cr, Rgb{1, 1, 1});
+  // Outline in the contrasting shade so light markers show on white too.
+  const double luma = 0.3 * m.color.r + 0.59 * m.color.g + 0.11 * m.color.b;
+  SetColor(cr, luma > 0.7 ? plot_colors::kBlack : Rgb{1, 1, 1});
   cairo_set_line_width(cr, 1.0);
   cairo_stroke(cr);
 }
@@ -237,7 +239,9 @@ void DrawImage(cairo_t* cr, const Frame& f, const ImageSeries& im) {
         continue;
       }
       const Rgb c = MapColor(im.color_map, (v - s.lo) / (s.hi - s.lo));
-      const auto b = [](double x) { return std::uint32_t(std::lround(std::clamp(x, 0.0, 1.0) * 255)); };
+      const auto b = [](double x) {
+        return std::uint32_t(std::lround(std::clamp(x, 0.0, 1.0) * 255));
+      };
       row[ix] = 0xFF000000u | b(c.r) << 16 | b(c.g) << 8 | b(c.b);
     }
   }
@@ -453,10 +457,9 @@ void Figure::DataToPixel(std::size_t i, double x, double y, double* px, double* 
 
 namespace {
 
-bool CheckSeries(const std::vector<LineSeries>& lines,
-                 const std::vector<ScatterSeries>& scatters, const std::vector<BandSeries>& bands,
-                 const std::vector<ImageSeries>& images, const std::vector<MarkerSeries>& markers,
-                 std::string* error) {
+bool CheckSeries(const std::vector<LineSeries>& lines, const std::vector<ScatterSeries>& scatters,
+                 const std::vector<BandSeries>& bands, const std::vector<ImageSeries>& images,
+                 const std::vector<MarkerSeries>& markers, std::string* error) {
   const auto fail = [&](const std::string& m) {
     if (error) *error = m;
     return false;
@@ -476,8 +479,7 @@ bool CheckSeries(const std::vector<LineSeries>& lines,
   for (const auto& s : images) {
     if (s.nx <= 0 || s.ny <= 0 || s.values.size() != std::size_t(s.nx) * std::size_t(s.ny))
       return fail("image series: values must hold nx * ny > 0 cells");
-    if (!(s.x_max > s.x_min) || !(s.y_max > s.y_min))
-      return fail("image series: empty extent");
+    if (!(s.x_max > s.x_min) || !(s.y_max > s.y_min)) return fail("image series: empty extent");
   }
   return true;
 }
@@ -492,8 +494,7 @@ bool Figure::Save(const std::string& path, std::string* error) const {
   if (!options_.IsValid(error)) return false;
   if (axes_.empty()) return fail("figure has no axes");
   for (const auto& a : axes_)
-    if (!CheckSeries(a.lines_, a.scatters_, a.bands_, a.images_, a.markers_, error))
-      return false;
+    if (!CheckSeries(a.lines_, a.scatters_, a.bands_, a.images_, a.markers_, error)) return false;
   const std::string ext = LowerExtension(path);
   if (ext != "png" && ext != "svg")
     return fail("unknown plot format '" + ext + "' (use .png or .svg): " + path);
@@ -534,8 +535,8 @@ bool Figure::Save(const std::string& path, std::string* error) const {
     fr.x1 = AxisValue(x1, a.log_x_);
     fr.y0 = AxisValue(y0, a.log_y_);
     fr.y1 = AxisValue(y1, a.log_y_);
-    if (!Finite(fr.x0) || !Finite(fr.x1) || !(fr.x1 > fr.x0) || !Finite(fr.y0) ||
-        !Finite(fr.y1) || !(fr.y1 > fr.y0)) {
+    if (!Finite(fr.x0) || !Finite(fr.x1) || !(fr.x1 > fr.x0) || !Finite(fr.y0) || !Finite(fr.y1) ||
+        !(fr.y1 > fr.y0)) {
       cairo_destroy(cr);
       cairo_surface_destroy(surface);
       return fail("axes limits must be finite, increasing (and positive on log axes)");
@@ -576,7 +577,8 @@ bool Figure::Save(const std::string& path, std::string* error) const {
             return Finite(fr.Px(s.x[i])) && Finite(fr.Py(s.lower[i])) && Finite(fr.Py(s.upper[i]));
           };
           ForRuns(s.x.size(), ok, [&](std::size_t b, std::size_t end) {
-            for (std::size_t i = b; i < end; ++i) cairo_line_to(cr, fr.Px(s.x[i]), fr.Py(s.upper[i]));
+            for (std::size_t i = b; i < end; ++i)
+              cairo_line_to(cr, fr.Px(s.x[i]), fr.Py(s.upper[i]));
             for (std::size_t i = end; i-- > b;) cairo_line_to(cr, fr.Px(s.x[i]), fr.Py(s.lower[i]));
             cairo_close_path(cr);
             SetColor(cr, s.color, s.alpha);
@@ -595,7 +597,8 @@ bool Figure::Save(const std::string& path, std::string* error) const {
           cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
           ForRuns(s.x.size(), ok, [&](std::size_t b, std::size_t end) {
             cairo_move_to(cr, fr.Px(s.x[b]), fr.Py(s.y[b]));
-            for (std::size_t i = b + 1; i < end; ++i) cairo_line_to(cr, fr.Px(s.x[i]), fr.Py(s.y[i]));
+            for (std::size_t i = b + 1; i < end; ++i)
+              cairo_line_to(cr, fr.Px(s.x[i]), fr.Py(s.y[i]));
             if (end - b == 1) cairo_line_to(cr, fr.Px(s.x[b]) + 0.01, fr.Py(s.y[b]));
             cairo_stroke(cr);
           });
@@ -670,11 +673,20 @@ bool Figure::Save(const std::string& path, std::string* error) const {
       for (const auto& e : a.order_) {
         std::string label;
         switch (e.kind) {
-          case Axes::Entry::kLine: label = a.lines_[e.index].label; break;
-          case Axes::Entry::kScatter: label = a.scatters_[e.index].label; break;
-          case Axes::Entry::kBand: label = a.bands_[e.index].label; break;
-          case Axes::Entry::kMarker: label = a.markers_[e.index].label; break;
-          case Axes::Entry::kImage: break;
+          case Axes::Entry::kLine:
+            label = a.lines_[e.index].label;
+            break;
+          case Axes::Entry::kScatter:
+            label = a.scatters_[e.index].label;
+            break;
+          case Axes::Entry::kBand:
+            label = a.bands_[e.index].label;
+            break;
+          case Axes::Entry::kMarker:
+            label = a.markers_[e.index].label;
+            break;
+          case Axes::Entry::kImage:
+            break;
         }
         if (label.empty()) continue;
         items.push_back({e, label});
@@ -683,7 +695,32 @@ bool Figure::Save(const std::string& path, std::string* error) const {
       if (!items.empty()) {
         const double row_h = 1.4 * font, sample_w = 2.2 * font, pad = 0.5 * font;
         const double box_w = pad * 3 + sample_w + text_w, box_h = pad * 2 + row_h * items.size();
-        const double bx = r.left + r.width - box_w - 0.5 * font, by = r.top + 0.5 * font;
+        // The corner covering the fewest data points: top right, top left,
+        // bottom right, bottom left.
+        const double m = 0.5 * font;
+        const double corners[4][2] = {{r.left + r.width - box_w - m, r.top + m},
+                                      {r.left + m, r.top + m},
+                                      {r.left + r.width - box_w - m, r.top + r.height - box_h - m},
+                                      {r.left + m, r.top + r.height - box_h - m}};
+        std::array<long, 4> covered{};
+        const auto count = [&](const std::vector<double>& xs, const std::vector<double>& ys) {
+          for (std::size_t i = 0; i < xs.size() && i < ys.size(); ++i) {
+            const double px = fr.Px(xs[i]), py = fr.Py(ys[i]);
+            for (int c = 0; c < 4; ++c)
+              covered[c] += px >= corners[c][0] && px <= corners[c][0] + box_w &&
+                            py >= corners[c][1] && py <= corners[c][1] + box_h;
+          }
+        };
+        for (const auto& s : a.lines_) count(s.x, s.y);
+        for (const auto& s : a.scatters_) count(s.x, s.y);
+        for (const auto& s : a.markers_) count(s.x, s.y);
+        for (const auto& s : a.bands_) {
+          count(s.x, s.lower);
+          count(s.x, s.upper);
+        }
+        const int best =
+            static_cast<int>(std::min_element(covered.begin(), covered.end()) - covered.begin());
+        const double bx = corners[best][0], by = corners[best][1];
         cairo_rectangle(cr, bx, by, box_w, box_h);
         cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
         cairo_fill_preserve(cr);
@@ -780,7 +817,9 @@ bool ReadPng(const std::string& path, RasterImage* image, std::string* error) {
       std::uint32_t p = row[x];
       const std::uint32_t a = p >> 24;
       if (a != 0 && a != 255) {  // cairo stores premultiplied colour
-        const auto un = [a](std::uint32_t c) { return std::min<std::uint32_t>(255, (c * 255 + a / 2) / a); };
+        const auto un = [a](std::uint32_t c) {
+          return std::min<std::uint32_t>(255, (c * 255 + a / 2) / a);
+        };
         p = a << 24 | un((p >> 16) & 0xFF) << 16 | un((p >> 8) & 0xFF) << 8 | un(p & 0xFF);
       }
       image->argb[std::size_t(y) * w + x] = p;

@@ -26,8 +26,8 @@ inline constexpr Rgb kGray{0.5, 0.5, 0.5};
 inline constexpr Rgb kBlue{0.12, 0.47, 0.71};
 inline constexpr Rgb kRed{0.84, 0.15, 0.16};
 inline constexpr Rgb kPurple{0.58, 0.40, 0.74};
-inline constexpr Rgb kFixed{0.0, 0.65, 0.0};   // fix status fixed: green
-inline constexpr Rgb kFloat{1.0, 0.55, 0.0};   // fix status float: orange
+inline constexpr Rgb kFixed{0.0, 0.65, 0.0};  // fix status fixed: green
+inline constexpr Rgb kFloat{1.0, 0.55, 0.0};  // fix status float: orange
 }  // namespace plot_colors
 
 enum class ColorMap { kViridis, kGray };
@@ -138,7 +138,7 @@ class Figure {
   struct Options {
     int width_px = 1000;
     int height_px = 600;
-    std::string title;       // above the first axes; empty: none
+    std::string title;  // above the first axes; empty: none
     double font_size_px = 13.0;
     bool IsValid(std::string* error) const;  // sizes 64..16384, font > 0
   };

@@ -201,6 +201,7 @@ void Rtcm3Reader::HandleMsm(const MsmMessage& m, std::uint64_t offset) {
     Warn(offset, "MSM " + std::to_string(m.message_number) + " without a reference time dropped");
     return;
   }
+  if (!first_time_) first_time_ = *time;
   if (pending_ && std::abs(*time - pending_->time) > options_.epoch_tolerance_s) FinishPending();
   if (!pending_) {
     pending_.emplace();
@@ -248,13 +249,16 @@ void Rtcm3Reader::HandleMsm(const MsmMessage& m, std::uint64_t offset) {
       o.lock_time_s = lock_ms * 1e-3;
       if (o.HasPhase()) {
         auto [ls, inserted] = lock_.try_emplace({id, *signal}, LockState{lock_ms, *time});
-        if (!inserted) {
+        const double upper_ms = MsmLockTimeUpper_ms(c.lock_indicator, extended);
+        if (inserted) {
+          // First sighting: a lock that began after the log started means
+          // the signal was (re)acquired while we listened.
+          if (upper_ms < (*time - *first_time_) * 1e3 - 0.5) o.phase_lli |= kLliSlip;
+        } else {
           const double gap_ms = (*time - ls->second.time) * 1e3;
           // Lock time went down, or cannot cover the time since the last
           // observation: tracking restarted in between.
-          if (lock_ms < ls->second.lock_min_ms ||
-              MsmLockTimeUpper_ms(c.lock_indicator, extended) < gap_ms - 0.5)
-            o.phase_lli |= kLliSlip;
+          if (lock_ms < ls->second.lock_min_ms || upper_ms < gap_ms - 0.5) o.phase_lli |= kLliSlip;
           ls->second = LockState{lock_ms, *time};
         }
         if (c.half_cycle) o.phase_lli |= kLliHalfCycle;
@@ -273,7 +277,9 @@ void Rtcm3Reader::FinishPending() {
   pending_.reset();
   if (last_emitted_ && epoch.time <= *last_emitted_) {
     ++dropped_epochs_;
-    Warn(0, "epoch " + epoch.time.ToString() + " not after the previous one; dropped");
+    if (warnings_)
+      warnings_->Add(path_, 0,
+                     "epoch " + epoch.time.ToString() + " not after the previous one; dropped");
     return;
   }
   std::sort(epoch.sats.begin(), epoch.sats.end(),

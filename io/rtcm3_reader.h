@@ -137,6 +137,7 @@ class Rtcm3Reader : public ObsSource {
   std::optional<ObsEpoch> pending_;
   std::deque<ObsEpoch> ready_;
   std::optional<GnssTime> last_emitted_;
+  std::optional<GnssTime> first_time_;  // of the first dated MSM
 
   std::map<int, std::size_t> message_counts_;
   std::optional<StationPosition> station_;

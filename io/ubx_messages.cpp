@@ -285,7 +285,9 @@ void RawxEpochBuilder::Build(const UbxRawx& rawx, ObsEpoch* epoch) {
     o.signal_strength =
         static_cast<std::uint8_t>(std::clamp(static_cast<int>(m.cno_dbhz / 6.0), 1, 9));
     o.lock_time_s = m.lock_time_s;
-    if (m.cp_valid) {
+    const bool noisy = m.cp_valid && m.cp_std_cycles > options_.max_phase_std_cycles + 1e-9;
+    if (noisy) ++summary_.noisy_phases_dropped;
+    if (m.cp_valid && !noisy) {
       o.phase_cycles = m.phase_cycles;
       if (!m.half_cycle_valid) o.phase_lli |= kLliHalfCycle;
       const auto key = std::make_pair(*sat, *sig);

@@ -75,9 +75,18 @@ bool DecodeRawx(const std::uint8_t* payload, std::size_t length, UbxRawx* out, s
 // previous lock time so that a reset of the lock counter sets the slip bit.
 class RawxEpochBuilder {
  public:
+  struct Options {
+    // Phases reported with a larger cpStdev are dropped (NaN). The default
+    // keeps everything the receiver marks cpValid; RTKLIB uses 0.02 cycles
+    // (cpStdev index 5), which drops about half of a moving F9P's phases.
+    double max_phase_std_cycles = 1.0;
+  };
+  RawxEpochBuilder() = default;
+  explicit RawxEpochBuilder(const Options& options) : options_(options) {}
   struct Summary {
-    std::size_t unknown_signals = 0;  // measurements with an unmapped gnssId/sigId
-    std::size_t slips_flagged = 0;    // phase observations given kLliSlip
+    std::size_t unknown_signals = 0;       // measurements with an unmapped gnssId/sigId
+    std::size_t slips_flagged = 0;         // phase observations given kLliSlip
+    std::size_t noisy_phases_dropped = 0;  // above Options::max_phase_std_cycles
   };
   // Phase LLI: kLliSlip when the signal was not tracked with phase in the
   // previous epoch, its lock time decreased, it is shorter than the time since
@@ -92,6 +101,7 @@ class RawxEpochBuilder {
     double lock_time_s;
     GnssTime time;
   };
+  Options options_;
   std::map<std::pair<SatId, Signal>, Lock> previous_;
   std::optional<GnssTime> previous_time_;
   Summary summary_;

@@ -126,7 +126,10 @@ std::size_t UbxFrameReader::Count(std::uint8_t msg_class, std::uint8_t msg_id) c
 }
 
 UbxReader::UbxReader(const std::string& path, WarningLog* warnings, const Options& options)
-    : frames_(path, warnings, options.frame), warnings_(warnings), options_(options) {}
+    : frames_(path, warnings, options.frame),
+      warnings_(warnings),
+      options_(options),
+      builder_(options.rawx) {}
 
 void UbxReader::Warn(std::uint64_t offset, const std::string& message) {
   if (warnings_)

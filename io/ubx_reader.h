@@ -82,6 +82,7 @@ class UbxReader : public ObsSource {
  public:
   struct Options {
     UbxFrameReader::Options frame;
+    RawxEpochBuilder::Options rawx;
     // NAV-PVT / NAV-RELPOSNED entries kept until taken; beyond this the
     // oldest are dropped so that an unattended long log stays bounded.
     std::size_t max_kept_solutions = 100000;

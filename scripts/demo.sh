@@ -14,3 +14,4 @@ build/bin/dualheading solve --base "$d/base.obs" --rover "$d/rover.obs" --nav "$
   --baseline-length 0.9902 --output build/demo/heading.csv
 echo "first epochs of build/demo/heading.csv:"
 head -4 build/demo/heading.csv
+build/bin/dualheading plot heading --input build/demo/heading.csv --output build/demo/heading.png && echo "heading plot: build/demo/heading.png"

@@ -16,18 +16,30 @@ double EarthRate_radps(io::GnssSystem system) {
   return system == io::GnssSystem::kBeidou ? io::kOmegaEarthBds_radps : io::kOmegaEarthGps_radps;
 }
 
-// Geometric range [m] from `receiver` to the satellite for a signal received
-// at true GPST `t_rx`, in the ECEF frame of reception.
-std::optional<double> ComputedRange_m(const io::SatId& sat, const io::GnssTime& t_rx,
-                                      const Eigen::Vector3d& receiver_ecef_m,
-                                      const EphemerisStore& ephemeris,
-                                      Eigen::Vector3d* sat_ecef_m = nullptr) {
-  double travel_s = 0.075;
+// Satellite state near the transmit time of a signal received at true GPST
+// `t_rx` at `receiver`: one evaluation at a rough travel time, one at the
+// right one. Nearby instants are then propagated with its velocity (the
+// receivers sample milliseconds apart: the acceleration term is sub-micrometre).
+std::optional<SatState> StateNearTransmit(const io::SatId& sat, const io::GnssTime& t_rx,
+                                          const Eigen::Vector3d& receiver_ecef_m,
+                                          const EphemerisStore& ephemeris, io::GnssTime* t_state) {
+  const auto rough = ephemeris.Compute(sat, t_rx - 0.075);
+  if (!rough) return std::nullopt;
+  *t_state = t_rx - (rough->position_ecef_m - receiver_ecef_m).norm() / io::kSpeedOfLight_mps;
+  return ephemeris.Compute(sat, *t_state);
+}
+
+// Geometric range [m] from `receiver` for a signal received at `t_rx`, in the
+// ECEF frame of reception, from a state evaluated at `t_state`.
+double ComputedRange_m(const SatState& state, const io::GnssTime& t_state, io::GnssSystem system,
+                       const io::GnssTime& t_rx, const Eigen::Vector3d& receiver_ecef_m,
+                       Eigen::Vector3d* sat_ecef_m = nullptr) {
+  double travel_s = t_rx - t_state;
   Eigen::Vector3d pos;
   for (int i = 0; i < 3; ++i) {
-    const auto state = ephemeris.Compute(sat, t_rx - travel_s);
-    if (!state) return std::nullopt;
-    pos = RotateForSignalTravel(state->position_ecef_m, travel_s, EarthRate_radps(sat.system));
+    const double dt = (t_rx - travel_s) - t_state;
+    pos = RotateForSignalTravel(state.position_ecef_m + dt * state.velocity_ecef_mps, travel_s,
+                                EarthRate_radps(system));
     travel_s = (pos - receiver_ecef_m).norm() / io::kSpeedOfLight_mps;
   }
   if (sat_ecef_m) *sat_ecef_m = pos;
@@ -94,19 +106,22 @@ DdSystem DoubleDifferencer::Form(const io::ObsEpoch& base, const io::ObsEpoch& r
         options_.systems.end())
       continue;
     ++summary.common_satellites;
-    Eigen::Vector3d sat_pos;
-    const auto rho_b = ComputedRange_m(sb.sat, t_b, x_b, ephemeris, &sat_pos);
-    const auto rho_r = ComputedRange_m(sb.sat, t_r, x_b, ephemeris);
-    if (!rho_b || !rho_r) {
+    io::GnssTime t_state;
+    const auto state = StateNearTransmit(sb.sat, t_b, x_b, ephemeris, &t_state);
+    if (!state) {
       ++summary.no_ephemeris;
       continue;
     }
-    const AzEl azel = AzimuthElevation(x_b, sat_pos);
-    if (azel.elevation_rad < options_.elevation_mask_deg * io::kDegToRad) {
+    Eigen::Vector3d sat_pos;
+    const double rho_b =
+        ComputedRange_m(*state, t_state, sb.sat.system, t_b, x_b, &sat_pos);
+    const double rho_r = ComputedRange_m(*state, t_state, sb.sat.system, t_r, x_b);
+    const Eigen::Vector3d los_enu = r_enu_ecef * (sat_pos - x_b).normalized();
+    const double elevation_rad = std::asin(std::clamp(los_enu.z(), -1.0, 1.0));
+    if (elevation_rad < options_.elevation_mask_deg * io::kDegToRad) {
       ++summary.below_mask;
       continue;
     }
-    const Eigen::Vector3d los_enu = r_enu_ecef * (sat_pos - x_b).normalized();
     const auto allowed = options_.bands.find(sb.sat.system);
     for (const io::SignalObs& ob : sb.signals) {
       if (allowed != options_.bands.end() &&
@@ -118,17 +133,17 @@ DdSystem DoubleDifferencer::Form(const io::ObsEpoch& base, const io::ObsEpoch& r
       if (!lambda) continue;
       SingleDifference sd;
       sd.sat = sb.sat;
-      sd.elevation_rad = azel.elevation_rad;
+      sd.elevation_rad = elevation_rad;
       sd.los_enu = los_enu;
       sd.sd_phase_cycles =
-          (orv->phase_cycles - *rho_r / *lambda) - (ob.phase_cycles - *rho_b / *lambda);
+          (orv->phase_cycles - rho_r / *lambda) - (ob.phase_cycles - rho_b / *lambda);
       sd.sd_code_m = (ob.HasPseudorange() && orv->HasPseudorange())
-                         ? (orv->pseudorange_m - *rho_r) - (ob.pseudorange_m - *rho_b)
+                         ? (orv->pseudorange_m - rho_r) - (ob.pseudorange_m - rho_b)
                          : io::kMissing;
       // phi(t_b) = phi(t_r) + D (t_r - t_b) predicts the same correction.
       sd.doppler_mismatch_cycles =
           orv->HasDoppler()
-              ? (*rho_r - *rho_b) / *lambda + orv->doppler_hz * summary.sampling_offset_s
+              ? (rho_r - rho_b) / *lambda + orv->doppler_hz * summary.sampling_offset_s
               : io::kMissing;
       sd.sd_doppler_hz =
           ob.HasDoppler() && orv->HasDoppler() ? orv->doppler_hz - ob.doppler_hz : io::kMissing;

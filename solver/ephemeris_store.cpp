@@ -50,7 +50,10 @@ bool KeplerHealthy(const io::KeplerEphemeris& eph) {
 
 struct KeplerPoint {
   Eigen::Vector3d position_ecef_m;
-  double clock_s;  // incl. relativistic correction
+  // Analytic time derivative; not filled for BeiDou GEO (see Compute).
+  Eigen::Vector3d velocity_ecef_mps = Eigen::Vector3d::Zero();
+  double clock_s = 0.0;          // incl. relativistic correction
+  double clock_drift_sps = 0.0;  // its time derivative
 };
 
 // Position and clock at t from a Kepler record (IS-GPS-200 Table 20-IV; the
@@ -98,9 +101,30 @@ std::optional<KeplerPoint> EvaluateKepler(const io::KeplerEphemeris& eph, const 
     out.position_ecef_m = rz * rx * g;
   } else {
     const double omega = eph.omega0_rad + (eph.omega_dot_radps - we) * tk - we * toe_sow;
-    out.position_ecef_m = Eigen::Vector3d(
-        xp * std::cos(omega) - yp * std::cos(inc) * std::sin(omega),
-        xp * std::sin(omega) + yp * std::cos(inc) * std::cos(omega), yp * std::sin(inc));
+    const double co = std::cos(omega), so = std::sin(omega);
+    const double ci = std::cos(inc), si = std::sin(inc);
+    out.position_ecef_m =
+        Eigen::Vector3d(xp * co - yp * ci * so, xp * so + yp * ci * co, yp * si);
+    // Derivatives of the same expressions (one evaluation instead of a
+    // finite difference of three).
+    const double e_dot = n / (1.0 - eph.e * cos_e);
+    const double phi_dot = std::sqrt(1.0 - eph.e * eph.e) * e_dot / (1.0 - eph.e * cos_e);
+    const double u_dot = phi_dot * (1.0 + 2.0 * (eph.cus_rad * c2 - eph.cuc_rad * s2));
+    const double r_dot =
+        a * eph.e * sin_e * e_dot + 2.0 * phi_dot * (eph.crs_m * c2 - eph.crc_m * s2);
+    const double i_dot = eph.idot_radps + 2.0 * phi_dot * (eph.cis_rad * c2 - eph.cic_rad * s2);
+    const double omega_dot = eph.omega_dot_radps - we;
+    const double cu = std::cos(u), su = std::sin(u);
+    const double xp_dot = r_dot * cu - r * u_dot * su;
+    const double yp_dot = r_dot * su + r * u_dot * cu;
+    const Eigen::Vector3d& p = out.position_ecef_m;
+    out.velocity_ecef_mps = Eigen::Vector3d(
+        xp_dot * co - yp_dot * ci * so + yp * si * so * i_dot - p.y() * omega_dot,
+        xp_dot * so + yp_dot * ci * co - yp * si * co * i_dot + p.x() * omega_dot,
+        yp_dot * si + yp * ci * i_dot);
+    out.clock_drift_sps = eph.af1_sps + 2.0 * eph.af2_sps2 * (t - eph.toc) +
+                          -2.0 * std::sqrt(gm) / (io::kSpeedOfLight_mps * io::kSpeedOfLight_mps) *
+                              eph.e * eph.sqrt_a_sqrtm * cos_e * e_dot;
   }
   const double dt = t - eph.toc;
   // F = -2 sqrt(mu) / c^2 with the system's mu.
@@ -237,16 +261,22 @@ std::optional<SatState> EphemerisStore::Compute(const io::SatId& sat,
   const io::KeplerEphemeris* eph = SelectKepler(sat, t_tx);
   if (!eph) return std::nullopt;
   const auto p0 = EvaluateKepler(*eph, t_tx);
-  constexpr double kHalfStep_s = 0.5;
-  const auto pm = EvaluateKepler(*eph, t_tx - kHalfStep_s);
-  const auto pp = EvaluateKepler(*eph, t_tx + kHalfStep_s);
-  if (!p0 || !pm || !pp) return std::nullopt;
+  if (!p0) return std::nullopt;
   SatState out;
   out.position_ecef_m = p0->position_ecef_m;
-  // Central difference: error ~ h^2/6 * jerk, micrometres per second here.
-  out.velocity_ecef_mps = (pp->position_ecef_m - pm->position_ecef_m) / (2.0 * kHalfStep_s);
+  out.velocity_ecef_mps = p0->velocity_ecef_mps;
   out.clock_bias_s = p0->clock_s;
-  out.clock_drift_sps = (pp->clock_s - pm->clock_s) / (2.0 * kHalfStep_s);
+  out.clock_drift_sps = p0->clock_drift_sps;
+  if (IsBeidouGeo(eph->sat)) {
+    // The GEO frame rotations make the analytic derivative long-winded; a
+    // central difference is exact to micrometres per second here.
+    constexpr double kHalfStep_s = 0.5;
+    const auto pm = EvaluateKepler(*eph, t_tx - kHalfStep_s);
+    const auto pp = EvaluateKepler(*eph, t_tx + kHalfStep_s);
+    if (!pm || !pp) return std::nullopt;
+    out.velocity_ecef_mps = (pp->position_ecef_m - pm->position_ecef_m) / (2.0 * kHalfStep_s);
+    out.clock_drift_sps = (pp->clock_s - pm->clock_s) / (2.0 * kHalfStep_s);
+  }
   out.group_delay_s = eph->group_delay_s;
   out.accuracy_m = eph->accuracy_m;
   out.iode = eph->iode;

@@ -48,12 +48,16 @@ AzEl AzimuthElevation(const Eigen::Vector3d& receiver_ecef_m, const Eigen::Vecto
     return out;
   }
   const Geodetic g = GeodeticFromEcef(receiver_ecef_m);
-  const Eigen::Vector3d enu =
-      RotationEnuFromEcef(g.lat_deg * io::kDegToRad, g.lon_deg * io::kDegToRad) * (los / range);
-  double az = std::atan2(enu.x(), enu.y());
+  return AzimuthElevationFromEnu(
+      RotationEnuFromEcef(g.lat_deg * io::kDegToRad, g.lon_deg * io::kDegToRad) * (los / range));
+}
+
+AzEl AzimuthElevationFromEnu(const Eigen::Vector3d& los_enu) {
+  AzEl out;
+  double az = std::atan2(los_enu.x(), los_enu.y());
   if (az < 0.0) az += 2.0 * io::kPi;
   out.azimuth_rad = az;
-  out.elevation_rad = std::asin(std::clamp(enu.z(), -1.0, 1.0));
+  out.elevation_rad = std::asin(std::clamp(los_enu.z(), -1.0, 1.0));
   return out;
 }
 

@@ -35,6 +35,9 @@ struct AzEl {
 // the elevation is then reported as pi/2 so that no elevation mask or
 // elevation weight rejects satellites before a first position exists.
 AzEl AzimuthElevation(const Eigen::Vector3d& receiver_ecef_m, const Eigen::Vector3d& sat_ecef_m);
+// The same from a unit line of sight already in local ENU (callers with many
+// satellites rotate once per epoch instead of once per satellite).
+AzEl AzimuthElevationFromEnu(const Eigen::Vector3d& los_enu);
 
 // Satellite position at transmission, expressed in the ECEF frame of the
 // reception instant: the Earth turned by omega * travel_time_s meanwhile, so

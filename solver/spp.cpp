@@ -219,7 +219,11 @@ SppSolution SppSolver::Solve(const io::ObsEpoch& epoch, const SatStateFunction& 
   auto evaluate = [&]() {
     Geodetic geo;
     const bool on_earth = pos.norm() > 1.0e3;
-    if (on_earth) geo = GeodeticFromEcef(pos);
+    Eigen::Matrix3d r_enu_ecef = Eigen::Matrix3d::Identity();
+    if (on_earth) {
+      geo = GeodeticFromEcef(pos);
+      r_enu_ecef = RotationEnuFromEcef(geo.lat_deg * io::kDegToRad, geo.lon_deg * io::kDegToRad);
+    }
     for (std::size_t i = 0; i < all.size(); ++i) {
       if (!active[i]) continue;
       Candidate& c = all[i];
@@ -230,7 +234,8 @@ SppSolution SppSolver::Solve(const io::ObsEpoch& epoch, const SatStateFunction& 
       }
       c.range_m = (c.sat_pos_m - pos).norm();
       c.los = (c.sat_pos_m - pos) / c.range_m;
-      c.azel = AzimuthElevation(pos, c.sat_pos_m);
+      // From the Earth's centre there is no horizon: report zenith (see geodesy.h).
+      c.azel = on_earth ? AzimuthElevationFromEnu(r_enu_ecef * c.los) : AzEl{0.0, io::kPi / 2.0};
       double corrections_m = 0.0;
       c.variance_m2 = 1.0;
       if (fine && on_earth) {

@@ -2,7 +2,10 @@
 // then draw the heading plot, the error plot and epoch 0's solution space.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -28,8 +31,8 @@ int CountColor(const io::RasterImage& im, const io::Rgb& c) {
   for (int y = 0; y < im.height; ++y)
     for (int x = 0; x < im.width; ++x) {
       const io::Rgb p = im.At(x, y);
-      n += std::max({std::fabs(p.r - c.r), std::fabs(p.g - c.g), std::fabs(p.b - c.b)}) <=
-           3.0 / 255;
+      n +=
+          std::max({std::fabs(p.r - c.r), std::fabs(p.g - c.g), std::fabs(p.b - c.b)}) <= 3.0 / 255;
     }
   return n;
 }
@@ -105,7 +108,8 @@ TEST_F(PlotCliTest, SolutionSpaceOfEpochZero) {
   const std::string png = test::TmpPath("plot_cli_space.png");
   const auto run = test::RunCli("plot solution-space " + LogArgs() +
                                 " --epoch-index 0 --grid-step-deg 1 --width-px 900"
-                                " --height-px 500 --output " + png);
+                                " --height-px 500 --output " +
+                                png);
   ASSERT_EQ(run.exit_code, 0) << run.out;
   EXPECT_NE(run.out.find("candidate 1"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("status fixed"), std::string::npos) << run.out;
@@ -126,19 +130,91 @@ TEST_F(PlotCliTest, SolutionSpaceOfEpochZero) {
   EXPECT_GT(CountColor(im, io::MapColor(io::ColorMap::kViridis, 1.0)), 0);
 }
 
+// Simulated turntable: solve, then the error against the simulator's truth,
+// which carries the Cramer-Rao bound (drawn dashed in purple).
+TEST(PlotCliSimTest, ErrorPlotAgainstTruthCsvShowsBound) {
+  const std::string dir = test::TmpPath("plot_cli_sim");
+  const std::string nav = test::DataPath("nav/brdc3050.12n");
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(test::RunCli("simulate --nav " + nav + " --scenario " +
+                         test::DataPath("scenarios/turntable_05m.json") + " --out-dir " + dir)
+                .exit_code,
+            0);
+  ASSERT_EQ(test::RunCli("solve --base " + dir + "/base.obs --rover " + dir + "/rover.obs --nav " +
+                         nav + " --baseline-length 0.5 --quiet --output " + dir + "/heading.csv")
+                .exit_code,
+            0);
+  const std::string png = dir + "/error.png";
+  const auto run = test::RunCli("plot error --input " + dir + "/heading.csv --truth " + dir +
+                                "/truth.csv --output " + png);
+  ASSERT_EQ(run.exit_code, 0);
+  EXPECT_NE(run.out.find("with truth 60"), std::string::npos) << run.out;
+  // The turntable crosses north: errors must be wrapped, so a few degrees at most.
+  const auto pos = run.out.find("max ");
+  ASSERT_NE(pos, std::string::npos);
+  EXPECT_LT(std::stod(run.out.substr(pos + 4)), 5.0);
+  io::RasterImage im;
+  std::string error;
+  ASSERT_TRUE(io::ReadPng(png, &im, &error)) << error;
+  EXPECT_GT(CountColor(im, io::plot_colors::kPurple), 200);
+  EXPECT_GT(CountColor(im, io::plot_colors::kFixed), 100);
+}
+
+TEST(PlotCliSimTest, TrajectoryAndAllanFromCsv) {
+  const std::string fused = test::TmpPath("plot_cli_fused.csv");
+  const std::string ref = test::TmpPath("plot_cli_ref.csv");
+  const std::string allan = test::TmpPath("plot_cli_allan.csv");
+  {
+    std::ofstream f(fused), r(ref), a(allan);
+    f << "time_s,heading_deg,sigma_heading_deg,east_m,north_m,gyro_bias_dps\n";
+    r << "time_s,east_m,north_m,heading_deg\n";
+    for (int i = 0; i <= 100; ++i) {
+      const double t = i * 0.1, ang = t * 0.3;
+      f << t << "," << std::fmod(90 - ang * 57.29578 + 720, 360) << ",0.5," << 10 * std::sin(ang)
+        << "," << 10 * std::cos(ang) << ",0.001\n";
+      r << t << "," << 10 * std::sin(ang) + 0.1 << "," << 10 * std::cos(ang) << ","
+        << std::fmod(90 - ang * 57.29578 + 720, 360) << "\n";
+    }
+    a << "tau_s,gyro_x,gyro_z\n";
+    for (double tau = 0.01; tau < 1000; tau *= 2)
+      a << tau << "," << 0.01 / std::sqrt(tau) + 1e-4 << "," << 0.02 / std::sqrt(tau) << "\n";
+  }
+  const std::string png = test::TmpPath("plot_cli_traj.png");
+  ASSERT_EQ(test::RunCli("plot trajectory --input " + fused + " --reference " + ref + " --output " +
+                         png + " --width-px 600 --height-px 700")
+                .exit_code,
+            0);
+  io::RasterImage im;
+  std::string error;
+  ASSERT_TRUE(io::ReadPng(png, &im, &error)) << error;
+  EXPECT_EQ(im.width, 600);
+  EXPECT_EQ(im.height, 700);
+  EXPECT_GT(CountColor(im, io::plot_colors::kBlue), 200);  // the fused track
+  EXPECT_GT(CountColor(im, io::plot_colors::kRed), 100);   // the reference
+  const std::string svg = test::TmpPath("plot_cli_allan.svg");
+  ASSERT_EQ(test::RunCli("plot allan --input " + allan + " --output " + svg).exit_code, 0);
+  std::ifstream in(svg);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("<path"), std::string::npos);
+  // Missing columns are a usage error.
+  EXPECT_EQ(test::RunCli("plot trajectory --input " + allan + " --output " + png).exit_code, 2);
+  EXPECT_EQ(test::RunCli("plot allan --input " + fused + " --output " + svg).exit_code, 2);
+}
+
 TEST_F(PlotCliTest, BadInputsGiveUsageErrors) {
   EXPECT_EQ(test::RunCli("plot heading --input " + test::DataPath(kDir + "base.nav") +
                          " --output " + test::TmpPath("x.png"))
                 .exit_code,
             2);
-  EXPECT_EQ(test::RunCli("plot error --input " + *solve_csv_ + " --output " +
-                         test::TmpPath("x.png"))
-                .exit_code,
-            2);  // neither --truth nor --truth-heading-deg
-  EXPECT_EQ(test::RunCli("plot heading --input " + *solve_csv_ + " --output " +
-                         test::TmpPath("x.bmp"))
-                .exit_code,
-            1);
+  EXPECT_EQ(
+      test::RunCli("plot error --input " + *solve_csv_ + " --output " + test::TmpPath("x.png"))
+          .exit_code,
+      2);  // neither --truth nor --truth-heading-deg
+  EXPECT_EQ(
+      test::RunCli("plot heading --input " + *solve_csv_ + " --output " + test::TmpPath("x.bmp"))
+          .exit_code,
+      1);
   EXPECT_NE(test::RunCli("plot").exit_code, 0);
 }
 

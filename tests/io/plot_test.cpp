@@ -282,8 +282,8 @@ TEST(PlotTest, ColourMapEnds) {
   EXPECT_EQ(MapColor(ColorMap::kGray, -1.0), (Rgb{0, 0, 0}));
   EXPECT_EQ(MapColor(ColorMap::kGray, 2.0), (Rgb{1, 1, 1}));
   const Rgb lo = MapColor(ColorMap::kViridis, 0.0), hi = MapColor(ColorMap::kViridis, 1.0);
-  EXPECT_LT(lo.g, 0.05);   // dark purple
-  EXPECT_GT(hi.r, 0.95);   // yellow
+  EXPECT_LT(lo.g, 0.05);  // dark purple
+  EXPECT_GT(hi.r, 0.95);  // yellow
   EXPECT_GT(hi.g, 0.85);
   double prev = -1;
   for (int k = 0; k <= 20; ++k) {  // viridis brightens monotonically

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include <set>
 #include <tuple>
 
+#include "io/constants.h"
 #include "io/obs_source_factory.h"
 #include "io/rinex_nav_reader.h"
 #include "io/rinex_obs_reader.h"
@@ -142,6 +144,124 @@ TEST(Rtcm3Reader, OpenObsSourceDetectsRtcm) {
   EXPECT_FALSE(epoch.sats.empty());
 }
 
+// ---- hand-built MSM7 frames ------------------------------------------------
+
+class BitWriter {
+ public:
+  void U(std::uint64_t value, int bits) {
+    for (int i = bits - 1; i >= 0; --i) {
+      if (pos_ / 8 >= bytes_.size()) bytes_.push_back(0);
+      if ((value >> i) & 1u) bytes_[pos_ / 8] |= static_cast<std::uint8_t>(0x80u >> (pos_ % 8));
+      ++pos_;
+    }
+  }
+  void S(std::int64_t value, int bits) {
+    U(static_cast<std::uint64_t>(value) & ((std::uint64_t{1} << bits) - 1), bits);
+  }
+  std::vector<std::uint8_t> bytes_;
+  std::size_t pos_ = 0;
+};
+
+// One-satellite, one-signal (signal ID 2 = 1C) MSM7 in a transport frame.
+std::vector<char> Msm7Frame(int message, std::uint32_t epoch_field, bool multiple, int sat_id,
+                            int ext_info, int lock, bool half_cycle) {
+  BitWriter w;
+  w.U(static_cast<std::uint64_t>(message), 12);
+  w.U(0, 12);
+  w.U(epoch_field, 30);  // GLONASS: 3-bit day + 27-bit time of day
+  w.U(multiple, 1);
+  w.U(0, 18);
+  w.U(std::uint64_t{1} << (64 - sat_id), 64);
+  w.U(1u << 30, 32);
+  w.U(1, 1);  // cell mask
+  w.U(70, 8);
+  w.U(static_cast<std::uint64_t>(ext_info), 4);
+  w.U(100, 10);
+  w.S(-500, 14);
+  w.S(1000, 20);
+  w.S(2000, 24);
+  w.U(static_cast<std::uint64_t>(lock), 10);
+  w.U(half_cycle, 1);
+  w.U(16 * 44, 10);
+  w.S(-2500, 15);
+  std::vector<std::uint8_t> frame = {0xD3, static_cast<std::uint8_t>(w.bytes_.size() >> 8),
+                                     static_cast<std::uint8_t>(w.bytes_.size() & 0xFF)};
+  frame.insert(frame.end(), w.bytes_.begin(), w.bytes_.end());
+  const std::uint32_t crc = Crc24q(frame.data(), frame.size());
+  frame.push_back(static_cast<std::uint8_t>(crc >> 16));
+  frame.push_back(static_cast<std::uint8_t>(crc >> 8));
+  frame.push_back(static_cast<std::uint8_t>(crc));
+  return {frame.begin(), frame.end()};
+}
+
+TEST(Rtcm3Reader, AssemblesMsm7AcrossSystemsWithSlipsAndGlonassChannels) {
+  // GPS TOW 430649 s (Thursday 23:37:29 GPST) is Friday 02:37:11 in
+  // UTC(SU) + 3 h (GPS - UTC = 18 s in 2018).
+  const std::uint32_t gps_tow_ms = 430649000u;
+  const std::uint32_t glo_field = (5u << 27) | 9431000u;
+  std::vector<char> data = {'$', 'G', 'P', '\n'};  // non-RTCM bytes are skipped
+  auto add = [&](const std::vector<char>& f) { data.insert(data.end(), f.begin(), f.end()); };
+  add(Msm7Frame(1077, gps_tow_ms, true, 5, 0, 600, false));
+  add(Msm7Frame(1087, glo_field, false, 3, 5 + 7, 600, false));
+  add(Msm7Frame(1077, gps_tow_ms + 1000, true, 5, 0, 601, true));
+  add(Msm7Frame(1087, glo_field + 1000, false, 3, 5 + 7, 100, false));  // lock fell
+  add(Msm7Frame(1077, gps_tow_ms + 2000, false, 5, 0, 602, false));
+  const std::string path = test::TmpPath("rtcm_msm7.rtcm3");
+  WriteAll(path, data);
+  Rtcm3Reader::Options options;
+  options.approximate_time = GnssTime::FromCalendar({2018, 7, 11, 12, 0, 0.0});
+  WarningLog log;
+  Rtcm3Reader reader(path, &log, options);
+  ObsEpoch e1, e2, e3, e4;
+  ASSERT_TRUE(reader.Next(&e1));
+  ASSERT_TRUE(reader.Next(&e2));
+  ASSERT_TRUE(reader.Next(&e3));
+  EXPECT_FALSE(reader.Next(&e4));
+  EXPECT_EQ(log.count(), 0u);
+  EXPECT_EQ(e1.time, GnssTime::FromWeekTow(2009, 430649.0));
+  EXPECT_DOUBLE_EQ(e2.time - e1.time, 1.0);
+  ASSERT_EQ(e1.sats.size(), 2u);  // GPS and GLONASS in one epoch
+  const SatObs* g = e1.Find({GnssSystem::kGps, 5});
+  const SatObs* r = e1.Find({GnssSystem::kGlonass, 3});
+  ASSERT_TRUE(g && r);
+  EXPECT_EQ(r->glonass_k, 5);
+  const SignalObs& gl = r->signals.at(0);
+  EXPECT_EQ(gl.signal.ToString(), "1C");
+  const double range_m =
+      kSpeedOfLight_mps * 1e-3 * (70 + 100 / 1024.0 + 2000 * std::ldexp(1.0, -31));
+  EXPECT_NEAR(gl.phase_cycles, range_m / *Wavelength_m(GnssSystem::kGlonass, '1', 5), 1e-6);
+  EXPECT_NEAR(gl.doppler_hz, (500 + 0.25) / *Wavelength_m(GnssSystem::kGlonass, '1', 5), 1e-6);
+  EXPECT_DOUBLE_EQ(gl.snr_dbhz, 44.0);
+  const SignalObs& gp = g->signals.at(0);
+  EXPECT_NEAR(gp.pseudorange_m,
+              kSpeedOfLight_mps * 1e-3 * (70 + 100 / 1024.0 + 1000 * std::ldexp(1.0, -29)), 1e-6);
+  EXPECT_EQ(gp.phase_lli, 0);
+  // Epoch 2: GPS half-cycle flag, GLONASS lock time went down.
+  EXPECT_EQ(e2.Find({GnssSystem::kGps, 5})->signals.at(0).phase_lli, kLliHalfCycle);
+  EXPECT_EQ(e2.Find({GnssSystem::kGlonass, 3})->signals.at(0).phase_lli, kLliSlip);
+  // Epoch 3 (GPS only, last message) is complete at its multiple-message bit 0.
+  ASSERT_EQ(e3.sats.size(), 1u);
+  EXPECT_EQ(e3.sats[0].signals.at(0).phase_lli, 0);
+}
+
+TEST(Rtcm3Reader, CliInfoAndSolveAcceptRtcm) {
+  if (!std::ifstream(test::CliPath())) GTEST_SKIP() << "CLI not built: " << test::CliPath();
+  const std::string out = test::TmpPath("rtcm_info.txt");
+  ASSERT_EQ(std::system((test::CliPath() + " info " + StreamPath() + " > " + out).c_str()), 0);
+  const auto text = ReadAll(out);
+  const std::string info(text.begin(), text.end());
+  EXPECT_NE(info.find("RTCM"), std::string::npos) << info;
+  EXPECT_NE(info.find("1312"), std::string::npos) << info;
+  // The same log as base and rover: the pipeline runs on the stream's own
+  // ephemerides (no --nav) over every epoch.
+  const std::string csv = test::TmpPath("rtcm_solve.csv");
+  const std::string cmd = test::CliPath() + " solve --quiet --base " + StreamPath() + " --rover " +
+                          StreamPath() + " --baseline-length 1 --output " + csv;
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const auto rows = ReadAll(csv);
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 1313);  // header + 1312 epochs
+}
+
 // ---- damaged copies -------------------------------------------------------
 
 TEST(Rtcm3Reader, SurvivesTruncationAtManyOffsets) {
@@ -258,7 +378,7 @@ TEST(Rtcm3Reader, ObservationsMatchConvbin) {
   ObsEpoch e;
   while (reader.Next(&e)) ours[e.time] = e;
   std::size_t epochs = 0, signals = 0, codes = 0, phases = 0, missing = 0, extra = 0;
-  std::size_t glonass_phase_before_1020 = 0;
+  std::size_t glonass_phase_before_1020 = 0, slips_agree = 0, slips_differ = 0;
   double max_code = 0, max_phase = 0;
   while (rinex.Next(&e)) {
     const auto it = ours.find(e.time);
@@ -285,6 +405,16 @@ TEST(Rtcm3Reader, ObservationsMatchConvbin) {
         if (o.HasPhase() && m->HasPhase()) {
           max_phase = std::max(max_phase, std::abs(m->phase_cycles - o.phase_cycles));
           ++phases;
+          // Slip flags from the lock-time indicator: convbin flags every
+          // signal of its first epoch, and GLONASS phases it had before the
+          // first 1020 make its and our first phase differ; elsewhere the
+          // flags must agree.
+          const bool ours_slip = (m->phase_lli & kLliSlip) != 0;
+          const bool their_slip = (o.phase_lli & kLliSlip) != 0;
+          if (epochs > 1 && sat.sat.system != GnssSystem::kGlonass) {
+            if (ours_slip && their_slip) ++slips_agree;
+            if (ours_slip != their_slip) ++slips_differ;
+          }
         } else if (o.HasPhase() && sat.sat.system == GnssSystem::kGlonass) {
           // convbin reads the whole file first and knows each GLONASS
           // channel from the start; a streaming reader only after that
@@ -305,11 +435,14 @@ TEST(Rtcm3Reader, ObservationsMatchConvbin) {
   EXPECT_EQ(extra, 0u);
   EXPECT_GT(phases, signals * 9 / 10);
   EXPECT_LT(glonass_phase_before_1020, signals / 50);
+  EXPECT_GT(slips_agree, 50u);
+  EXPECT_EQ(slips_differ, 0u);
   EXPECT_LT(max_code, 1e-3);
   EXPECT_LT(max_phase, 1e-3);
   std::cout << "epochs " << epochs << " signals " << signals << " codes " << codes << " phases "
             << phases << " (GLONASS without channel yet " << glonass_phase_before_1020
-            << ") max |dP| " << max_code << " m, max |dL| " << max_phase << " cycles\n";
+            << ") slips agreeing " << slips_agree << " differing " << slips_differ << " max |dP| "
+            << max_code << " m, max |dL| " << max_phase << " cycles\n";
 }
 
 TEST(Rtcm3Reader, EphemeridesMatchConvbin) {
@@ -373,6 +506,9 @@ TEST(Rtcm3Reader, EphemeridesMatchConvbin) {
             << glo_matched << " of ours " << ours.glonass.size() << "\n";
   EXPECT_GT(matched, 20u);
   EXPECT_GT(glo_matched, 10u);
+  // Nothing beyond what convbin found, and each record once.
+  EXPECT_EQ(ours.kepler.size(), theirs.kepler.size());
+  EXPECT_EQ(ours.glonass.size(), theirs.glonass.size());
 }
 
 // ---- positions from the stream alone ---------------------------------------

@@ -93,13 +93,56 @@ TEST(ScenarioJson, FullDocument) {
 }
 
 TEST(ScenarioJson, BundledScenariosParse) {
-  for (const char* name : {"static_1m", "turntable_05m", "sway_2m"}) {
+  for (const char* name : {"static_1m", "turntable_05m", "sway_2m", "vehicle_paper_loop"}) {
     const std::string path = test::DataPath(std::string("scenarios/") + name + ".json");
     EXPECT_NO_THROW(ReadScenarioJson(path)) << path;
   }
   const Scenario t = ReadScenarioJson(test::DataPath("scenarios/turntable_05m.json"));
   EXPECT_EQ(t.motion.kind, ScenarioMotion::Kind::kTurntable);
   EXPECT_DOUBLE_EQ(t.motion.rate_dps, 6.0);
+}
+
+TEST(ScenarioJson, VehicleImuAndWheels) {
+  const Scenario v = ReadScenarioJson(test::DataPath("scenarios/vehicle_paper_loop.json"));
+  EXPECT_EQ(v.motion.kind, ScenarioMotion::Kind::kVehicle);
+  EXPECT_DOUBLE_EQ(v.motion.vehicle.loop_length_m, 1600.0);
+  EXPECT_DOUBLE_EQ(v.motion.vehicle.drive_time_s, 275.0);
+  ASSERT_TRUE(v.motion.vehicle.stops.has_value());
+  EXPECT_EQ(v.motion.vehicle.stops->size(), 2u);
+  EXPECT_DOUBLE_EQ(v.imu.gyro_arw_mdps_rthz[2], 1.54);
+  EXPECT_DOUBLE_EQ(v.imu.gyro_bis_dph[1], 0.68);
+  EXPECT_TRUE(v.imu.write);
+  EXPECT_DOUBLE_EQ(v.wheels.track_width_m, 1.6);
+
+  const std::string base = R"("platform": {"lat_deg": 1, "lon_deg": 2, "height_m": 3},)";
+  const std::string time = R"("time": {"start": "2012-10-31 02:00:00", "duration_s": 1})";
+  const Scenario d = ParseScenarioJson("{" + base + R"("motion": {"kind": "vehicle"},
+      "imu": {"gyro_bis_dph": 1.0},)" + time +
+                                           "}",
+                                       "x.json");
+  EXPECT_FALSE(d.motion.vehicle.stops.has_value());  // default intersections
+  EXPECT_DOUBLE_EQ(d.imu.gyro_bis_dph[0], 1.0);      // one number for all axes
+  EXPECT_DOUBLE_EQ(d.imu.gyro_bis_dph[2], 1.0);
+  EXPECT_DOUBLE_EQ(d.imu.rate_hz, 200.0);
+  EXPECT_NE(ErrorOf("{" + base + R"("imu": {},)" + time + "}").find("vehicle only"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("{" + base + R"("motion": {"kind": "static", "vehicle": {}},)" + time + "}")
+                .find("motion.vehicle"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("{" + base + R"("motion": {"kind": "vehicle", "vehicle": {"stops":
+      [{"at_m": 5000, "duration_s": 5}]}},)" +
+                    time + "}")
+                .find("stops[0].at_m"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("{" + base + R"("motion": {"kind": "vehicle"}, "imu": {"gyro_arw_mdps_rthz":
+      [1, 2]},)" + time +
+                    "}")
+                .find("imu.gyro_arw_mdps_rthz"),
+            std::string::npos);
+  EXPECT_NE(
+      ErrorOf("{" + base + R"("motion": {"kind": "vehicle"}, "wheels": {"tpr": 5},)" + time + "}")
+          .find("wheels.tpr"),
+      std::string::npos);
 }
 
 TEST(ScenarioJson, ErrorsNameFileAndKey) {

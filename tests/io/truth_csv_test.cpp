@@ -18,11 +18,11 @@ std::string Write(const std::string& name, const std::string& text) {
 }
 
 TEST(TruthCsvTest, ReadsRowsAndMissingBoundsAsNan) {
-  const std::string path = Write(
-      "truth_ok.csv", std::string(TruthCsv::kHeader) +
-                          "\n2320,100.000,45.5,1.25,0.7,0.7,0.02,12,0.05,0.1\n"
-                          "2320,102.000,46.0,1.0,0.69,0.71,0.02,3,nan,nan\n"
-                          "2320,101.000,45.7,1.1,0.7,0.7,0.02,12,0.06,0.11\n");
+  const std::string path =
+      Write("truth_ok.csv", std::string(TruthCsv::kHeader) +
+                                "\n2320,100.000,45.5,1.25,0.7,0.7,0.02,12,0.05,0.1\n"
+                                "2320,102.000,46.0,1.0,0.69,0.71,0.02,3,nan,nan\n"
+                                "2320,101.000,45.7,1.1,0.7,0.7,0.02,12,0.06,0.11\n");
   WarningLog w;
   const auto r = TruthCsv::Read(path, &w);
   ASSERT_EQ(r.size(), 3u);

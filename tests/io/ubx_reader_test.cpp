@@ -312,13 +312,20 @@ bool RunConvbin(const std::string& log, const std::string& tag, std::string* obs
   return std::system(cmd.c_str()) == 0 && std::filesystem::exists(*obs);
 }
 
-void CompareWithConvbinObs(const std::string& log, const std::string& tag) {
+// With max_phase_std_cycles = 0.02 (RTKLIB's threshold) the phase sets must
+// be identical; with the default we keep the noisier phases RTKLIB drops.
+void CompareWithConvbinObs(const std::string& log, const std::string& tag,
+                           double max_phase_std_cycles, bool expect_identical_phase_sets,
+                           std::size_t* phases_rtklib_drops) {
   std::string obs_path, nav_path;
   if (!RunConvbin(log, tag, &obs_path, &nav_path)) GTEST_SKIP() << "convbin not available";
   RinexObsReader ref(obs_path);
-  UbxReader ours(log);
+  UbxReader::Options options;
+  options.rawx.max_phase_std_cycles = max_phase_std_cycles;
+  UbxReader ours(log, nullptr, options);
   ObsEpoch a, b;
   std::size_t epochs = 0, values = 0, phase_only_ours = 0, phase_only_ref = 0;
+  std::size_t phase_only_ours_half = 0;
   double max_dpr = 0, max_dcp = 0, max_ddo = 0;
   while (ref.Next(&b)) {
     ASSERT_TRUE(ours.Next(&a));
@@ -344,6 +351,7 @@ void CompareWithConvbinObs(const std::string& log, const std::string& tag) {
           ++values;
         } else if (o->HasPhase()) {
           ++phase_only_ours;
+          if (o->phase_lli & kLliHalfCycle) ++phase_only_ours_half;
         } else if (r.HasPhase()) {
           ++phase_only_ref;
         }
@@ -362,14 +370,31 @@ void CompareWithConvbinObs(const std::string& log, const std::string& tag) {
   EXPECT_LT(max_ddo, 1e-3);
   // Where RTKLIB has a phase we have it too (it drops some we keep, below).
   EXPECT_EQ(phase_only_ref, 0u);
+  if (expect_identical_phase_sets) {
+    EXPECT_EQ(phase_only_ours, 0u);
+    EXPECT_EQ(ours.epoch_summary().noisy_phases_dropped, *phases_rtklib_drops);
+  } else {
+    EXPECT_EQ(ours.epoch_summary().noisy_phases_dropped, 0u);
+    EXPECT_GT(phase_only_ours, 0u);
+    *phases_rtklib_drops = phase_only_ours;
+  }
   std::printf(
       "[%s] %zu epochs, %zu values, max |dP| %.2e m, |dL| %.2e cyc, |dD| %.2e Hz, "
-      "phases only ours %zu\n",
-      tag.c_str(), epochs, values, max_dpr, max_dcp, max_ddo, phase_only_ours);
+      "phases only ours %zu (%zu with the half-cycle bit)\n",
+      tag.c_str(), epochs, values, max_dpr, max_dcp, max_ddo, phase_only_ours,
+      phase_only_ours_half);
 }
 
-TEST(UbxReader, ObservationsMatchConvbinPygnssutils) { CompareWithConvbinObs(kPyLog, "cb_py"); }
-TEST(UbxReader, ObservationsMatchConvbinGpsd) { CompareWithConvbinObs(kGpsdLog, "cb_gpsd"); }
+TEST(UbxReader, ObservationsMatchConvbinPygnssutils) {
+  std::size_t drops = 0;
+  CompareWithConvbinObs(kPyLog, "cb_py", 1.0, false, &drops);
+  CompareWithConvbinObs(kPyLog, "cb_py", 0.02, true, &drops);
+}
+TEST(UbxReader, ObservationsMatchConvbinGpsd) {
+  std::size_t drops = 0;
+  CompareWithConvbinObs(kGpsdLog, "cb_gpsd", 1.0, false, &drops);
+  CompareWithConvbinObs(kGpsdLog, "cb_gpsd", 0.02, true, &drops);
+}
 
 void ExpectRel(double ours, double ref, const char* what, const SatId& sat) {
   const double tol = 1e-9 * std::max(std::abs(ref), 1e-300) + 1e-20;

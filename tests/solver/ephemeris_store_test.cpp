@@ -189,6 +189,26 @@ TEST_F(MixedNav, BeidouAndGalileoRadii) {
   EXPECT_GE(gal, 10);
 }
 
+TEST_F(MixedNav, VelocityAndDriftAreTheDerivatives) {
+  // Analytic Kepler velocity against a central difference of positions, for
+  // every GPS, Galileo, BeiDou (GEO included) and QZSS satellite.
+  EphemerisStore store;
+  store.Add(*nav_);
+  int checked = 0;
+  for (const auto& eph : nav_->kepler) {
+    const auto now = store.Compute(eph.sat, t_);
+    const auto before = store.Compute(eph.sat, t_ - 0.01);
+    const auto after = store.Compute(eph.sat, t_ + 0.01);
+    if (!now || !before || !after) continue;
+    const Eigen::Vector3d numeric = (after->position_ecef_m - before->position_ecef_m) / 0.02;
+    EXPECT_LT((numeric - now->velocity_ecef_mps).norm(), 1e-3) << eph.sat.ToString();
+    EXPECT_NEAR((after->clock_bias_s - before->clock_bias_s) / 0.02, now->clock_drift_sps, 1e-14)
+        << eph.sat.ToString();
+    ++checked;
+  }
+  EXPECT_GT(checked, 60);
+}
+
 TEST_F(MixedNav, BeidouGeoSitsAtItsSlot) {
   EphemerisStore store;
   store.Add(*nav_);
