@@ -14,6 +14,7 @@ endif()
 option(DUALHEADING_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DUALHEADING_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(DUALHEADING_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(DUALHEADING_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang; scripts/fuzz.sh)" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -57,6 +58,9 @@ if(DUALHEADING_BUILD_TESTS)
 endif()
 if(DUALHEADING_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(DUALHEADING_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(CMakePackageConfigHelpers)
