@@ -10,8 +10,8 @@
 #include "apps/commands.h"
 #include "io/constants.h"
 #include "io/heading_writer.h"
-#include "io/rinex_nav_reader.h"
 #include "io/obs_source_factory.h"
+#include "io/rinex_nav_reader.h"
 #include "solver/epoch_pairer.h"
 #include "solver/heading_pipeline.h"
 
@@ -184,45 +184,60 @@ int RunSolve(const SolveArgs& a) {
 void RegisterSolve(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<SolveArgs>();
   auto* cmd = app.add_subcommand("solve", "Heading and pitch of every base epoch");
-  cmd->add_option("--base", args->base, "Base (antenna 1) observation file, RINEX 2/3")
-      ->required()->check(CLI::ExistingFile);
-  cmd->add_option("--rover", args->rover, "Rover (antenna 2) observation file, RINEX 2/3")
-      ->required()->check(CLI::ExistingFile);
+  cmd->add_option("--base", args->base,
+                  "Base (antenna 1) observation log: RINEX 2/3, UBX or RTCM 3")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--rover", args->rover,
+                  "Rover (antenna 2) observation log: RINEX 2/3, UBX or RTCM 3")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("--nav", args->nav,
                   "Navigation file(s), RINEX 2/3 (repeatable; optional when the logs carry "
                   "ephemerides)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--baseline-length", args->baseline_length_m, "Antenna separation [m]")
-      ->required()->check(CLI::PositiveNumber);
+      ->required()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--output", args->output, "Output file, - for stdout")->capture_default_str();
   cmd->add_option("--format", args->format, "csv or jsonl")
-      ->check(CLI::IsMember({"csv", "jsonl"}))->capture_default_str();
+      ->check(CLI::IsMember({"csv", "jsonl"}))
+      ->capture_default_str();
   cmd->add_option("--systems", args->systems, "Systems to difference: letters of G E C J")
       ->capture_default_str();
   cmd->add_option("--frequencies", args->frequencies,
                   "all (every band both logs carry) or single (L1/E1/B1I only)")
-      ->check(CLI::IsMember({"all", "single"}))->capture_default_str();
+      ->check(CLI::IsMember({"all", "single"}))
+      ->capture_default_str();
   cmd->add_option("--elevation-mask-deg", args->elevation_mask_deg, "Elevation mask [deg]")
-      ->check(CLI::Range(0.0, 60.0))->capture_default_str();
+      ->check(CLI::Range(0.0, 60.0))
+      ->capture_default_str();
   cmd->add_option("--ratio-threshold", args->ratio_threshold,
                   "Ambiguity ratio test threshold (default: the solver's)");
   cmd->add_option("--pitch-range-deg", args->pitch_range_deg, "Pitch prior: |pitch| <= this")
-      ->check(CLI::Range(0.0, 90.0))->capture_default_str();
+      ->check(CLI::Range(0.0, 90.0))
+      ->capture_default_str();
   cmd->add_option("--search", args->search, "Global search: grid, direct or lambda")
-      ->check(CLI::IsMember({"grid", "direct", "lambda"}))->capture_default_str();
+      ->check(CLI::IsMember({"grid", "direct", "lambda"}))
+      ->capture_default_str();
   cmd->add_option("--baseline-sigma-m", args->baseline_sigma_m,
                   "0: length fixed on the sphere; > 0: length free with this prior sigma")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--mounting-yaw-deg", args->mounting_yaw_deg,
-                  "Antenna axis yaw relative to the vehicle axis [deg]")->capture_default_str();
+                  "Antenna axis yaw relative to the vehicle axis [deg]")
+      ->capture_default_str();
   cmd->add_option("--mounting-pitch-deg", args->mounting_pitch_deg,
-                  "Antenna axis pitch relative to the vehicle axis [deg]")->capture_default_str();
+                  "Antenna axis pitch relative to the vehicle axis [deg]")
+      ->capture_default_str();
   cmd->add_option("--phase-sigma-m", args->phase_sigma_m, "Zenith carrier-phase noise [m]")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--mode", args->mode,
                   "continuous: integers kept across epochs (slips re-resolved); "
                   "instantaneous: every epoch on its own")
-      ->check(CLI::IsMember({"continuous", "instantaneous"}))->capture_default_str();
+      ->check(CLI::IsMember({"continuous", "instantaneous"}))
+      ->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No summary on stderr");
   cmd->callback([args, &exit_code] { exit_code = RunSolve(*args); });
 }

@@ -68,8 +68,7 @@ int RunZeroBaseline(const ZeroBaselineArgs& args) {
   std::printf("epochs paired %ld, differenced %ld, SPP failed %ld\n", pairer.counts().paired,
               check.epochs(), failed);
   std::printf("largest sampling offset between the receivers %.3f ms\n", 1e3 * max_offset_s);
-  std::printf("half-cycle flagged phases excluded %ld; warnings %zu\n", flagged,
-              warnings.count());
+  std::printf("half-cycle flagged phases excluded %ld; warnings %zu\n", flagged, warnings.count());
   std::printf("%s", check.Report().c_str());
   std::printf("%s\n", check.AllInteger()
                           ? "all double differences are integers"
@@ -84,13 +83,15 @@ void RegisterZeroBaseline(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand(
       "zerobaseline", "Check two receivers on one antenna: double differences must be integers");
   cmd->add_option("--a", args->a, "First receiver's observation log")
-      ->required()->check(CLI::ExistingFile);
-  cmd->add_option("--b", args->b, "Second receiver's observation log")
-      ->required()->check(CLI::ExistingFile);
-  cmd->add_option("--nav", args->nav, "Navigation file(s), RINEX 2/3")
+      ->required()
       ->check(CLI::ExistingFile);
+  cmd->add_option("--b", args->b, "Second receiver's observation log")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--nav", args->nav, "Navigation file(s), RINEX 2/3")->check(CLI::ExistingFile);
   cmd->add_option("--elevation-mask-deg", args->elevation_mask_deg, "Elevation mask [deg]")
-      ->check(CLI::Range(0.0, 60.0))->capture_default_str();
+      ->check(CLI::Range(0.0, 60.0))
+      ->capture_default_str();
   cmd->callback([args, &exit_code] { exit_code = RunZeroBaseline(*args); });
 }
 

@@ -42,8 +42,8 @@ inline constexpr double kFreqGloG2Step_hz = 0.4375e6;
 inline constexpr double kFreqGloG3_hz = 1202.025e6;
 
 // Time-scale offsets.
-inline constexpr int kGalileoWeekOffset = 1024;  // GST week 0 = GPS week 1024.
-inline constexpr int kBeidouWeekOffset = 1356;   // BDT week 0 = GPS week 1356.
+inline constexpr int kGalileoWeekOffset = 1024;   // GST week 0 = GPS week 1024.
+inline constexpr int kBeidouWeekOffset = 1356;    // BDT week 0 = GPS week 1356.
 inline constexpr double kBdtMinusGpst_s = -14.0;  // BDT = GPST - 14 s.
 inline constexpr double kSecondsPerWeek = 604800.0;
 inline constexpr double kSecondsPerDay = 86400.0;

@@ -41,10 +41,24 @@ struct LeapEntry {
   int year, month, day, gps_minus_utc_s;
 };
 constexpr std::array<LeapEntry, 18> kLeapTable = {{
-    {1981, 7, 1, 1},  {1982, 7, 1, 2},  {1983, 7, 1, 3},  {1985, 7, 1, 4},  {1988, 1, 1, 5},
-    {1990, 1, 1, 6},  {1991, 1, 1, 7},  {1992, 7, 1, 8},  {1993, 7, 1, 9},  {1994, 7, 1, 10},
-    {1996, 1, 1, 11}, {1997, 7, 1, 12}, {1999, 1, 1, 13}, {2006, 1, 1, 14}, {2009, 1, 1, 15},
-    {2012, 7, 1, 16}, {2015, 7, 1, 17}, {2017, 1, 1, 18},
+    {1981, 7, 1, 1},
+    {1982, 7, 1, 2},
+    {1983, 7, 1, 3},
+    {1985, 7, 1, 4},
+    {1988, 1, 1, 5},
+    {1990, 1, 1, 6},
+    {1991, 1, 1, 7},
+    {1992, 7, 1, 8},
+    {1993, 7, 1, 9},
+    {1994, 7, 1, 10},
+    {1996, 1, 1, 11},
+    {1997, 7, 1, 12},
+    {1999, 1, 1, 13},
+    {2006, 1, 1, 14},
+    {2009, 1, 1, 15},
+    {2012, 7, 1, 16},
+    {2015, 7, 1, 17},
+    {2017, 1, 1, 18},
 }};
 
 std::int64_t CalendarDaySeconds(int y, int m, int d) {
@@ -97,8 +111,8 @@ GnssTime GnssTime::FromWeekTow(int week, double tow_s, TimeScale scale) {
   if (scale == TimeScale::kGalileo) gps_week += kGalileoWeekOffset;
   if (scale == TimeScale::kBeidou) gps_week += kBeidouWeekOffset;
   const double whole = std::floor(tow_s);
-  const std::int64_t s = static_cast<std::int64_t>(gps_week) * kSecondsPerWeekInt +
-                         static_cast<std::int64_t>(whole);
+  const std::int64_t s =
+      static_cast<std::int64_t>(gps_week) * kSecondsPerWeekInt + static_cast<std::int64_t>(whole);
   GnssTime t(s, tow_s - whole);
   if (scale == TimeScale::kBeidou) t += -kBdtMinusGpst_s;
   return t;
@@ -156,8 +170,8 @@ std::string GnssTime::ToString(TimeScale scale, int decimals) const {
   CalendarTime c = rounded.ToCalendar(scale);
   c.second = std::floor(c.second / unit) * unit;
   char buf[64];
-  std::snprintf(buf, sizeof(buf), "%04d-%02d-%02d %02d:%02d:%0*.*f", c.year, c.month, c.day,
-                c.hour, c.minute, decimals > 0 ? decimals + 3 : 2, decimals, c.second);
+  std::snprintf(buf, sizeof(buf), "%04d-%02d-%02d %02d:%02d:%0*.*f", c.year, c.month, c.day, c.hour,
+                c.minute, decimals > 0 ? decimals + 3 : 2, decimals, c.second);
   return buf;
 }
 

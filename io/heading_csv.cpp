@@ -66,7 +66,8 @@ std::vector<HeadingRecord> HeadingCsv::Read(const std::string& path, WarningLog*
     const auto f = [&](std::size_t i) -> const std::string& { return row.fields[col[i]]; };
     HeadingRecord r;
     long long week = 0;
-    if (!ParseInt64(f(0), &week) || week < 0 || !ParseFiniteDouble(f(1), &r.tow_s)) {
+    if (!ParseInt64(f(0), &week) || week < 0 || week > std::numeric_limits<int>::max() ||
+        !ParseFiniteDouble(f(1), &r.tow_s)) {
       warn(row.line, "bad gps_week or tow_s, row skipped");
       continue;
     }
@@ -95,7 +96,7 @@ std::vector<HeadingRecord> HeadingCsv::Read(const std::string& path, WarningLog*
       }
     }
     long long sats = 0;
-    if (ParseInt64(f(11), &sats) && sats >= 0)
+    if (ParseInt64(f(11), &sats) && sats >= 0 && sats <= std::numeric_limits<int>::max())
       r.num_sats = static_cast<int>(sats);
     else
       ok = false;

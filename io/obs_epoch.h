@@ -27,8 +27,8 @@ struct SignalObs {
   double phase_cycles = kMissing;  // sign of the pseudorange (RINEX)
   double doppler_hz = kMissing;    // D = -range rate / wavelength
   double snr_dbhz = kMissing;
-  std::uint8_t phase_lli = 0;       // LLI bits of the phase observation
-  std::uint8_t signal_strength = 0; // RINEX signal-strength digit 1..9, 0 = unknown
+  std::uint8_t phase_lli = 0;        // LLI bits of the phase observation
+  std::uint8_t signal_strength = 0;  // RINEX signal-strength digit 1..9, 0 = unknown
   // Seconds of continuous phase tracking when the format reports it (UBX
   // lock time); NaN otherwise.
   double lock_time_s = kMissing;

@@ -4,17 +4,21 @@
 #include <fstream>
 
 #include "io/rinex_obs_reader.h"
-#include "io/ubx_reader.h"
 #include "io/rtcm3_reader.h"
+#include "io/ubx_reader.h"
 
 namespace dualheading::io {
 
 const char* ObsFormatName(ObsFormat format) {
   switch (format) {
-    case ObsFormat::kRinex: return "RINEX";
-    case ObsFormat::kUbx: return "UBX";
-    case ObsFormat::kRtcm3: return "RTCM 3";
-    case ObsFormat::kUnknown: break;
+    case ObsFormat::kRinex:
+      return "RINEX";
+    case ObsFormat::kUbx:
+      return "UBX";
+    case ObsFormat::kRtcm3:
+      return "RTCM 3";
+    case ObsFormat::kUnknown:
+      break;
   }
   return "unknown";
 }
@@ -50,7 +54,7 @@ std::unique_ptr<ObsSource> OpenObsSource(const std::string& path, WarningLog* wa
     case ObsFormat::kUnknown:
       break;
   }
-  throw ParseError(path, 0, "not a supported observation format (RINEX 2/3, UBX)");
+  throw ParseError(path, 0, "not a supported observation format (RINEX 2/3, UBX, RTCM 3)");
 }
 
 }  // namespace dualheading::io

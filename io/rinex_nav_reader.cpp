@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <initializer_list>
+#include <limits>
 #include <fstream>
 #include <optional>
 #include <string_view>
@@ -46,10 +48,18 @@ std::string_view Column(const std::string& line, std::size_t pos, std::size_t le
   return std::string_view(line).substr(pos, std::min(len, line.size() - pos));
 }
 
+// A double field as int; nullopt when it does not fit (a damaged field such as
+// 2.0E+16 must not reach static_cast<int>, which is undefined out of range).
+std::optional<int> ToInt(double v) {
+  if (!(v >= std::numeric_limits<int>::min() && v <= std::numeric_limits<int>::max()))
+    return std::nullopt;
+  return static_cast<int>(v);
+}
+
 std::optional<int> ParseInt(std::string_view text) {
   double v = 0;
   if (ParseNumber(text, &v) != FieldState::kOk || v != std::floor(v)) return std::nullopt;
-  return static_cast<int>(v);
+  return ToInt(v);
 }
 
 std::string Label(const std::string& line) {
@@ -275,6 +285,17 @@ class NavParser {
     return true;
   }
 
+  // Checks that the integer-valued fields `ks` that were read fit an int.
+  bool CheckIntFields(const RawRecord& rec, std::initializer_list<int> ks) {
+    for (const int k : ks) {
+      if (rec.state[k] != FieldState::kOk || ToInt(rec.data[k])) continue;
+      Warn(rec.first_line, rec.sat.ToString() + " record: field " + std::to_string(k) +
+                               " out of integer range, record dropped");
+      return false;
+    }
+    return true;
+  }
+
   void Convert(const RawRecord& rec) {
     switch (rec.sat.system) {
       case GnssSystem::kGps:
@@ -309,6 +330,19 @@ class NavParser {
         break;
     }
     if (!CheckFields(rec, optional_fields)) return;
+    if (!CheckIntFields(rec, {3, 21, 24})) return;
+    if ((sys == GnssSystem::kGps || sys == GnssSystem::kQzss) && !CheckIntFields(rec, {26})) return;
+    if (sys == GnssSystem::kGalileo && !CheckIntFields(rec, {20})) return;
+    if (sys == GnssSystem::kBeidou && !CheckIntFields(rec, {28})) return;
+    // Seconds of week far beyond any real value (RINEX uses 0.9999E+09 for an
+    // unknown transmission time) would overflow the integer seconds of GnssTime.
+    constexpr double kMaxSecondsOfWeek = 1e12;
+    if (!(std::abs(rec.data[11]) <= kMaxSecondsOfWeek &&
+          std::abs(rec.data[27]) <= kMaxSecondsOfWeek)) {
+      Warn(rec.first_line, rec.sat.ToString() + " record: toe or transmission time out of range, " +
+                               "record dropped");
+      return;
+    }
     const std::vector<double>& d = rec.data;
 
     KeplerEphemeris eph;
@@ -402,6 +436,7 @@ class NavParser {
     std::vector<int> optional_fields = {2, 14};
     for (int k = 15; k < static_cast<int>(rec.data.size()); ++k) optional_fields.push_back(k);
     if (!CheckFields(rec, optional_fields)) return;
+    if (!CheckIntFields(rec, {6, 10})) return;
     const std::vector<double>& d = rec.data;
     GlonassEphemeris eph;
     eph.sat = rec.sat;

@@ -10,27 +10,43 @@ char SystemLetter(GnssSystem system) { return static_cast<char>(system); }
 
 std::string SystemName(GnssSystem system) {
   switch (system) {
-    case GnssSystem::kGps: return "GPS";
-    case GnssSystem::kGlonass: return "GLONASS";
-    case GnssSystem::kGalileo: return "Galileo";
-    case GnssSystem::kBeidou: return "BeiDou";
-    case GnssSystem::kQzss: return "QZSS";
-    case GnssSystem::kSbas: return "SBAS";
-    case GnssSystem::kIrnss: return "NavIC";
+    case GnssSystem::kGps:
+      return "GPS";
+    case GnssSystem::kGlonass:
+      return "GLONASS";
+    case GnssSystem::kGalileo:
+      return "Galileo";
+    case GnssSystem::kBeidou:
+      return "BeiDou";
+    case GnssSystem::kQzss:
+      return "QZSS";
+    case GnssSystem::kSbas:
+      return "SBAS";
+    case GnssSystem::kIrnss:
+      return "NavIC";
   }
   return "?";
 }
 
 std::optional<GnssSystem> SystemFromLetter(char letter) {
   switch (letter) {
-    case 'G': case ' ': return GnssSystem::kGps;
-    case 'R': return GnssSystem::kGlonass;
-    case 'E': return GnssSystem::kGalileo;
-    case 'C': return GnssSystem::kBeidou;
-    case 'J': return GnssSystem::kQzss;
-    case 'S': return GnssSystem::kSbas;
-    case 'I': return GnssSystem::kIrnss;
-    default: return std::nullopt;
+    case 'G':
+    case ' ':
+      return GnssSystem::kGps;
+    case 'R':
+      return GnssSystem::kGlonass;
+    case 'E':
+      return GnssSystem::kGalileo;
+    case 'C':
+      return GnssSystem::kBeidou;
+    case 'J':
+      return GnssSystem::kQzss;
+    case 'S':
+      return GnssSystem::kSbas;
+    case 'I':
+      return GnssSystem::kIrnss;
+    default:
+      return std::nullopt;
   }
 }
 

@@ -4,12 +4,15 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
+#include "io/constants.h"
 #include "io/diagnostics.h"
 
 namespace dualheading::io {
@@ -265,7 +268,8 @@ class Reader {
       double week = 0, tow = 0;
       NonNegative(t, "time", "gps_week", &week);
       NonNegative(t, "time", "tow_s", &tow);
-      if (week != std::floor(week)) Fail("time.gps_week", "must be an integer");
+      if (week != std::floor(week) || week > 1e6) Fail("time.gps_week", "must be an integer <= 1e6");
+      if (tow >= kSecondsPerWeek) Fail("time.tow_s", "must be < 604800");
       s.start = GnssTime::FromWeekTow(static_cast<int>(week), tow);
     }
     Require(t, "time", "duration_s");
@@ -333,8 +337,15 @@ class Reader {
       Require(b, path, "time_s");
       NonNegative(b, path, "time_s", &x.time_s);
       if (b.contains("cycles")) {
-        if (!b.at("cycles").is_number_integer()) Fail(Join(path, "cycles"), "must be an integer");
-        x.cycles = b.at("cycles").get<int>();
+        const json& c = b.at("cycles");
+        // Beyond int, get<int>() would wrap to a different slip silently.
+        const bool fits = c.is_number_unsigned()
+                              ? c.get<std::uint64_t>() <= std::numeric_limits<int>::max()
+                              : c.is_number_integer() &&
+                                    c.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                                    c.get<std::int64_t>() <= std::numeric_limits<int>::max();
+        if (!fits) Fail(Join(path, "cycles"), "must be an integer that fits int");
+        x.cycles = c.get<int>();
       }
       Bool(b, path, "flagged", &x.flagged);
       s.slips.push_back(x);
@@ -412,6 +423,9 @@ Scenario ParseScenarioJson(const std::string& text, const std::string& name) {
     for (std::size_t i = 0; i < text.size() && i + 1 < e.byte; ++i)
       if (text[i] == '\n') ++line;
     throw ParseError(name, line, std::string("invalid JSON: ") + e.what());
+  } catch (const json::exception& e) {
+    // json::parse also throws out_of_range for a number beyond double ("1e1024").
+    throw ParseError(name, 0, std::string("invalid JSON: ") + e.what());
   }
   return Reader(name).Parse(root);
 }

@@ -6,11 +6,11 @@
 namespace dualheading::nav {
 
 struct ErrorBudgetInput {
-  double arw_mdps_rthz = 1.54;  // gyro angle random walk N [mdeg/s/sqrt(Hz)]
-  double bis_dph = 0.46;        // bias instability from the Allan minimum [deg/h]
-  double duration_s = 275.0;    // run duration t [s]
-  double speed_mps = 5.8;       // mean speed v [m/s]
-  double distance_m = 505.41;   // distance |u| from the start [m]
+  double arw_mdps_rthz = 1.54;     // gyro angle random walk N [mdeg/s/sqrt(Hz)]
+  double bis_dph = 0.46;           // bias instability from the Allan minimum [deg/h]
+  double duration_s = 275.0;       // run duration t [s]
+  double speed_mps = 5.8;          // mean speed v [m/s]
+  double distance_m = 505.41;      // distance |u| from the start [m]
   double heading_sigma_deg = 0.4;  // initial heading error sigma [deg]
 };
 

@@ -17,8 +17,8 @@ namespace dualheading::solver {
 
 struct DdRow {
   io::SatId sat;
-  io::SatId ref;       // reference satellite of this row's group
-  io::Signal signal;   // the signal both receivers tracked
+  io::SatId ref;      // reference satellite of this row's group
+  io::Signal signal;  // the signal both receivers tracked
   double wavelength_m = 0.0;
   double dd_cycles = 0.0;  // observed minus computed-range DD phase
   // Observed minus computed DD pseudorange [m]; its model is

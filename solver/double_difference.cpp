@@ -52,7 +52,7 @@ struct SingleDifference {
   double elevation_rad;
   Eigen::Vector3d los_enu;  // unit vector base -> satellite
   double sd_phase_cycles;
-  double sd_code_m;         // NaN if either code is missing
+  double sd_code_m;                // NaN if either code is missing
   double doppler_mismatch_cycles;  // geometric minus Doppler alignment, rover
   double sd_doppler_hz;            // rover - base Doppler, NaN if either is missing
   bool slip;                       // LLI slip bit on either receiver
@@ -82,8 +82,8 @@ DdSystem DoubleDifferencer::Form(const io::ObsEpoch& base, const io::ObsEpoch& r
   Summary summary;
   DdSystem dd;
   dd.time = base.time;
-  const Eigen::Vector3d x_b = base_position_ecef_m ? *base_position_ecef_m
-                                                   : base_spp.position_ecef_m;
+  const Eigen::Vector3d x_b =
+      base_position_ecef_m ? *base_position_ecef_m : base_spp.position_ecef_m;
   const Geodetic geo = GeodeticFromEcef(x_b);
   const Eigen::Matrix3d r_enu_ecef =
       RotationEnuFromEcef(geo.lat_deg * io::kDegToRad, geo.lon_deg * io::kDegToRad);
@@ -113,8 +113,7 @@ DdSystem DoubleDifferencer::Form(const io::ObsEpoch& base, const io::ObsEpoch& r
       continue;
     }
     Eigen::Vector3d sat_pos;
-    const double rho_b =
-        ComputedRange_m(*state, t_state, sb.sat.system, t_b, x_b, &sat_pos);
+    const double rho_b = ComputedRange_m(*state, t_state, sb.sat.system, t_b, x_b, &sat_pos);
     const double rho_r = ComputedRange_m(*state, t_state, sb.sat.system, t_r, x_b);
     const Eigen::Vector3d los_enu = r_enu_ecef * (sat_pos - x_b).normalized();
     const double elevation_rad = std::asin(std::clamp(los_enu.z(), -1.0, 1.0));

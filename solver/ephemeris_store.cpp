@@ -103,8 +103,7 @@ std::optional<KeplerPoint> EvaluateKepler(const io::KeplerEphemeris& eph, const 
     const double omega = eph.omega0_rad + (eph.omega_dot_radps - we) * tk - we * toe_sow;
     const double co = std::cos(omega), so = std::sin(omega);
     const double ci = std::cos(inc), si = std::sin(inc);
-    out.position_ecef_m =
-        Eigen::Vector3d(xp * co - yp * ci * so, xp * so + yp * ci * co, yp * si);
+    out.position_ecef_m = Eigen::Vector3d(xp * co - yp * ci * so, xp * so + yp * ci * co, yp * si);
     // Derivatives of the same expressions (one evaluation instead of a
     // finite difference of three).
     const double e_dot = n / (1.0 - eph.e * cos_e);
@@ -118,10 +117,10 @@ std::optional<KeplerPoint> EvaluateKepler(const io::KeplerEphemeris& eph, const 
     const double xp_dot = r_dot * cu - r * u_dot * su;
     const double yp_dot = r_dot * su + r * u_dot * cu;
     const Eigen::Vector3d& p = out.position_ecef_m;
-    out.velocity_ecef_mps = Eigen::Vector3d(
-        xp_dot * co - yp_dot * ci * so + yp * si * so * i_dot - p.y() * omega_dot,
-        xp_dot * so + yp_dot * ci * co - yp * si * co * i_dot + p.x() * omega_dot,
-        yp_dot * si + yp * ci * i_dot);
+    out.velocity_ecef_mps =
+        Eigen::Vector3d(xp_dot * co - yp_dot * ci * so + yp * si * so * i_dot - p.y() * omega_dot,
+                        xp_dot * so + yp_dot * ci * co - yp * si * co * i_dot + p.x() * omega_dot,
+                        yp_dot * si + yp * ci * i_dot);
     out.clock_drift_sps = eph.af1_sps + 2.0 * eph.af2_sps2 * (t - eph.toc) +
                           -2.0 * std::sqrt(gm) / (io::kSpeedOfLight_mps * io::kSpeedOfLight_mps) *
                               eph.e * eph.sqrt_a_sqrtm * cos_e * e_dot;

@@ -40,7 +40,7 @@ class HeadingPipeline {
 
   struct EpochResult {
     HeadingFix fix;
-    HeadingSolver::Summary solver_summary;   // when a search ran
+    HeadingSolver::Summary solver_summary;      // when a search ran
     AmbiguityTracker::Summary tracker_summary;  // kContinuous only
     DoubleDifferencer::Summary dd_summary;
     SppSolution base_spp, rover_spp;

@@ -14,17 +14,16 @@ PairDifferencer::Result PairDifferencer::Difference(const io::ObsEpoch& base,
   out.rover_spp =
       spp_.Solve(rover, ephemeris_, last_rover_ecef_m_ ? &*last_rover_ecef_m_ : nullptr);
   if (!out.base_spp.valid || !out.rover_spp.valid) {
-    out.message = std::string("single-point position failed: ") +
-                  (out.base_spp.valid ? "rover: " + out.rover_spp.message
-                                      : "base: " + out.base_spp.message);
+    out.message =
+        std::string("single-point position failed: ") +
+        (out.base_spp.valid ? "rover: " + out.rover_spp.message : "base: " + out.base_spp.message);
     return out;
   }
   last_base_ecef_m_ = out.base_spp.position_ecef_m;
   last_rover_ecef_m_ = out.rover_spp.position_ecef_m;
-  out.dd = differencer_.Form(base, rover, out.base_spp, out.rover_spp, ephemeris_,
-                             &out.dd_summary,
-                             options_.base_position_ecef_m ? &*options_.base_position_ecef_m
-                                                           : nullptr);
+  out.dd =
+      differencer_.Form(base, rover, out.base_spp, out.rover_spp, ephemeris_, &out.dd_summary,
+                        options_.base_position_ecef_m ? &*options_.base_position_ecef_m : nullptr);
   out.ok = true;
   return out;
 }

@@ -13,8 +13,8 @@ double ZeroBaselineCheck::SignalStats::Rms_cycles() const {
 void ZeroBaselineCheck::Add(const DdSystem& system) {
   ++epochs_;
   for (const DdRow& row : system.rows) {
-    const std::string key = std::string(1, io::SystemLetter(row.sat.system)) + " " +
-                            row.signal.ToString();
+    const std::string key =
+        std::string(1, io::SystemLetter(row.sat.system)) + " " + row.signal.ToString();
     const double fraction = row.dd_cycles - std::round(row.dd_cycles);
     SignalStats& s = stats_[key];
     wavelength_m_[key] = row.wavelength_m;

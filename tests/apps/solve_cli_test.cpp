@@ -17,17 +17,15 @@ namespace {
 constexpr double kTruthHeadingDeg = 193.028;
 constexpr double kTruthPitchDeg = 0.555;
 const std::string kDir = test::DataPath("real/septentrio_static_1m/");
-const std::string kPair = "solve --base " + kDir + "base.obs --rover " + kDir +
-                          "rover.obs --nav " + kDir + "base.nav --baseline-length 0.9902";
+const std::string kPair = "solve --base " + kDir + "base.obs --rover " + kDir + "rover.obs --nav " +
+                          kDir + "base.nav --baseline-length 0.9902";
 
 struct Stats {
   int epochs = 0, fixed = 0, wrong = 0;
   double rmse_deg = 0, pitch_rmse_deg = 0, mean_sigma_deg = 0;
 };
 
-double AngleError(double a_deg, double b_deg) {
-  return std::remainder(a_deg - b_deg, 360.0);
-}
+double AngleError(double a_deg, double b_deg) { return std::remainder(a_deg - b_deg, 360.0); }
 
 Stats Evaluate(const std::vector<io::HeadingRecord>& records) {
   Stats s;

@@ -39,8 +39,7 @@ TEST(ZeroBaselineCli, HalfCycleShiftIsReported) {
   const test::CliRun run = test::RunCli("zerobaseline --a " + kDir + "base.obs --b " + shifted +
                                         " --nav " + kDir + "base.nav");
   EXPECT_EQ(run.exit_code, 0) << run.out;
-  EXPECT_NE(run.out.find("NOT all double differences are integers"), std::string::npos)
-      << run.out;
+  EXPECT_NE(run.out.find("NOT all double differences are integers"), std::string::npos) << run.out;
 }
 
 TEST(ZeroBaselineCli, MissingFileExitsTwo) {

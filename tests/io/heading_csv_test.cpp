@@ -69,5 +69,21 @@ TEST(HeadingCsv, RoundTrip) {
   EXPECT_EQ(r[0].num_sats, 11);
 }
 
+// A week or satellite count beyond int used to be narrowed to a wrong value
+// (6442452144 read as week 2200); such rows are now skipped with a warning.
+TEST(HeadingCsv, IntegerFieldsBeyondIntAreRejected) {
+  const std::string text = std::string(HeadingCsv::kHeader) +
+                           "\n"
+                           "6442452144,1.0,fixed,10,1,0.2,0.4,0,1,0,1,9,4.5\n"
+                           "2200,2.0,fixed,10,1,0.2,0.4,0,1,0,1,4294967305,4.5\n"
+                           "2200,3.0,fixed,10,1,0.2,0.4,0,1,0,1,9,4.5\n";
+  WarningLog w;
+  const auto r = HeadingCsv::Read(WriteFile("heading_bigint.csv", text), &w);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].gps_week, 2200);
+  EXPECT_DOUBLE_EQ(r[0].tow_s, 3.0);
+  EXPECT_EQ(w.count(), 2u);
+}
+
 }  // namespace
 }  // namespace dualheading::io

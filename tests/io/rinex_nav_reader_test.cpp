@@ -245,5 +245,35 @@ TEST_F(DamagedNav, FatalErrors) {
   EXPECT_THROW(ReadRinexNav(TmpPath("nav_garbage.nav")), ParseError);
 }
 
+// Found by tests/fuzz/rinex_nav_fuzzer: a GPS week of 2.032E+16 and a GLONASS
+// health of 3E+12 reached static_cast<int> (undefined behaviour), as would a toe
+// of 1E+99 in GnssTime. Such records are now dropped with a warning, the rest of
+// the file still reads.
+TEST(RinexNavReader, OutOfRangeIntegerFieldsDropTheRecord) {
+  const std::string src = DataPath("real/septentrio_static_1m/base.nav");
+  WarningLog clean_warnings;
+  const NavData clean = ReadRinexNav(src, &clean_warnings);
+  std::vector<std::string> lines = ReadLines(src);
+  ASSERT_GT(lines.size(), 116u);
+  ASSERT_EQ(lines[10].substr(0, 3), "G05");
+  ASSERT_EQ(lines[15].substr(42, 19), " 2.320000000000E+03");  // week, field 21
+  lines[15].replace(42, 19, " 2.032000000000E+16");
+  ASSERT_EQ(lines[114].substr(0, 3), "R01");
+  lines[115].replace(61, 19, " 3.000000000000E+12");  // health, field 6
+  ASSERT_EQ(lines[18].substr(0, 3), "G06");
+  lines[21].replace(4, 19, " 1.000000000000E+99");  // toe, field 11
+  const std::string path = TmpPath("nav_int_overflow.nav");
+  WriteLines(path, lines);
+  WarningLog warnings;
+  const NavData nav = ReadRinexNav(path, &warnings);
+  EXPECT_EQ(nav.kepler.size() + 2, clean.kepler.size());
+  EXPECT_EQ(nav.glonass.size() + 1, clean.glonass.size());
+  EXPECT_EQ(warnings.count(), clean_warnings.count() + 3);
+  int overflow_warnings = 0;
+  for (const auto& m : warnings.messages())
+    overflow_warnings += m.find("out of integer range") != std::string::npos;
+  EXPECT_EQ(overflow_warnings, 2);
+}
+
 }  // namespace
 }  // namespace dualheading::io

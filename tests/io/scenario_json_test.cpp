@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 
 #include "io/diagnostics.h"
@@ -195,6 +196,32 @@ TEST(ScenarioJson, SyntaxErrorGivesLine) {
 
 TEST(ScenarioJson, MissingFileThrows) {
   EXPECT_THROW(ReadScenarioJson(test::TmpPath("does_not_exist.json")), ParseError);
+}
+
+// Found by tests/fuzz/scenario_json_fuzzer: a number beyond double made
+// json::parse throw json::out_of_range, which escaped as a non-ParseError.
+// Values that would overflow int conversions are rejected by key as well.
+TEST(ScenarioJson, OverflowingNumbersAreParseErrors) {
+  const std::string path = test::TmpPath("overflow.json");
+  {
+    std::ofstream out(path);
+    out << "1111111111111111111111111111111e1024-06-23\n}";
+  }
+  EXPECT_THROW(ReadScenarioJson(path), ParseError);
+  EXPECT_NE(ErrorOf(R"({"x": 1e999})").find("x.json"), std::string::npos);
+
+  const std::string base = R"("platform": {"lat_deg": 1, "lon_deg": 2, "height_m": 3},)";
+  const std::string time = R"("time": {"start": "2012-10-31 02:00:00", "duration_s": 1})";
+  EXPECT_NE(ErrorOf("{" + base + R"("time": {"gps_week": 1e300, "tow_s": 0, "duration_s": 1}})")
+                .find("time.gps_week"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("{" + base + R"("time": {"gps_week": 1712, "tow_s": 1e300, "duration_s": 1}})")
+                .find("time.tow_s"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("{" + base + R"("slips": [{"sat": "G01", "time_s": 1, "cycles": 4294967297}],)" +
+                    time + "}")
+                .find("slips[0].cycles"),
+            std::string::npos);
 }
 
 }  // namespace

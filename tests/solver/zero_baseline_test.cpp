@@ -43,9 +43,7 @@ TEST(ZeroBaselineCheck, HalfCyclesAndOutliersAreCounted) {
   EXPECT_FALSE(check.AllInteger());
 }
 
-TEST(ZeroBaselineCheck, EmptyIsNotAPass) {
-  EXPECT_FALSE(ZeroBaselineCheck().AllInteger());
-}
+TEST(ZeroBaselineCheck, EmptyIsNotAPass) { EXPECT_FALSE(ZeroBaselineCheck().AllInteger()); }
 
 }  // namespace
 }  // namespace dualheading::solver

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses of tests/fuzz with clang in build-fuzz and runs
+# each for FUZZ_SECONDS (default 60), one after another. Exits non-zero if any
+# harness finds a crash, sanitizer report, leak or time-out; the reproducer is
+# left in build-fuzz/fuzz/artifacts/<name>/ (rerun: build-fuzz/fuzz/<name>_fuzzer FILE).
+# Not part of CI (too slow); run by hand or on a schedule.
+#
+# The libraries are compiled with -fsanitize=fuzzer-no-link,address,undefined
+# through CMAKE_CXX_FLAGS so that libFuzzer sees their coverage and ASan/UBSan
+# check them; the harnesses themselves link -fsanitize=fuzzer,address,undefined.
+#
+# Usage: scripts/fuzz.sh [name...]     (names: rinex_obs rinex_nav rtcm3 ubx imu_csv
+#        wheel_csv heading_csv scenario_json sp3; default all that were built)
+# Env:   FUZZ_SECONDS (60), BUILD_DIR (build-fuzz), JOBS (2), FUZZ_UBX (ON)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+FUZZ_SECONDS=${FUZZ_SECONDS:-60}
+BUILD_DIR=${BUILD_DIR:-build-fuzz}
+JOBS=${JOBS:-2}
+
+# clang 14 ships libFuzzer in libclang-rt-14-dev (Debian bookworm).
+if ! command -v clang++ >/dev/null || ! compgen -G "/usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a" >/dev/null; then
+  apt-get update
+  apt-get install -y clang libclang-rt-14-dev
+fi
+
+SAN="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS="$SAN" \
+  -DDUALHEADING_FUZZ=ON -DDUALHEADING_FUZZ_UBX="${FUZZ_UBX:-ON}" \
+  -DDUALHEADING_BUILD_TESTS=OFF -DDUALHEADING_BUILD_BENCHMARKS=OFF
+
+names=("$@")
+if [ ${#names[@]} -eq 0 ]; then
+  names=(rinex_obs rinex_nav rtcm3 imu_csv wheel_csv heading_csv scenario_json sp3)
+  [ "${FUZZ_UBX:-ON}" = ON ] && names+=(ubx)
+fi
+targets=()
+for n in "${names[@]}"; do targets+=("${n}_fuzzer"); done
+cmake --build "$BUILD_DIR" -j"$JOBS" --target "${targets[@]}"
+
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+failed=()
+for n in "${names[@]}"; do
+  work="$BUILD_DIR/fuzz/corpus/$n"  # grows; the seeds in tests/fuzz/corpus stay untouched
+  art="$BUILD_DIR/fuzz/artifacts/$n"
+  mkdir -p "$work" "$art"
+  echo "=== fuzzing $n for ${FUZZ_SECONDS}s"
+  if "$BUILD_DIR/fuzz/${n}_fuzzer" "$work" "tests/fuzz/corpus/$n" \
+      -max_total_time="$FUZZ_SECONDS" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+      -print_final_stats=1 -artifact_prefix="$art/" > "$BUILD_DIR/fuzz/$n.log" 2>&1; then
+    grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb" "$BUILD_DIR/fuzz/$n.log" || true
+  else
+    echo "!!! $n: finding (log $BUILD_DIR/fuzz/$n.log, reproducer in $art/)"
+    grep -E "ERROR|runtime error|SUMMARY|Test unit written" "$BUILD_DIR/fuzz/$n.log" | head -5 || true
+    failed+=("$n")
+  fi
+done
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "fuzz: findings in: ${failed[*]}"
+  exit 1
+fi
+echo "fuzz: ${#names[@]} harnesses, ${FUZZ_SECONDS}s each, no findings"
