@@ -10,17 +10,15 @@
 #include <optional>
 
 #include "apps/commands.h"
+#include "apps/log_inputs.h"
 #include "io/constants.h"
 #include "io/csv_table.h"
 #include "io/heading_csv.h"
-#include "io/obs_source_factory.h"
 #include "io/plot.h"
-#include "io/rinex_nav_reader.h"
 #include "io/truth_csv.h"
-#include "solver/double_difference.h"
 #include "solver/epoch_pairer.h"
 #include "solver/heading_solver.h"
-#include "solver/spp.h"
+#include "solver/pair_differencer.h"
 #include "solver/wrapped_phase_cost.h"
 
 namespace dualheading::apps {
@@ -308,20 +306,13 @@ int RunError(const PlotArgs& a) {
 }
 
 int RunSolutionSpace(const PlotArgs& a) {
-  solver::SppSolver::Options spp_options;
-  solver::DoubleDifferencer::Options dd_options;
-  dd_options.systems.clear();
-  for (char c : a.systems) {
-    if (c == ',' || c == ' ') continue;
-    const auto s = io::SystemFromLetter(c);
-    if (!s) {
-      std::cerr << "plot solution-space: --systems must be letters of G E C J R\n";
-      return kExitUsage;
-    }
-    dd_options.systems.push_back(*s);
+  solver::PairDifferencer::Options diff_options;
+  if (!ParseSystems(a.systems, &diff_options.dd.systems)) {
+    std::cerr << "plot solution-space: --systems must be letters of G E C J R\n";
+    return kExitUsage;
   }
-  spp_options.systems = dd_options.systems;
-  spp_options.elevation_mask_deg = dd_options.elevation_mask_deg = a.elevation_mask_deg;
+  diff_options.spp.systems = diff_options.dd.systems;
+  diff_options.spp.elevation_mask_deg = diff_options.dd.elevation_mask_deg = a.elevation_mask_deg;
   solver::HeadingSolver::Options h;
   h.baseline_length_m = a.baseline_length_m;
   h.pitch_min_deg = -a.pitch_range_deg;
@@ -333,26 +324,20 @@ int RunSolutionSpace(const PlotArgs& a) {
   }
 
   io::WarningLog warnings;
-  solver::EphemerisStore ephemeris;
-  std::unique_ptr<io::ObsSource> base, rover;
+  std::unique_ptr<PairInputs> in;
   try {
-    for (const auto& path : a.nav) ephemeris.Add(io::ReadRinexNav(path, &warnings));
-    base = io::OpenObsSource(a.base, &warnings);
-    rover = io::OpenObsSource(a.rover, &warnings);
+    in = std::make_unique<PairInputs>(a.base, a.rover, a.nav, &warnings);
   } catch (const io::ParseError& e) {
     std::cerr << "plot solution-space: " << e.what() << "\n";
     return kExitUsage;
   }
-  solver::EpochPairer pairer(*base, *rover);
+  solver::EpochPairer pairer(*in->base, *in->rover);
   io::ObsEpoch base_epoch;
   std::optional<io::ObsEpoch> rover_epoch;
   int index = -1;
   try {
     while (index < a.epoch_index && pairer.Next(&base_epoch, &rover_epoch)) {
-      io::NavData streamed;
-      base->DrainNavData(&streamed);
-      rover->DrainNavData(&streamed);
-      if (!streamed.kepler.empty() || !streamed.glonass.empty()) ephemeris.Add(streamed);
+      in->DrainStreamedNav();
       ++index;
     }
   } catch (const io::ParseError& e) {
@@ -367,19 +352,15 @@ int RunSolutionSpace(const PlotArgs& a) {
     std::cerr << "plot solution-space: base epoch " << a.epoch_index << " has no rover epoch\n";
     return kExitRuntime;
   }
-  // The same sequence as HeadingPipeline::Process, keeping the DD system.
-  const solver::SppSolver spp(spp_options);
-  const auto base_spp = spp.Solve(base_epoch, ephemeris);
-  const auto rover_spp = spp.Solve(*rover_epoch, ephemeris);
-  if (!base_spp.valid || !rover_spp.valid) {
-    std::cerr << "plot solution-space: single-point position failed: "
-              << (base_spp.valid ? rover_spp.message : base_spp.message) << "\n";
+  // The first half of HeadingPipeline::Process, keeping the DD system.
+  solver::PairDifferencer differencer(diff_options, in->ephemeris);
+  const solver::PairDifferencer::Result diff = differencer.Difference(base_epoch, *rover_epoch);
+  if (!diff.ok) {
+    std::cerr << "plot solution-space: " << diff.message << "\n";
     return kExitRuntime;
   }
-  solver::DoubleDifferencer::Summary dd_summary;
-  const solver::DdSystem dd =
-      solver::DoubleDifferencer(dd_options)
-          .Form(base_epoch, *rover_epoch, base_spp, rover_spp, ephemeris, &dd_summary);
+  const solver::DdSystem& dd = diff.dd;
+  const solver::DoubleDifferencer::Summary& dd_summary = diff.dd_summary;
   if (dd.NumRows() < 3) {
     std::cerr << "plot solution-space: " << dd.NumRows() << " double differences ("
               << dd_summary.message << "); need at least 3\n";

@@ -8,10 +8,9 @@
 #include <memory>
 
 #include "apps/commands.h"
+#include "apps/log_inputs.h"
 #include "io/constants.h"
 #include "io/heading_writer.h"
-#include "io/obs_source_factory.h"
-#include "io/rinex_nav_reader.h"
 #include "solver/epoch_pairer.h"
 #include "solver/heading_pipeline.h"
 
@@ -53,17 +52,6 @@ io::HeadingRecord ToRecord(const solver::HeadingFix& fix) {
   return r;
 }
 
-bool ParseSystems(const std::string& text, std::vector<io::GnssSystem>* out) {
-  out->clear();
-  for (char c : text) {
-    if (c == ',' || c == ' ') continue;
-    const auto s = io::SystemFromLetter(c);
-    if (!s || c == ' ') return false;
-    out->push_back(*s);
-  }
-  return !out->empty();
-}
-
 int RunSolve(const SolveArgs& a) {
   solver::HeadingPipeline::Options options;
   if (!ParseSystems(a.systems, &options.dd.systems)) {
@@ -100,17 +88,14 @@ int RunSolve(const SolveArgs& a) {
   }
 
   io::WarningLog warnings;
-  solver::EphemerisStore ephemeris;
-  std::unique_ptr<io::ObsSource> base, rover;
+  std::unique_ptr<PairInputs> in;
   try {
-    for (const auto& path : a.nav) ephemeris.Add(io::ReadRinexNav(path, &warnings));
-    base = io::OpenObsSource(a.base, &warnings);
-    rover = io::OpenObsSource(a.rover, &warnings);
+    in = std::make_unique<PairInputs>(a.base, a.rover, a.nav, &warnings);
   } catch (const io::ParseError& e) {
     std::cerr << "solve: " << e.what() << "\n";
     return kExitUsage;
   }
-  if (!a.nav.empty() && ephemeris.size() == 0) {
+  if (!a.nav.empty() && in->ephemeris.size() == 0) {
     std::cerr << "solve: no usable ephemeris in the --nav files\n";
     return kExitUsage;
   }
@@ -124,8 +109,8 @@ int RunSolve(const SolveArgs& a) {
   }
 
   const auto start = std::chrono::steady_clock::now();
-  solver::HeadingPipeline pipeline(options, ephemeris);
-  solver::EpochPairer pairer(*base, *rover);
+  solver::HeadingPipeline pipeline(options, in->ephemeris);
+  solver::EpochPairer pairer(*in->base, *in->rover);
   io::ObsEpoch base_epoch;
   std::optional<io::ObsEpoch> rover_epoch;
   long epochs = 0, fixed = 0, floats = 0, sats_sum = 0;
@@ -133,11 +118,7 @@ int RunSolve(const SolveArgs& a) {
   const bool progress = !a.quiet && isatty(STDERR_FILENO);
   try {
     while (pairer.Next(&base_epoch, &rover_epoch)) {
-      // Logs that carry their own ephemerides (UBX SFRBX, RTCM) feed the store.
-      io::NavData streamed;
-      base->DrainNavData(&streamed);
-      rover->DrainNavData(&streamed);
-      if (!streamed.kepler.empty() || !streamed.glonass.empty()) ephemeris.Add(streamed);
+      in->DrainStreamedNav();
       const auto result = pipeline.Process(base_epoch, rover_epoch ? &*rover_epoch : nullptr);
       writer->Write(ToRecord(result.fix));
       ++epochs;

@@ -6,8 +6,7 @@
 #include <memory>
 
 #include "apps/commands.h"
-#include "io/obs_source_factory.h"
-#include "io/rinex_nav_reader.h"
+#include "apps/log_inputs.h"
 #include "solver/epoch_pairer.h"
 #include "solver/pair_differencer.h"
 #include "solver/zero_baseline.h"
@@ -23,12 +22,9 @@ struct ZeroBaselineArgs {
 
 int RunZeroBaseline(const ZeroBaselineArgs& args) {
   io::WarningLog warnings;
-  solver::EphemerisStore ephemeris;
-  std::unique_ptr<io::ObsSource> a, b;
+  std::unique_ptr<PairInputs> in;
   try {
-    for (const auto& path : args.nav) ephemeris.Add(io::ReadRinexNav(path, &warnings));
-    a = io::OpenObsSource(args.a, &warnings);
-    b = io::OpenObsSource(args.b, &warnings);
+    in = std::make_unique<PairInputs>(args.a, args.b, args.nav, &warnings);
   } catch (const io::ParseError& e) {
     std::cerr << "zerobaseline: " << e.what() << "\n";
     return kExitUsage;
@@ -38,19 +34,16 @@ int RunZeroBaseline(const ZeroBaselineArgs& args) {
   options.dd.elevation_mask_deg = args.elevation_mask_deg;
   // Slip-flagged phases are still integers; only half-cycle flags matter here.
   options.dd.exclude_slip_flagged = false;
-  solver::PairDifferencer differencer(options, ephemeris);
+  solver::PairDifferencer differencer(options, in->ephemeris);
   solver::ZeroBaselineCheck check;
-  solver::EpochPairer pairer(*a, *b);
+  solver::EpochPairer pairer(*in->base, *in->rover);
   io::ObsEpoch ea;
   std::optional<io::ObsEpoch> eb;
   long failed = 0, flagged = 0;
   double max_offset_s = 0.0;
   try {
     while (pairer.Next(&ea, &eb)) {
-      io::NavData streamed;
-      a->DrainNavData(&streamed);
-      b->DrainNavData(&streamed);
-      if (!streamed.kepler.empty() || !streamed.glonass.empty()) ephemeris.Add(streamed);
+      in->DrainStreamedNav();
       if (!eb) continue;
       const auto result = differencer.Difference(ea, *eb);
       if (!result.ok) {

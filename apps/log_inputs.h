@@ -1,0 +1,32 @@
+// Inputs shared by the subcommands that read a receiver pair: the systems
+// option, opening both logs and the navigation files, and feeding ephemerides
+// that the logs carry themselves (UBX SFRBX, RTCM) into the store.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "io/diagnostics.h"
+#include "io/obs_source.h"
+#include "io/sat_id.h"
+#include "solver/ephemeris_store.h"
+
+namespace dualheading::apps {
+
+// "GEC", "G,E" -> systems; false for an unknown letter or an empty list.
+bool ParseSystems(const std::string& text, std::vector<io::GnssSystem>* out);
+
+struct PairInputs {
+  solver::EphemerisStore ephemeris;
+  std::unique_ptr<io::ObsSource> base, rover;
+
+  // Opens both logs (any supported format) and reads every nav file. Throws
+  // io::ParseError naming the file that cannot be read.
+  PairInputs(const std::string& base_path, const std::string& rover_path,
+             const std::vector<std::string>& nav_paths, io::WarningLog* warnings);
+  // Moves ephemerides decoded from the logs since the last call into the store.
+  void DrainStreamedNav();
+};
+
+}  // namespace dualheading::apps
