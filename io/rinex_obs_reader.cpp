@@ -76,7 +76,8 @@ Field ParseReal(const char* p, std::size_t n, double* out) {
   }
   const char* b = buf[0] == '+' ? buf + 1 : buf;
   const auto r = std::from_chars(b, buf + len, *out);
-  if (r.ec != std::errc() || r.ptr != buf + len) return Field::kBad;
+  // from_chars also accepts "nan" and "inf", which no RINEX writer produces.
+  if (r.ec != std::errc() || r.ptr != buf + len || !std::isfinite(*out)) return Field::kBad;
   return Field::kOk;
 }
 
@@ -285,6 +286,9 @@ bool RinexObsReader::ParseHeaderLine(const std::string& line) {
       }
     (label[0] == 'A' && label[1] == 'P' ? h.approx_position_ecef_m : h.antenna_delta_hen_m) = v;
   } else if (label == "SYS / # / OBS TYPES") {
+    // RINEX 2 takes its types from "# / TYPES OF OBSERV" only; a stray RINEX 3
+    // table in an event record would leave layouts shorter than the data lines.
+    if (version_x100_ < 300) return true;
     const auto sys_text = Col(line, 0, 1);
     if (!sys_text.empty() && sys_text[0] != ' ') {
       const auto sys = SystemFromLetter(sys_text[0]);
@@ -436,7 +440,8 @@ bool RinexObsReader::ParseFields(const char* text, std::size_t size, const Layou
                                  int first, int count, SatObs* sat) {
   for (int k = 0; k < count; ++k) {
     const std::size_t pos = static_cast<std::size_t>(k) * 16;
-    if (pos >= size) break;
+    // Bounds: a damaged header may announce more types than the layout holds.
+    if (pos >= size || static_cast<std::size_t>(first + k) >= layout.columns.size()) break;
     const Column& c = layout.columns[static_cast<std::size_t>(first + k)];
     if (!c.kind) continue;
     const std::size_t n = std::min<std::size_t>(14, size - pos);

@@ -268,7 +268,8 @@ class Reader {
       double week = 0, tow = 0;
       NonNegative(t, "time", "gps_week", &week);
       NonNegative(t, "time", "tow_s", &tow);
-      if (week != std::floor(week) || week > 1e6) Fail("time.gps_week", "must be an integer <= 1e6");
+      if (week != std::floor(week) || week > 1e6)
+        Fail("time.gps_week", "must be an integer <= 1e6");
       if (tow >= kSecondsPerWeek) Fail("time.tow_s", "must be < 604800");
       s.start = GnssTime::FromWeekTow(static_cast<int>(week), tow);
     }
@@ -340,7 +341,8 @@ class Reader {
         const json& c = b.at("cycles");
         // Beyond int, get<int>() would wrap to a different slip silently.
         const bool fits = c.is_number_unsigned()
-                              ? c.get<std::uint64_t>() <= std::numeric_limits<int>::max()
+                              ? c.get<std::uint64_t>() <=
+                                    static_cast<std::uint64_t>(std::numeric_limits<int>::max())
                               : c.is_number_integer() &&
                                     c.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
                                     c.get<std::int64_t>() <= std::numeric_limits<int>::max();

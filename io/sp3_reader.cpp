@@ -69,7 +69,10 @@ Sp3Data ReadSp3(const std::string& path, WarningLog* warnings) {
       double y, mo, d, h, mi, s;
       if (!ParseDouble(line, 3, 4, &y) || !ParseDouble(line, 8, 2, &mo) ||
           !ParseDouble(line, 11, 2, &d) || !ParseDouble(line, 14, 2, &h) ||
-          !ParseDouble(line, 17, 2, &mi) || !ParseDouble(line, 20, 11, &s)) {
+          !ParseDouble(line, 17, 2, &mi) || !ParseDouble(line, 20, 11, &s) ||
+          // "9e99" fits the year field; out of range it must not reach static_cast<int>.
+          !(y >= 1900 && y <= 2200 && mo >= 1 && mo <= 12 && d >= 1 && d <= 31 && h >= 0 &&
+            h <= 24 && mi >= 0 && mi <= 60 && s >= 0 && s <= 61)) {
         if (warnings) warnings->Add(path, line_no, "unreadable epoch line; epoch skipped");
         have_epoch = false;
         continue;

@@ -226,6 +226,11 @@ bool DecodeRawx(const std::uint8_t* p, std::size_t length, UbxRawx* out, std::st
     return false;
   }
   out->rcv_tow_s = R8(p);
+  // A damaged R8 can be NaN or huge, which GnssTime cannot hold.
+  if (!(out->rcv_tow_s >= 0.0 && out->rcv_tow_s <= kSecondsPerWeek + 1.0)) {
+    if (error) *error = "RXM-RAWX receiver time of week out of range";
+    return false;
+  }
   out->week = U2(p + 8);
   out->leap_s = static_cast<std::int8_t>(p[10]);
   out->leap_valid = (p[12] & 0x1) != 0;

@@ -21,8 +21,8 @@ namespace dualheading::fuzz {
 inline const std::string& ScratchPath(const char* suffix) {
   static const std::string path = [suffix] {
     const char* dir = std::getenv("FUZZ_TMPDIR");
-    return std::string(dir ? dir : "/dev/shm") + "/dualheading-fuzz-" +
-           std::to_string(::getpid()) + suffix;
+    return std::string(dir ? dir : "/dev/shm") + "/dualheading-fuzz-" + std::to_string(::getpid()) +
+           suffix;
   }();
   return path;
 }

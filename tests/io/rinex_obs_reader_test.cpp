@@ -195,6 +195,33 @@ TEST(RinexObsReader, Rinex210WithEventRecords) {
   EXPECT_EQ(epochs.back().sats.size(), 9u);
 }
 
+// Found by tests/fuzz/rinex_obs_fuzzer: a RINEX 3 "SYS / # / OBS TYPES" line in
+// a RINEX 2 event record made the GPS layout 2 columns long while the data
+// lines still carried 4 types, and ParseFields read past the layout (heap
+// overflow). RINEX 2 now ignores that label; the file reads as without it.
+TEST(RinexObsReader, Rinex2IgnoresRinex3TypesInEventRecord) {
+  auto lines = ReadLines(kRinex2);
+  ASSERT_GT(lines.size(), 856u);
+  ASSERT_EQ(lines[854], "                            4  1");
+  lines[854] = "                            4  2";
+  std::string sys_types = "G    2 C1C L1C";
+  sys_types.resize(60, ' ');
+  lines.insert(lines.begin() + 856, sys_types + "SYS / # / OBS TYPES");
+  const std::string path = WriteLines("rinex2_sys_types_event.obs", lines);
+  WarningLog log;
+  std::size_t events = 0;
+  const auto epochs = ReadAll(path, &log, &events);
+  const auto clean = ReadAll(kRinex2);
+  ASSERT_EQ(epochs.size(), clean.size());
+  EXPECT_EQ(events, 3u);
+  EXPECT_EQ(log.count(), 0u);
+  const ObsEpoch& last = epochs.back();
+  ASSERT_EQ(last.sats.size(), clean.back().sats.size());
+  const SignalObs* l2 = last.sats[0].Find(Signal{'2', 'W'});
+  ASSERT_NE(l2, nullptr);
+  EXPECT_DOUBLE_EQ(l2->phase_cycles, clean.back().sats[0].Find(Signal{'2', 'W'})->phase_cycles);
+}
+
 // A RINEX 2.11 file with 14 satellites (satellite list continued) and 10
 // observation types (types header and per-satellite lines continued).
 TEST(RinexObsReader, Rinex2ContinuationLines) {
@@ -334,6 +361,25 @@ TEST(RinexObsReader, NonNumericFieldSkipsEpoch) {
   EXPECT_GE(log.count(), 1u);
   EXPECT_NE(log.messages()[0].find(path + ":" + std::to_string(g05 + 1) + ":"), std::string::npos)
       << log.messages()[0];
+}
+
+// std::from_chars reads "nan" and "inf"; such a field used to become a NaN or
+// infinite observation instead of a non-numeric field.
+TEST(RinexObsReader, NanAndInfFieldsAreNonNumeric) {
+  for (const std::string word : {"         nan", "        -inf"}) {
+    auto lines = ReadLines(kBase);
+    const std::size_t g05 = FindNth(lines, "G05", 0);
+    const auto pos = lines[g05].find("20437584.735");
+    ASSERT_NE(pos, std::string::npos);
+    lines[g05].replace(pos, 12, word);
+    const std::string path = WriteLines("nan_field.obs", lines);
+    WarningLog log;
+    const auto epochs = ReadAll(path, &log);
+    ASSERT_EQ(epochs.size(), 300u) << word;
+    EXPECT_EQ(epochs[0].time.ToString(), "2024-06-24 08:20:01.000");
+    ASSERT_GE(log.count(), 1u);
+    EXPECT_NE(log.messages()[0].find("non-numeric"), std::string::npos) << log.messages()[0];
+  }
 }
 
 TEST(RinexObsReader, MalformedEpochLineResyncs) {

@@ -218,8 +218,8 @@ TEST(ScenarioJson, OverflowingNumbersAreParseErrors) {
   EXPECT_NE(ErrorOf("{" + base + R"("time": {"gps_week": 1712, "tow_s": 1e300, "duration_s": 1}})")
                 .find("time.tow_s"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("{" + base + R"("slips": [{"sat": "G01", "time_s": 1, "cycles": 4294967297}],)" +
-                    time + "}")
+  EXPECT_NE(ErrorOf("{" + base +
+                    R"("slips": [{"sat": "G01", "time_s": 1, "cycles": 4294967297}],)" + time + "}")
                 .find("slips[0].cycles"),
             std::string::npos);
 }

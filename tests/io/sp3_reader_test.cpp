@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "test_paths.h"
 
@@ -85,6 +87,35 @@ TEST(Sp3Orbit, ExactAtSamplesAndNulloptOutside) {
 TEST(Sp3Reader, FatalErrors) {
   EXPECT_THROW(ReadSp3(test::TmpPath("missing.sp3")), ParseError);
   EXPECT_THROW(ReadSp3(test::DataPath("orbit_check/brdc1820.10n")), ParseError);
+}
+
+// An epoch line whose year reads as 9e99 (or seconds as 1e300) used to reach
+// static_cast<int> / the integer seconds of GnssTime (undefined behaviour); it
+// is now an unreadable epoch whose positions are skipped with a warning.
+TEST(Sp3Reader, OutOfRangeEpochFieldsSkipTheEpoch) {
+  std::ifstream in(test::DataPath("orbit_check/igs15904.sp3"));
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  std::vector<std::size_t> epoch_lines;
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    if (lines[i].rfind("* ", 0) == 0) epoch_lines.push_back(i);
+  ASSERT_EQ(epoch_lines.size(), 96u);
+  ASSERT_EQ(lines[epoch_lines[1]].substr(3, 4), "2010");
+  lines[epoch_lines[1]].replace(3, 4, "9e99");
+  ASSERT_GE(lines[epoch_lines[2]].size(), 31u);
+  lines[epoch_lines[2]].replace(20, 11, "     1e300 ");
+  lines[epoch_lines[3]].replace(8, 2, "13");  // month
+  const std::string path = test::TmpPath("sp3_bad_epoch.sp3");
+  {
+    std::ofstream out(path);
+    for (const auto& l : lines) out << l << "\n";
+  }
+  WarningLog warnings;
+  const Sp3Data d = ReadSp3(path, &warnings);
+  EXPECT_EQ(d.epochs.size(), 93u);
+  EXPECT_EQ(warnings.count(), 3u);
+  EXPECT_EQ(d.samples.at(SatId{GnssSystem::kGps, 2}).size(), 93u);
+  EXPECT_EQ(d.epochs[1].ToString(), "2010-07-01 01:00:00.000");
 }
 
 }  // namespace

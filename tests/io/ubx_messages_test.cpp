@@ -106,6 +106,18 @@ TEST(DecodeRawx, FieldsValidityAndLength) {
   EXPECT_DOUBLE_EQ(g->signals[0].pseudorange_m, 2.1e7);
 }
 
+// A damaged rcvTow (NaN, 1e300, negative) used to reach GnssTime::FromWeekTow,
+// whose double-to-integer conversion is then undefined; it is now an error.
+TEST(DecodeRawx, RejectsReceiverTimeOutOfRange) {
+  for (const double tow : {std::nan(""), 1e300, -1.0, 7e5}) {
+    const auto b = Rawx(tow, 2414, {{0, 5, 0, 0, 2.1e7, 1.1e8, -123.5f, 1000, 45, 0x0F}});
+    UbxRawx r;
+    std::string err;
+    EXPECT_FALSE(DecodeRawx(b.data(), b.size(), &r, &err)) << tow;
+    EXPECT_NE(err.find("time of week"), std::string::npos) << err;
+  }
+}
+
 TEST(RawxEpochBuilder, LossOfLockBitsFromLockTimeAndTrkStat) {
   RawxEpochBuilder builder;
   ObsEpoch e;
