@@ -13,4 +13,6 @@ cmake --build "$BUILD_DIR" -j"$JOBS"
 # UBSan report fail the test that triggered it.
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# fontconfig (used by cairo for plot text) keeps its caches until exit: not ours.
+export LSAN_OPTIONS=suppressions=$PWD/scripts/lsan_suppressions.txt
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$JOBS" --timeout 1200 "$@"

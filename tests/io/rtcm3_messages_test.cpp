@@ -22,7 +22,8 @@ class BitWriter {
   void U(std::uint64_t value, int bits) {
     for (int i = bits - 1; i >= 0; --i) {
       if (pos_ / 8 >= bytes_.size()) bytes_.push_back(0);
-      if ((value >> i) & 1u) bytes_[pos_ / 8] |= static_cast<std::uint8_t>(0x80u >> (pos_ % 8));
+      if (i < 64 && ((value >> i) & 1u))
+        bytes_[pos_ / 8] |= static_cast<std::uint8_t>(0x80u >> (pos_ % 8));
       ++pos_;
     }
   }
