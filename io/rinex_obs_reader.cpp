@@ -190,6 +190,22 @@ bool IsV2EpochLine(const std::string& s) {
   return IsBlank(s.data(), 26) && s[28] >= '2' && s[28] <= '5';
 }
 
+// Epoch date and time of a RINEX 3 ('>' record: year at column 2, 4 digits)
+// or RINEX 2 (year at column 1, 2 digits) epoch line; the fields after the
+// year sit at the same offsets from it. False for a missing or impossible value.
+bool EpochCalendarAt(const std::string& line, std::size_t year_col, std::size_t year_width,
+                     CalendarTime* c) {
+  const std::size_t mo = year_col + year_width + 1;
+  return IntAt(line, year_col, year_width, &c->year) == Field::kOk &&
+         IntAt(line, mo, 2, &c->month) == Field::kOk &&
+         IntAt(line, mo + 3, 2, &c->day) == Field::kOk &&
+         IntAt(line, mo + 6, 2, &c->hour) == Field::kOk &&
+         IntAt(line, mo + 9, 2, &c->minute) == Field::kOk &&
+         RealAt(line, mo + 11, 11, &c->second) == Field::kOk && c->month >= 1 && c->month <= 12 &&
+         c->day >= 1 && c->day <= 31 && c->hour <= 24 && c->minute <= 59 && c->second >= 0 &&
+         c->second < 61;
+}
+
 }  // namespace
 
 RinexObsReader::RinexObsReader(const std::string& path, WarningLog* warnings)
@@ -552,17 +568,13 @@ bool RinexObsReader::NextV3(ObsEpoch* epoch) {
       if (!ConsumeEventLines(flag, nsat)) return false;
       continue;
     }
-    int y = 0, mo = 0, d = 0, hh = 0, mi = 0;
-    double sec = 0;
-    if (IntAt(line, 2, 4, &y) != Field::kOk || IntAt(line, 7, 2, &mo) != Field::kOk ||
-        IntAt(line, 10, 2, &d) != Field::kOk || IntAt(line, 13, 2, &hh) != Field::kOk ||
-        IntAt(line, 16, 2, &mi) != Field::kOk || RealAt(line, 18, 11, &sec) != Field::kOk ||
-        mo < 1 || mo > 12 || d < 1 || d > 31 || hh > 24 || mi > 59 || sec < 0 || sec >= 61) {
+    CalendarTime cal;
+    if (!EpochCalendarAt(line, 2, 4, &cal)) {
       Warn("malformed epoch time");
       resyncing_ = true;
       continue;
     }
-    const GnssTime t = GnssTime::FromCalendar({y, mo, d, hh, mi, sec}, header_.time_system);
+    const GnssTime t = GnssTime::FromCalendar(cal, header_.time_system);
     if (last_time_ && (t < *last_time_ || (t == *last_time_ && flag != 6))) {
       Warn(std::string(t == *last_time_ ? "duplicate" : "out-of-order") + " epoch " + t.ToString() +
            ", skipped");
@@ -646,18 +658,14 @@ bool RinexObsReader::NextV2(ObsEpoch* epoch) {
       if (!ConsumeEventLines(flag, nsat)) return false;
       continue;
     }
-    int y = 0, mo = 0, d = 0, hh = 0, mi = 0;
-    double sec = 0;
-    if (IntAt(line, 1, 2, &y) != Field::kOk || IntAt(line, 4, 2, &mo) != Field::kOk ||
-        IntAt(line, 7, 2, &d) != Field::kOk || IntAt(line, 10, 2, &hh) != Field::kOk ||
-        IntAt(line, 13, 2, &mi) != Field::kOk || RealAt(line, 15, 11, &sec) != Field::kOk ||
-        mo < 1 || mo > 12 || d < 1 || d > 31 || hh > 24 || mi > 59 || sec < 0 || sec >= 61) {
+    CalendarTime cal;
+    if (!EpochCalendarAt(line, 1, 2, &cal)) {
       Warn("malformed epoch time");
       resyncing_ = true;
       continue;
     }
-    y += y >= 80 ? 1900 : 2000;
-    const GnssTime t = GnssTime::FromCalendar({y, mo, d, hh, mi, sec}, header_.time_system);
+    cal.year += cal.year >= 80 ? 1900 : 2000;
+    const GnssTime t = GnssTime::FromCalendar(cal, header_.time_system);
     double clock = kMissing;
     if (RealAt(line, 68, 12, &clock) == Field::kBad) clock = kMissing;
 
