@@ -1,6 +1,7 @@
 // CsvTable line reading and strict field parsing.
 #include "io/csv_table.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -51,6 +52,21 @@ CsvTable::CsvTable(const std::string& path) : path_(path), in_(path) {
     return;
   }
   throw ParseError(path, line_, "no header line");
+}
+
+std::vector<std::size_t> CsvTable::RequireColumns(const std::vector<std::string>& names,
+                                                  bool allow_extra_columns) const {
+  std::vector<std::size_t> indices;
+  for (const auto& name : names) {
+    const int c = Find(name);
+    if (c < 0) throw ParseError(path_, header_line_, "missing column " + name);
+    indices.push_back(static_cast<std::size_t>(c));
+  }
+  if (!allow_extra_columns)
+    for (const auto& c : columns_)
+      if (std::find(names.begin(), names.end(), c) == names.end())
+        throw ParseError(path_, header_line_, "unknown column " + c);
+  return indices;
 }
 
 int CsvTable::Find(const std::string& name) const {

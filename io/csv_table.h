@@ -8,6 +8,7 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "io/diagnostics.h"
@@ -33,6 +34,11 @@ class CsvTable {
   long header_line() const { return header_line_; }
   // Index of column `name`, or -1 if the header has no such column.
   int Find(const std::string& name) const;
+  // Indices of `names` in the header, in that order. Throws ParseError for a
+  // missing column and, unless `allow_extra_columns`, for a column not in
+  // `names` (a misspelt optional column would otherwise be silently ignored).
+  std::vector<std::size_t> RequireColumns(const std::vector<std::string>& names,
+                                          bool allow_extra_columns = false) const;
 
   // Next non-blank, non-comment row. A row whose field count differs from the
   // header is returned anyway; the format reader decides (and warns).
@@ -100,5 +106,31 @@ class ReorderWindow {
   std::vector<Held> buffer_;
   std::size_t reordered_ = 0;
 };
+
+// The row loop every sensor CSV reader shares: rows with a field count other
+// than the header's are skipped with a warning; `parse(row, &sample)` returns
+// nullptr for a good row or the warning text for a row to skip; good samples
+// go through a ReorderWindow of `window` rows.
+template <typename Sample, typename ParseRow>
+std::vector<Sample> ReadRows(CsvTable& table, std::size_t window, WarningLog* warnings,
+                             ParseRow parse) {
+  std::vector<Sample> out;
+  ReorderWindow<Sample> reorder(window, table.path(), warnings);
+  CsvRow row;
+  while (table.Next(&row)) {
+    const char* problem = row.fields.size() != table.columns().size()
+                              ? "wrong number of fields, row skipped"
+                              : nullptr;
+    Sample sample;
+    if (problem == nullptr) problem = parse(row, &sample);
+    if (problem != nullptr) {
+      if (warnings != nullptr) warnings->Add(table.path(), row.line, problem);
+      continue;
+    }
+    reorder.Push(std::move(sample), row.line, &out);
+  }
+  reorder.Flush(&out);
+  return out;
+}
 
 }  // namespace dualheading::io

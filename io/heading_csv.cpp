@@ -27,66 +27,34 @@ const char* HeadingCsv::kHeader =
     "gps_week,tow_s,status,heading_deg,pitch_deg,sigma_heading_deg,sigma_pitch_deg,"
     "baseline_e_m,baseline_n_m,baseline_u_m,length_m,num_sats,ratio";
 
-namespace {
-constexpr std::size_t kColumns = 13;
-const std::array<const char*, kColumns> kNames = {
-    "gps_week",          "tow_s",           "status",       "heading_deg",  "pitch_deg",
-    "sigma_heading_deg", "sigma_pitch_deg", "baseline_e_m", "baseline_n_m", "baseline_u_m",
-    "length_m",          "num_sats",        "ratio"};
-}  // namespace
-
 std::vector<HeadingRecord> HeadingCsv::Read(const std::string& path, WarningLog* warnings) {
   CsvTable table(path);
-  std::array<std::size_t, kColumns> col{};
-  for (std::size_t i = 0; i < kColumns; ++i) {
-    const int c = table.Find(kNames[i]);
-    if (c < 0)
-      throw ParseError(path, table.header_line(), std::string("missing column ") + kNames[i]);
-    col[i] = static_cast<std::size_t>(c);
-  }
-  if (table.columns().size() != kColumns) {
-    for (const auto& c : table.columns()) {
-      bool known = false;
-      for (const char* n : kNames) known = known || c == n;
-      if (!known) throw ParseError(path, table.header_line(), "unknown column " + c);
-    }
-  }
-  const auto warn = [&](long line, const char* msg) {
-    if (warnings) warnings->Add(path, line, msg);
-  };
-
-  std::vector<HeadingRecord> out;
-  ReorderWindow<HeadingRecord> reorder(kReorderWindow, path, warnings);
-  CsvRow row;
-  while (table.Next(&row)) {
-    if (row.fields.size() != kColumns) {
-      warn(row.line, "wrong number of fields, row skipped");
-      continue;
-    }
+  const auto col =
+      table.RequireColumns({"gps_week", "tow_s", "status", "heading_deg", "pitch_deg",
+                            "sigma_heading_deg", "sigma_pitch_deg", "baseline_e_m", "baseline_n_m",
+                            "baseline_u_m", "length_m", "num_sats", "ratio"});
+  const auto parse = [&col](const CsvRow& row, HeadingRecord* r) -> const char* {
     const auto f = [&](std::size_t i) -> const std::string& { return row.fields[col[i]]; };
-    HeadingRecord r;
     long long week = 0;
     if (!ParseInt64(f(0), &week) || week < 0 || week > std::numeric_limits<int>::max() ||
-        !ParseFiniteDouble(f(1), &r.tow_s)) {
-      warn(row.line, "bad gps_week or tow_s, row skipped");
-      continue;
-    }
+        !ParseFiniteDouble(f(1), &r->tow_s))
+      return "bad gps_week or tow_s, row skipped";
     const std::string& status = f(2);
     if (status == "fixed") {
-      r.status = HeadingStatus::kFixed;
+      r->status = HeadingStatus::kFixed;
     } else if (status == "float") {
-      r.status = HeadingStatus::kFloat;
+      r->status = HeadingStatus::kFloat;
     } else if (status == "none") {
-      r.status = HeadingStatus::kNone;
+      r->status = HeadingStatus::kNone;
     } else {
-      warn(row.line, "unknown status, row skipped");
-      continue;
+      return "unknown status, row skipped";
     }
-    r.gps_week = static_cast<int>(week);
-    r.time_s = static_cast<double>(week) * kSecondsPerWeek + r.tow_s;
-    std::array<double*, 9> doubles = {&r.heading_deg,     &r.pitch_deg,    &r.sigma_heading_deg,
-                                      &r.sigma_pitch_deg, &r.baseline_e_m, &r.baseline_n_m,
-                                      &r.baseline_u_m,    &r.length_m,     &r.ratio};
+    r->gps_week = static_cast<int>(week);
+    r->time_s = static_cast<double>(week) * kSecondsPerWeek + r->tow_s;
+    const std::array<double*, 9> doubles = {
+        &r->heading_deg,     &r->pitch_deg,    &r->sigma_heading_deg,
+        &r->sigma_pitch_deg, &r->baseline_e_m, &r->baseline_n_m,
+        &r->baseline_u_m,    &r->length_m,     &r->ratio};
     const std::array<std::size_t, 9> idx = {3, 4, 5, 6, 7, 8, 9, 10, 12};
     bool ok = true;
     for (std::size_t i = 0; i < doubles.size(); ++i) {
@@ -97,21 +65,16 @@ std::vector<HeadingRecord> HeadingCsv::Read(const std::string& path, WarningLog*
     }
     long long sats = 0;
     if (ParseInt64(f(11), &sats) && sats >= 0 && sats <= std::numeric_limits<int>::max())
-      r.num_sats = static_cast<int>(sats);
+      r->num_sats = static_cast<int>(sats);
     else
       ok = false;
-    if (!ok && r.status != HeadingStatus::kNone) {
-      warn(row.line, "non-numeric or non-finite field in a solution row, row skipped");
-      continue;
-    }
-    if (r.status != HeadingStatus::kNone && !(r.sigma_heading_deg > 0.0)) {
-      warn(row.line, "sigma_heading_deg must be > 0, row skipped");
-      continue;
-    }
-    reorder.Push(r, row.line, &out);
-  }
-  reorder.Flush(&out);
-  return out;
+    // A `none` row carries no solution: its blank fields are expected.
+    if (r->status == HeadingStatus::kNone) return nullptr;
+    if (!ok) return "non-numeric or non-finite field in a solution row, row skipped";
+    if (!(r->sigma_heading_deg > 0.0)) return "sigma_heading_deg must be > 0, row skipped";
+    return nullptr;
+  };
+  return ReadRows<HeadingRecord>(table, kReorderWindow, warnings, parse);
 }
 
 bool HeadingCsv::Write(const std::string& path, const std::vector<HeadingRecord>& records) {

@@ -19,47 +19,20 @@ std::vector<ImuSample> ImuCsv::Read(const std::string& path, WarningLog* warning
   if (dps && radps)
     throw ParseError(path, table.header_line(), "gyro columns mix _dps and _radps units");
   const std::string g = radps ? "_radps" : "_dps";
-  const std::array<std::string, 7> names = {"time_s",      "gyro_x" + g,   "gyro_y" + g,
-                                            "gyro_z" + g,  "accel_x_mps2", "accel_y_mps2",
-                                            "accel_z_mps2"};
-  std::array<int, 7> col{};
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    col[i] = table.Find(names[i]);
-    if (col[i] < 0) throw ParseError(path, table.header_line(), "missing column " + names[i]);
-  }
-  if (table.columns().size() != names.size()) {
-    for (const auto& c : table.columns()) {
-      bool known = false;
-      for (const auto& n : names) known = known || c == n;
-      if (!known) throw ParseError(path, table.header_line(), "unknown column " + c);
-    }
-  }
+  const auto col = table.RequireColumns({"time_s", "gyro_x" + g, "gyro_y" + g, "gyro_z" + g,
+                                         "accel_x_mps2", "accel_y_mps2", "accel_z_mps2"});
   const double to_radps = radps ? 1.0 : kDegToRad;
-
-  std::vector<ImuSample> out;
-  ReorderWindow<ImuSample> reorder(kReorderWindow, path, warnings);
-  CsvRow row;
-  while (table.Next(&row)) {
-    if (row.fields.size() != names.size()) {
-      if (warnings) warnings->Add(path, row.line, "wrong number of fields, row skipped");
-      continue;
-    }
+  const auto parse = [&](const CsvRow& row, ImuSample* s) -> const char* {
     std::array<double, 7> v{};
-    bool ok = true;
-    for (std::size_t i = 0; i < names.size() && ok; ++i)
-      ok = ParseFiniteDouble(row.fields[static_cast<std::size_t>(col[i])], &v[i]);
-    if (!ok) {
-      if (warnings) warnings->Add(path, row.line, "non-numeric or non-finite field, row skipped");
-      continue;
-    }
-    ImuSample s;
-    s.time_s = v[0];
-    s.gyro_radps = Eigen::Vector3d(v[1], v[2], v[3]) * to_radps;
-    s.accel_mps2 = Eigen::Vector3d(v[4], v[5], v[6]);
-    reorder.Push(s, row.line, &out);
-  }
-  reorder.Flush(&out);
-  return out;
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (!ParseFiniteDouble(row.fields[col[i]], &v[i]))
+        return "non-numeric or non-finite field, row skipped";
+    s->time_s = v[0];
+    s->gyro_radps = Eigen::Vector3d(v[1], v[2], v[3]) * to_radps;
+    s->accel_mps2 = Eigen::Vector3d(v[4], v[5], v[6]);
+    return nullptr;
+  };
+  return ReadRows<ImuSample>(table, kReorderWindow, warnings, parse);
 }
 
 bool ImuCsv::Write(const std::string& path, const std::vector<ImuSample>& samples, GyroUnit unit) {

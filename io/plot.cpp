@@ -545,21 +545,30 @@ bool Figure::Save(const std::string& path, std::string* error) const {
     const auto xticks = MakeTicks(fr.x0, fr.x1, a.log_x_, a.x_tick_step_, r.width / (7 * font));
     const auto yticks = MakeTicks(fr.y0, fr.y1, a.log_y_, a.y_tick_step_, r.height / (3 * font));
 
-    // Grid.
+    // Tick values are already axis values (log10 on log axes).
+    const auto tick_x = [&](const Tick& t) {
+      return r.left + (t.value - fr.x0) / (fr.x1 - fr.x0) * r.width;
+    };
+    const auto tick_y = [&](const Tick& t) {
+      return r.top + r.height - (t.value - fr.y0) / (fr.y1 - fr.y0) * r.height;
+    };
+    const auto stroke = [cr](double x0, double y0, double x1, double y1) {
+      cairo_move_to(cr, x0, y0);
+      cairo_line_to(cr, x1, y1);
+      cairo_stroke(cr);
+    };
+
+    // Grid, on pixel centres so 1 px lines stay sharp.
     cairo_set_line_width(cr, 1.0);
     for (const Tick& t : xticks) {
-      const double x = r.left + (t.value - fr.x0) / (fr.x1 - fr.x0) * r.width;
       SetColor(cr, Rgb{0.85, 0.85, 0.85}, t.major ? 1.0 : 0.5);
-      cairo_move_to(cr, std::round(x) + 0.5, r.top);
-      cairo_line_to(cr, std::round(x) + 0.5, r.top + r.height);
-      cairo_stroke(cr);
+      const double x = std::round(tick_x(t)) + 0.5;
+      stroke(x, r.top, x, r.top + r.height);
     }
     for (const Tick& t : yticks) {
-      const double y = r.top + r.height - (t.value - fr.y0) / (fr.y1 - fr.y0) * r.height;
       SetColor(cr, Rgb{0.85, 0.85, 0.85}, t.major ? 1.0 : 0.5);
-      cairo_move_to(cr, r.left, std::round(y) + 0.5);
-      cairo_line_to(cr, r.left + r.width, std::round(y) + 0.5);
-      cairo_stroke(cr);
+      const double y = std::round(tick_y(t)) + 0.5;
+      stroke(r.left, y, r.left + r.width, y);
     }
 
     // Series, clipped to the plot area.
@@ -636,17 +645,13 @@ bool Figure::Save(const std::string& path, std::string* error) const {
                     std::round(r.height));
     cairo_stroke(cr);
     for (const Tick& t : xticks) {
-      const double x = r.left + (t.value - fr.x0) / (fr.x1 - fr.x0) * r.width;
-      cairo_move_to(cr, x, r.top + r.height);
-      cairo_line_to(cr, x, r.top + r.height + (t.major ? 5 : 3));
-      cairo_stroke(cr);
-      DrawText(cr, t.label, x, r.top + r.height + 0.5 * font, 0.5, 0.0);
+      const double x = tick_x(t), bottom = r.top + r.height;
+      stroke(x, bottom, x, bottom + (t.major ? 5 : 3));
+      DrawText(cr, t.label, x, bottom + 0.5 * font, 0.5, 0.0);
     }
     for (const Tick& t : yticks) {
-      const double y = r.top + r.height - (t.value - fr.y0) / (fr.y1 - fr.y0) * r.height;
-      cairo_move_to(cr, r.left, y);
-      cairo_line_to(cr, r.left - (t.major ? 5 : 3), y);
-      cairo_stroke(cr);
+      const double y = tick_y(t);
+      stroke(r.left, y, r.left - (t.major ? 5 : 3), y);
       DrawText(cr, t.label, r.left - 0.6 * font, y, 1.0, 0.5);
     }
     DrawText(cr, a.x_label_, r.left + r.width / 2, r.top + r.height + 1.9 * font, 0.5, 0.0);
