@@ -1,6 +1,9 @@
 // HeadingPipeline::Process.
 #include "solver/heading_pipeline.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace dualheading::solver {
 
 namespace {
@@ -19,16 +22,37 @@ AmbiguityTracker::Options TrackerOptions(const HeadingPipeline::Options& o) {
   t.heading = o.heading;
   return t;
 }
+
+// The tracker's prior test (AmbiguityTracker::HeadingPlausible), for both modes.
+bool AgreesWithPrior(const HeadingFix& fix, const std::pair<double, double>& prior,
+                     const AmbiguityTracker::Options& t) {
+  const double sigma_h = std::isfinite(fix.sigma_heading_deg()) ? fix.sigma_heading_deg() : 0.0;
+  const double sigma_fix = std::max(t.min_temporal_sigma_deg, sigma_h);
+  const double diff = std::abs(std::remainder(fix.heading_deg - prior.first, 360.0));
+  return diff <= t.temporal_sigma_factor * std::hypot(sigma_fix, prior.second);
+}
 }  // namespace
 
 HeadingPipeline::HeadingPipeline(const Options& options, const EphemerisStore& ephemeris)
     : options_(options),
       differencer_(DifferencingOptions(options), ephemeris),
       heading_solver_(options.heading),
-      tracker_(TrackerOptions(options)) {}
+      tracker_(TrackerOptions(options)),
+      variance_factor_(options.variance_factor) {}
 
 HeadingPipeline::EpochResult HeadingPipeline::Process(const io::ObsEpoch& base,
                                                       const io::ObsEpoch* rover) {
+  EpochResult out = Resolve(base, rover);
+  // Sphere: heading and pitch; free length: the length too.
+  const int parameters = options_.heading.baseline_sigma_m > 0.0 ? 3 : 2;
+  variance_factor_.AddAndScale(&out.fix, parameters);
+  out.variance_factor = variance_factor_.factor();
+  return out;
+}
+
+HeadingPipeline::EpochResult HeadingPipeline::Resolve(const io::ObsEpoch& base,
+                                                      const io::ObsEpoch* rover) {
+  const auto prior = std::exchange(prior_, std::nullopt);
   EpochResult out;
   out.fix.time = base.time;
   out.fix.status = FixStatus::kNone;
@@ -45,7 +69,12 @@ HeadingPipeline::EpochResult HeadingPipeline::Process(const io::ObsEpoch& base,
     return out;
   }
   if (options_.mode == HeadingMode::kContinuous) {
+    if (prior) tracker_.SetHeadingPrior(prior->first, prior->second);
     out.fix = tracker_.Process(diff.dd, &out.tracker_summary);
+    out.prior_rejected = prior && out.tracker_summary.searched &&
+                         out.tracker_summary.search.status == FixStatus::kFixed &&
+                         out.fix.status != FixStatus::kFixed &&
+                         !AgreesWithPrior(out.fix, *prior, options_.tracker);
     if (out.tracker_summary.searched) out.solver_summary = out.tracker_summary.search;
     out.fix.time = base.time;
     if (out.fix.status != FixStatus::kFixed) out.message = out.tracker_summary.message;
@@ -53,8 +82,19 @@ HeadingPipeline::EpochResult HeadingPipeline::Process(const io::ObsEpoch& base,
   }
   out.fix = heading_solver_.Solve(diff.dd, &out.solver_summary);
   out.fix.time = base.time;
+  if (prior && out.fix.status == FixStatus::kFixed &&
+      !AgreesWithPrior(out.fix, *prior, options_.tracker)) {
+    out.fix.status = FixStatus::kFloat;
+    out.prior_rejected = true;
+    out.message = "heading disagrees with the heading prior";
+    return out;
+  }
   if (out.fix.status != FixStatus::kFixed) out.message = out.solver_summary.rejection;
   return out;
+}
+
+void HeadingPipeline::SetHeadingPrior(double heading_deg, double sigma_deg) {
+  if (std::isfinite(heading_deg) && sigma_deg > 0.0) prior_ = {heading_deg, sigma_deg};
 }
 
 }  // namespace dualheading::solver

@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "io/obs_epoch.h"
 #include "solver/ambiguity_tracker.h"
@@ -16,6 +17,7 @@
 #include "solver/heading_solver.h"
 #include "solver/pair_differencer.h"
 #include "solver/spp.h"
+#include "solver/variance_factor.h"
 
 namespace dualheading::solver {
 
@@ -36,6 +38,11 @@ class HeadingPipeline {
     // A surveyed base position [ECEF m] to difference around instead of the
     // per-epoch SPP (an SPP error of metres changes nothing at short baselines).
     std::optional<Eigen::Vector3d> base_position_ecef_m;
+    // Reported covariances are scaled by the running a-posteriori variance
+    // factor of validated fixes (VarianceFactorEstimator); the validation
+    // itself always uses the nominal model. Persists across epochs in both
+    // modes: it calibrates the noise, not the integers.
+    VarianceFactorEstimator::Options variance_factor;
   };
 
   struct EpochResult {
@@ -45,12 +52,24 @@ class HeadingPipeline {
     DoubleDifferencer::Summary dd_summary;
     SppSolution base_spp, rover_spp;
     std::string message;  // why there is no solution, if there is none
+    // A validated fix that the heading prior (SetHeadingPrior) contradicted:
+    // reported as float.
+    bool prior_rejected = false;
+    double variance_factor = 1.0;  // applied to fix.covariance_deg2
   };
 
   HeadingPipeline(const Options& options, const EphemerisStore& ephemeris);
 
   // `rover` null: the base epoch has no partner (status none).
   EpochResult Process(const io::ObsEpoch& base, const io::ObsEpoch* rover);
+  // Vehicle heading prior [deg] with its sigma (e.g. gyro-propagated,
+  // nav::GyroAidedHeading) for the next Process call only. kContinuous: the
+  // tracker's prior (a searched fix must agree, a tracked one is re-searched);
+  // kInstantaneous: a fixed heading farther from it than
+  // tracker.temporal_sigma_factor * hypot(max(sigma_fix,
+  // tracker.min_temporal_sigma_deg), sigma_deg) is downgraded to float. The
+  // prior never turns a float into a fix.
+  void SetHeadingPrior(double heading_deg, double sigma_deg);
   const Options& options() const { return options_; }
 
  private:
@@ -58,6 +77,11 @@ class HeadingPipeline {
   PairDifferencer differencer_;
   HeadingSolver heading_solver_;
   AmbiguityTracker tracker_;
+
+  EpochResult Resolve(const io::ObsEpoch& base, const io::ObsEpoch* rover);
+
+  VarianceFactorEstimator variance_factor_;
+  std::optional<std::pair<double, double>> prior_;  // heading, sigma [deg]
 };
 
 }  // namespace dualheading::solver

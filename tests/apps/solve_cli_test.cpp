@@ -21,7 +21,7 @@ const std::string kPair = "solve --base " + kDir + "base.obs --rover " + kDir + 
                           kDir + "base.nav --baseline-length 0.9902";
 
 struct Stats {
-  int epochs = 0, fixed = 0, wrong = 0;
+  int epochs = 0, fixed = 0, wrong = 0, within_2sigma = 0;
   double rmse_deg = 0, pitch_rmse_deg = 0, mean_sigma_deg = 0;
 };
 
@@ -36,6 +36,7 @@ Stats Evaluate(const std::vector<io::HeadingRecord>& records) {
     ++s.fixed;
     const double e = AngleError(r.heading_deg, kTruthHeadingDeg);
     if (std::abs(e) > 1.0) ++s.wrong;  // ten times the 0.1 deg accuracy target
+    if (std::abs(e) <= 2.0 * r.sigma_heading_deg) ++s.within_2sigma;
     sum2 += e * e;
     psum2 += std::pow(r.pitch_deg - kTruthPitchDeg, 2);
     s.mean_sigma_deg += r.sigma_heading_deg;
@@ -62,8 +63,12 @@ TEST(SolveCli, GpsL1AloneEveryEpochOnItsOwn) {
   EXPECT_GE(s.fixed, 298);  // >= 99 %
   EXPECT_EQ(s.wrong, 0);
   EXPECT_LE(s.rmse_deg, 0.1);
-  // The reported sigma does not claim more than the data give.
+  // The reported sigma neither claims more than the data give nor hides how
+  // good they are: the nominal 3 mm phase model alone gave 4.2x the RMSE,
+  // the a-posteriori variance factor brings it to ~1.2x.
   EXPECT_GE(s.mean_sigma_deg, s.rmse_deg);
+  EXPECT_LE(s.mean_sigma_deg, 2.0 * s.rmse_deg);
+  EXPECT_GE(s.within_2sigma, 0.9 * s.fixed);
 }
 
 TEST(SolveCli, AllSystemsAndFrequenciesAreBetterStill) {
@@ -76,6 +81,9 @@ TEST(SolveCli, AllSystemsAndFrequenciesAreBetterStill) {
   EXPECT_LT(all.rmse_deg, l1.rmse_deg);
   EXPECT_LT(all.pitch_rmse_deg, l1.pitch_rmse_deg);
   EXPECT_LE(all.rmse_deg, 0.06);
+  EXPECT_GE(all.mean_sigma_deg, all.rmse_deg);
+  EXPECT_LE(all.mean_sigma_deg, 2.0 * all.rmse_deg);
+  EXPECT_GE(all.within_2sigma, 0.9 * all.fixed);
 }
 
 TEST(SolveCli, CsvColumnsAndJsonLines) {
