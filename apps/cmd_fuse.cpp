@@ -1,25 +1,34 @@
 // `dualheading fuse`: gyro-aided odometry (nav::GaoSmoother) over an IMU CSV,
 // a wheel-tick CSV and the heading CSV written by `solve`; writes one row per
-// smoother step.
+// smoother step. Several --imu files are an IMU array: each is corrected with
+// its entry of --imu-calibration (nav::ImuPreprocessor), then they are
+// combined into one stream (nav::ImuArray) before the smoother.
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "apps/commands.h"
 #include "io/constants.h"
 #include "io/diagnostics.h"
 #include "io/heading_csv.h"
+#include "io/imu_calibration_file.h"
 #include "io/imu_csv.h"
 #include "io/wheel_csv.h"
 #include "nav/gao_smoother.h"
+#include "nav/imu_array.h"
+#include "nav/imu_preprocessor.h"
 
 namespace dualheading::apps {
 namespace {
 
 struct FuseArgs {
-  std::string imu_path, wheels_path, heading_path, output_path;
+  std::vector<std::string> imu_paths;
+  std::string imu_calibration_path;
+  double imu_array_rate_hz = 0.0;
+  std::string wheels_path, heading_path, output_path;
   std::string heading_time = "tow";
   nav::GaoSmoother::Options options;
   bool batch = false;
@@ -34,11 +43,14 @@ void PrintWarnings(const io::WarningLog& w) {
 
 int RunFuse(FuseArgs args) {
   io::WarningLog warnings;
-  std::vector<io::ImuSample> imu;
+  std::vector<std::vector<io::ImuSample>> imus;
+  std::vector<io::ImuCalibration> calibrations;
   std::vector<io::WheelSample> wheels;
   std::vector<io::HeadingRecord> records;
   try {
-    imu = io::ImuCsv::Read(args.imu_path, &warnings);
+    for (const auto& path : args.imu_paths) imus.push_back(io::ImuCsv::Read(path, &warnings));
+    if (!args.imu_calibration_path.empty())
+      calibrations = io::ImuCalibrationFile::Read(args.imu_calibration_path);
     wheels = io::WheelCsv::Read(args.wheels_path, &warnings);
     records = io::HeadingCsv::Read(args.heading_path, &warnings);
   } catch (const io::ParseError& e) {
@@ -46,6 +58,34 @@ int RunFuse(FuseArgs args) {
     return kExitUsage;
   }
   PrintWarnings(warnings);
+  if (!calibrations.empty() && calibrations.size() != imus.size()) {
+    std::cerr << "dualheading fuse: " << args.imu_calibration_path << " has " << calibrations.size()
+              << " sensors for " << imus.size()
+              << " --imu files (the i-th sensor calibrates the i-th file)\n";
+    return kExitUsage;
+  }
+  for (std::size_t i = 0; i < calibrations.size(); ++i) {
+    const nav::ImuPreprocessor pre(calibrations[i]);
+    if (!pre.usable()) {
+      std::cerr << "dualheading fuse: " << pre.summary().message << "\n";
+      return kExitUsage;
+    }
+    imus[i] = pre.Apply(imus[i]);
+  }
+  std::vector<io::ImuSample> imu;
+  if (imus.size() == 1) {
+    imu = std::move(imus.front());
+  } else {
+    nav::ImuArray::Options array_options;
+    array_options.output_rate_hz = args.imu_array_rate_hz;
+    const auto combined = nav::ImuArray(array_options).Combine(imus);
+    std::cerr << combined.summary.BriefReport() << "\n";
+    if (!combined.summary.usable) {
+      std::cerr << "dualheading fuse: IMU array: " << combined.summary.message << "\n";
+      return kExitRuntime;
+    }
+    imu = combined.samples;
+  }
 
   // IMU and wheel time_s are GPS seconds of week by default ("tow"); weeks
   // after the heading file's first week continue past 604800 s.
@@ -97,7 +137,16 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<FuseArgs>();
   auto& o = args->options;
   auto* cmd = app.add_subcommand("fuse", "Gyro-aided odometry with dual-GNSS heading fixes");
-  cmd->add_option("--imu", args->imu_path, "IMU CSV")->required();
+  cmd->add_option("--imu", args->imu_paths,
+                  "IMU CSV; repeat (or give several) for an IMU array averaged into one stream")
+      ->required();
+  cmd->add_option("--imu-calibration", args->imu_calibration_path,
+                  "IMU calibration JSON (offset, scale factor, cross-axis per sensor); its i-th "
+                  "sensor calibrates the i-th --imu file");
+  cmd->add_option("--imu-array-rate-hz", args->imu_array_rate_hz,
+                  "IMU array output rate [Hz]; 0 = the first IMU's time stamps")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--wheels", args->wheels_path, "Wheel tick CSV")->required();
   cmd->add_option("--heading", args->heading_path, "Heading CSV from `solve`")->required();
   cmd->add_option("--output", args->output_path, "Output CSV")->required();

@@ -17,6 +17,7 @@ void RegisterZeroBaseline(CLI::App& app, int& exit_code);
 void RegisterBudget(CLI::App& app, int& exit_code);
 void RegisterAllan(CLI::App& app, int& exit_code);
 void RegisterFuse(CLI::App& app, int& exit_code);
+void RegisterCalibrateWheels(CLI::App& app, int& exit_code);
 void RegisterSimulate(CLI::App& app, int& exit_code);
 void RegisterPlot(CLI::App& app, int& exit_code);
 

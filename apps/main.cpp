@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   RegisterBudget(app, exit_code);
   RegisterAllan(app, exit_code);
   RegisterFuse(app, exit_code);
+  RegisterCalibrateWheels(app, exit_code);
   RegisterSimulate(app, exit_code);
   RegisterPlot(app, exit_code);
   try {

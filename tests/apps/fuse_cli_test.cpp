@@ -1,6 +1,8 @@
 // `dualheading fuse` end to end: the synthetic drive of
 // tests/nav/gao_simulation_fixture.h written as IMU, wheel and heading CSVs
-// (times as GPS seconds of week), fused in batch and window mode.
+// (times as GPS seconds of week), fused in batch and window mode; and as an
+// array of three distorted IMUs with their calibration file (--imu repeated,
+// --imu-calibration).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +12,7 @@
 
 #include "apps/popen_cli.h"
 #include "io/heading_csv.h"
+#include "io/imu_calibration_file.h"
 #include "io/imu_csv.h"
 #include "io/wheel_csv.h"
 #include "nav/gao_simulation_fixture.h"
@@ -88,16 +91,20 @@ class FuseCli : public ::testing::Test {
     delete sim_;
     delete files_;
   }
-  void CheckRun(const std::string& extra) {
+  // Runs fuse on `imu_args` (default: the one IMU file), checks the output
+  // shape and returns heading RMSE [deg] and mean gyro bias [dps].
+  std::pair<double, double> Fuse(const std::string& extra, std::string imu_args = "") {
+    if (imu_args.empty()) imu_args = "--imu " + files_->imu;
     const std::string out = test::TmpPath("fuse_out.csv");
     std::remove(out.c_str());
-    const auto r = test::RunCli("fuse --imu " + files_->imu + " --wheels " + files_->wheels +
-                                " --heading " + files_->heading + " --output " + out + " " + extra);
-    ASSERT_EQ(r.exit_code, 0);
+    const auto r = test::RunCli("fuse " + imu_args + " --wheels " + files_->wheels + " --heading " +
+                                files_->heading + " --output " + out + " " + extra);
+    EXPECT_EQ(r.exit_code, 0);
     std::string header;
     const auto rows = ReadOutput(out, &header);
     EXPECT_EQ(header, "time_s,heading_deg,sigma_heading_deg,east_m,north_m,gyro_bias_dps");
-    ASSERT_EQ(rows.size(), 2951u);
+    EXPECT_EQ(rows.size(), 2951u);
+    if (rows.empty()) return {1e9, 1e9};
     EXPECT_NEAR(rows.front().t, kTow0, 1e-6);
     double sum2 = 0.0, bias = 0.0;
     for (const auto& row : rows) {
@@ -109,8 +116,12 @@ class FuseCli : public ::testing::Test {
     const double rmse = std::sqrt(sum2 / rows.size());
     std::printf("fuse %s: rmse %.4f deg, mean bias %.5f dps\n", extra.c_str(), rmse,
                 bias / rows.size());
+    return {rmse, bias / rows.size()};
+  }
+  void CheckRun(const std::string& extra, const std::string& imu_args = "") {
+    const auto [rmse, bias] = Fuse(extra, imu_args);
     EXPECT_LT(rmse, sim_->fix_sigma_deg);
-    EXPECT_NEAR(bias / rows.size(), sim_->gyro_bias_dps, 0.03 * sim_->gyro_bias_dps);
+    EXPECT_NEAR(bias, sim_->gyro_bias_dps, 0.03 * sim_->gyro_bias_dps);
   }
   static test::GaoSimulation* sim_;
   static Files* files_;
@@ -133,6 +144,75 @@ TEST_F(FuseCli, BadInputExitsTwo) {
                 .exit_code,
             2);
   EXPECT_EQ(test::RunCli("fuse --imu " + files_->imu).exit_code, 2);
+}
+
+// Three IMUs, each distorted by its own offset, scale factor and cross-axis
+// sensitivity (measured = (I + S + C) true + offset), the third with lost
+// samples; their calibration file undoes it before the array is averaged.
+struct ImuArrayFiles {
+  std::string imu_args, calibration;
+};
+
+ImuArrayFiles WriteImuArray(const test::GaoSimulation& sim) {
+  ImuArrayFiles f;
+  f.calibration = test::TmpPath("fuse_imu_cal.json");
+  std::vector<io::ImuCalibration> cals(3);
+  const double offset_z_dps[3] = {0.02, -0.01, 0.05};
+  for (int i = 0; i < 3; ++i) {
+    io::ImuCalibration& c = cals[i];
+    c.id = "imu" + std::to_string(i);
+    c.gyro_offset_radps = Eigen::Vector3d(0.1 * (i + 1), -0.05, offset_z_dps[i]) * io::kDegToRad;
+    c.gyro_scale_factor_error = Eigen::Vector3d(0.01, -0.005, 0.004 * (i - 1));
+    c.gyro_cross_axis << 0.0, 0.002, 0.004 * (i - 1), -0.003, 0.0, 0.001, 0.003 * (1 - i), 0.002,
+        0.0;
+    c.has_accel = true;
+    c.accel_offset_mps2 = Eigen::Vector3d(0.02, -0.03, 0.05 * i);
+    c.accel_scale_factor_error = Eigen::Vector3d(0.001, 0.002, -0.001);
+    c.accel_cross_axis << 0.0, 0.001, 0.0, 0.0, 0.0, 0.002, 0.001, 0.0, 0.0;
+    std::vector<io::ImuSample> imu;
+    for (std::size_t k = 0; k < sim.imu.size(); ++k) {
+      if (i == 2 && k % 50 == 7) continue;  // 2 % dropouts
+      io::ImuSample s = sim.imu[k];
+      s.time_s += kTow0;
+      s.gyro_radps = c.GyroDistortion() * s.gyro_radps + c.gyro_offset_radps;
+      s.accel_mps2 = c.AccelDistortion() * s.accel_mps2 + c.accel_offset_mps2;
+      imu.push_back(s);
+    }
+    const std::string path = test::TmpPath("fuse_imu" + std::to_string(i) + ".csv");
+    EXPECT_TRUE(io::ImuCsv::Write(path, imu, io::ImuCsv::GyroUnit::kRadps));
+    f.imu_args += " --imu " + path;
+  }
+  EXPECT_TRUE(io::ImuCalibrationFile::Write(f.calibration, cals));
+  return f;
+}
+
+TEST_F(FuseCli, CalibratedImuArray) {
+  const ImuArrayFiles a = WriteImuArray(*sim_);
+  CheckRun("--batch --imu-calibration " + a.calibration, a.imu_args);
+  // Uncalibrated, the mean z offset (+0.02 dps) shows up in the gyro bias.
+  const auto [rmse, bias] = Fuse("--batch", a.imu_args);
+  EXPECT_GT(std::abs(bias - sim_->gyro_bias_dps), 0.01) << rmse;
+}
+
+TEST_F(FuseCli, ImuArrayBadInputExitsTwo) {
+  const ImuArrayFiles a = WriteImuArray(*sim_);
+  const std::string out = test::TmpPath("fuse_bad.csv");
+  const std::string rest =
+      " --wheels " + files_->wheels + " --heading " + files_->heading + " --output " + out;
+  // Three sensors in the calibration file for one IMU file.
+  EXPECT_EQ(test::RunCli("fuse --imu " + files_->imu + " --imu-calibration " + a.calibration + rest)
+                .exit_code,
+            2);
+  // A missing or malformed calibration file.
+  EXPECT_EQ(test::RunCli("fuse" + a.imu_args + " --imu-calibration " +
+                         test::TmpPath("missing.json") + rest)
+                .exit_code,
+            2);
+  const std::string bad = test::TmpPath("fuse_bad_cal.json");
+  std::ofstream(bad) << R"({"sensors": [{"id": "a", "gyro": {"offset_dps": [0, 0, 0]}}]})";
+  EXPECT_EQ(
+      test::RunCli("fuse --imu " + files_->imu + " --imu-calibration " + bad + rest).exit_code, 2);
+  EXPECT_EQ(test::RunCli("fuse" + a.imu_args + " --imu-array-rate-hz -5" + rest).exit_code, 2);
 }
 
 }  // namespace
