@@ -8,3 +8,7 @@ foreach(_src ${_benches})
   target_link_libraries(${_name} PRIVATE dualheading::nav dualheading::solver dualheading::io
     benchmark::benchmark_main)
 endforeach()
+
+# Plain programs (no Google Benchmark): whole-experiment Monte-Carlo runs.
+add_executable(gao_monte_carlo gao_monte_carlo.cpp)
+target_link_libraries(gao_monte_carlo PRIVATE dualheading::nav dualheading::solver dualheading::io)

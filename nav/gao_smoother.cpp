@@ -4,6 +4,7 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -127,6 +128,27 @@ struct Prior {
   double psi = 0.0, sigma_psi = 0.0;  // sigma_psi <= 0: no heading prior
   double bias = 0.0, sigma_bias = 1.0;
   double east = 0.0, north = 0.0, sigma_pos = 1e-3;
+  // Joint covariance of (psi, b, east, north) when known (a window's
+  // marginal); the sigmas above are then its diagonal.
+  bool has_covariance = false;
+  Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();
+};
+
+// Joint Gaussian prior on (psi, b, p): r = L^T (x - mean) with L L^T the
+// information matrix, so the correlations between heading, bias and position
+// that the chain before the window built up are kept.
+struct JointPriorFactor {
+  Eigen::Vector4d mean;
+  Eigen::Matrix4d sqrt_info;  // L^T
+  template <typename T>
+  bool operator()(const T* psi, const T* b, const T* p, T* r) const {
+    const T d[4] = {psi[0] - mean[0], b[0] - mean[1], p[0] - mean[2], p[1] - mean[3]};
+    for (int i = 0; i < 4; ++i) {
+      r[i] = T(0.0);
+      for (int j = 0; j < 4; ++j) r[i] += sqrt_info(i, j) * d[j];
+    }
+    return true;
+  }
 };
 
 // Linear interpolation of a cumulative quantity sampled at `t`.
@@ -167,6 +189,21 @@ struct WindowOutcome {
   std::string message;
 };
 
+// Independent priors on psi (if sigma_psi > 0), b and p of state k0.
+void AddDiagonalPrior(const Prior& prior, int k0, ceres::Problem* problem, Estimates* est) {
+  if (prior.sigma_psi > 0.0)
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
+                                  new PriorFactor<1>{{prior.psi}, {1.0 / prior.sigma_psi}}),
+                              nullptr, &est->psi[static_cast<std::size_t>(k0)]);
+  problem->AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
+                                new PriorFactor<1>{{prior.bias}, {1.0 / prior.sigma_bias}}),
+                            nullptr, &est->bias[static_cast<std::size_t>(k0)]);
+  problem->AddResidualBlock(
+      new ceres::AutoDiffCostFunction<PriorFactor<2>, 2, 2>(new PriorFactor<2>{
+          {prior.east, prior.north}, {1.0 / prior.sigma_pos, 1.0 / prior.sigma_pos}}),
+      nullptr, est->pos[static_cast<std::size_t>(k0)].data());
+}
+
 // Builds and solves the chain over states [k0, k1] with `prior` on k0, then
 // reads heading variances for [k0, k1] (if `psi_variances`) and the marginal
 // of state `marginal_k` (if >= 0).
@@ -187,17 +224,22 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
   if (!pr.estimate_scale) problem.SetParameterBlockConstant(&est->scale);
 
   // Prior on the oldest state.
-  if (prior.sigma_psi > 0.0)
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
-                                 new PriorFactor<1>{{prior.psi}, {1.0 / prior.sigma_psi}}),
-                             nullptr, &psi[k0]);
-  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
-                               new PriorFactor<1>{{prior.bias}, {1.0 / prior.sigma_bias}}),
-                           nullptr, &bias[k0]);
-  problem.AddResidualBlock(
-      new ceres::AutoDiffCostFunction<PriorFactor<2>, 2, 2>(new PriorFactor<2>{
-          {prior.east, prior.north}, {1.0 / prior.sigma_pos, 1.0 / prior.sigma_pos}}),
-      nullptr, est->pos[static_cast<std::size_t>(k0)].data());
+  Eigen::LLT<Eigen::Matrix4d> llt;
+  if (prior.has_covariance) {
+    // Jitter keeps the inverse finite when a direction is (nearly) exact.
+    const Eigen::Matrix4d c = prior.covariance + 1e-18 * Eigen::Matrix4d::Identity();
+    llt.compute(c.inverse());
+  }
+  if (prior.has_covariance && llt.info() == Eigen::Success) {
+    auto* f = new JointPriorFactor;
+    f->mean << prior.psi, prior.bias, prior.east, prior.north;
+    f->sqrt_info = llt.matrixL().transpose();
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<JointPriorFactor, 4, 1, 1, 2>(f),
+                             nullptr, &psi[k0], &bias[k0],
+                             est->pos[static_cast<std::size_t>(k0)].data());
+  } else {
+    AddDiagonalPrior(prior, k0, &problem, est);
+  }
   if (pr.estimate_scale)
     problem.AddResidualBlock(
         new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
@@ -276,6 +318,9 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
     if (!psi_variances) blocks.emplace_back(&psi[marginal_k], &psi[marginal_k]);
     blocks.emplace_back(&bias[marginal_k], &bias[marginal_k]);
     blocks.emplace_back(pm, pm);
+    blocks.emplace_back(&psi[marginal_k], &bias[marginal_k]);
+    blocks.emplace_back(&psi[marginal_k], pm);
+    blocks.emplace_back(&bias[marginal_k], pm);
   }
   if (!cov.Compute(blocks, &problem)) {
     out.message += (out.message.empty() ? "" : "; ") + std::string("covariance failed");
@@ -299,6 +344,20 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
   double p2[4];
   cov.GetCovarianceBlock(pm, pm, p2);
   out.marginal.sigma_pos = std::sqrt(std::max(p2[0], p2[3]));
+  double c_pb = 0.0, c_pp[2], c_bp[2];
+  cov.GetCovarianceBlock(&psi[marginal_k], &bias[marginal_k], &c_pb);
+  cov.GetCovarianceBlock(&psi[marginal_k], pm, c_pp);
+  cov.GetCovarianceBlock(&bias[marginal_k], pm, c_bp);
+  Eigen::Matrix4d& C = out.marginal.covariance;
+  C(0, 0) = out.marginal.sigma_psi * out.marginal.sigma_psi;
+  C(1, 1) = out.marginal.sigma_bias * out.marginal.sigma_bias;
+  C(0, 1) = C(1, 0) = c_pb;
+  for (int i = 0; i < 2; ++i) {
+    C(0, 2 + i) = C(2 + i, 0) = c_pp[i];
+    C(1, 2 + i) = C(2 + i, 1) = c_bp[i];
+    for (int j = 0; j < 2; ++j) C(2 + i, 2 + j) = p2[2 * i + j];
+  }
+  out.marginal.has_covariance = true;
   return out;
 }
 
@@ -380,7 +439,8 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
   std::vector<double> ti(imu.size()), theta(imu.size(), 0.0);
   for (std::size_t i = 0; i < imu.size(); ++i) ti[i] = imu[i].time_s;
   for (std::size_t i = 1; i < imu.size(); ++i)
-    theta[i] = theta[i - 1] + imu[i - 1].gyro_radps.z() * (ti[i] - ti[i - 1]);
+    theta[i] = theta[i - 1] +
+               imu[o.gyro_rate_is_preceding_mean ? i : i - 1].gyro_radps.z() * (ti[i] - ti[i - 1]);
   std::vector<double> tw(wheels.size()), left(wheels.size()), right(wheels.size());
   for (std::size_t i = 0; i < wheels.size(); ++i) {
     tw[i] = wheels[i].time_s;
@@ -513,8 +573,13 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
       // bias-instability level, which the mean cannot beat.
       prior.sigma_bias = std::hypot(arw_rad_rts / std::sqrt(tb - ta), 0.1 * b_flicker);
       sm.alignment_bias_dps = prior.bias * kRadToDeg;
-      sm.alignment_roll_deg = std::atan2(f.y(), f.z()) * kRadToDeg;
-      sm.alignment_pitch_deg = std::atan2(-f.x(), std::hypot(f.y(), f.z())) * kRadToDeg;
+      // Standing, f is the reaction to gravity: nose up (pitch > 0) gives
+      // f_x = +g sin(pitch) whether z is up or down; right side down
+      // (roll > 0) gives f_y = +g sin(roll) cos(pitch) with y left, - with y
+      // right (z down, where f_z = -g cos).
+      const double up = o.gyro_z_up ? 1.0 : -1.0;
+      sm.alignment_roll_deg = std::atan2(up * f.y(), up * f.z()) * kRadToDeg;
+      sm.alignment_pitch_deg = std::atan2(f.x(), std::hypot(f.y(), f.z())) * kRadToDeg;
     }
   }
   if (!pfix.empty()) {
@@ -564,8 +629,9 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
     // sigma from the last window that held them. The prior on the next
     // window's first state is its marginal given only the factors before it
     // (a second, short solve over the leaving steps), so no measurement is
-    // counted twice; it is kept diagonal in (psi, b, p), dropping their
-    // correlations.
+    // counted twice; it is a joint Gaussian in (psi, b, p), keeping their
+    // correlations (a diagonal prior made sigma ~1.4x optimistic through
+    // fix gaps: tests/nav/gao_fusion_test.cpp).
     Estimates out = est;
     int k0 = 0;
     Prior window_prior = prior;
@@ -602,7 +668,8 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
     out.scale = est.scale;
     est = out;
     sm.message += std::string(sm.message.empty() ? "" : "; ") +
-                  "sliding window: marginals approximated by diagonal priors";
+                  "sliding window: marginals as joint Gaussian priors on (heading, bias, "
+                  "position)";
   }
   sm.odometry_scale = est.scale;
   sm.usable = all_converged;

@@ -47,6 +47,9 @@ struct GaoSmootherOptions {
   // Body z axis up (x forward, y left): a positive z rate turns the vehicle
   // left, so heading (clockwise from north) decreases. false for z down.
   bool gyro_z_up = true;
+  // false: a gyro sample at t_i is the mean rate over [t_i, t_{i+1}); true:
+  // over (t_{i-1}, t_i], as an integrating gyro reports it (solver::SimulateImu).
+  bool gyro_rate_is_preceding_mean = false;
   // Prior on the first bias when no standstill is found at the start [deg/s].
   double initial_bias_sigma_dps = 0.5;
 
@@ -92,8 +95,9 @@ struct GaoSmootherOptions {
   // smoother with lag W - advance .. W). The next window gets a Gaussian
   // prior on its first state: that state's marginal given only the factors
   // before it, from a short extra solve over the leaving steps. The prior is
-  // diagonal in (psi, b, p) - dropping their correlations is the
-  // approximation; the odometry scale is shared by all windows.
+  // a joint Gaussian in (psi, b, p) with their correlations; the
+  // approximation is the linearisation, and the odometry scale is shared by
+  // all windows (its correlations are dropped).
   int window_steps = 300;
   int window_advance_steps = 75;
   int max_iterations = 50;
@@ -128,8 +132,8 @@ class GaoSmoother {
     // Alignment from the first standstill, if one starts the run.
     bool aligned_at_standstill = false;
     double alignment_bias_dps = 0.0;
-    double alignment_roll_deg = 0.0;  // from the mean specific force
-    double alignment_pitch_deg = 0.0;
+    double alignment_roll_deg = 0.0;   // from the mean specific force; right side down > 0
+    double alignment_pitch_deg = 0.0;  // nose up > 0
     int solves = 0;  // window solves: 1 in batch mode (extra marginal solves not counted)
     int iterations = 0;
     double initial_cost = 0.0;

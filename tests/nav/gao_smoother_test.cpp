@@ -222,6 +222,32 @@ TEST_F(GaoSmootherTest, PositionFixesAnchorTrackAndEstimateWheelScale) {
   EXPECT_LT(max_err, 0.5);
 }
 
+TEST_F(GaoSmootherTest, AlignmentPitchAndRollSigns) {
+  // Standing nose up 2 deg and right side down 1 deg (x forward, y left, z up).
+  const double pitch = 2.0 * io::kDegToRad, roll = 1.0 * io::kDegToRad, g = 9.80665;
+  auto imu = sim_->imu;
+  for (auto& s : imu)
+    s.accel_mps2 = g * Eigen::Vector3d(std::sin(pitch), std::cos(pitch) * std::sin(roll),
+                                       std::cos(pitch) * std::cos(roll));
+  const auto r = GaoSmoother(sim_->SmootherOptions()).Run(imu, sim_->wheels, sim_->fixes);
+  ASSERT_TRUE(r.summary.aligned_at_standstill);
+  EXPECT_NEAR(r.summary.alignment_pitch_deg, 2.0, 1e-9);
+  EXPECT_NEAR(r.summary.alignment_roll_deg, 1.0, 1e-9);
+  // The same attitude seen by a z-down (x forward, y right) IMU.
+  for (auto& s : imu) {
+    s.accel_mps2.y() = -s.accel_mps2.y();
+    s.accel_mps2.z() = -s.accel_mps2.z();
+    s.gyro_radps.y() = -s.gyro_radps.y();
+    s.gyro_radps.z() = -s.gyro_radps.z();
+  }
+  auto o = sim_->SmootherOptions();
+  o.gyro_z_up = false;
+  const auto d = GaoSmoother(o).Run(imu, sim_->wheels, sim_->fixes);
+  ASSERT_TRUE(d.summary.aligned_at_standstill);
+  EXPECT_NEAR(d.summary.alignment_pitch_deg, 2.0, 1e-9);
+  EXPECT_NEAR(d.summary.alignment_roll_deg, 1.0, 1e-9);
+}
+
 TEST(GaoSmoother, RejectsBadInput) {
   GaoSmoother::Options o;
   o.step_s = 0.0;
