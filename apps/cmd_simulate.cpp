@@ -1,10 +1,13 @@
 // `dualheading simulate`: a navigation file plus a JSON scenario -> base.obs,
-// rover.obs (RINEX 3.04) and truth.csv in an output folder; for vehicle
-// motion also trajectory.csv and, on request, the IMU and wheel-tick CSVs.
+// rover.obs (RINEX 3.04) and truth.csv in an output folder; with --ubx also
+// base.ubx and rover.ubx (RXM-RAWX plus the RXM-SFRBX pages of the broadcast
+// ephemerides used, so they need no navigation file); for vehicle motion also
+// trajectory.csv and, on request, the IMU and wheel-tick CSVs.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -14,7 +17,9 @@
 #include "io/rinex_nav_reader.h"
 #include "io/rinex_obs_writer.h"
 #include "io/scenario_json.h"
+#include "io/ubx_writer.h"
 #include "io/wheel_csv.h"
+#include "solver/ephemeris_store.h"
 #include "solver/gnss_simulator.h"
 
 namespace dualheading::apps {
@@ -22,7 +27,74 @@ namespace {
 
 struct SimulateArgs {
   std::string nav, scenario, out_dir, imu_out, wheels_out;
+  bool ubx = false;
 };
+
+// The record the simulator's EphemerisStore evaluates for `sat` at t: the
+// healthy one with the closest toe (Galileo: I/NAV, which UBX carries).
+const io::KeplerEphemeris* UsedKepler(const io::NavData& nav, const io::SatId& sat,
+                                      const io::GnssTime& t) {
+  const io::KeplerEphemeris* best = nullptr;
+  for (const auto& e : nav.kepler) {
+    if (e.sat != sat || !solver::EphemerisStore::IsHealthy(e)) continue;
+    if (sat.system == io::GnssSystem::kGalileo && e.type != io::NavMessageType::kGalileoInav)
+      continue;
+    if (!best || std::abs(t - e.toe) < std::abs(t - best->toe) - 1e-9 ||
+        (e.toe == best->toe && best->transmission_time < e.transmission_time))
+      best = &e;
+  }
+  return best;
+}
+const io::GlonassEphemeris* UsedGlonass(const io::NavData& nav, const io::SatId& sat,
+                                        const io::GnssTime& t) {
+  const io::GlonassEphemeris* best = nullptr;
+  for (const auto& e : nav.glonass)
+    if (e.sat == sat && solver::EphemerisStore::IsHealthy(e) &&
+        (!best || std::abs(t - e.toe) < std::abs(t - best->toe)))
+      best = &e;
+  return best;
+}
+
+// One receiver as a u-blox log: ahead of each epoch, the SFRBX pages of every
+// ephemeris its satellites use that the log does not carry yet (all of them
+// before the first epoch, then at each change of record).
+struct UbxCounts {
+  std::size_t frames = 0, unmapped_signals = 0, ephemerides = 0, not_encodable = 0;
+};
+UbxCounts WriteUbx(const std::string& path, const std::vector<io::ObsEpoch>& epochs,
+                   const io::NavData& nav) {
+  io::UbxWriter w(path);
+  std::map<io::SatId, const io::KeplerEphemeris*> kepler_written;
+  std::map<io::SatId, const io::GlonassEphemeris*> glonass_written;
+  UbxCounts c;
+  bool ionosphere_written = !nav.klobuchar.valid;
+  for (const auto& epoch : epochs) {
+    for (const auto& s : epoch.sats) {
+      if (!ionosphere_written && s.sat.system == io::GnssSystem::kGps) {
+        w.WriteIonosphere(nav.klobuchar, s.sat.prn, epoch.time);  // the simulator's Klobuchar
+        ionosphere_written = true;
+      }
+      bool ok = true;
+      if (s.sat.system == io::GnssSystem::kGlonass) {
+        const auto* used = UsedGlonass(nav, s.sat, epoch.time);
+        if (!used || glonass_written[s.sat] == used) continue;
+        glonass_written[s.sat] = used;
+        ok = w.WriteEphemeris(*used, epoch.time);
+      } else {
+        const auto* used = UsedKepler(nav, s.sat, epoch.time);
+        if (!used || kepler_written[s.sat] == used) continue;
+        kepler_written[s.sat] = used;
+        ok = w.WriteEphemeris(*used, epoch.time);
+      }
+      ++(ok ? c.ephemerides : c.not_encodable);
+    }
+    w.WriteEpoch(epoch);
+  }
+  w.Close();
+  c.frames = w.frames();
+  c.unmapped_signals = w.rawx_summary().unmapped_signals;
+  return c;
+}
 
 // Vehicle path at the GNSS epochs (base antenna = vehicle reference point).
 bool WriteTrajectory(const std::string& path, const std::vector<solver::SimTruthEpoch>& truth) {
@@ -95,6 +167,16 @@ int Run(const SimulateArgs& a) {
       for (const auto& e : k == 0 ? r.base : r.rover) w.Write(e);
       w.Close();
     }
+    if (a.ubx) {
+      for (int k = 0; k < 2; ++k) {
+        const char* name = k == 0 ? "base" : "rover";
+        const UbxCounts c =
+            WriteUbx(a.out_dir + "/" + name + ".ubx", k == 0 ? r.base : r.rover, nav);
+        std::printf("ubx %s %zu frames, %zu ephemerides, %zu signals without a UBX sigId%s\n", name,
+                    c.frames, c.ephemerides, c.unmapped_signals,
+                    c.not_encodable ? " (some satellites' ephemerides not encodable)" : "");
+      }
+    }
   } catch (const io::ParseError& e) {
     std::cerr << "dualheading simulate: " << e.what() << "\n";
     return kExitRuntime;
@@ -140,11 +222,16 @@ int Run(const SimulateArgs& a) {
 void RegisterSimulate(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<SimulateArgs>();
   auto* cmd = app.add_subcommand(
-      "simulate", "Simulate base and rover RINEX observations and truth from a JSON scenario");
+      "simulate",
+      "Simulate base and rover RINEX (and, with --ubx, u-blox UBX) observations and truth from "
+      "a JSON scenario");
   cmd->add_option("--nav", args->nav, "RINEX navigation file (ephemerides)")->required();
   cmd->add_option("--scenario", args->scenario, "Scenario JSON file")->required();
   cmd->add_option("--out-dir", args->out_dir, "Output folder for base.obs, rover.obs, truth.csv")
       ->required();
+  cmd->add_flag("--ubx", args->ubx,
+                "Also write base.ubx and rover.ubx (u-blox RXM-RAWX + RXM-SFRBX with the "
+                "broadcast ephemerides, no navigation file needed)");
   cmd->add_option("--imu-out", args->imu_out,
                   "IMU CSV to write (vehicle motion; default: out-dir/imu.csv when the "
                   "scenario's imu.write is true)");

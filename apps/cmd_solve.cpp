@@ -1,16 +1,21 @@
-// `dualheading solve`: heading of every base epoch from two receivers' logs.
+// `dualheading solve`: heading of every base epoch from two receivers' logs, offline
+// here or live from streams (--live, apps/solve_live.cpp).
 #include <unistd.h>
 
 #include <chrono>
-#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "apps/commands.h"
 #include "apps/log_inputs.h"
-#include "io/constants.h"
+#include "apps/relposned_compare.h"
+#include "apps/solve_live.h"
+#include "apps/solve_output.h"
 #include "io/heading_writer.h"
+#include "io/rinex_nav_reader.h"
+#include "io/rinex_obs_reader.h"
 #include "solver/epoch_pairer.h"
 #include "solver/heading_pipeline.h"
 
@@ -25,52 +30,37 @@ struct SolveArgs {
   double elevation_mask_deg = 10.0, ratio_threshold = -1.0, pitch_range_deg = 30.0;
   double mounting_yaw_deg = 0.0, mounting_pitch_deg = 0.0, phase_sigma_m = 0.003;
   bool quiet = false;
+  bool compare_relposned = false;
+  bool live = false;
+  double live_timeout_s = 1.0, live_idle_exit_s = 0.0;
 };
 
-io::HeadingRecord ToRecord(const solver::HeadingFix& fix) {
-  io::HeadingRecord r;
-  r.gps_week = fix.time.Week();
-  r.tow_s = fix.time.Tow();
-  r.status = fix.status == solver::FixStatus::kFixed   ? io::HeadingStatus::kFixed
-             : fix.status == solver::FixStatus::kFloat ? io::HeadingStatus::kFloat
-                                                       : io::HeadingStatus::kNone;
-  r.num_sats = fix.num_sats;
-  if (r.status == io::HeadingStatus::kNone) {
-    r.heading_deg = r.pitch_deg = r.sigma_heading_deg = r.sigma_pitch_deg = io::kMissing;
-    r.baseline_e_m = r.baseline_n_m = r.baseline_u_m = r.length_m = r.ratio = io::kMissing;
-    return r;
-  }
-  r.heading_deg = fix.heading_deg;
-  r.pitch_deg = fix.pitch_deg;
-  r.sigma_heading_deg = fix.sigma_heading_deg();
-  r.sigma_pitch_deg = fix.sigma_pitch_deg();
-  r.baseline_e_m = fix.baseline_enu_m.x();
-  r.baseline_n_m = fix.baseline_enu_m.y();
-  r.baseline_u_m = fix.baseline_enu_m.z();
-  r.length_m = fix.length_m;
-  r.ratio = fix.ratio;
-  return r;
+io::HeadingFormat FormatOf(const std::string& name) {
+  return name == "jsonl"  ? io::HeadingFormat::kJsonLines
+         : name == "nmea" ? io::HeadingFormat::kNmea
+                          : io::HeadingFormat::kCsv;
 }
 
-int RunSolve(const SolveArgs& a) {
-  solver::HeadingPipeline::Options options;
-  if (!ParseSystems(a.systems, &options.dd.systems)) {
+// The pipeline options from the arguments; false (after a message) when they
+// are inconsistent.
+bool BuildOptions(const SolveArgs& a, solver::HeadingPipeline::Options* options) {
+  if (!ParseSystems(a.systems, &options->dd.systems)) {
     std::cerr << "solve: --systems must be letters of G E C J R (e.g. GEC), got '" << a.systems
               << "'\n";
-    return kExitUsage;
+    return false;
   }
-  options.spp.systems = options.dd.systems;
-  options.spp.elevation_mask_deg = a.elevation_mask_deg;
-  options.dd.elevation_mask_deg = a.elevation_mask_deg;
-  options.dd.phase_sigma_m = a.phase_sigma_m;
+  options->spp.systems = options->dd.systems;
+  options->spp.elevation_mask_deg = a.elevation_mask_deg;
+  options->dd.elevation_mask_deg = a.elevation_mask_deg;
+  options->dd.phase_sigma_m = a.phase_sigma_m;
   if (a.frequencies == "single") {
     // The first civil band of each system: L1, E1, B1I, G1.
-    for (auto s : options.dd.systems)
-      options.dd.bands[s] = s == io::GnssSystem::kBeidou ? "2" : "1";
+    for (auto s : options->dd.systems)
+      options->dd.bands[s] = s == io::GnssSystem::kBeidou ? "2" : "1";
   }
-  options.mode = a.mode == "instantaneous" ? solver::HeadingMode::kInstantaneous
-                                           : solver::HeadingMode::kContinuous;
-  auto& h = options.heading;
+  options->mode = a.mode == "instantaneous" ? solver::HeadingMode::kInstantaneous
+                                            : solver::HeadingMode::kContinuous;
+  auto& h = options->heading;
   h.baseline_length_m = a.baseline_length_m;
   h.baseline_sigma_m = a.baseline_sigma_m;
   h.pitch_min_deg = -a.pitch_range_deg;
@@ -84,17 +74,59 @@ int RunSolve(const SolveArgs& a) {
   std::string error;
   if (!h.IsValid(&error)) {
     std::cerr << "solve: " << error << "\n";
+    return false;
+  }
+  return true;
+}
+
+// --live: the streams are opened by the live loop, only the nav files here.
+int RunSolveLive(const SolveArgs& a, const solver::HeadingPipeline::Options& options) {
+  if (a.compare_relposned) {
+    std::cerr << "solve: --compare-relposned reads the logs ahead and cannot be used with --live\n";
     return kExitUsage;
   }
-
   io::WarningLog warnings;
-  std::unique_ptr<PairInputs> in;
+  solver::EphemerisStore ephemeris;
   try {
-    in = std::make_unique<PairInputs>(a.base, a.rover, a.nav, &warnings);
+    for (const auto& path : a.nav) ephemeris.Add(io::ReadRinexNav(path, &warnings));
   } catch (const io::ParseError& e) {
     std::cerr << "solve: " << e.what() << "\n";
     return kExitUsage;
   }
+  LiveSolveOptions live;
+  live.partner_timeout_s = a.live_timeout_s;
+  live.idle_exit_s = a.live_idle_exit_s;
+  live.quiet = a.quiet;
+  return RunLiveSolve(a.base, a.rover, options, &ephemeris, a.output, FormatOf(a.format), live);
+}
+
+int RunSolve(const SolveArgs& a) {
+  solver::HeadingPipeline::Options options;
+  if (!BuildOptions(a, &options)) return kExitUsage;
+  if (a.live) return RunSolveLive(a, options);
+  for (const auto* path : {&a.base, &a.rover}) {
+    std::error_code ec;
+    if (path->rfind("tcp://", 0) == 0 || std::filesystem::is_fifo(*path, ec)) {
+      std::cerr << "solve: " << *path << ": TCP streams and FIFOs need --live\n";
+      return kExitUsage;
+    }
+  }
+
+  io::WarningLog warnings;
+  std::unique_ptr<PairInputs> in;
+  std::unique_ptr<RelPosNedComparison> relposned;
+  try {
+    in = std::make_unique<PairInputs>(a.base, a.rover, a.nav, &warnings);
+    if (a.compare_relposned)
+      relposned = std::make_unique<RelPosNedComparison>(a.base, a.rover, &warnings);
+  } catch (const io::ParseError& e) {
+    std::cerr << "solve: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  // RINEX readers skip the systems and bands the solution does not use.
+  const auto used = solver::PairDifferencer::ObservationsUsed(options.spp, options.dd);
+  for (auto* source : {in->base.get(), in->rover.get()})
+    if (auto* rinex = dynamic_cast<io::RinexObsReader*>(source)) rinex->SetFilter(used);
   if (!a.nav.empty() && in->ephemeris.size() == 0) {
     std::cerr << "solve: no usable ephemeris in the --nav files\n";
     return kExitUsage;
@@ -102,7 +134,8 @@ int RunSolve(const SolveArgs& a) {
   std::unique_ptr<io::HeadingWriter> writer;
   try {
     writer = std::make_unique<io::HeadingWriter>(
-        a.output, a.format == "jsonl" ? io::HeadingFormat::kJsonLines : io::HeadingFormat::kCsv);
+        a.output, FormatOf(a.format),
+        relposned ? RelPosNedComparison::Columns() : std::vector<io::ExtraColumn>{});
   } catch (const io::ParseError& e) {
     std::cerr << "solve: " << e.what() << "\n";
     return kExitRuntime;
@@ -113,25 +146,18 @@ int RunSolve(const SolveArgs& a) {
   solver::EpochPairer pairer(*in->base, *in->rover);
   io::ObsEpoch base_epoch;
   std::optional<io::ObsEpoch> rover_epoch;
-  long epochs = 0, fixed = 0, floats = 0, sats_sum = 0;
-  double sin_sum = 0, cos_sum = 0;
+  SolveTally tally;
   const bool progress = !a.quiet && isatty(STDERR_FILENO);
   try {
     while (pairer.Next(&base_epoch, &rover_epoch)) {
       in->DrainStreamedNav();
       const auto result = pipeline.Process(base_epoch, rover_epoch ? &*rover_epoch : nullptr);
-      writer->Write(ToRecord(result.fix));
-      ++epochs;
-      if (result.fix.status == solver::FixStatus::kFixed) {
-        ++fixed;
-        sats_sum += result.fix.num_sats;
-        sin_sum += std::sin(result.fix.heading_deg * io::kDegToRad);
-        cos_sum += std::cos(result.fix.heading_deg * io::kDegToRad);
-      } else if (result.fix.status == solver::FixStatus::kFloat) {
-        ++floats;
-      }
-      if (progress && epochs % 100 == 0)
-        std::fprintf(stderr, "\r%ld epochs, %ld fixed", epochs, fixed);
+      const io::HeadingRecord record = ToRecord(result.fix);
+      writer->Write(
+          record, relposned ? relposned->Compare(base_epoch.time, record) : std::vector<double>{});
+      tally.Add(result.fix);
+      if (progress && tally.epochs % 100 == 0)
+        std::fprintf(stderr, "\r%ld epochs, %ld fixed", tally.epochs, tally.fixed);
     }
   } catch (const io::ParseError& e) {
     std::cerr << "\nsolve: " << e.what() << "\n";
@@ -141,21 +167,15 @@ int RunSolve(const SolveArgs& a) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (progress) std::fprintf(stderr, "\n");
   if (!a.quiet) {
-    std::fprintf(stderr, "epochs %ld  fixed %ld (%.1f%%)  float %ld  none %ld\n", epochs, fixed,
-                 epochs ? 100.0 * fixed / epochs : 0.0, floats, epochs - fixed - floats);
-    if (fixed > 0) {
-      double mean = std::atan2(sin_sum, cos_sum) * io::kRadToDeg;
-      if (mean < 0) mean += 360.0;
-      std::fprintf(stderr, "mean heading of fixed epochs %.3f deg, mean satellites %.1f\n", mean,
-                   static_cast<double>(sats_sum) / fixed);
-    }
+    tally.Print(stderr);
+    if (relposned) relposned->PrintSummary(stderr);
     const auto& c = pairer.counts();
     std::fprintf(stderr, "paired %ld, base only %ld, rover only %ld; warnings %zu\n", c.paired,
                  c.base_only, c.rover_only, warnings.count());
     for (std::size_t i = 0; i < warnings.messages().size() && i < 5; ++i)
       std::fprintf(stderr, "  warning: %s\n", warnings.messages()[i].c_str());
     std::fprintf(stderr, "time %.3f s (%.3f ms per epoch)\n", seconds,
-                 epochs ? 1e3 * seconds / epochs : 0.0);
+                 tally.epochs ? 1e3 * seconds / tally.epochs : 0.0);
   }
   return kExitOk;
 }
@@ -165,14 +185,23 @@ int RunSolve(const SolveArgs& a) {
 void RegisterSolve(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<SolveArgs>();
   auto* cmd = app.add_subcommand("solve", "Heading and pitch of every base epoch");
+  // A file or FIFO, or with --live also tcp://host:port.
+  const CLI::Validator log_or_stream(
+      [](std::string& value) {
+        if (value.rfind("tcp://", 0) == 0) return std::string();
+        return CLI::ExistingFile(value);
+      },
+      "FILE|tcp://HOST:PORT");
   cmd->add_option("--base", args->base,
-                  "Base (antenna 1) observation log: RINEX 2/3, UBX or RTCM 3")
+                  "Base (antenna 1) observation log: RINEX 2/3, UBX or RTCM 3 (with --live: "
+                  "also a FIFO or tcp://host:port)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(log_or_stream);
   cmd->add_option("--rover", args->rover,
-                  "Rover (antenna 2) observation log: RINEX 2/3, UBX or RTCM 3")
+                  "Rover (antenna 2) observation log: RINEX 2/3, UBX or RTCM 3 (with --live: "
+                  "also a FIFO or tcp://host:port)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(log_or_stream);
   cmd->add_option("--nav", args->nav,
                   "Navigation file(s), RINEX 2/3 (repeatable; optional when the logs carry "
                   "ephemerides)")
@@ -181,8 +210,24 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
       ->required()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--output", args->output, "Output file, - for stdout")->capture_default_str();
-  cmd->add_option("--format", args->format, "csv or jsonl")
-      ->check(CLI::IsMember({"csv", "jsonl"}))
+  cmd->add_option("--format", args->format,
+                  "csv, jsonl (same fields) or nmea ($GNHDT, $GNTHS, $GNXDR pitch)")
+      ->check(CLI::IsMember({"csv", "jsonl", "nmea"}))
+      ->capture_default_str();
+  cmd->add_flag("--compare-relposned", args->compare_relposned,
+                "Add the u-blox NAV-RELPOSNED heading of a UBX log (the rover's, else the "
+                "base's) and our heading minus it; summary on stderr");
+  cmd->add_flag("--live", args->live,
+                "Read growing files, FIFOs or tcp://host:port streams; one flushed line per "
+                "base epoch as soon as both epochs are in, with a latency_ms column");
+  cmd->add_option("--live-timeout-s", args->live_timeout_s,
+                  "--live: wait this long for the partner epoch, then write the epoch as none")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--live-idle-exit-s", args->live_idle_exit_s,
+                  "--live: end after this long without any epoch (0: at the end of the base "
+                  "stream only; growing files need it)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--systems", args->systems, "Systems to difference: letters of G E C J")
       ->capture_default_str();

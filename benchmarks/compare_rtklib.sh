@@ -6,8 +6,10 @@
 #   (b) a long simulated 10 Hz multi-GNSS pair (LONG_DURATION_S, default 600 s);
 #   (c) growth of the time per epoch with signals (real pair) and with the
 #       baseline length (short simulated 0.5 / 1 / 2 m runs).
-# Every run is timed once with /usr/bin/time -f "%e %M" (wall seconds, peak
-# RSS); the machine is shared, so read the ratios rather than the absolutes.
+# Every run is timed once with /usr/bin/time -f "%e %M %U %S" (wall seconds,
+# peak RSS, user + system CPU seconds); the machine is shared, so read the
+# ratios rather than the absolutes, and on a loaded machine the CPU ratio
+# (wall time there is mostly waiting for a core).
 #
 # Usage: benchmarks/compare_rtklib.sh [BUILD_DIR]   (or env BUILD_DIR; default build)
 # Builds nothing: expects BUILD_DIR/bin/dualheading. Installs rtklib with
@@ -105,25 +107,32 @@ else:
 PY
 }
 
-# Runs a command under /usr/bin/time; sets T_S (wall s) and T_KB (peak RSS).
+# Runs a command under /usr/bin/time; sets T_S (wall s), T_KB (peak RSS) and
+# T_CPU (user + system s).
 timed() {  # label cmd...
-  local label=$1
+  local label=$1 user sys
   shift
-  /usr/bin/time -f "%e %M" -o "$OUT/$label.time" "$@" >"$OUT/$label.stdout" 2>"$OUT/$label.stderr" ||
+  /usr/bin/time -f "%e %M %U %S" -o "$OUT/$label.time" "$@" >"$OUT/$label.stdout" \
+    2>"$OUT/$label.stderr" ||
     { echo "FAILED: $*" >&2; tail -n 5 "$OUT/$label.stderr" >&2; exit 1; }
-  read -r T_S T_KB <"$OUT/$label.time"
+  read -r T_S T_KB user sys <"$OUT/$label.time"
+  T_CPU=$(awk -v u="$user" -v s="$sys" 'BEGIN{printf "%.2f", u + s}')
 }
 
-row() {  # label epochs seconds kb evaluation...
+row() {  # label epochs seconds kb evaluation...   (uses T_CPU)
   local label=$1 epochs=$2 s=$3 kb=$4
   shift 4
   read -r _ fixed avail rms p95 _ gt1 <<<"$*"
   awk -v l="$label" -v n="$epochs" -v s="$s" -v kb="$kb" -v f="$fixed" -v a="$avail" -v r="$rms" \
-      -v p="$p95" -v g="$gt1" 'BEGIN{printf "%-34s %6d %8.2f %8.3f %8.1f %7d %5.1f%% %7s %7s %7s\n",
-      l, n, s, 1e3 * s / n, kb / 1024, f, a, r, p, g}'
+      -v p="$p95" -v g="$gt1" -v c="$T_CPU" \
+      'BEGIN{printf "%-34s %6d %8.2f %8.3f %8.2f %8.1f %7d %5.1f%% %7s %7s %7s\n",
+      l, n, s, 1e3 * s / n, c, kb / 1024, f, a, r, p, g}'
 }
-ratio() {  # label rtk_s dh_s
-  awk -v l="$1" -v r="$2" -v d="$3" 'BEGIN{printf "  ratio RTKLIB/dualheading %-28s %6.2fx\n", l, r / d}'
+ratio() {  # label rtk_s dh_s [rtk_cpu dh_cpu]
+  awk -v l="$1" -v r="$2" -v d="$3" -v rc="${4:-0}" -v dc="${5:-0}" 'BEGIN{
+    printf "  ratio RTKLIB/dualheading %-28s %6.2fx wall", l, r / d
+    if (dc > 0) printf ", %6.2fx CPU", rc / dc
+    printf "\n"}'
 }
 
 dh_solve() {  # label base rover length truth epochs_var extra-args...
@@ -135,6 +144,7 @@ dh_solve() {  # label base rover length truth epochs_var extra-args...
   ev=$(evaluate dh "$OUT/$label.csv" "$truth")
   EPOCHS=${ev%% *}
   DH_S=$T_S
+  DH_CPU=$T_CPU
   row "$label" "$EPOCHS" "$T_S" "$T_KB" "$ev"
 }
 rtk_solve() {  # label base rover truth navsys freq armode baselen
@@ -145,6 +155,7 @@ rtk_solve() {  # label base rover truth navsys freq armode baselen
   local ev
   ev=$(evaluate rtk "$OUT/$label.pos" "$truth" "$EPOCHS")
   RTK_S=$T_S
+  RTK_CPU=$T_CPU
   row "$label" "$EPOCHS" "$T_S" "$T_KB" "$ev"
 }
 # RTKLIB variants: continuous / instantaneous AR, without / with the length constraint.
@@ -153,7 +164,7 @@ rtk_variants() {  # prefix base rover truth navsys freq length dh_seconds
   for v in cont:continuous:0 inst:instantaneous:0 cont_bl:continuous:$len inst_bl:instantaneous:$len; do
     IFS=: read -r name mode bl <<<"$v"
     rtk_solve "$p.rtklib_$name" "$base" "$rover" "$truth" "$sys" "$freq" "$mode" "$bl"
-    ratio "$name" "$RTK_S" "$dh_s"
+    ratio "$name" "$RTK_S" "$dh_s" "$RTK_CPU" "$DH_CPU"
   done
 }
 
@@ -161,7 +172,8 @@ date -u '+# %Y-%m-%d %H:%M UTC'
 echo "# $(uname -n), $(nproc) cores, $(dpkg-query -W -f='rtklib ${Version}' rtklib 2>/dev/null)"
 echo "# dualheading: $DH"
 echo "# columns: epochs = input epochs; fixed/avail = fixed epochs (RTKLIB Q=1); errors of fixed headings vs truth"
-printf '%-34s %6s %8s %8s %8s %7s %6s %7s %7s %7s\n' run epochs seconds ms/epoch RSS_MB fixed avail rms_deg p95_deg gt1deg
+printf '%-34s %6s %8s %8s %8s %8s %7s %6s %7s %7s %7s\n' run epochs seconds ms/epoch cpu_s RSS_MB \
+  fixed avail rms_deg p95_deg gt1deg
 
 echo
 echo "## (a) real pair $REAL ($REAL_LENGTH_M m, truth $REAL_HEADING_DEG deg)"
@@ -202,13 +214,13 @@ if [[ $LONG_DURATION_S != 0 ]]; then
   for v in cont:continuous:0 inst_bl:instantaneous:1.0; do
     IFS=: read -r name mode bl <<<"$v"
     rtk_solve "long_gps_l1.rtklib_$name" "$S/base.obs" "$S/rover.obs" "$S/truth.csv" 1 l1 "$mode" "$bl"
-    ratio "$name" "$RTK_S" "$DH_S"
+    ratio "$name" "$RTK_S" "$DH_S" "$RTK_CPU" "$DH_CPU"
   done
   dh_solve long_all.dualheading "$S/base.obs" "$S/rover.obs" 1.0 "$S/truth.csv" --systems GECJ
   for v in cont:continuous:0 inst_bl:instantaneous:1.0; do
     IFS=: read -r name mode bl <<<"$v"
     rtk_solve "long_all.rtklib_$name" "$S/base.obs" "$S/rover.obs" "$S/truth.csv" 57 l1+2+3 "$mode" "$bl"
-    ratio "$name" "$RTK_S" "$DH_S"
+    ratio "$name" "$RTK_S" "$DH_S" "$RTK_CPU" "$DH_CPU"
   done
   rm -rf "$S"
 fi

@@ -1,7 +1,8 @@
 // Per-epoch cost of the stages of `dualheading solve` on the bundled real
-// Septentrio pair (epoch 150 of 301): SPP of one receiver, double-difference
-// formation, the cold constrained heading search on the real DD system, and
-// the whole pipeline step. GPS L1 only vs all systems and bands.
+// Septentrio pair (epoch 150 of 301): SPP of one receiver, the rover's
+// clock-only fit, double-difference formation, the cold constrained heading
+// search on the real DD system, and the whole pipeline step. GPS L1 only vs
+// all systems and bands.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -73,6 +74,22 @@ void BM_SppReal(benchmark::State& state) {
   state.counters["sats"] = static_cast<double>(r.base.sats.size());
 }
 BENCHMARK(BM_SppReal)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The rover's clock-only fit at the base's position, reusing the base SPP's
+// orbits: what PairDifferencer runs instead of a second SPP.
+void BM_SppClockReal(benchmark::State& state) {
+  const auto& r = Real();
+  const auto o = PipelineOptions(state.range(0) != 0);
+  const solver::SppSolver spp(o.spp);
+  const auto base = spp.Solve(r.base, r.ephemeris);
+  solver::SppSolution s;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        s = spp.SolveClock(r.rover, r.ephemeris, base.position_ecef_m, &base.sat_states));
+  state.counters["used"] = s.num_sats;
+  state.counters["valid"] = s.valid;
+}
+BENCHMARK(BM_SppClockReal)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_DdFormReal(benchmark::State& state) {
   const auto& r = Real();

@@ -1,4 +1,4 @@
-// HeadingWriter: fixed-precision CSV and JSON lines.
+// HeadingWriter: fixed-precision CSV, JSON lines and NMEA 0183.
 #include "io/heading_writer.h"
 
 #include <cmath>
@@ -23,9 +23,28 @@ std::string CsvNumber(double v, int decimals) {
   return buf;
 }
 
+// NMEA: an absent value is an empty field.
+std::string NmeaNumber(double v, int decimals) {
+  if (!std::isfinite(v)) return "";
+  return CsvNumber(v, decimals);
+}
+
+std::string FormatNmea(const HeadingRecord& r) {
+  const bool fixed = r.status == HeadingStatus::kFixed;
+  const bool none = r.status == HeadingStatus::kNone;
+  const std::string heading = none ? "" : NmeaNumber(r.heading_deg, 2);
+  const std::string pitch = none ? "" : NmeaNumber(r.pitch_deg, 2);
+  const char* mode = fixed ? "A" : none ? "V" : "E";
+  return HeadingWriter::NmeaSentence("GNHDT," + (fixed ? heading : std::string()) + ",T") + "\r\n" +
+         HeadingWriter::NmeaSentence("GNTHS," + heading + "," + mode) + "\r\n" +
+         HeadingWriter::NmeaSentence("GNXDR,A," + pitch + ",D,PITCH");
+}
+
 }  // namespace
 
-HeadingWriter::HeadingWriter(const std::string& path, HeadingFormat format) : format_(format) {
+HeadingWriter::HeadingWriter(const std::string& path, HeadingFormat format,
+                             std::vector<ExtraColumn> extra_columns)
+    : format_(format), extra_columns_(std::move(extra_columns)) {
   if (path == "-") {
     file_ = stdout;
   } else {
@@ -33,42 +52,66 @@ HeadingWriter::HeadingWriter(const std::string& path, HeadingFormat format) : fo
     owns_ = true;
     if (file_ == nullptr) throw ParseError(path, 0, "cannot open for writing");
   }
-  if (format_ == HeadingFormat::kCsv) std::fprintf(file_, "%s\n", HeadingCsv::kHeader);
+  if (format_ == HeadingFormat::kCsv) {
+    std::fprintf(file_, "%s\n", CsvHeader(extra_columns_).c_str());
+    std::fflush(file_);
+  }
 }
 
 HeadingWriter::~HeadingWriter() {
   if (owns_ && file_ != nullptr) std::fclose(file_);
 }
 
-std::string HeadingWriter::Format(const HeadingRecord& r, HeadingFormat format) {
+std::string HeadingWriter::CsvHeader(const std::vector<ExtraColumn>& extra_columns) {
+  std::string header = HeadingCsv::kHeader;
+  for (const auto& c : extra_columns) header += "," + c.name;
+  return header;
+}
+
+std::string HeadingWriter::NmeaSentence(const std::string& body) {
+  unsigned sum = 0;
+  for (unsigned char c : body) sum ^= c;
+  char tail[8];
+  std::snprintf(tail, sizeof(tail), "*%02X", sum & 0xFFu);
+  return "$" + body + tail;
+}
+
+std::string HeadingWriter::Format(const HeadingRecord& r, HeadingFormat format,
+                                  const std::vector<ExtraColumn>& extra_columns,
+                                  const std::vector<double>& extras) {
+  if (format == HeadingFormat::kNmea) return FormatNmea(r);
   const bool csv = format == HeadingFormat::kCsv;
   auto num = [csv](double v, int d) { return csv ? CsvNumber(v, d) : JsonNumber(v, d); };
   const std::string status = HeadingStatusName(r.status);
-  const std::string fields[] = {std::to_string(r.gps_week),
-                                num(r.tow_s, 3),
-                                status,
-                                num(r.heading_deg, 4),
-                                num(r.pitch_deg, 4),
-                                num(r.sigma_heading_deg, 4),
-                                num(r.sigma_pitch_deg, 4),
-                                num(r.baseline_e_m, 4),
-                                num(r.baseline_n_m, 4),
-                                num(r.baseline_u_m, 4),
-                                num(r.length_m, 4),
-                                std::to_string(r.num_sats),
-                                num(r.ratio, 2)};
-  static const char* kNames[] = {
+  std::vector<std::string> fields = {std::to_string(r.gps_week),
+                                     num(r.tow_s, 3),
+                                     status,
+                                     num(r.heading_deg, 4),
+                                     num(r.pitch_deg, 4),
+                                     num(r.sigma_heading_deg, 4),
+                                     num(r.sigma_pitch_deg, 4),
+                                     num(r.baseline_e_m, 4),
+                                     num(r.baseline_n_m, 4),
+                                     num(r.baseline_u_m, 4),
+                                     num(r.length_m, 4),
+                                     std::to_string(r.num_sats),
+                                     num(r.ratio, 2)};
+  std::vector<std::string> names = {
       "gps_week",          "tow_s",           "status",       "heading_deg",  "pitch_deg",
       "sigma_heading_deg", "sigma_pitch_deg", "baseline_e_m", "baseline_n_m", "baseline_u_m",
       "length_m",          "num_sats",        "ratio"};
+  for (std::size_t i = 0; i < extra_columns.size(); ++i) {
+    names.push_back(extra_columns[i].name);
+    fields.push_back(num(i < extras.size() ? extras[i] : NAN, extra_columns[i].decimals));
+  }
   std::string out = csv ? "" : "{";
-  for (int i = 0; i < 13; ++i) {
+  for (std::size_t i = 0; i < fields.size(); ++i) {
     if (i > 0) out += ",";
     if (csv) {
       out += fields[i];
     } else {
       out += '"';
-      out += kNames[i];
+      out += names[i];
       out += "\":";
       const bool quoted = i == 2;  // status is the one string field
       if (quoted) out += '"';
@@ -80,8 +123,9 @@ std::string HeadingWriter::Format(const HeadingRecord& r, HeadingFormat format) 
   return out;
 }
 
-void HeadingWriter::Write(const HeadingRecord& record) {
-  std::fprintf(file_, "%s\n", Format(record, format_).c_str());
+void HeadingWriter::Write(const HeadingRecord& record, const std::vector<double>& extras) {
+  const std::string text = Format(record, format_, extra_columns_, extras);
+  std::fprintf(file_, "%s%s", text.c_str(), format_ == HeadingFormat::kNmea ? "\r\n" : "\n");
   std::fflush(file_);
 }
 

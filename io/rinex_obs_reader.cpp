@@ -213,8 +213,14 @@ RinexObsReader::RinexObsReader(const std::string& path, WarningLog* warnings)
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw ParseError(path, 0, "is a directory, not a RINEX observation file");
-  in_.open(path, std::ios::binary);
-  if (!in_) throw ParseError(path, 0, "cannot open file");
+  in_ = std::make_unique<std::ifstream>(path, std::ios::binary);
+  if (!*in_) throw ParseError(path, 0, "cannot open file");
+  ReadHeader();
+}
+
+RinexObsReader::RinexObsReader(std::unique_ptr<std::istream> in, std::string name,
+                               WarningLog* warnings)
+    : path_(std::move(name)), in_(std::move(in)), warnings_(warnings) {
   ReadHeader();
 }
 
@@ -224,8 +230,14 @@ bool RinexObsReader::ReadLine(std::string* line) {
     line->swap(pending_line_);
     return true;
   }
-  if (!std::getline(in_, *line)) return false;
+  if (!std::getline(*in_, *line)) return false;
   ++line_;
+  if (in_->eof() && !IsBlank(line->data(), line->size())) {
+    // No line end: the log was cut inside this line (copied while being
+    // written), so its last field may be a cut number. Not read as data.
+    Warn("file ends inside this line (no line end), line dropped");
+    return false;
+  }
   if (!line->empty() && line->back() == '\r') line->pop_back();
   return true;
 }
@@ -428,15 +440,32 @@ void RinexObsReader::BuildV2ObsTypes() {
   }
 }
 
+bool RinexObsReader::Filter::Keeps(GnssSystem system) const {
+  return systems.empty() || std::find(systems.begin(), systems.end(), system) != systems.end();
+}
+
+bool RinexObsReader::Filter::Keeps(GnssSystem system, char band) const {
+  if (!Keeps(system)) return false;
+  const auto it = bands.find(system);
+  return it == bands.end() || it->second.find(band) != std::string::npos;
+}
+
+void RinexObsReader::SetFilter(const Filter& filter) {
+  filter_ = filter;
+  BuildLayouts();
+}
+
 void RinexObsReader::BuildLayouts() {
   for (auto& l : layouts_) l = Layout{};
   for (const auto& [sys, types] : header_.obs_types) {
+    // A filtered-out system keeps no columns: its satellite lines are skipped.
+    if (!filter_.Keeps(sys)) continue;
     Layout& l = layouts_[static_cast<unsigned char>(SystemLetter(sys)) & 127];
     for (const auto& code : types) {
       Column c;
       const char kind = code.empty() ? 0 : code[0];
       if (code.size() == 3 && (kind == 'C' || kind == 'L' || kind == 'D' || kind == 'S') &&
-          IsDigit(code[1])) {
+          IsDigit(code[1]) && filter_.Keeps(sys, code[1])) {
         const Signal s{code[1], code[2]};
         int idx = -1;
         for (std::size_t i = 0; i < l.signals.size(); ++i)

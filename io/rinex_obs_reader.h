@@ -6,7 +6,9 @@
 #include <array>
 #include <cstdint>
 #include <fstream>
+#include <istream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,10 +45,28 @@ struct RinexObsHeader {
 
 class RinexObsReader : public ObsSource {
  public:
+  // Which observations Next() keeps; the default keeps all of them. The lines
+  // of other systems are skipped unparsed and the columns of other bands are
+  // not converted, which saves most of the reading when a solution uses one
+  // system or band (a RINEX 3 file of four systems and three bands).
+  struct Filter {
+    std::vector<GnssSystem> systems;  // empty: every system
+    // RINEX band digits kept per system (e.g. "1", "125"); a system not
+    // listed keeps every band.
+    std::map<GnssSystem, std::string> bands;
+
+    bool Keeps(GnssSystem system) const;
+    bool Keeps(GnssSystem system, char band) const;
+  };
+
   // Opens `path` and reads the header. Throws ParseError naming file and line
   // for a missing file, an unsupported version or a missing mandatory line.
   // Per-epoch problems are counted in `warnings` (may be null).
   explicit RinexObsReader(const std::string& path, WarningLog* warnings = nullptr);
+  // Reads from an open stream (a FIFO, socket or followed file: see
+  // io/byte_stream.h); `name` is used in messages.
+  RinexObsReader(std::unique_ptr<std::istream> in, std::string name,
+                 WarningLog* warnings = nullptr);
 
   const RinexObsHeader& header() const { return header_; }
   // Next observation epoch (flags 0, 1 and 6). Event records (flags 2-5) and
@@ -55,6 +75,9 @@ class RinexObsReader : public ObsSource {
   // skipped with a warning.
   bool Next(ObsEpoch* epoch) override;
   const std::string& name() const override { return path_; }
+  // Applies from the next epoch on (header() still lists every type).
+  void SetFilter(const Filter& filter);
+  const Filter& filter() const { return filter_; }
   long line() const { return line_; }  // current 1-based line number
   std::size_t events_seen() const { return events_seen_; }
 
@@ -91,9 +114,10 @@ class RinexObsReader : public ObsSource {
   void Warn(const std::string& message);
 
   std::string path_;
-  std::ifstream in_;
+  std::unique_ptr<std::istream> in_;
   WarningLog* warnings_;
   RinexObsHeader header_;
+  Filter filter_;
   long line_ = 0;
   std::size_t events_seen_ = 0;
   std::optional<GnssTime> last_time_;

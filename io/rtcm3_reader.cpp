@@ -5,6 +5,7 @@
 #include <cmath>
 #include <utility>
 
+#include "io/byte_stream.h"
 #include "io/constants.h"
 
 namespace dualheading::io {
@@ -56,9 +57,10 @@ bool Rtcm3Framer::Fill(std::size_t n) {
     }
     const std::size_t old = buf_.size();
     buf_.resize(old + kChunk);
-    in_->read(reinterpret_cast<char*>(buf_.data() + old), static_cast<std::streamsize>(kChunk));
-    buf_.resize(old + static_cast<std::size_t>(in_->gcount()));
-    if (in_->gcount() == 0) return false;
+    // What is there now, not a full chunk: a live stream delivers frame by frame.
+    const std::size_t got = ReadAvailable(*in_, reinterpret_cast<char*>(buf_.data() + old), kChunk);
+    buf_.resize(old + got);
+    if (got == 0) return false;
   }
   return true;
 }
@@ -130,11 +132,25 @@ Rtcm3Reader::Rtcm3Reader(const std::string& path, WarningLog* warnings, const Op
     : path_(path),
       warnings_(warnings),
       options_(options),
-      in_(path, std::ios::binary),
-      framer_(&in_, path, warnings) {
-  if (!in_) throw ParseError(path, 0, "cannot open file");
+      in_(std::make_unique<std::ifstream>(path, std::ios::binary)),
+      framer_(in_.get(), path, warnings) {
+  if (!*in_) throw ParseError(path, 0, "cannot open file");
   reference_ = options_.approximate_time;
   if (!reference_) FindReference();
+}
+
+Rtcm3Reader::Rtcm3Reader(std::unique_ptr<std::istream> in, std::string name, WarningLog* warnings,
+                         const Options& options)
+    : path_(std::move(name)),
+      warnings_(warnings),
+      options_(options),
+      in_(std::move(in)),
+      framer_(in_.get(), path_, warnings) {
+  reference_ = options_.approximate_time;
+  if (!reference_ && warnings_)
+    warnings_->Add(path_, 0,
+                   "a stream cannot be scanned ahead for an ephemeris: the week is unknown and "
+                   "MSM epochs cannot be dated (set Rtcm3Reader::Options::approximate_time)");
 }
 
 void Rtcm3Reader::FindReference() {

@@ -17,7 +17,9 @@
 #include <cstdint>
 #include <deque>
 #include <fstream>
+#include <istream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -87,6 +89,11 @@ class Rtcm3Reader : public ObsSource {
   // be null.
   explicit Rtcm3Reader(const std::string& path, WarningLog* warnings = nullptr);
   Rtcm3Reader(const std::string& path, WarningLog* warnings, const Options& options);
+  // Reads from an open stream (a FIFO, socket or followed file: see
+  // io/byte_stream.h). A stream cannot be scanned ahead, so without
+  // Options::approximate_time the MSM epochs cannot be dated (warned).
+  Rtcm3Reader(std::unique_ptr<std::istream> in, std::string name, WarningLog* warnings,
+              const Options& options);
 
   bool Next(ObsEpoch* epoch) override;
   const std::string& name() const override { return path_; }
@@ -129,7 +136,7 @@ class Rtcm3Reader : public ObsSource {
   std::string path_;
   WarningLog* warnings_;
   Options options_;
-  std::ifstream in_;
+  std::unique_ptr<std::istream> in_;
   Rtcm3Framer framer_;
   bool eof_ = false;
 

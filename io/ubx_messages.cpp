@@ -1,9 +1,10 @@
 // UBX payload decoders. Field offsets follow the u-blox F9 HPG interface
 // description; navigation bit layouts follow IS-GPS-200 (LNAV), the Galileo
-// OS SIS ICD (I/NAV) and the BeiDou B1I ICD (D1).
+// OS SIS ICD (I/NAV), the BeiDou B1I ICD (D1, D2) and the GLONASS ICD 5.1.
 #include "io/ubx_messages.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 
@@ -90,18 +91,6 @@ GnssTime NearTo(GnssTime t, const GnssTime& ref) {
   if (dt > 0.5 * kSecondsPerWeek) t += -kSecondsPerWeek;
   if (dt < -0.5 * kSecondsPerWeek) t += kSecondsPerWeek;
   return t;
-}
-
-// CRC-24Q (polynomial 0x1864CFB, init 0) over `len` bits starting at `pos`.
-std::uint32_t Crc24q(const std::uint8_t* b, int pos, int len) {
-  std::uint32_t crc = 0;
-  for (int i = pos; i < pos + len; ++i) {
-    const std::uint32_t bit = (b[i / 8] >> (7 - i % 8)) & 1u;
-    const std::uint32_t top = ((crc >> 23) & 1u) ^ bit;
-    crc = (crc << 1) & 0xFFFFFFu;
-    if (top) crc ^= 0x864CFBu;
-  }
-  return crc;
 }
 
 bool BeidouGeo(int prn) { return prn <= 5 || (prn >= 59 && prn <= 63); }
@@ -209,6 +198,105 @@ std::optional<Signal> UbxSignal(int gnss_id, int sig_id) {
     case 7:
       if (sig_id == 0) return Signal{'5', 'A'};
       break;
+  }
+  return std::nullopt;
+}
+
+std::uint32_t Crc24q(const std::uint8_t* b, int pos, int len) {
+  std::uint32_t crc = 0;
+  for (int i = pos; i < pos + len; ++i) {
+    const std::uint32_t bit = (b[i / 8] >> (7 - i % 8)) & 1u;
+    const std::uint32_t top = ((crc >> 23) & 1u) ^ bit;
+    crc = (crc << 1) & 0xFFFFFFu;
+    if (top) crc ^= 0x864CFBu;
+  }
+  return crc;
+}
+
+std::uint32_t GpsLnavParity(std::uint32_t data24, std::uint32_t prev_d29_d30) {
+  // Source data bits d1..d24 in each parity sum (IS-GPS-200 Table 20-XIV);
+  // D25, D27, D30 start from D29*, the others from D30*.
+  static constexpr std::uint32_t kSums[6] = {0xEC7CD2, 0x763E69, 0xBB1F34,
+                                             0x5D8F9A, 0xAEC7CD, 0x2DEA27};
+  static constexpr int kStartsWithD29[6] = {1, 0, 1, 0, 0, 1};
+  std::uint32_t parity = 0;
+  for (int k = 0; k < 6; ++k) {
+    std::uint32_t v = kStartsWithD29[k] ? (prev_d29_d30 >> 1) & 1u : prev_d29_d30 & 1u;
+    v ^= static_cast<std::uint32_t>(std::popcount(data24 & kSums[k]) & 1);
+    parity = (parity << 1) | v;
+  }
+  return parity;
+}
+
+std::uint32_t BeidouBchParity(std::uint32_t info11) {
+  std::uint32_t r = 0;
+  for (int k = 10; k >= 0; --k) {
+    const std::uint32_t feedback = ((info11 >> k) & 1u) ^ ((r >> 3) & 1u);
+    r = (r << 1) & 0xFu;
+    if (feedback) r ^= 0x3u;
+  }
+  return r;
+}
+
+std::uint32_t GlonassHamming(const std::uint8_t* b) {
+  // String bit n (85 = first transmitted ... 1) is buffer bit 85 - n. Data
+  // bits 9..84 take the Hamming positions that are not powers of two
+  // (3, 5, 6, 7, 9, ...); beta_k (k = 1..7) is the parity of those whose
+  // position has bit k-1 set, beta_8 the parity of bits 1..84 (with beta_1-7).
+  auto bit = [b](int n) { return static_cast<std::uint32_t>(Bits(b, 85 - n, 1)); };
+  std::uint32_t beta[9] = {};
+  int position = 2;
+  for (int n = 9; n <= 84; ++n) {
+    do ++position;
+    while ((position & (position - 1)) == 0);
+    for (int k = 1; k <= 7; ++k)
+      if ((position >> (k - 1)) & 1) beta[k] ^= bit(n);
+  }
+  std::uint32_t all = 0;
+  for (int n = 9; n <= 84; ++n) all ^= bit(n);
+  for (int k = 1; k <= 7; ++k) all ^= beta[k];
+  beta[8] = all;
+  std::uint32_t out = 0;  // beta_8 .. beta_1 as string bits 8 .. 1
+  for (int k = 8; k >= 1; --k) out = (out << 1) | beta[k];
+  return out;
+}
+
+std::optional<UbxSignalId> ToUbxSignal(const SatId& sat, Signal signal) {
+  UbxSignalId id;
+  id.sv_id = sat.prn;
+  switch (sat.system) {
+    case GnssSystem::kGps:
+      id.gnss_id = 0;
+      break;
+    case GnssSystem::kSbas:
+      id.gnss_id = 1;
+      id.sv_id = sat.prn + 100;
+      break;
+    case GnssSystem::kGalileo:
+      id.gnss_id = 2;
+      break;
+    case GnssSystem::kBeidou:
+      id.gnss_id = 3;
+      break;
+    case GnssSystem::kQzss:
+      id.gnss_id = 5;
+      break;
+    case GnssSystem::kGlonass:
+      id.gnss_id = 6;
+      break;
+    case GnssSystem::kIrnss:
+      id.gnss_id = 7;
+      break;
+    default:
+      return std::nullopt;
+  }
+  if (UbxSatId(id.gnss_id, id.sv_id) != sat) return std::nullopt;
+  for (int sig = 0; sig < 16; ++sig) {
+    if (UbxSignal(id.gnss_id, sig) != signal) continue;
+    id.sig_id = sig;
+    // BeiDou GEO satellites broadcast D2 on B1I / B2I (sigId 1 / 3).
+    if (id.gnss_id == 3 && BeidouGeo(sat.prn) && (sig == 0 || sig == 2)) ++id.sig_id;
+    return id;
   }
   return std::nullopt;
 }
@@ -377,7 +465,7 @@ void UbxNavDecoder::Add(const std::uint8_t* p, std::size_t length) {
     ++summary_.bad_frames;
     return;
   }
-  const int gnss_id = p[0], sv_id = p[1], sig_id = p[2], num_words = p[4];
+  const int gnss_id = p[0], sv_id = p[1], sig_id = p[2], freq_id = p[3], num_words = p[4];
   if (length != 8 + 4 * static_cast<std::size_t>(num_words) || num_words > 16) {
     ++summary_.bad_frames;
     return;
@@ -393,10 +481,55 @@ void UbxNavDecoder::Add(const std::uint8_t* p, std::size_t length) {
     AddGps(*sat, words, num_words);
   else if (gnss_id == 2 && (sig_id == 1 || sig_id == 5))
     AddGalileo(*sat, sig_id, words, num_words);
-  else if (gnss_id == 3 && (sig_id == 0 || sig_id == 2) && !BeidouGeo(sv_id))
+  else if (gnss_id == 3 && sig_id <= 3)  // B1I / B2I, D1 or D2
     AddBeidou(*sat, words, num_words);
+  else if (gnss_id == 6 && (sig_id == 0 || sig_id == 2))
+    AddGlonass(*sat, freq_id, words, num_words);
   else
     ++summary_.ignored;
+}
+
+void UbxNavDecoder::SetReferenceTime(const GnssTime& t) {
+  const bool first = !reference_;
+  reference_ = t;
+  if (!first) return;
+  // Sets that were complete before the week / day was known.
+  for (auto& [sat, set] : gps_)
+    TryEmit(set, [&, s = sat](const GpsSet& g) { return DecodeGps(s, g); });
+  for (auto& [sat, set] : glo_)
+    TryEmit(set, [&, s = sat](const GloSet& g) { return DecodeGlonass(s, g); });
+}
+
+namespace {
+std::int64_t IssueKey(const KeplerEphemeris& e) { return e.toe.WholeSeconds() * 1024 + e.iode; }
+std::int64_t IssueKey(const GlonassEphemeris& e) { return e.toe.WholeSeconds(); }
+}  // namespace
+
+// One shape for every system: keep the newest copy of each page, and when the
+// set decodes (complete and self-consistent) to a record of a new issue, emit it.
+template <class Set, class Decode>
+void UbxNavDecoder::Store(Set& set, int slot, const std::uint8_t* bits, Decode decode) {
+  std::memcpy(set.page[slot].data(), bits, set.page[slot].size());
+  set.have[slot] = true;
+  set.received[slot] = reference_.value_or(GnssTime());
+  TryEmit(set, decode);
+}
+
+template <class Set, class Decode>
+void UbxNavDecoder::TryEmit(Set& set, Decode decode) {
+  auto record = decode(set);
+  if (!record || IssueKey(*record) == set.issue) return;
+  set.issue = IssueKey(*record);
+  Emit(std::move(*record));
+}
+
+void UbxNavDecoder::Emit(KeplerEphemeris e) {
+  pending_.push_back(std::move(e));
+  ++summary_.ephemerides;
+}
+void UbxNavDecoder::Emit(GlonassEphemeris e) {
+  pending_glonass_.push_back(std::move(e));
+  ++summary_.glonass_ephemerides;
 }
 
 void UbxNavDecoder::AddGps(const SatId& sat, const std::uint32_t* words, int n) {
@@ -407,28 +540,49 @@ void UbxNavDecoder::AddGps(const SatId& sat, const std::uint32_t* words, int n) 
     return;
   }
   std::array<std::uint8_t, 30> sf{};
-  for (int i = 0; i < 10; ++i) SetBits(sf.data(), 24 * i, 24, (words[i] >> 6) & 0xFFFFFF);
+  for (int i = 0; i < 10; ++i) {
+    const std::uint32_t data = (words[i] >> 6) & 0xFFFFFF;
+    if (GpsLnavParity(data, (words[i] >> 30) & 0x3) != (words[i] & 0x3F)) {
+      ++summary_.parity_failures;
+      return;
+    }
+    SetBits(sf.data(), 24 * i, 24, data);
+  }
   const int id = static_cast<int>(Bits(sf.data(), 43, 3));
   if (id < 1 || id > 5) {
     ++summary_.bad_frames;
     return;
   }
   ++summary_.gps_subframes;
+  if (id == 4 && Bits(sf.data(), 50, 6) == 56) {  // page 18: ionosphere and UTC
+    const std::uint8_t* s = sf.data();
+    KlobucharParams k;
+    static constexpr int kAlphaScale[4] = {-30, -27, -24, -24}, kBetaScale[4] = {11, 14, 16, 16};
+    for (int i = 0; i < 4; ++i) {
+      k.alpha[i] = static_cast<double>(SBits(s, 56 + 8 * i, 8)) * P2(kAlphaScale[i]);
+      k.beta[i] = static_cast<double>(SBits(s, 88 + 8 * i, 8)) * P2(kBetaScale[i]);
+    }
+    k.valid = true;
+    ++summary_.ionosphere_pages;
+    if (!klobuchar_.valid || k.alpha != klobuchar_.alpha || k.beta != klobuchar_.beta) {
+      klobuchar_ = k;
+      klobuchar_pending_ = true;
+    }
+  }
   if (id > 3) return;  // almanac, ionosphere/UTC pages
-  GpsState& st = gps_[sat];
-  st.subframe[id - 1] = sf;
-  st.have[id - 1] = true;
-  if (!(st.have[0] && st.have[1] && st.have[2])) return;
-  const std::uint8_t* s1 = st.subframe[0].data();
-  const std::uint8_t* s2 = st.subframe[1].data();
-  const std::uint8_t* s3 = st.subframe[2].data();
+  Store(gps_[sat], id - 1, sf.data(), [&](const GpsSet& g) { return DecodeGps(sat, g); });
+}
+
+std::optional<KeplerEphemeris> UbxNavDecoder::DecodeGps(const SatId& sat, const GpsSet& set) const {
+  if (!(set.have[0] && set.have[1] && set.have[2])) return std::nullopt;
+  const std::uint8_t* s1 = set.page[0].data();
+  const std::uint8_t* s2 = set.page[1].data();
+  const std::uint8_t* s3 = set.page[2].data();
   const int iodc = static_cast<int>((Bits(s1, 70, 2) << 8) | Bits(s1, 168, 8));
   const int iode2 = static_cast<int>(Bits(s2, 48, 8));
   const int iode3 = static_cast<int>(Bits(s3, 216, 8));
-  if (iode2 != iode3 || (iodc & 0xFF) != iode2) return;  // mid-upload: wait for a consistent set
-  const double toe_s = 16.0 * static_cast<double>(Bits(s2, 216, 16));
-  if (iode2 == st.last_iode && toe_s == st.last_toe_s) return;
-  if (!reference_) return;  // the 10-bit week needs a reference; try on the next subframe
+  // Mid-upload: wait for a consistent set. The 10-bit week needs a reference.
+  if (iode2 != iode3 || (iodc & 0xFF) != iode2 || !reference_) return std::nullopt;
 
   KeplerEphemeris e;
   e.sat = sat;
@@ -457,7 +611,8 @@ void UbxNavDecoder::AddGps(const SatId& sat, const std::uint32_t* words, int n) 
   e.e = static_cast<double>(Bits(s2, 136, 32)) * P2(-33);
   e.cus_rad = static_cast<double>(SBits(s2, 168, 16)) * P2(-29);
   e.sqrt_a_sqrtm = static_cast<double>(Bits(s2, 184, 32)) * P2(-19);
-  e.toe = NearTo(GnssTime::FromWeekTow(week, toe_s), e.transmission_time);
+  e.toe = NearTo(GnssTime::FromWeekTow(week, 16.0 * static_cast<double>(Bits(s2, 216, 16))),
+                 e.transmission_time);
   e.fit_interval_h = GpsFitHours(static_cast<int>(Bits(s2, 232, 1)), iodc);
 
   e.cic_rad = static_cast<double>(SBits(s3, 48, 16)) * P2(-29);
@@ -468,11 +623,7 @@ void UbxNavDecoder::AddGps(const SatId& sat, const std::uint32_t* words, int n) 
   e.omega_rad = static_cast<double>(SBits(s3, 160, 32)) * P2(-31) * kPi;
   e.omega_dot_radps = static_cast<double>(SBits(s3, 192, 24)) * P2(-43) * kPi;
   e.idot_radps = static_cast<double>(SBits(s3, 224, 14)) * P2(-43) * kPi;
-
-  st.last_iode = iode2;
-  st.last_toe_s = toe_s;
-  pending_.push_back(e);
-  ++summary_.ephemerides;
+  return e;
 }
 
 void UbxNavDecoder::AddGalileo(const SatId& sat, int sig_id, const std::uint32_t* words, int n) {
@@ -506,22 +657,22 @@ void UbxNavDecoder::AddGalileo(const SatId& sat, int sig_id, const std::uint32_t
   const int type = static_cast<int>(Bits(word.data(), 0, 6));
   ++summary_.galileo_words;
   if (type > 5) return;
-  GalState& st = gal_[sat];
-  st.word[type] = word;
-  st.have[type] = true;
-  if (!(st.have[1] && st.have[2] && st.have[3] && st.have[4] && st.have[5])) return;
-  const std::uint8_t* w1 = st.word[1].data();
-  const std::uint8_t* w2 = st.word[2].data();
-  const std::uint8_t* w3 = st.word[3].data();
-  const std::uint8_t* w4 = st.word[4].data();
-  const std::uint8_t* w5 = st.word[5].data();
-  const int iod = static_cast<int>(Bits(w1, 6, 10));
-  if (Bits(w2, 6, 10) != static_cast<std::uint64_t>(iod) ||
-      Bits(w3, 6, 10) != static_cast<std::uint64_t>(iod) ||
-      Bits(w4, 6, 10) != static_cast<std::uint64_t>(iod))
-    return;
-  const double toe_s = 60.0 * static_cast<double>(Bits(w1, 16, 14));
-  if (iod == st.last_iod && toe_s == st.last_toe_s) return;
+  Store(gal_[sat], type, word.data(),
+        [&](const GalSet& g) { return DecodeGalileo(sat, sig_id, g); });
+}
+
+std::optional<KeplerEphemeris> UbxNavDecoder::DecodeGalileo(const SatId& sat, int sig_id,
+                                                            const GalSet& set) const {
+  if (!(set.have[1] && set.have[2] && set.have[3] && set.have[4] && set.have[5]))
+    return std::nullopt;
+  const std::uint8_t* w1 = set.page[1].data();
+  const std::uint8_t* w2 = set.page[2].data();
+  const std::uint8_t* w3 = set.page[3].data();
+  const std::uint8_t* w4 = set.page[4].data();
+  const std::uint8_t* w5 = set.page[5].data();
+  const std::uint64_t iod = Bits(w1, 6, 10);
+  if (Bits(w2, 6, 10) != iod || Bits(w3, 6, 10) != iod || Bits(w4, 6, 10) != iod)
+    return std::nullopt;
 
   KeplerEphemeris e;
   e.sat = sat;
@@ -530,8 +681,10 @@ void UbxNavDecoder::AddGalileo(const SatId& sat, int sig_id, const std::uint32_t
   const double tow_s = static_cast<double>(Bits(w5, 85, 20));
   const GnssTime ref = GnssTime::FromWeekTow(wn, tow_s, TimeScale::kGalileo);
   e.transmission_time = ref;
-  e.iode = e.iodc = iod;
-  e.toe = NearTo(GnssTime::FromWeekTow(wn, toe_s, TimeScale::kGalileo), ref);
+  e.iode = e.iodc = static_cast<int>(iod);
+  e.toe = NearTo(
+      GnssTime::FromWeekTow(wn, 60.0 * static_cast<double>(Bits(w1, 16, 14)), TimeScale::kGalileo),
+      ref);
   e.m0_rad = static_cast<double>(SBits(w1, 30, 32)) * P2(-31) * kPi;
   e.e = static_cast<double>(Bits(w1, 62, 32)) * P2(-33);
   e.sqrt_a_sqrtm = static_cast<double>(Bits(w1, 94, 32)) * P2(-19);
@@ -565,27 +718,33 @@ void UbxNavDecoder::AddGalileo(const SatId& sat, int sig_id, const std::uint32_t
   // RINEX data sources: I/NAV from E1-B (bit 0) or E5b (bit 2); clock for E1,E5b (bit 9).
   e.data_sources = (sig_id == 1 ? 0x1 : 0x4) | 0x200;
   e.fit_interval_h = 0.0;
-
-  st.last_iod = iod;
-  st.last_toe_s = toe_s;
-  pending_.push_back(e);
-  ++summary_.ephemerides;
+  return e;
 }
 
 void UbxNavDecoder::AddBeidou(const SatId& sat, const std::uint32_t* words, int n) {
-  // Ten 30-bit words in bits 29..0, de-interleaved: word 1 carries 26
-  // information bits, words 2-10 carry 22 each ahead of their parity. The
-  // information bits are concatenated into one 224-bit stream.
+  // Ten 30-bit words in bits 29..0, de-interleaved: word 1 carries 15
+  // unencoded bits and one BCH(15,11) code word, words 2-10 two code words
+  // (22 information bits, then 2 x 4 parity bits). The information bits are
+  // concatenated into one 224-bit stream.
   if (n != 10) {
     ++summary_.bad_frames;
     return;
   }
   std::array<std::uint8_t, 28> sf{};
   SetBits(sf.data(), 0, 26, (words[0] >> 4) & 0x3FFFFFF);
-  for (int i = 1; i < 10; ++i)
-    SetBits(sf.data(), 26 + 22 * (i - 1), 22, (words[i] >> 8) & 0x3FFFFF);
+  bool parity_ok = BeidouBchParity((words[0] >> 4) & 0x7FF) == (words[0] & 0xF);
+  for (int i = 1; i < 10; ++i) {
+    const std::uint32_t w = words[i];
+    parity_ok = parity_ok && BeidouBchParity((w >> 19) & 0x7FF) == ((w >> 4) & 0xF) &&
+                BeidouBchParity((w >> 8) & 0x7FF) == (w & 0xF);
+    SetBits(sf.data(), 26 + 22 * (i - 1), 22, (w >> 8) & 0x3FFFFF);
+  }
   if (Bits(sf.data(), 0, 11) != 0x712) {
     ++summary_.bad_frames;
+    return;
+  }
+  if (!parity_ok) {
+    ++summary_.parity_failures;
     return;
   }
   const int id = static_cast<int>(Bits(sf.data(), 15, 3));
@@ -594,21 +753,28 @@ void UbxNavDecoder::AddBeidou(const SatId& sat, const std::uint32_t* words, int 
     return;
   }
   ++summary_.beidou_subframes;
-  if (id > 3) return;
-  BdsState& st = bds_[sat];
-  st.subframe[id - 1] = sf;
-  st.have[id - 1] = true;
-  if (!(st.have[0] && st.have[1] && st.have[2])) return;
-  const std::uint8_t* s1 = st.subframe[0].data();
-  const std::uint8_t* s2 = st.subframe[1].data();
-  const std::uint8_t* s3 = st.subframe[2].data();
+  if (!BeidouGeo(sat.prn)) {
+    if (id > 3) return;
+    Store(bds_[sat], id - 1, sf.data(), [&](const BdsD1Set& b) { return DecodeBeidouD1(sat, b); });
+    return;
+  }
+  // D2: only subframe 1 carries the ephemeris, spread over its pages 1-10.
+  const int page = static_cast<int>(Bits(sf.data(), 38, 4));
+  if (id != 1 || page < 1 || page > 10) return;
+  Store(bds_geo_[sat], page - 1, sf.data(),
+        [&](const BdsD2Set& b) { return DecodeBeidouD2(sat, b); });
+}
+
+std::optional<KeplerEphemeris> UbxNavDecoder::DecodeBeidouD1(const SatId& sat,
+                                                             const BdsD1Set& set) const {
+  if (!(set.have[0] && set.have[1] && set.have[2])) return std::nullopt;
+  const std::uint8_t* s1 = set.page[0].data();
+  const std::uint8_t* s2 = set.page[1].data();
+  const std::uint8_t* s3 = set.page[2].data();
   // Subframes 1-3 of one frame are 6 s apart; only a consecutive triple is
   // known to belong to one ephemeris (toe is split over subframes 2 and 3).
   const auto sow1 = Bits(s1, 18, 20), sow2 = Bits(s2, 18, 20), sow3 = Bits(s3, 18, 20);
-  if (sow2 != sow1 + 6 || sow3 != sow2 + 6) return;
-  const double toe_s = 8.0 * static_cast<double>((Bits(s2, 222, 2) << 15) | Bits(s3, 38, 15));
-  const int aode = static_cast<int>(Bits(s1, 219, 5));
-  if (aode == st.last_aode && toe_s == st.last_toe_s) return;
+  if (sow2 != sow1 + 6 || sow3 != sow2 + 6) return std::nullopt;
 
   KeplerEphemeris e;
   e.sat = sat;
@@ -627,7 +793,7 @@ void UbxNavDecoder::AddBeidou(const SatId& sat, const std::uint32_t* words, int 
   e.af2_sps2 = static_cast<double>(SBits(s1, 162, 11)) * P2(-66);
   e.af0_s = static_cast<double>(SBits(s1, 173, 24)) * P2(-33);
   e.af1_sps = static_cast<double>(SBits(s1, 197, 22)) * P2(-50);
-  e.iode = aode;
+  e.iode = static_cast<int>(Bits(s1, 219, 5));
   e.delta_n_radps = static_cast<double>(SBits(s2, 38, 16)) * P2(-43) * kPi;
   e.cuc_rad = static_cast<double>(SBits(s2, 54, 18)) * P2(-31);
   e.m0_rad = static_cast<double>(SBits(s2, 72, 32)) * P2(-31) * kPi;
@@ -636,6 +802,7 @@ void UbxNavDecoder::AddBeidou(const SatId& sat, const std::uint32_t* words, int 
   e.crc_m = static_cast<double>(SBits(s2, 154, 18)) * P2(-6);
   e.crs_m = static_cast<double>(SBits(s2, 172, 18)) * P2(-6);
   e.sqrt_a_sqrtm = static_cast<double>(Bits(s2, 190, 32)) * P2(-19);
+  const double toe_s = 8.0 * static_cast<double>((Bits(s2, 222, 2) << 15) | Bits(s3, 38, 15));
   e.toe = NearTo(GnssTime::FromWeekTow(wn, toe_s, TimeScale::kBeidou), ref);
   e.i0_rad = static_cast<double>(SBits(s3, 53, 32)) * P2(-31) * kPi;
   e.cic_rad = static_cast<double>(SBits(s3, 85, 18)) * P2(-31);
@@ -645,16 +812,138 @@ void UbxNavDecoder::AddBeidou(const SatId& sat, const std::uint32_t* words, int 
   e.omega0_rad = static_cast<double>(SBits(s3, 159, 32)) * P2(-31) * kPi;
   e.omega_rad = static_cast<double>(SBits(s3, 191, 32)) * P2(-31) * kPi;
   e.fit_interval_h = 0.0;
+  return e;
+}
 
-  st.last_aode = aode;
-  st.last_toe_s = toe_s;
-  pending_.push_back(e);
-  ++summary_.ephemerides;
+std::optional<KeplerEphemeris> UbxNavDecoder::DecodeBeidouD2(const SatId& sat,
+                                                             const BdsD2Set& set) const {
+  // Page 2 (ionosphere) is not needed. Page k of subframe 1 comes in frame k,
+  // 3 s apart; fields split over two pages are joined MSBs first.
+  for (int k = 0; k < 10; ++k)
+    if (k != 1 && !set.have[k]) return std::nullopt;
+  auto pg = [&](int k) { return set.page[k - 1].data(); };
+  const auto sow1 = Bits(pg(1), 18, 20);
+  for (int k = 3; k <= 10; ++k)
+    if (Bits(pg(k), 18, 20) != sow1 + 3 * (k - 1)) return std::nullopt;
+  auto join_s = [](std::int64_t msb, std::uint64_t lsb, int lsb_bits) {
+    return static_cast<double>(msb * (std::int64_t{1} << lsb_bits) +
+                               static_cast<std::int64_t>(lsb));
+  };
+  const double toc_s = 8.0 * static_cast<double>(Bits(pg(1), 65, 17));
+  const double toe_s = 8.0 * static_cast<double>(Bits(pg(7), 68, 17));
+  if (toc_s != toe_s) return std::nullopt;  // pages from two uploads
+
+  KeplerEphemeris e;
+  e.sat = sat;
+  e.type = NavMessageType::kBeidouD2;
+  const int wn = static_cast<int>(Bits(pg(1), 52, 13));
+  const GnssTime ref = GnssTime::FromWeekTow(wn, static_cast<double>(sow1), TimeScale::kBeidou);
+  e.transmission_time = ref;
+  e.health = static_cast<int>(Bits(pg(1), 42, 1));
+  e.iodc = static_cast<int>(Bits(pg(1), 43, 5));
+  e.accuracy_m = UraMetres(static_cast<int>(Bits(pg(1), 48, 4)));
+  e.toc = NearTo(GnssTime::FromWeekTow(wn, toc_s, TimeScale::kBeidou), ref);
+  e.group_delay_s = {1e-10 * static_cast<double>(SBits(pg(1), 82, 10)),
+                     1e-10 * static_cast<double>(SBits(pg(1), 92, 10))};
+  e.af0_s = static_cast<double>(SBits(pg(3), 80, 24)) * P2(-33);
+  e.af1_sps = join_s(SBits(pg(3), 104, 4), Bits(pg(4), 42, 18), 18) * P2(-50);
+  e.af2_sps2 = static_cast<double>(SBits(pg(4), 60, 11)) * P2(-66);
+  e.iode = static_cast<int>(Bits(pg(4), 71, 5));
+  e.delta_n_radps = static_cast<double>(SBits(pg(4), 76, 16)) * P2(-43) * kPi;
+  e.cuc_rad = join_s(SBits(pg(4), 92, 14), Bits(pg(5), 42, 4), 4) * P2(-31);
+  e.m0_rad = static_cast<double>(SBits(pg(5), 46, 32)) * P2(-31) * kPi;
+  e.cus_rad = static_cast<double>(SBits(pg(5), 78, 18)) * P2(-31);
+  e.e = join_s(static_cast<std::int64_t>(Bits(pg(5), 96, 10)), Bits(pg(6), 42, 22), 22) * P2(-33);
+  e.sqrt_a_sqrtm = static_cast<double>(Bits(pg(6), 64, 32)) * P2(-19);
+  e.cic_rad = join_s(SBits(pg(6), 96, 10), Bits(pg(7), 42, 8), 8) * P2(-31);
+  e.cis_rad = static_cast<double>(SBits(pg(7), 50, 18)) * P2(-31);
+  e.toe = NearTo(GnssTime::FromWeekTow(wn, toe_s, TimeScale::kBeidou), ref);
+  e.i0_rad = join_s(SBits(pg(7), 85, 21), Bits(pg(8), 42, 11), 11) * P2(-31) * kPi;
+  e.crc_m = static_cast<double>(SBits(pg(8), 53, 18)) * P2(-6);
+  e.crs_m = static_cast<double>(SBits(pg(8), 71, 18)) * P2(-6);
+  e.omega_dot_radps = join_s(SBits(pg(8), 89, 19), Bits(pg(9), 42, 5), 5) * P2(-43) * kPi;
+  e.omega0_rad = static_cast<double>(SBits(pg(9), 47, 32)) * P2(-31) * kPi;
+  e.omega_rad = join_s(SBits(pg(9), 79, 27), Bits(pg(10), 42, 5), 5) * P2(-31) * kPi;
+  e.idot_radps = static_cast<double>(SBits(pg(10), 47, 14)) * P2(-43) * kPi;
+  e.fit_interval_h = 0.0;
+  return e;
+}
+
+void UbxNavDecoder::AddGlonass(const SatId& sat, int freq_id, const std::uint32_t* words, int n) {
+  // Four dwords hold the 85-bit string from its leading idle bit on; the
+  // rest of dword 3 is u-blox's superframe / frame number.
+  if (n != 4) {
+    ++summary_.bad_frames;
+    return;
+  }
+  std::uint8_t str[16] = {};
+  for (int i = 0; i < 4; ++i) SetBits(str, 32 * i, 32, words[i]);
+  if (GlonassHamming(str) != Bits(str, 77, 8)) {
+    ++summary_.parity_failures;
+    return;
+  }
+  const int m = static_cast<int>(Bits(str, 1, 4));
+  if (m < 1 || m > 15) {
+    ++summary_.bad_frames;
+    return;
+  }
+  ++summary_.glonass_strings;
+  if (m > 4) return;  // almanac and time strings
+  GloSet& set = glo_[sat];
+  set.freq_id = freq_id;
+  Store(set, m - 1, str, [&](const GloSet& g) { return DecodeGlonass(sat, g); });
+}
+
+std::optional<GlonassEphemeris> UbxNavDecoder::DecodeGlonass(const SatId& sat,
+                                                             const GloSet& set) const {
+  if (!(set.have[0] && set.have[1] && set.have[2] && set.have[3]) || !reference_)
+    return std::nullopt;
+  // Strings 1-4 are 2 s apart at the start of one 30 s frame (strings that
+  // arrived before the first RAWX carry no time and are taken as current).
+  auto at = [&](int k) { return set.received[k] == GnssTime() ? *reference_ : set.received[k]; };
+  for (int k = 1; k < 4; ++k)
+    if (std::abs(at(k) - at(0)) > 20.0) return std::nullopt;
+  const std::uint8_t* s1 = set.page[0].data();
+  const std::uint8_t* s2 = set.page[1].data();
+  const std::uint8_t* s3 = set.page[2].data();
+  const std::uint8_t* s4 = set.page[3].data();
+  if (static_cast<int>(Bits(s4, 70, 5)) != sat.prn) return std::nullopt;  // slot n
+  // Sign-magnitude numbers (GLONASS ICD 4.4).
+  auto sm = [](const std::uint8_t* b, int pos, int len) {
+    const double mag = static_cast<double>(Bits(b, pos + 1, len - 1));
+    return Bits(b, pos, 1) ? -mag : mag;
+  };
+  GlonassEphemeris e;
+  e.sat = sat;
+  const std::uint8_t* xyz[3] = {s1, s2, s3};
+  for (int k = 0; k < 3; ++k) {
+    e.velocity_mps[k] = sm(xyz[k], 21, 24) * P2(-20) * 1e3;
+    e.acceleration_mps2[k] = sm(xyz[k], 45, 5) * P2(-30) * 1e3;
+    e.position_m[k] = sm(xyz[k], 50, 27) * P2(-11) * 1e3;
+  }
+  e.health = static_cast<int>(Bits(s2, 5, 1));  // MSB of Bn, the one users evaluate (ICD 4.4)
+  e.gamma_n = sm(s3, 6, 11) * P2(-40);
+  e.tau_n_s = sm(s4, 5, 22) * P2(-30);
+  e.frequency_k = set.freq_id - 7;
+  // tb counts 15 min from the start of the Moscow (UTC(SU) + 3 h) day.
+  const int tb = static_cast<int>(Bits(s2, 9, 7));
+  CalendarTime day = at(1).ToCalendar(TimeScale::kGlonass);
+  day.hour = day.minute = 0;
+  day.second = 0.0;
+  GnssTime toe = GnssTime::FromCalendar(day, TimeScale::kGlonass) + 900.0 * tb;
+  if (toe - at(1) > 43200.0) toe += -86400.0;
+  if (toe - at(1) < -43200.0) toe += 86400.0;
+  e.toe = toe;
+  return e;
 }
 
 void UbxNavDecoder::Drain(NavData* out) {
   for (auto& e : pending_) out->kepler.push_back(std::move(e));
+  for (auto& e : pending_glonass_) out->glonass.push_back(std::move(e));
   pending_.clear();
+  pending_glonass_.clear();
+  if (klobuchar_pending_) out->klobuchar = klobuchar_;
+  klobuchar_pending_ = false;
 }
 
 }  // namespace dualheading::io

@@ -1,8 +1,11 @@
 // Decoders for the u-blox UBX messages a dual-antenna heading setup logs
 // (u-blox F9 HPG interface description): RXM-RAWX raw measurements into
 // ObsEpoch (with loss-of-lock bits from trkStat and lock time), RXM-SFRBX
-// broadcast subframes into ephemerides (GPS LNAV subframes 1-3, Galileo I/NAV
-// word types 1-5, BeiDou D1 subframes 1-3), NAV-PVT and NAV-RELPOSNED.
+// broadcast subframes into ephemerides (GPS LNAV subframes 1-3 and the
+// Klobuchar page, Galileo I/NAV
+// word types 1-5, BeiDou D1 subframes 1-3 and D2 subframe 1 pages 1-10,
+// GLONASS strings 1-4), NAV-PVT and NAV-RELPOSNED; and the parity codes of
+// those messages, which the UBX writer (io/ubx_writer.h) uses to encode them.
 #pragma once
 
 #include <array>
@@ -39,6 +42,28 @@ std::optional<SatId> UbxSatId(int gnss_id, int sv_id);
 // D1/D2 2I, B2I 7I, B1C 1P, B2a 5P; QZSS L1C/A 1C, L1S 1Z, L2CM/L 2S/2L,
 // L5I/Q 5I/5Q; GLONASS L1OF 1C, L2OF 2C; SBAS L1 1C; NavIC L5A 5A).
 std::optional<Signal> UbxSignal(int gnss_id, int sig_id);
+
+// Inverse of UbxSatId / UbxSignal: gnssId, svId and sigId of a satellite and
+// signal, nullopt for signals RAWX cannot carry (e.g. GPS L1P/L2W).
+struct UbxSignalId {
+  int gnss_id = 0, sv_id = 0, sig_id = 0;
+};
+std::optional<UbxSignalId> ToUbxSignal(const SatId& sat, Signal signal);
+
+// Parity of the navigation messages inside RXM-SFRBX.
+// GPS LNAV (IS-GPS-200 20.3.5.2): parity bits D25-D30 of a word from its 24
+// source data bits (d1 = bit 23) and the previous word's D29*/D30* (bit 1/0
+// of `prev_d29_d30`). u-blox delivers the source bits with parity computed
+// against D29* = D30* = 0 and keeps D29*/D30* in bits 31-30 of the dword.
+std::uint32_t GpsLnavParity(std::uint32_t data24, std::uint32_t prev_d29_d30);
+// BeiDou D1/D2: parity of one (15,11) BCH code word, g(x) = x^4 + x + 1.
+std::uint32_t BeidouBchParity(std::uint32_t info11);
+// Galileo I/NAV: CRC-24Q (polynomial 0x1864CFB, init 0) over `len` bits of a
+// big-endian bit buffer starting at bit `pos`.
+std::uint32_t Crc24q(const std::uint8_t* bits, int pos, int len);
+// GLONASS string (85 bits, bit 0 = first transmitted, as u-blox packs it in
+// four dwords): Hamming check bits beta1..beta8 (ICD 4.7) for data bits 9-84.
+std::uint32_t GlonassHamming(const std::uint8_t* string_bits);
 
 // One RXM-RAWX measurement as the receiver reports it.
 struct UbxRawxMeasurement {
@@ -145,56 +170,84 @@ bool DecodeRelPosNed(const std::uint8_t* payload, std::size_t length, UbxRelPosN
 // Collects RXM-SFRBX subframes per satellite and emits each ephemeris once:
 // GPS LNAV when subframes 1-3 share one IODE (IODC low byte), Galileo I/NAV
 // when word types 1-4 share one IODnav and a word type 5 was seen, BeiDou D1
-// (non-GEO) when subframes 1-3 are from the same toe. A satellite's record is
-// emitted again only when its IODE (Galileo IODnav, BeiDou toe/AODE) changes,
-// so a multi-hour log grows the store by one record per upload, not per
-// broadcast. Memory is bounded by the number of satellites.
+// (non-GEO) when subframes 1-3 are consecutive, BeiDou D2 (GEO) when subframe
+// 1 pages 1 and 3-10 are consecutive with toc = toe, GLONASS when strings 1-4
+// arrived within one 30 s frame. A satellite's record is emitted again only
+// when its IODE (Galileo IODnav, BeiDou AODE, GLONASS tb) or toe changes, so a
+// multi-hour log grows the store by one record per upload, not per broadcast.
+// Words failing their parity (GPS), BCH (BeiDou), CRC (Galileo) or Hamming
+// code (GLONASS) are dropped. Memory is bounded by the number of satellites.
 class UbxNavDecoder {
  public:
   struct Summary {
     std::size_t gps_subframes = 0, galileo_words = 0, beidou_subframes = 0;
+    std::size_t glonass_strings = 0;
     std::size_t galileo_crc_failures = 0;  // I/NAV pages with a bad CRC-24Q
+    std::size_t parity_failures = 0;       // GPS parity, BeiDou BCH, GLONASS Hamming
     std::size_t bad_frames = 0;            // wrong preamble, even/odd order, size
     std::size_t ignored = 0;               // other systems / signals / pages
-    std::size_t ephemerides = 0;           // records emitted
+    std::size_t ionosphere_pages = 0;      // GPS subframe 4 page 18 (Klobuchar)
+    std::size_t ephemerides = 0;           // Kepler records emitted
+    std::size_t glonass_ephemerides = 0;   // GLONASS records emitted
   };
 
-  // Week reference (GPST) for the 10-bit GPS week; the reader sets it from RAWX.
-  void SetReferenceTime(const GnssTime& t) { reference_ = t; }
+  // Week reference (GPST) for the 10-bit GPS week and the GLONASS day; the
+  // reader sets it from RAWX. Sets completed before the first reference are
+  // decoded when it arrives.
+  void SetReferenceTime(const GnssTime& t);
   // Decodes one SFRBX payload; malformed ones are counted, never thrown.
   void Add(const std::uint8_t* payload, std::size_t length);
-  // Moves the ephemerides completed since the last call into `out`.
+  // Moves the ephemerides completed since the last call into `out`, and the
+  // Klobuchar parameters (GPS subframe 4 page 18) when they are new or changed.
   void Drain(NavData* out);
   const Summary& summary() const { return summary_; }
 
  private:
-  struct GpsState {
-    std::array<std::array<std::uint8_t, 30>, 3> subframe{};  // 240 data bits each
-    std::array<bool, 3> have{};
-    int last_iode = -1;
-    double last_toe_s = -1;
+  // The pages (subframes, word types, strings) of one satellite's message
+  // set as they arrive; `issue` identifies the last record emitted from it.
+  template <std::size_t kPages, std::size_t kBytes>
+  struct PageSet {
+    std::array<std::array<std::uint8_t, kBytes>, kPages> page{};
+    std::array<bool, kPages> have{};
+    std::array<GnssTime, kPages> received{};  // reference time at arrival
+    std::int64_t issue = -1;
+    int freq_id = -1;  // GLONASS channel + 7 from the SFRBX header
   };
-  struct GalState {
-    std::array<std::array<std::uint8_t, 16>, 6> word{};  // word types 0-5, 128 bits
-    std::array<bool, 6> have{};
-    int last_iod = -1;
-    double last_toe_s = -1;
-  };
-  struct BdsState {
-    std::array<std::array<std::uint8_t, 28>, 3> subframe{};  // 224 information bits
-    std::array<bool, 3> have{};
-    int last_aode = -1;
-    double last_toe_s = -1;
-  };
+  using GpsSet = PageSet<3, 30>;     // subframes 1-3, 240 data bits
+  using GalSet = PageSet<6, 16>;     // word types 0-5, 128 bits
+  using BdsD1Set = PageSet<3, 28>;   // subframes 1-3, 224 information bits
+  using BdsD2Set = PageSet<10, 28>;  // subframe 1 pages 1-10
+  using GloSet = PageSet<4, 11>;     // strings 1-4, 85 bits
+
+  // Stores page `slot` and, once the set decodes to a new record, emits it.
+  template <class Set, class Decode>
+  void Store(Set& set, int slot, const std::uint8_t* bits, Decode decode);
+  template <class Set, class Decode>
+  void TryEmit(Set& set, Decode decode);
+
   void AddGps(const SatId& sat, const std::uint32_t* words, int n);
   void AddGalileo(const SatId& sat, int sig_id, const std::uint32_t* words, int n);
   void AddBeidou(const SatId& sat, const std::uint32_t* words, int n);
+  void AddGlonass(const SatId& sat, int freq_id, const std::uint32_t* words, int n);
+  std::optional<KeplerEphemeris> DecodeGps(const SatId& sat, const GpsSet& set) const;
+  std::optional<KeplerEphemeris> DecodeGalileo(const SatId& sat, int sig_id,
+                                               const GalSet& set) const;
+  std::optional<KeplerEphemeris> DecodeBeidouD1(const SatId& sat, const BdsD1Set& set) const;
+  std::optional<KeplerEphemeris> DecodeBeidouD2(const SatId& sat, const BdsD2Set& set) const;
+  std::optional<GlonassEphemeris> DecodeGlonass(const SatId& sat, const GloSet& set) const;
+  void Emit(KeplerEphemeris e);
+  void Emit(GlonassEphemeris e);
 
   std::optional<GnssTime> reference_;
-  std::map<SatId, GpsState> gps_;
-  std::map<SatId, GalState> gal_;
-  std::map<SatId, BdsState> bds_;
+  std::map<SatId, GpsSet> gps_;
+  std::map<SatId, GalSet> gal_;  // E1-B and E5b pages carry the same words
+  std::map<SatId, BdsD1Set> bds_;
+  std::map<SatId, BdsD2Set> bds_geo_;
+  std::map<SatId, GloSet> glo_;
   std::vector<KeplerEphemeris> pending_;
+  std::vector<GlonassEphemeris> pending_glonass_;
+  KlobucharParams klobuchar_;
+  bool klobuchar_pending_ = false;
   Summary summary_;
 };
 

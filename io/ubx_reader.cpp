@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "io/byte_stream.h"
+
 namespace dualheading::io {
 namespace {
 
@@ -22,9 +24,16 @@ std::string Hex2(unsigned v) {
 
 UbxFrameReader::UbxFrameReader(const std::string& path, WarningLog* warnings,
                                const Options& options)
-    : path_(path), warnings_(warnings), options_(options), in_(path, std::ios::binary) {
-  if (!in_) throw ParseError(path, 0, "cannot open file");
+    : path_(path),
+      warnings_(warnings),
+      options_(options),
+      in_(std::make_unique<std::ifstream>(path, std::ios::binary)) {
+  if (!*in_) throw ParseError(path, 0, "cannot open file");
 }
+
+UbxFrameReader::UbxFrameReader(std::unique_ptr<std::istream> in, std::string name,
+                               WarningLog* warnings, const Options& options)
+    : path_(std::move(name)), warnings_(warnings), options_(options), in_(std::move(in)) {}
 
 void UbxFrameReader::Warn(const std::string& message) {
   if (warnings_) warnings_->Add(path_, 0, message);
@@ -42,11 +51,11 @@ bool UbxFrameReader::Ensure(std::size_t n) {
   const std::size_t want = std::max(n, kReadChunk);
   if (buf_.size() < want) buf_.resize(want);
   while (end_ < n && !eof_) {
-    in_.read(reinterpret_cast<char*>(buf_.data() + end_),
-             static_cast<std::streamsize>(buf_.size() - end_));
-    const auto got = static_cast<std::size_t>(in_.gcount());
+    // What is there now, not a full chunk: a live stream delivers frame by frame.
+    const std::size_t got =
+        ReadAvailable(*in_, reinterpret_cast<char*>(buf_.data() + end_), buf_.size() - end_);
     end_ += got;
-    if (got == 0 || !in_) eof_ = true;
+    if (got == 0) eof_ = true;
   }
   return end_ - pos_ >= n;
 }
@@ -127,6 +136,13 @@ std::size_t UbxFrameReader::Count(std::uint8_t msg_class, std::uint8_t msg_id) c
 
 UbxReader::UbxReader(const std::string& path, WarningLog* warnings, const Options& options)
     : frames_(path, warnings, options.frame),
+      warnings_(warnings),
+      options_(options),
+      builder_(options.rawx) {}
+
+UbxReader::UbxReader(std::unique_ptr<std::istream> in, std::string name, WarningLog* warnings,
+                     const Options& options)
+    : frames_(std::move(in), std::move(name), warnings, options.frame),
       warnings_(warnings),
       options_(options),
       builder_(options.rawx) {}

@@ -7,7 +7,9 @@
 
 #include <cstdint>
 #include <fstream>
+#include <istream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -45,6 +47,10 @@ class UbxFrameReader {
   UbxFrameReader(const std::string& path, WarningLog* warnings, const Options& options);
   UbxFrameReader(const std::string& path, WarningLog* warnings)
       : UbxFrameReader(path, warnings, Options()) {}
+  // Reads from an open stream (a FIFO, socket or followed file: see
+  // io/byte_stream.h); `name` is used in messages.
+  UbxFrameReader(std::unique_ptr<std::istream> in, std::string name, WarningLog* warnings,
+                 const Options& options);
 
   // Next frame with a good checksum; false at the end of the file. Damage is
   // warned (with the byte offset) and skipped, never thrown.
@@ -66,7 +72,7 @@ class UbxFrameReader {
   std::string path_;
   WarningLog* warnings_;
   Options options_;
-  std::ifstream in_;
+  std::unique_ptr<std::istream> in_;
   std::vector<std::uint8_t> buf_;
   std::size_t pos_ = 0, end_ = 0;
   std::uint64_t base_offset_ = 0;  // file offset of buf_[0]
@@ -91,6 +97,9 @@ class UbxReader : public ObsSource {
   UbxReader(const std::string& path, WarningLog* warnings, const Options& options);
   explicit UbxReader(const std::string& path, WarningLog* warnings = nullptr)
       : UbxReader(path, warnings, Options()) {}
+  // Reads from an open stream; see UbxFrameReader.
+  UbxReader(std::unique_ptr<std::istream> in, std::string name, WarningLog* warnings,
+            const Options& options);
 
   // Next RAWX epoch. A RAWX with a bad length, or not later than the previous
   // epoch, is skipped with a warning.

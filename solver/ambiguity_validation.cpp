@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <vector>
 
 namespace dualheading::solver {
 
@@ -37,16 +39,33 @@ double AmbiguityValidation::RegularizedGammaP(double a, double x) {
   return std::max(0.0, 1.0 - std::exp(log_prefactor) * f);
 }
 
-double AmbiguityValidation::Chi2Quantile(double probability, int dof) {
-  if (dof < 1 || !(probability > 0.0 && probability < 1.0)) return 0.0;
+namespace {
+double Chi2QuantileUncached(double probability, int dof) {
   const double a = 0.5 * dof;
   double lo = 0.0, hi = std::max(10.0, 2.0 * dof);
-  while (RegularizedGammaP(a, 0.5 * hi) < probability) hi *= 2.0;
+  while (AmbiguityValidation::RegularizedGammaP(a, 0.5 * hi) < probability) hi *= 2.0;
   for (int it = 0; it < 200 && hi - lo > 1e-12 * hi; ++it) {
     const double mid = 0.5 * (lo + hi);
-    (RegularizedGammaP(a, 0.5 * mid) < probability ? lo : hi) = mid;
+    (AmbiguityValidation::RegularizedGammaP(a, 0.5 * mid) < probability ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
+}
+}  // namespace
+
+double AmbiguityValidation::Chi2Quantile(double probability, int dof) {
+  if (dof < 1 || !(probability > 0.0 && probability < 1.0)) return 0.0;
+  // The bisection costs ~5 us, as much as the rest of a tracked epoch; runs
+  // use one probability and a handful of dof values.
+  thread_local double cached_probability = -1.0;
+  thread_local std::vector<double> cached;  // by dof, NaN = not computed
+  if (probability != cached_probability) {
+    cached_probability = probability;
+    cached.clear();
+  }
+  const auto i = static_cast<std::size_t>(dof);
+  if (i >= cached.size()) cached.resize(i + 1, std::numeric_limits<double>::quiet_NaN());
+  if (std::isnan(cached[i])) cached[i] = Chi2QuantileUncached(probability, dof);
+  return cached[i];
 }
 
 bool AmbiguityValidation::Options::IsValid(std::string* error) const {

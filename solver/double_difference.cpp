@@ -16,6 +16,10 @@ double EarthRate_radps(io::GnssSystem system) {
   return system == io::GnssSystem::kBeidou ? io::kOmegaEarthBds_radps : io::kOmegaEarthGps_radps;
 }
 
+// An SPP orbit is reused when its time is this close to the transmit time
+// of t_b: the velocity propagation over it errs by a * dt^2 / 2 < 1 um.
+constexpr double kMaxReuseOffset_s = 1.0e-3;
+
 // Satellite state near the transmit time of a signal received at true GPST
 // `t_rx` at `receiver`: one evaluation at a rough travel time, one at the
 // right one. Nearby instants are then propagated with its velocity (the
@@ -99,6 +103,7 @@ DdSystem DoubleDifferencer::Form(const io::ObsEpoch& base, const io::ObsEpoch& r
   };
   std::map<Key, std::map<char, std::vector<SingleDifference>>> candidates;
 
+  auto spp_state = base_spp.sat_states.begin();
   for (const io::SatObs& sb : base.sats) {
     const io::SatObs* sr = rover.Find(sb.sat);
     if (sr == nullptr) continue;
@@ -106,8 +111,22 @@ DdSystem DoubleDifferencer::Form(const io::ObsEpoch& base, const io::ObsEpoch& r
         options_.systems.end())
       continue;
     ++summary.common_satellites;
+    // The base SPP's orbit of this satellite, if it has one: its transmit
+    // time is within the code noise (tens of ns) of t_b - rho / c, which
+    // ComputedRange_m bridges with the velocity.
+    while (spp_state != base_spp.sat_states.end() && spp_state->sat != sb.sat) ++spp_state;
     io::GnssTime t_state;
-    const auto state = StateNearTransmit(sb.sat, t_b, x_b, ephemeris, &t_state);
+    std::optional<SatState> state;
+    // A grossly wrong code (more than kMaxReuseOffset_s off) gets a fresh orbit.
+    if (spp_state != base_spp.sat_states.end() &&
+        std::abs((t_b - spp_state->time) - (spp_state->state.position_ecef_m - x_b).norm() /
+                                               io::kSpeedOfLight_mps) < kMaxReuseOffset_s) {
+      t_state = spp_state->time;
+      state = spp_state->state;
+    } else {
+      if (spp_state == base_spp.sat_states.end()) spp_state = base_spp.sat_states.begin();
+      state = StateNearTransmit(sb.sat, t_b, x_b, ephemeris, &t_state);
+    }
     if (!state) {
       ++summary.no_ephemeris;
       continue;

@@ -165,6 +165,8 @@ bool EphemerisStore::Has(const io::SatId& sat) const {
   return kepler_.count(sat) > 0 || glonass_.count(sat) > 0;
 }
 
+bool EphemerisStore::IsHealthy(const io::KeplerEphemeris& eph) { return KeplerHealthy(eph); }
+
 std::size_t EphemerisStore::size() const {
   std::size_t n = 0;
   for (const auto& [sat, v] : kepler_) n += v.size();

@@ -53,6 +53,11 @@ class EphemerisStore {
   // State of `sat` at transmit time t_tx (GPST); nullopt when no valid record.
   std::optional<SatState> Compute(const io::SatId& sat, const io::GnssTime& t_tx) const;
   bool Has(const io::SatId& sat) const;
+  // Whether a record's health flags allow its use (Galileo: the flags of the
+  // signals its own message describes); Compute() skips the others unless
+  // Options::allow_unhealthy.
+  static bool IsHealthy(const io::KeplerEphemeris& eph);
+  static bool IsHealthy(const io::GlonassEphemeris& eph) { return eph.health == 0; }
   // Klobuchar parameters of the first added NavData that had them
   // (valid == false when none had).
   const io::KlobucharParams& klobuchar() const { return klobuchar_; }

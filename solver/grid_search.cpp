@@ -14,6 +14,8 @@ namespace dualheading::solver {
 namespace {
 
 constexpr double kGoldenAngle_rad = 2.399963229728653;  // pi (3 - sqrt 5)
+const double kSinGolden = std::sin(kGoldenAngle_rad);
+const double kCosGolden = std::cos(kGoldenAngle_rad);
 // Adding and subtracting 1.5 * 2^52 rounds a double to the nearest integer
 // with plain SSE2 arithmetic, which the compiler vectorises (std::round does
 // not without SSE4.1). Exact for |x| < 2^51, ample for DD cycles.
@@ -25,6 +27,71 @@ void BandIndices(double z_min, double z_max, long long total, long long* first, 
   *last =
       std::min(total - 1, static_cast<long long>(std::floor((1.0 - z_min) * total / 2.0 - 0.5)));
 }
+
+// The DD covariance that DoubleDifferencer and DdSimulator form is, per group
+// of rows sharing a reference satellite, D + c 1 1^T (D diagonal, c the
+// reference's SD variance) and zero between groups. Sherman-Morrison then
+// gives r^T Q^-1 r = sum_g [sum_i r_i^2 / d_i - k_g (sum_i r_i / d_i)^2] with
+// k_g = 1 / (1 / c_g + sum_i 1 / d_i): O(n) per lattice point instead of the
+// O(n^2) triangular whitening, the same value up to rounding. `valid` is
+// false for any other covariance, which then takes the whitening.
+struct GroupedCovariance {
+  bool valid = false;
+  Eigen::VectorXd inv_d;
+  std::vector<int> begin, end;  // rows [begin, end) of each group
+  std::vector<double> k;
+
+  explicit GroupedCovariance(const DdSystem& system) {
+    const Eigen::MatrixXd& q = system.covariance_cycles2;
+    const int n = system.NumRows();
+    if (n == 0 || q.rows() != n || q.cols() != n) return;
+    for (int i = 0; i < n; ++i) {
+      if (i == 0 || system.rows[i].group != system.rows[i - 1].group) {
+        for (int g = 0; g < static_cast<int>(begin.size()); ++g)
+          if (system.rows[begin[g]].group == system.rows[i].group) return;  // not contiguous
+        if (i > 0) end.push_back(i);
+        begin.push_back(i);
+      }
+    }
+    end.push_back(n);
+    inv_d.resize(n);
+    for (std::size_t g = 0; g < begin.size(); ++g) {
+      const int b = begin[g], e = end[g];
+      const double c = e - b > 1 ? q(b + 1, b) : 0.0;
+      if (!(c >= 0.0)) return;
+      const double tol = 1e-12 * c;
+      double sum_inv_d = 0.0;
+      for (int i = b; i < e; ++i) {
+        for (int j = 0; j < n; ++j) {
+          if (j == i) continue;
+          const double expected = (j >= b && j < e) ? c : 0.0;
+          if (!(std::abs(q(i, j) - expected) <= tol)) return;
+        }
+        const double d = q(i, i) - c;
+        if (!(d > 0.0)) return;
+        inv_d(i) = 1.0 / d;
+        sum_inv_d += inv_d(i);
+      }
+      k.push_back(c > 0.0 ? 1.0 / (1.0 / c + sum_inv_d) : 0.0);
+    }
+    valid = true;
+  }
+
+  // r^T Q^-1 r of one residual vector.
+  double Cost(const double* r) const {
+    double total = 0.0;
+    for (std::size_t g = 0; g < begin.size(); ++g) {
+      double s1 = 0.0, s2 = 0.0;
+      for (int i = begin[g]; i < end[g]; ++i) {
+        const double t = r[i] * inv_d(i);
+        s1 += t * r[i];
+        s2 += t;
+      }
+      total += s1 - k[g] * s2 * s2;
+    }
+    return total;
+  }
+};
 
 // Min ||y - A b||^2 over |b| = L by Gauss-Newton in the tangent plane, with
 // the integers rounded at the start point and re-rounded after convergence.
@@ -140,10 +207,21 @@ GridSearch::Result GridSearch::Run(const DdSystem& system, double length_m,
 
   // Cost of every lattice point, in blocks so that H B and W R are matrix
   // products (the dominant cost is the n x n triangular whitening).
-  std::vector<double> costs(count);
   // Unit vectors of the band's points, kept for the neighbour tests.
-  Eigen::Matrix<double, 3, Eigen::Dynamic> dirs(3, count);
+  // Lattices up to kReusedPoints reuse this thread's buffers: allocating and
+  // first touching fresh pages cost about a third of a 2 m search.
+  constexpr long long kReusedPoints = 1 << 17;
+  thread_local std::vector<double> reused_costs;
+  thread_local Eigen::Matrix<double, 3, Eigen::Dynamic> reused_dirs;
+  std::vector<double> local_costs;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> local_dirs;
+  const bool reuse = count <= kReusedPoints;
+  std::vector<double>& costs = reuse ? reused_costs : local_costs;
+  Eigen::Matrix<double, 3, Eigen::Dynamic>& dirs = reuse ? reused_dirs : local_dirs;
+  if (static_cast<long long>(costs.size()) < count) costs.resize(count);
+  if (dirs.cols() < count) dirs.resize(3, count);
   const Eigen::MatrixXd w = cost.whitening();
+  const GroupedCovariance grouped(system);
   const Eigen::Matrix<double, Eigen::Dynamic, 3> h_l = cost.h() * length_m;
   const Eigen::VectorXd dd = cost.dd();
   constexpr long long kBlock = 256;
@@ -155,41 +233,71 @@ GridSearch::Result GridSearch::Run(const DdSystem& system, double length_m,
 #pragma omp parallel if (parallel)
   {
     Eigen::MatrixXd r(n, kBlock);
-    Eigen::MatrixXd wr(n, kBlock);
+    Eigen::MatrixXd wr(grouped.valid ? 0 : n, kBlock);
 #pragma omp for schedule(static)
     for (long long blk = 0; blk < num_blocks; ++blk) {
       const long long i0 = first + blk * kBlock;
       const int m = static_cast<int>(std::min(kBlock, last + 1 - i0));
+      // Azimuth i * golden angle: exact at the block's start, then turned by
+      // the golden angle per point (a rotation recurrence; 256 steps add
+      // ~1e-14 rad, against sin/cos/fmod per point).
+      const double az0 = std::fmod(static_cast<double>(i0) * kGoldenAngle_rad, 2.0 * io::kPi);
+      double sin_az = std::sin(az0), cos_az = std::cos(az0);
       for (int j = 0; j < m; ++j) {
         const long long i = i0 + j;
         const double z = 1.0 - (2.0 * static_cast<double>(i) + 1.0) / static_cast<double>(total);
         const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
-        const double az = std::fmod(static_cast<double>(i) * kGoldenAngle_rad, 2.0 * io::kPi);
-        dirs.col(i - first) << rho * std::sin(az), rho * std::cos(az), z;
+        double* d = dirs.col(i - first).data();
+        d[0] = rho * sin_az;
+        d[1] = rho * cos_az;
+        d[2] = z;
+        const double s = sin_az * kCosGolden + cos_az * kSinGolden;
+        cos_az = cos_az * kCosGolden - sin_az * kSinGolden;
+        sin_az = s;
       }
       auto rb = r.leftCols(m);
       rb.noalias() = -h_l * dirs.middleCols(i0 - first, m);
       rb.colwise() += dd;
       rb.array() -= (rb.array() + kRoundMagic) - kRoundMagic;
-      auto wrb = wr.leftCols(m);
-      wrb.noalias() = w.triangularView<Eigen::Lower>() * rb;
-      for (int j = 0; j < m; ++j) costs[i0 - first + j] = wrb.col(j).squaredNorm();
+      if (grouped.valid) {
+        for (int j = 0; j < m; ++j) costs[i0 - first + j] = grouped.Cost(rb.col(j).data());
+      } else {
+        auto wrb = wr.leftCols(m);
+        wrb.noalias() = w.triangularView<Eigen::Lower>() * rb;
+        for (int j = 0; j < m; ++j) costs[i0 - first + j] = wrb.col(j).squaredNorm();
+      }
     }
   }
 
   // Local minima. Neighbours in a Fibonacci lattice sit at Fibonacci index
   // offsets (its parastichies), so only those offsets need checking; a
   // neighbour is one within 1.5 spacings.
-  std::vector<long long> fib;
-  for (long long a = 1, b = 2; a < total; std::swap(a, b), b += a) fib.push_back(a);
+  // Offset f moves z by 2 f / total and the azimuth by f * golden angle, so
+  // the chord^2 between points f apart is at least dz^2 + 2 rho_min^2
+  // (1 - cos daz) with rho_min the band's smallest cos(pitch): offsets whose
+  // bound exceeds the neighbour distance are never neighbours and are not
+  // tried (most of them: typically 3-4 of ~13 remain).
   const double neighbour_chord2 = std::pow(1.5 * spacing, 2);
   const double max_dz = 1.5 * spacing;
-  std::vector<char> is_min(count, 0);
+  const double rho_min = std::sqrt(std::max(0.0, 1.0 - std::max(z_min * z_min, z_max * z_max)));
+  std::vector<long long> fib;
+  for (long long a = 1, b = 2; a < total; std::swap(a, b), b += a) {
+    const double dz = 2.0 * static_cast<double>(a) / static_cast<double>(total);
+    if (dz > max_dz) break;
+    const double daz = std::fmod(static_cast<double>(a) * kGoldenAngle_rad, 2.0 * io::kPi);
+    const double bound = dz * dz + 2.0 * rho_min * rho_min * (1.0 - std::cos(daz));
+    // The margin covers rounding in the lattice's directions (~1e-14).
+    if (bound * (1.0 - 1e-9) - 1e-12 > neighbour_chord2) continue;
+    fib.push_back(a);
+  }
+  thread_local std::vector<char> reused_is_min;
+  std::vector<char> local_is_min;
+  std::vector<char>& is_min = reuse ? reused_is_min : local_is_min;
+  if (static_cast<long long>(is_min.size()) < count) is_min.resize(count);
 #pragma omp parallel for schedule(static) if (parallel)
   for (long long k = 0; k < count; ++k) {
     bool minimum = true;
     for (long long f : fib) {
-      if (2.0 * f / total > max_dz) break;
       for (long long j : {k - f, k + f}) {
         if (j < 0 || j >= count) continue;
         if (costs[j] >= costs[k]) continue;

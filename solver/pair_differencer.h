@@ -7,6 +7,7 @@
 #include <string>
 
 #include "io/obs_epoch.h"
+#include "io/rinex_obs_reader.h"
 #include "solver/dd_system.h"
 #include "solver/double_difference.h"
 #include "solver/ephemeris_store.h"
@@ -22,6 +23,13 @@ class PairDifferencer {
     // A surveyed base position [ECEF m] to difference around instead of the
     // per-epoch SPP (an SPP error of metres changes nothing at short baselines).
     std::optional<Eigen::Vector3d> base_position_ecef_m;
+    // true: the rover gets a clock-only fit (SppSolver::SolveClock) at the
+    // base's position instead of its own SPP. Its clock (its sampling instant)
+    // is all the differencing needs from it, and the antennas' separation L
+    // moves that clock by at most L / c: 3.3 ns at 1 m, whose effect on a
+    // double difference, (rho_dot^j - rho_dot^k) * 3.3 ns, is below 6 um.
+    // Meant for antennas up to ~100 m apart (0.5 mm there); false: full SPP.
+    bool rover_clock_only = true;
   };
 
   struct Result {
@@ -34,6 +42,14 @@ class PairDifferencer {
 
   PairDifferencer(const Options& options, const EphemerisStore& ephemeris);
 
+  // The observations Difference reads with these SPP and DD options: the systems of the
+  // SPP and the differences, and per system the SPP's code band plus the
+  // differenced bands (every band when the differences take all). A RINEX
+  // reader given this skips the rest (io::RinexObsReader::SetFilter).
+  static io::RinexObsReader::Filter ObservationsUsed(const SppSolver::Options& spp,
+                                                     const DoubleDifferencer::Options& dd);
+
+  // SPP of the base, clock of the rover (see rover_clock_only), then the DDs.
   Result Difference(const io::ObsEpoch& base, const io::ObsEpoch& rover);
   const Options& options() const { return options_; }
 

@@ -45,6 +45,7 @@ struct Candidate {
   double doppler_hz = io::kMissing;
   double frequency_hz = 0.0;
   SatState state;
+  io::GnssTime state_time;   // transmit time (GPST) of `state`
   double sat_clock_s = 0.0;  // incl. relativity and the band's group delay
   double omega_radps = 0.0;
   // Geometry at the latest receiver estimate.
@@ -54,7 +55,14 @@ struct Candidate {
   AzEl azel;
   double residual_m = 0.0;
   double variance_m2 = 1.0;
+  // Atmospheric delays [m] and the receiver position they were computed at.
+  double corrections_m = 0.0;
+  Eigen::Vector3d corrections_at_m = Eigen::Vector3d::Constant(io::kMissing);
 };
+
+// Delays and weights are recomputed only when the receiver estimate moved more
+// than this since: they change by < 1 mm per metre, far below the code noise.
+constexpr double kCorrectionsReuse_m = 1.0;
 
 std::string Fmt(const char* format, double value) {
   char buffer[64];
@@ -66,6 +74,141 @@ void AppendMessage(std::string* message, const std::string& text) {
   if (text.empty()) return;
   if (!message->empty()) *message += "; ";
   *message += text;
+}
+
+// Satellite states are moved in time with their velocity and clock drift over
+// at most this much: the neglected acceleration term a dt^2 / 2 stays below
+// 0.3 um (a < 0.6 m/s^2 for MEO/GEO orbits).
+constexpr double kMaxPropagation_s = 1.0e-3;
+
+SatState Propagate(const SatState& state, double dt_s) {
+  SatState out = state;
+  out.position_ecef_m += dt_s * state.velocity_ecef_mps;
+  out.clock_bias_s += dt_s * state.clock_drift_sps;
+  return out;
+}
+
+// The orbit of `sat` in `orbits` (null when none), searching on from *cursor:
+// both lists are in the epoch's satellite order.
+const SppSolution::SatelliteState* FindOrbit(const std::vector<SppSolution::SatelliteState>* orbits,
+                                             const io::SatId& sat, std::size_t* cursor) {
+  if (orbits == nullptr) return nullptr;
+  for (std::size_t k = 0; k < orbits->size(); ++k) {
+    const std::size_t i = (*cursor + k) % orbits->size();
+    if ((*orbits)[i].sat == sat) {
+      *cursor = i + 1;
+      return &(*orbits)[i];
+    }
+  }
+  return nullptr;
+}
+
+// Observations and satellite states. The satellite clock reading at
+// transmission is tag - P/c; its system time is that minus dt_sv. `nearby`:
+// orbits of the same epoch's satellites at nearby times (the other antenna's
+// solution), reused when within kMaxPropagation_s; may be null.
+template <typename Reject>
+std::vector<Candidate> Candidates(const SppSolver::Options& options, const io::ObsEpoch& epoch,
+                                  const SatStateFunction& sat_state,
+                                  const std::vector<SppSolution::SatelliteState>* nearby,
+                                  const Reject& reject) {
+  std::size_t cursor = 0;
+  std::vector<Candidate> all;
+  all.reserve(epoch.sats.size());
+  for (const auto& sat_obs : epoch.sats) {
+    const auto system = sat_obs.sat.system;
+    if (std::find(options.systems.begin(), options.systems.end(), system) == options.systems.end())
+      continue;
+    const char band = options.band.at(system);
+    const io::SignalObs* obs = nullptr;
+    for (const auto& s : sat_obs.signals) {
+      if (s.signal.band == band && s.HasPseudorange() && s.pseudorange_m > 0.0) {
+        obs = &s;
+        break;
+      }
+    }
+    if (obs == nullptr) continue;  // satellite not tracked on this band
+    Candidate c;
+    c.sat = sat_obs.sat;
+    c.band = band;
+    c.pseudorange_m = obs->pseudorange_m;
+    c.doppler_hz = obs->doppler_hz;
+    const auto f = io::CarrierFrequency_hz(system, band, sat_obs.glonass_k);
+    if (!f) {
+      reject(c.sat, "has no carrier frequency");
+      continue;
+    }
+    c.frequency_hz = *f;
+    c.omega_radps = OmegaEarth_radps(system);
+    const io::GnssTime t_sv = epoch.time - c.pseudorange_m / kC;
+    std::optional<SatState> state;
+    const SppSolution::SatelliteState* near = FindOrbit(nearby, c.sat, &cursor);
+    if (near != nullptr && std::abs(t_sv - near->time) < kMaxPropagation_s &&
+        near->state.velocity_ecef_mps.squaredNorm() > 0.0) {
+      c.state_time = t_sv - near->state.clock_bias_s;
+      state = Propagate(near->state, c.state_time - near->time);
+    } else {
+      state = sat_state(c.sat, t_sv);
+      if (state) {
+        // The orbit at the system-time transmit instant: the clock bias (< 1 ms)
+        // away, bridged with the velocity unless it is larger.
+        c.state_time = t_sv - state->clock_bias_s;
+        if (std::abs(state->clock_bias_s) < kMaxPropagation_s &&
+            state->velocity_ecef_mps.squaredNorm() > 0.0)
+          state = Propagate(*state, -state->clock_bias_s);
+        else
+          state = sat_state(c.sat, c.state_time);
+      }
+    }
+    if (!state) {
+      reject(c.sat, "no ephemeris");
+      continue;
+    }
+    c.state = *state;
+    c.sat_clock_s = SppSolver::SatelliteClockForBand_s(system, band, c.state);
+    all.push_back(c);
+  }
+  return all;
+}
+
+// Geometry of `c` seen from `pos` (geodetic `geo`, rotation `r_enu_ecef`):
+// range in the frame of reception, line of sight, azimuth/elevation and, when
+// `fine`, the code variance; returns the atmospheric delays [m] (0 unless fine).
+double EvaluateCandidate(const SppSolver::Options& options, const io::KlobucharParams& klobuchar,
+                         const io::GnssTime& time, const Eigen::Vector3d& pos, const Geodetic& geo,
+                         const Eigen::Matrix3d& r_enu_ecef, bool on_earth, bool fine,
+                         Candidate* candidate) {
+  Candidate& c = *candidate;
+  double tau_s = (c.state.position_ecef_m - pos).norm() / kC;
+  for (int k = 0; k < 2; ++k) {
+    c.sat_pos_m = RotateForSignalTravel(c.state.position_ecef_m, tau_s, c.omega_radps);
+    tau_s = (c.sat_pos_m - pos).norm() / kC;
+  }
+  c.range_m = (c.sat_pos_m - pos).norm();
+  c.los = (c.sat_pos_m - pos) / c.range_m;
+  // From the Earth's centre there is no horizon: report zenith (see geodesy.h).
+  c.azel = on_earth ? AzimuthElevationFromEnu(r_enu_ecef * c.los) : AzEl{0.0, io::kPi / 2.0};
+  if (fine && on_earth && (c.corrections_at_m - pos).norm() < kCorrectionsReuse_m)
+    return c.corrections_m;  // with its variance_m2
+  double corrections_m = 0.0;
+  c.variance_m2 = 1.0;
+  if (fine && on_earth) {
+    c.corrections_at_m = pos;
+    const double lat = geo.lat_deg * io::kDegToRad, lon = geo.lon_deg * io::kDegToRad;
+    if (options.klobuchar) {
+      const double scale =
+          (io::kFreqGpsL1_hz / c.frequency_hz) * (io::kFreqGpsL1_hz / c.frequency_hz);
+      corrections_m += scale * KlobucharDelayL1_m(klobuchar, time, lat, lon, c.azel.azimuth_rad,
+                                                  c.azel.elevation_rad);
+    }
+    if (options.troposphere)
+      corrections_m += SaastamoinenDelay_m(lat, geo.h_m, c.azel.elevation_rad);
+    const double s = std::max(std::sin(c.azel.elevation_rad), 0.05);
+    c.variance_m2 = options.code_sigma_a_m * options.code_sigma_a_m +
+                    options.code_sigma_b_m * options.code_sigma_b_m / (s * s);
+  }
+  c.corrections_m = corrections_m;
+  return corrections_m;
 }
 
 }  // namespace
@@ -162,46 +305,9 @@ SppSolution SppSolver::Solve(const io::ObsEpoch& epoch, const SatStateFunction& 
     AppendMessage(&notes, sat.ToString() + " " + why);
   };
 
-  // Observations and satellite states. The satellite clock reading at
-  // transmission is tag - P/c; its system time is that minus dt_sv.
-  std::vector<Candidate> all;
-  for (const auto& sat_obs : epoch.sats) {
-    const auto system = sat_obs.sat.system;
-    if (std::find(options_.systems.begin(), options_.systems.end(), system) ==
-        options_.systems.end())
-      continue;
-    const char band = options_.band.at(system);
-    const io::SignalObs* obs = nullptr;
-    for (const auto& s : sat_obs.signals) {
-      if (s.signal.band == band && s.HasPseudorange() && s.pseudorange_m > 0.0) {
-        obs = &s;
-        break;
-      }
-    }
-    if (obs == nullptr) continue;  // satellite not tracked on this band
-    Candidate c;
-    c.sat = sat_obs.sat;
-    c.band = band;
-    c.pseudorange_m = obs->pseudorange_m;
-    c.doppler_hz = obs->doppler_hz;
-    const auto f = io::CarrierFrequency_hz(system, band, sat_obs.glonass_k);
-    if (!f) {
-      reject(c.sat, "has no carrier frequency");
-      continue;
-    }
-    c.frequency_hz = *f;
-    c.omega_radps = OmegaEarth_radps(system);
-    const io::GnssTime t_sv = epoch.time - c.pseudorange_m / kC;
-    auto state = sat_state(c.sat, t_sv);
-    if (state) state = sat_state(c.sat, t_sv - state->clock_bias_s);
-    if (!state) {
-      reject(c.sat, "no ephemeris");
-      continue;
-    }
-    c.state = *state;
-    c.sat_clock_s = SatelliteClockForBand_s(system, band, c.state);
-    all.push_back(c);
-  }
+  std::vector<Candidate> all = Candidates(options_, epoch, sat_state, nullptr, reject);
+  sol.sat_states.reserve(all.size());
+  for (const Candidate& c : all) sol.sat_states.push_back({c.sat, c.state_time, c.state});
 
   // Unknowns: x y z and one clock [m] per system.
   Eigen::Vector3d pos = Eigen::Vector3d::Zero();
@@ -211,9 +317,9 @@ SppSolution SppSolver::Solve(const io::ObsEpoch& epoch, const SatStateFunction& 
   std::vector<int> rows;                       // indices into `all` in the last fit
   std::map<io::GnssSystem, int> column;        // clock column per system in the last fit
   const double mask_rad = options_.elevation_mask_deg * io::kDegToRad;
-  const double sa2 = options_.code_sigma_a_m * options_.code_sigma_a_m;
-  const double sb2 = options_.code_sigma_b_m * options_.code_sigma_b_m;
-  bool fine = false;  // mask, corrections and weights on
+  // Mask, corrections and weights on. A start on the Earth (the previous
+  // epoch's solution) skips the coarse pass from the Earth's centre.
+  bool fine = pos.norm() > 1.0e6;
 
   // Geometry, corrections and residual of every active candidate at `pos`.
   auto evaluate = [&]() {
@@ -227,30 +333,8 @@ SppSolution SppSolver::Solve(const io::ObsEpoch& epoch, const SatStateFunction& 
     for (std::size_t i = 0; i < all.size(); ++i) {
       if (!active[i]) continue;
       Candidate& c = all[i];
-      double tau_s = (c.state.position_ecef_m - pos).norm() / kC;
-      for (int k = 0; k < 2; ++k) {
-        c.sat_pos_m = RotateForSignalTravel(c.state.position_ecef_m, tau_s, c.omega_radps);
-        tau_s = (c.sat_pos_m - pos).norm() / kC;
-      }
-      c.range_m = (c.sat_pos_m - pos).norm();
-      c.los = (c.sat_pos_m - pos) / c.range_m;
-      // From the Earth's centre there is no horizon: report zenith (see geodesy.h).
-      c.azel = on_earth ? AzimuthElevationFromEnu(r_enu_ecef * c.los) : AzEl{0.0, io::kPi / 2.0};
-      double corrections_m = 0.0;
-      c.variance_m2 = 1.0;
-      if (fine && on_earth) {
-        const double lat = geo.lat_deg * io::kDegToRad, lon = geo.lon_deg * io::kDegToRad;
-        if (options_.klobuchar) {
-          const double scale =
-              (io::kFreqGpsL1_hz / c.frequency_hz) * (io::kFreqGpsL1_hz / c.frequency_hz);
-          corrections_m += scale * KlobucharDelayL1_m(klobuchar, epoch.time, lat, lon,
-                                                      c.azel.azimuth_rad, c.azel.elevation_rad);
-        }
-        if (options_.troposphere)
-          corrections_m += SaastamoinenDelay_m(lat, geo.h_m, c.azel.elevation_rad);
-        const double s = std::max(std::sin(c.azel.elevation_rad), 0.05);
-        c.variance_m2 = sa2 + sb2 / (s * s);
-      }
+      const double corrections_m = EvaluateCandidate(options_, klobuchar, epoch.time, pos, geo,
+                                                     r_enu_ecef, on_earth, fine, &c);
       const auto clock = clock_m.find(c.sat.system);
       const double clock_term_m = clock == clock_m.end() ? 0.0 : clock->second;
       c.residual_m =
@@ -450,6 +534,115 @@ SppSolution SppSolver::Solve(const io::ObsEpoch& epoch, const SatStateFunction& 
     break;
   }
   AppendMessage(&sol.message, velocity_note);
+  return sol;
+}
+
+SppSolution SppSolver::SolveClock(
+    const io::ObsEpoch& epoch, const EphemerisStore& ephemeris,
+    const Eigen::Vector3d& position_ecef_m,
+    const std::vector<SppSolution::SatelliteState>* nearby_orbits) const {
+  const SatStateFunction sat_state = [&ephemeris](const io::SatId& sat, const io::GnssTime& t) {
+    return ephemeris.Compute(sat, t);
+  };
+  return SolveClock(epoch, sat_state, ephemeris.klobuchar(), position_ecef_m, nearby_orbits);
+}
+
+SppSolution SppSolver::SolveClock(
+    const io::ObsEpoch& epoch, const SatStateFunction& sat_state,
+    const io::KlobucharParams& klobuchar, const Eigen::Vector3d& position_ecef_m,
+    const std::vector<SppSolution::SatelliteState>* nearby_orbits) const {
+  SppSolution sol;
+  sol.time = epoch.time;
+  sol.position_ecef_m = position_ecef_m;
+  std::string options_error;
+  if (!options_.IsValid(&options_error)) {
+    sol.message = "invalid options: " + options_error;
+    return sol;
+  }
+  if (!position_ecef_m.allFinite() || position_ecef_m.norm() < 1.0e3) {
+    sol.message = "clock fit needs a position on the Earth";
+    return sol;
+  }
+  std::string notes;
+  auto reject = [&](const io::SatId& sat, const std::string& why) {
+    sol.rejected.push_back(sat);
+    AppendMessage(&notes, sat.ToString() + " " + why);
+  };
+  std::vector<Candidate> all = Candidates(options_, epoch, sat_state, nearby_orbits, reject);
+  sol.sat_states.reserve(all.size());
+  for (const Candidate& c : all) sol.sat_states.push_back({c.sat, c.state_time, c.state});
+  const Eigen::Vector3d& pos = position_ecef_m;
+  const Geodetic geo = GeodeticFromEcef(pos);
+  const Eigen::Matrix3d r_enu_ecef =
+      RotationEnuFromEcef(geo.lat_deg * io::kDegToRad, geo.lon_deg * io::kDegToRad);
+  const double mask_rad = options_.elevation_mask_deg * io::kDegToRad;
+  // Clock-free residual P + c dt_sv - range - delays of each satellite above the mask.
+  std::vector<int> rows;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    Candidate& c = all[i];
+    const double corrections_m =
+        EvaluateCandidate(options_, klobuchar, epoch.time, pos, geo, r_enu_ecef, true, true, &c);
+    if (c.azel.elevation_rad < mask_rad) {
+      reject(c.sat, "below mask (elevation " + Fmt("%.1f", c.azel.elevation_rad * io::kRadToDeg) +
+                        " deg)");
+      continue;
+    }
+    c.residual_m = c.pseudorange_m + kC * c.sat_clock_s - (c.range_m + corrections_m);
+    rows.push_back(static_cast<int>(i));
+  }
+  // One clock per system: the weighted mean of its satellites' residuals;
+  // then the same residual test as Solve, one satellite at a time.
+  std::map<io::GnssSystem, double> clock_m;
+  for (;;) {
+    std::map<io::GnssSystem, std::pair<double, double>> sums;  // sum w r, sum w
+    for (const int i : rows) {
+      auto& [wr, w] = sums[all[i].sat.system];
+      wr += all[i].residual_m / all[i].variance_m2;
+      w += 1.0 / all[i].variance_m2;
+    }
+    clock_m.clear();
+    for (const auto& [system, sum] : sums) clock_m[system] = sum.first / sum.second;
+    const int unknowns = static_cast<int>(clock_m.size());
+    // One satellite more than unknowns, so that a gross error shows in the residuals.
+    if (static_cast<int>(rows.size()) < unknowns + 1 || unknowns == 0) {
+      sol.message = "too few satellites for the clock fit: " + std::to_string(rows.size());
+      AppendMessage(&sol.message, notes);
+      return sol;
+    }
+    int worst = -1;
+    double worst_m = 0.0;
+    for (const int i : rows) {
+      const double r = std::abs(all[i].residual_m - clock_m[all[i].sat.system]);
+      if (worst < 0 || r > worst_m) {
+        worst = i;
+        worst_m = r;
+      }
+    }
+    if (worst_m <= options_.outlier_threshold_m) break;
+    int same_system = 0;
+    for (const int i : rows) same_system += all[i].sat.system == all[worst].sat.system;
+    const int unknowns_after = unknowns - (same_system == 1 ? 1 : 0);
+    if (static_cast<int>(rows.size()) - 1 < unknowns_after + 1) {
+      sol.message = "residual " + Fmt("%.1f", worst_m) + " m of " + all[worst].sat.ToString() +
+                    " exceeds the outlier threshold and too few satellites remain to remove it";
+      AppendMessage(&sol.message, notes);
+      return sol;
+    }
+    rows.erase(std::find(rows.begin(), rows.end(), worst));
+    reject(all[worst].sat, "outlier, residual " + Fmt("%.1f", worst_m) + " m");
+  }
+  for (const auto& [system, clock] : clock_m) sol.clock_bias_s[system] = clock / kC;
+  sol.num_sats = static_cast<int>(rows.size());
+  double ss = 0.0;
+  for (const int i : rows) {
+    sol.used.push_back(all[i].sat);
+    const double r = all[i].residual_m - clock_m[all[i].sat.system];
+    ss += r * r;
+  }
+  sol.residual_rms_m = std::sqrt(ss / std::max<int>(1, sol.num_sats));
+  sol.iterations = 1;
+  sol.valid = true;
+  sol.message = notes;
   return sol;
 }
 

@@ -43,11 +43,22 @@ struct SppSolution {
   double pdop = 0.0;
   std::vector<io::SatId> used;
   std::vector<io::SatId> rejected;  // no ephemeris, below mask, outliers
-  std::string message;              // why invalid; what was rejected and why
+  // Orbit of every satellite with a code observation and an ephemeris, at
+  // its transmit time (GPST) as computed here, in the epoch's satellite
+  // order: DD formation reuses them instead of evaluating the orbits again.
+  struct SatelliteState {
+    io::SatId sat;
+    io::GnssTime time;
+    SatState state;
+  };
+  std::vector<SatelliteState> sat_states;
+  std::string message;  // why invalid; what was rejected and why
 };
 
 // Satellite state at a transmit time (GPST); nullopt when unavailable. Lets
 // the solver run on any orbit source; EphemerisStore::Compute is the default.
+// States with a velocity are moved over the satellite clock bias (< 1 ms)
+// with it rather than evaluated twice.
 using SatStateFunction =
     std::function<std::optional<SatState>(const io::SatId&, const io::GnssTime&)>;
 
@@ -101,6 +112,25 @@ class SppSolver {
   SppSolution Solve(const io::ObsEpoch& epoch, const SatStateFunction& sat_state,
                     const io::KlobucharParams& klobuchar,
                     const Eigen::Vector3d* initial_ecef_m = nullptr) const;
+
+  // The receiver clock biases alone, the antenna's position being known to
+  // metres (the other antenna of a short baseline, a survey): the
+  // observations, corrections, weights, mask and residual test of Solve with
+  // the position fixed, which makes it a weighted mean per system instead of
+  // an iteration. A position error d moves each clock by at most |d| / c
+  // (3.3 ns per metre). The solution's position is the one given; no
+  // velocity, clock drift or DOP (velocity_valid false, gdop 0).
+  // `nearby_orbits` (may be null): the orbits of the other antenna's solution
+  // of the same epoch (SppSolution::sat_states), moved with their velocity
+  // when within 1 ms instead of evaluating the ephemeris again.
+  SppSolution SolveClock(
+      const io::ObsEpoch& epoch, const EphemerisStore& ephemeris,
+      const Eigen::Vector3d& position_ecef_m,
+      const std::vector<SppSolution::SatelliteState>* nearby_orbits = nullptr) const;
+  SppSolution SolveClock(
+      const io::ObsEpoch& epoch, const SatStateFunction& sat_state,
+      const io::KlobucharParams& klobuchar, const Eigen::Vector3d& position_ecef_m,
+      const std::vector<SppSolution::SatelliteState>* nearby_orbits = nullptr) const;
 
   const Options& options() const { return options_; }
 

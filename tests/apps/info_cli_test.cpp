@@ -78,5 +78,56 @@ TEST(InfoCli, ReadableAndMissingFileStillReportsTheReadableOne) {
   EXPECT_NE(r.out.find("epochs             301"), std::string::npos) << r.out;
 }
 
+// UBX logs: detected by content, epochs and signals from RXM-RAWX.
+const std::string kPyUbx =
+    test::DataPath("ubx/pygnssutils_f9p_rawx_sfrbx/pygpsdata_testobsnavdata.log");
+const std::string kGpsdUbx =
+    test::DataPath("ubx/gpsd_zed_f9p_hpg111_rawx/ublox-zed-f9p_hpg1.11.log");
+
+TEST(InfoCli, UbxLogText) {
+  const CliRun r = RunCli("info " + kPyUbx);
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("format             UBX log"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("epochs             75"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("first epoch        2026-04-13 14:28:07.999 GPST"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("1.000 s (1 Hz)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("GPS (G)            9 satellites, signals 1C 2L"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("Galileo (E)        8 satellites, signals 1C 7Q"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("BeiDou (C)         4 satellites, signals 2I"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("GLONASS (R)        10 satellites, signals 1C 2C"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("warnings           0"), std::string::npos) << r.out;
+}
+
+TEST(InfoCli, UbxLogJsonAndNmeaMixedLog) {
+  const CliRun r = RunCli("info --json " + kPyUbx + " " + kGpsdUbx);
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"format\": \"UBX log\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"epochs\": 75"), std::string::npos) << r.out;
+  // The gpsd log interleaves NMEA and text lines; every RAWX still counts.
+  EXPECT_NE(r.out.find("\"epochs\": 654"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"first_epoch_gpst\": \"2019-04-12 01:19:21.998\""), std::string::npos)
+      << r.out;
+}
+
+// A log written by `simulate --ubx` reads back as the simulated epochs.
+TEST(InfoCli, SimulatedUbxLog) {
+  const std::string dir = test::TmpPath("info_sim_ubx");
+  const CliRun sim =
+      RunCli("simulate --ubx --nav " + test::DataPath("real/septentrio_static_1m/base.nav") +
+             " --scenario " + test::DataPath("scenarios/sway_2m.json") + " --out-dir " + dir);
+  ASSERT_EQ(sim.exit_code, 0) << sim.out;
+  const CliRun r = RunCli("info " + dir + "/rover.ubx");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("format             UBX log"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("epochs             57"), std::string::npos) << r.out;  // 3 s outage
+  EXPECT_NE(r.out.find("gaps               1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("first epoch        2024-06-24 08:30:00.000 GPST"), std::string::npos)
+      << r.out;
+}
+
 }  // namespace
 }  // namespace dualheading

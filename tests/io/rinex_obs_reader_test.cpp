@@ -488,5 +488,78 @@ TEST(RinexObsReader, RandomDamageNeverCrashes) {
   }
 }
 
+// A filtered reader returns exactly the unfiltered epochs restricted to the
+// kept systems and bands (same values, same order), on RINEX 3 and 2.
+void ExpectFilterKeepsSubset(const std::string& path, const RinexObsReader::Filter& filter,
+                             bool drops_satellites = true) {
+  RinexObsReader all(path), part(path);
+  part.SetFilter(filter);
+  ObsEpoch a, p;
+  int epochs = 0, kept_sats = 0, kept_signals = 0, dropped_sats = 0;
+  while (all.Next(&a)) {
+    ASSERT_TRUE(part.Next(&p));
+    ASSERT_EQ(a.time, p.time);
+    std::size_t k = 0;
+    for (const auto& sat : a.sats) {
+      if (!filter.Keeps(sat.sat.system)) {
+        ++dropped_sats;
+        continue;
+      }
+      ASSERT_LT(k, p.sats.size());
+      const SatObs& got = p.sats[k++];
+      ASSERT_EQ(got.sat, sat.sat);
+      std::size_t j = 0;
+      for (const auto& o : sat.signals) {
+        if (!filter.Keeps(sat.sat.system, o.signal.band)) continue;
+        ASSERT_LT(j, got.signals.size());
+        const SignalObs& g = got.signals[j++];
+        EXPECT_EQ(g.signal, o.signal);
+        EXPECT_TRUE(g.pseudorange_m == o.pseudorange_m ||
+                    (std::isnan(g.pseudorange_m) && std::isnan(o.pseudorange_m)));
+        EXPECT_TRUE(g.phase_cycles == o.phase_cycles ||
+                    (std::isnan(g.phase_cycles) && std::isnan(o.phase_cycles)));
+        EXPECT_EQ(g.phase_lli, o.phase_lli);
+        ++kept_signals;
+      }
+      EXPECT_EQ(j, got.signals.size()) << sat.sat.ToString();
+      ++kept_sats;
+    }
+    EXPECT_EQ(k, p.sats.size());
+    ++epochs;
+  }
+  EXPECT_FALSE(part.Next(&p));
+  EXPECT_GT(epochs, 0);
+  EXPECT_GT(kept_sats, 0);
+  EXPECT_GT(kept_signals, 0);
+  EXPECT_EQ(dropped_sats > 0, drops_satellites);
+}
+
+TEST(RinexObsReader, FilterKeepsOnlyRequestedSystemsAndBands) {
+  RinexObsReader::Filter gps_l1;
+  gps_l1.systems = {GnssSystem::kGps};
+  gps_l1.bands[GnssSystem::kGps] = "1";
+  ExpectFilterKeepsSubset(kBase, gps_l1);
+  RinexObsReader::Filter gal_all_bds_b1i;
+  gal_all_bds_b1i.systems = {GnssSystem::kGalileo, GnssSystem::kBeidou};
+  gal_all_bds_b1i.bands[GnssSystem::kBeidou] = "2";
+  ExpectFilterKeepsSubset(kRover, gal_all_bds_b1i);
+  RinexObsReader::Filter rinex2_l2;  // GPS-only RINEX 2.10: L1 columns dropped
+  rinex2_l2.bands[GnssSystem::kGps] = "2";
+  ExpectFilterKeepsSubset(kRinex2, rinex2_l2, false);
+}
+
+TEST(RinexObsReader, FilterDefaultKeepsEverything) {
+  const RinexObsReader::Filter none;
+  EXPECT_TRUE(none.Keeps(GnssSystem::kGlonass));
+  EXPECT_TRUE(none.Keeps(GnssSystem::kBeidou, '7'));
+  RinexObsReader::Filter f;
+  f.systems = {GnssSystem::kGps, GnssSystem::kGalileo};
+  f.bands[GnssSystem::kGps] = "15";
+  EXPECT_TRUE(f.Keeps(GnssSystem::kGps, '5'));
+  EXPECT_FALSE(f.Keeps(GnssSystem::kGps, '2'));
+  EXPECT_TRUE(f.Keeps(GnssSystem::kGalileo, '7'));
+  EXPECT_FALSE(f.Keeps(GnssSystem::kBeidou, '2'));
+}
+
 }  // namespace
 }  // namespace dualheading::io

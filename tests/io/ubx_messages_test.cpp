@@ -6,10 +6,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <vector>
 
+#include "io/rinex_nav_reader.h"
 #include "io/ubx_reader.h"
+#include "solver/ephemeris_store.h"
+#include "solver/spp.h"
 #include "test_paths.h"
 
 namespace dualheading::io {
@@ -214,6 +221,13 @@ TEST(UbxNavDecoder, RepeatedBroadcastIsEmittedOnce) {
   NavData nav;
   d.Drain(&nav);
   EXPECT_EQ(nav.kepler.size(), 12u);  // 3 GPS, 5 Galileo, 4 BeiDou
+  EXPECT_EQ(nav.glonass.size(), 8u);
+  // G01, G02 and G22 each sent subframe 4 page 18 once (x 3 passes), with the
+  // same Klobuchar parameters: handed over once.
+  EXPECT_EQ(d.summary().ionosphere_pages, 9u);
+  ASSERT_TRUE(nav.klobuchar.valid);
+  EXPECT_GT(nav.klobuchar.alpha[0], 0.0);
+  EXPECT_GT(nav.klobuchar.beta[0], 0.0);
   EXPECT_EQ(d.summary().ephemerides, 12u);
   EXPECT_EQ(d.summary().galileo_crc_failures, 0u);
   NavData again;
@@ -239,7 +253,15 @@ TEST(UbxNavDecoder, DamagedGalileoPagesFailCrcAndGpsWaitsForConsistentIode) {
       // GPS subframe 3: change its IODE (word 10, data bits 1-8) so no set is consistent.
       std::uint32_t w2;
       std::memcpy(&w2, f.payload.data() + 8 + 4, 4);
-      if (((w2 >> 8) & 7) == 3) f.payload[8 + 36 + 3] ^= 0x01;
+      // The parity is recomputed: the set must fail on IODE, not on parity.
+      if (((w2 >> 8) & 7) == 3) {
+        f.payload[8 + 36 + 3] ^= 0x01;
+        std::uint32_t w10;
+        std::memcpy(&w10, f.payload.data() + 8 + 36, 4);
+        const std::uint32_t data = (w10 >> 6) & 0xFFFFFF;
+        w10 = (w10 & 0xC0000000u) | (data << 6) | GpsLnavParity(data, w10 >> 30);
+        std::memcpy(f.payload.data() + 8 + 36, &w10, 4);
+      }
     }
     d.Add(f.payload.data(), f.payload.size());
   }
@@ -251,6 +273,205 @@ TEST(UbxNavDecoder, DamagedGalileoPagesFailCrcAndGpsWaitsForConsistentIode) {
     EXPECT_NE(k.sat.system, GnssSystem::kGps);
   }
   EXPECT_EQ(nav.kepler.size(), 4u);  // BeiDou untouched
+  EXPECT_EQ(d.summary().parity_failures, 0u);
+}
+
+// The parity codes the writer uses hold on every real page of the log, and a
+// flipped bit is caught.
+TEST(NavParity, HoldsOnRealGpsBeidouAndGlonassWords) {
+  std::size_t gps = 0, bds = 0, glo = 0;
+  for (const auto& f : SfrbxFrames()) {
+    const std::uint8_t* p = f.payload.data();
+    std::uint32_t w[16];
+    for (int i = 0; i < p[4]; ++i) std::memcpy(&w[i], p + 8 + 4 * i, 4);
+    if (p[0] == 0 && p[2] == 0) {  // GPS L1 C/A LNAV
+      for (int i = 0; i < 10; ++i) {
+        const std::uint32_t data = (w[i] >> 6) & 0xFFFFFF;
+        EXPECT_EQ(GpsLnavParity(data, w[i] >> 30), w[i] & 0x3F) << i;
+        EXPECT_NE(GpsLnavParity(data ^ 0x800, w[i] >> 30), w[i] & 0x3F) << i;
+        ++gps;
+      }
+    } else if (p[0] == 3) {
+      EXPECT_EQ(BeidouBchParity((w[0] >> 4) & 0x7FF), w[0] & 0xF);
+      for (int i = 1; i < 10; ++i) {
+        EXPECT_EQ(BeidouBchParity((w[i] >> 19) & 0x7FF), (w[i] >> 4) & 0xF);
+        EXPECT_EQ(BeidouBchParity((w[i] >> 8) & 0x7FF), w[i] & 0xF);
+        ++bds;
+      }
+    } else if (p[0] == 6) {
+      std::uint8_t s[16];
+      for (int i = 0; i < 4; ++i)
+        for (int k = 0; k < 4; ++k) s[4 * i + k] = static_cast<std::uint8_t>(w[i] >> (24 - 8 * k));
+      const std::uint32_t check = (static_cast<std::uint32_t>(s[9] & 0x07) << 5) | (s[10] >> 3);
+      EXPECT_EQ(GlonassHamming(s), check);
+      s[3] ^= 0x10;
+      EXPECT_NE(GlonassHamming(s), check);
+      ++glo;
+    }
+  }
+  EXPECT_EQ(gps, 400u);  // 40 LNAV subframes
+  EXPECT_EQ(bds, 468u);  // 52 subframes x 9 words
+  EXPECT_EQ(glo, 491u);
+}
+
+// RTKLIB convbin on the same file: an independent decoder of the GLONASS strings.
+TEST(UbxNavDecoder, GlonassStringsMatchConvbin) {
+  if (!std::filesystem::exists("/usr/bin/convbin")) GTEST_SKIP() << "convbin not available";
+  const std::string obs = test::TmpPath("cb_glo.obs"), nav_path = test::TmpPath("cb_glo.nav");
+  ASSERT_EQ(std::system(("/usr/bin/convbin -r ubx -o " + obs + " -n " + nav_path + " " + kPyLog +
+                         " > /dev/null 2>&1")
+                            .c_str()),
+            0);
+  const NavData ref = ReadRinexNav(nav_path);
+  UbxNavDecoder d;
+  d.SetReferenceTime(GnssTime::FromWeekTow(2414, 138488.0));
+  for (const auto& f : SfrbxFrames()) d.Add(f.payload.data(), f.payload.size());
+  NavData ours;
+  d.Drain(&ours);
+  EXPECT_EQ(d.summary().glonass_ephemerides, ours.glonass.size());
+  ASSERT_EQ(ref.glonass.size(), 8u);
+  int compared = 0;
+  for (const auto& r : ref.glonass) {
+    const GlonassEphemeris* o = nullptr;
+    for (const auto& g : ours.glonass)
+      if (g.sat == r.sat && g.toe == r.toe) o = &g;
+    ASSERT_NE(o, nullptr) << r.sat.ToString() << " " << r.toe.ToString();
+    ++compared;
+    EXPECT_EQ(o->frequency_k, r.frequency_k) << r.sat.ToString();
+    EXPECT_EQ(o->health, r.health) << r.sat.ToString();
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(o->position_m[k], r.position_m[k], 1e-6 * std::abs(r.position_m[k]));
+      EXPECT_NEAR(o->velocity_mps[k], r.velocity_mps[k], 1e-9 * std::abs(r.velocity_mps[k]) + 1e-9);
+      EXPECT_NEAR(o->acceleration_mps2[k], r.acceleration_mps2[k], 1e-12);
+    }
+    EXPECT_NEAR(o->tau_n_s, r.tau_n_s, 1e-15) << r.sat.ToString();
+    EXPECT_NEAR(o->gamma_n, r.gamma_n, 1e-20) << r.sat.ToString();
+  }
+  EXPECT_EQ(compared, 8);
+  EXPECT_EQ(ours.glonass.size(), 8u);
+}
+
+// --- Galileo from the pygnssutils log in single-point positioning ------------
+//
+// The log's GPS+BeiDou and Galileo+BeiDou solutions sit ~25 m apart. Neither
+// is a reference: GPS+BeiDou has 6 satellites for 5 unknowns (position and
+// two clocks), one redundancy.
+// RTKLIB decodes no Galileo here, but its own GPS+BeiDou SPP of the convbin
+// conversion is an independent solution: adding our Galileo ephemerides to
+// our GPS+BeiDou moves us towards it, and the Galileo code residuals fit the
+// joint solution like the GPS and BeiDou ones.
+
+struct LogSpp {
+  std::vector<ObsEpoch> epochs;
+  solver::EphemerisStore store;
+};
+const LogSpp& PyLogWithAllEphemerides() {
+  static const LogSpp run = [] {
+    LogSpp r;
+    UbxReader reader(kPyLog);
+    ObsEpoch e;
+    NavData nav;
+    while (reader.Next(&e)) r.epochs.push_back(e);
+    reader.DrainNavData(&nav);
+    r.store.Add(nav);
+    return r;
+  }();
+  return run;
+}
+
+Eigen::Vector3d MeanSpp(const std::vector<GnssSystem>& systems, double* rms_m = nullptr) {
+  const LogSpp& log = PyLogWithAllEphemerides();
+  solver::SppSolver::Options o;
+  o.systems = systems;
+  o.klobuchar = false;  // like the RTKLIB run below (convbin writes no ionosphere)
+  const solver::SppSolver spp(o);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double rms = 0;
+  int n = 0;
+  for (const auto& e : log.epochs) {
+    const auto sol = spp.Solve(e, log.store);
+    if (!sol.valid) continue;
+    sum += sol.position_ecef_m;
+    rms += sol.residual_rms_m;
+    ++n;
+  }
+  EXPECT_EQ(n, 75);
+  if (rms_m) *rms_m = rms / n;
+  return sum / n;
+}
+
+// Code residual RMS of one system's satellites about their own clock with the
+// antenna held at `position`.
+double SystemRms(GnssSystem system, const Eigen::Vector3d& position) {
+  const LogSpp& log = PyLogWithAllEphemerides();
+  solver::SppSolver::Options o;
+  o.systems = {system};
+  o.klobuchar = false;
+  const solver::SppSolver spp(o);
+  double rms = 0;
+  int n = 0;
+  for (const auto& e : log.epochs) {
+    const auto sol = spp.SolveClock(e, log.store, position);
+    if (!sol.valid) continue;
+    rms += sol.residual_rms_m;
+    ++n;
+  }
+  return n ? rms / n : 1e9;
+}
+
+TEST(GalileoSpp, GalileoFitsTheJointSolutionAndMovesItTowardsRtklib) {
+  double rms_gec = 0, rms_gc = 0;
+  const Eigen::Vector3d gec =
+      MeanSpp({GnssSystem::kGps, GnssSystem::kGalileo, GnssSystem::kBeidou}, &rms_gec);
+  const Eigen::Vector3d gc = MeanSpp({GnssSystem::kGps, GnssSystem::kBeidou}, &rms_gc);
+  EXPECT_LT(rms_gec, 2.5);
+  const double gal = SystemRms(GnssSystem::kGalileo, gec);
+  const double gps = SystemRms(GnssSystem::kGps, gec);
+  const double bds = SystemRms(GnssSystem::kBeidou, gec);
+  // A wrong Galileo orbit or clock field would leave its satellites metres
+  // off a solution the other systems share.
+  EXPECT_LT(gal, 1.5 * std::max(gps, bds));
+  EXPECT_LT(gal, 3.0);
+
+  double d_rtklib_gec = -1, d_rtklib_gc = -1;
+  if (std::filesystem::exists("/usr/bin/convbin") && std::filesystem::exists("/usr/bin/rnx2rtkp")) {
+    const std::string obs = test::TmpPath("gal_spp.obs"), nav = test::TmpPath("gal_spp.nav");
+    const std::string conf = test::TmpPath("gal_spp.conf"), pos = test::TmpPath("gal_spp.pos");
+    {
+      std::ofstream c(conf);
+      c << "pos1-navsys =33\npos1-ionoopt =off\n";  // GPS + BeiDou, no ionosphere (none in the log)
+    }
+    ASSERT_EQ(std::system(("/usr/bin/convbin -r ubx -o " + obs + " -n " + nav + " " + kPyLog +
+                           " > /dev/null 2>&1 && /usr/bin/rnx2rtkp -k " + conf + " -p 0 -e -o " +
+                           pos + " " + obs + " " + nav + " > /dev/null 2>&1")
+                              .c_str()),
+              0);
+    std::ifstream in(pos);
+    std::string line;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int n = 0;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '%') continue;
+      std::istringstream ls(line);
+      std::string date, time;
+      double x, y, z;
+      if (ls >> date >> time >> x >> y >> z) {
+        sum += Eigen::Vector3d(x, y, z);
+        ++n;
+      }
+    }
+    ASSERT_EQ(n, 75);
+    const Eigen::Vector3d rtklib = sum / n;
+    d_rtklib_gec = (gec - rtklib).norm();
+    d_rtklib_gc = (gc - rtklib).norm();
+    EXPECT_LT(d_rtklib_gec, 6.0);
+    EXPECT_LT(d_rtklib_gec, d_rtklib_gc);
+  }
+  std::printf(
+      "GPS+Gal+BDS rms %.2f m (per system about its clock: G %.2f E %.2f C %.2f m); GPS+BDS rms "
+      "%.2f m, %.2f m from GPS+Gal+BDS; RTKLIB GPS+BDS SPP %.2f m from ours GPS+Gal+BDS, %.2f m "
+      "from ours GPS+BDS\n",
+      rms_gec, gps, gal, bds, rms_gc, (gec - gc).norm(), d_rtklib_gec, d_rtklib_gc);
 }
 
 }  // namespace

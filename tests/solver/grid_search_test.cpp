@@ -6,6 +6,8 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "io/constants.h"
 #include "solver/dd_simulation.h"
@@ -167,6 +169,69 @@ TEST(GridSearchTest, PitchBandLimitsTheLattice) {
   const auto c = GridSearch::Run(sim.system, 1.0, capped);
   EXPECT_LE(c.num_points, 1001);
   EXPECT_GT(c.spacing_rad, w.spacing_rad);
+}
+
+// The local minima (count and the best seed's lattice point) are those of the
+// plain definition: every Fibonacci offset within 1.5 spacings in z tried,
+// costs from WrappedPhaseCost (whitening) at GridSearch::LatticePoint, so
+// neither the pruning of offsets that cannot be neighbours, nor the azimuth
+// recurrence, nor the O(n) cost of the grouped DD covariance changes them;
+// also with a covariance of no such structure (the whitening path).
+TEST(GridSearchTest, LocalMinimaMatchTheUnprunedDefinition) {
+  std::mt19937 rng(21);
+  for (const double pitch_max : {30.0, 60.0, 90.0}) {
+    for (const double length : {0.5, 2.0}) {
+      const auto sky = DdSimulator::RandomSky(14, 10.0, rng);
+      auto sim = DdSimulator::Simulate(sky, DdSimulator::Baseline(length, 77, 5),
+                                       DdSimulator::Options{}, rng);
+      if (pitch_max == 60.0) {  // no longer diagonal + constant per group
+        auto& q = sim.system.covariance_cycles2;
+        const int last = static_cast<int>(q.rows()) - 1;
+        q(0, last) = q(last, 0) = q(0, last) + 0.01 * std::sqrt(q(0, 0) * q(last, last));
+      }
+      GridSearch::Options opt;
+      opt.pitch_min_deg = -pitch_max;
+      opt.pitch_max_deg = pitch_max;
+      opt.polish_candidates = 0;
+      const auto r = GridSearch::Run(sim.system, length, opt);
+      const long long total = std::llround(4.0 * io::kPi / (r.spacing_rad * r.spacing_rad));
+      const double z_min = std::sin(opt.pitch_min_deg * io::kDegToRad);
+      const double z_max = std::sin(opt.pitch_max_deg * io::kDegToRad);
+      const WrappedPhaseCost cost(sim.system);
+      std::vector<long long> index;
+      std::vector<Eigen::Vector3d> dir;
+      std::vector<double> c;
+      for (long long i = 0; i < total; ++i) {
+        const double z = 1.0 - (2.0 * i + 1.0) / total;
+        if (z < z_min || z > z_max) continue;
+        double az, el;
+        GridSearch::LatticePoint(i, total, &az, &el);
+        index.push_back(i);
+        dir.push_back(WrappedPhaseCost::Direction(az, el));
+        c.push_back(cost(length * dir.back()));
+      }
+      ASSERT_EQ(static_cast<int>(c.size()), r.num_points);
+      const long long n = static_cast<long long>(c.size());
+      int minima = 0;
+      long long best = -1;
+      for (long long k = 0; k < n; ++k) {
+        bool minimum = true;
+        for (long long a = 1, b = 2; a < total && minimum; std::swap(a, b), b += a) {
+          if (2.0 * a / total > 1.5 * r.spacing_rad) break;
+          for (long long j : {k - a, k + a})
+            if (j >= 0 && j < n && c[j] < c[k] && (dir[j] - dir[k]).norm() <= 1.5 * r.spacing_rad)
+              minimum = false;
+        }
+        if (!minimum) continue;
+        ++minima;
+        if (best < 0 || c[k] < c[best]) best = k;
+      }
+      EXPECT_EQ(r.num_local_minima, minima) << "pitch " << pitch_max << " length " << length;
+      ASSERT_FALSE(r.seeds.empty());
+      EXPECT_NEAR(r.seeds[0].cost, c[best], 1e-6 * (1.0 + c[best]));
+      EXPECT_LT(AngleBetween(SeedDirection(r.seeds[0]), dir[best]), 1e-9);
+    }
+  }
 }
 
 }  // namespace

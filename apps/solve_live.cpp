@@ -1,0 +1,150 @@
+// The live loop: LiveObsFeed (reader threads) -> LiveEpochPairer (decides
+// each base epoch) -> HeadingPipeline -> HeadingWriter, one flushed line per
+// base epoch.
+#include "apps/solve_live.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include "apps/commands.h"
+#include "apps/solve_output.h"
+#include "io/live_obs_feed.h"
+#include "solver/live_epoch_pairer.h"
+
+namespace dualheading::apps {
+namespace {
+
+using Clock = io::LiveObsFeed::Clock;
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5);
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+}  // namespace
+
+int RunLiveSolve(const std::string& base, const std::string& rover,
+                 const solver::HeadingPipeline::Options& options, solver::EphemerisStore* ephemeris,
+                 const std::string& output, io::HeadingFormat format,
+                 const LiveSolveOptions& live) {
+  std::unique_ptr<io::HeadingWriter> writer;
+  try {
+    writer = std::make_unique<io::HeadingWriter>(output, format,
+                                                 std::vector<io::ExtraColumn>{{"latency_ms", 2}});
+  } catch (const io::ParseError& e) {
+    std::fprintf(stderr, "solve: %s\n", e.what());
+    return kExitRuntime;
+  }
+  const auto t0 = Clock::now();
+  auto seconds = [t0](Clock::time_point t) {
+    return std::chrono::duration<double>(t - t0).count();
+  };
+  io::LiveObsFeed::Options feed_options;
+  feed_options.stream.follow = true;
+  feed_options.stream.poll_interval_s = live.poll_interval_s;
+  feed_options.rinex_filter = solver::PairDifferencer::ObservationsUsed(options.spp, options.dd);
+  io::LiveObsFeed feed({base, rover}, feed_options);
+  solver::LiveEpochPairer::Options pair_options;
+  pair_options.partner_timeout_s = live.partner_timeout_s;
+  solver::LiveEpochPairer pairer(pair_options);
+  solver::HeadingPipeline pipeline(options, *ephemeris);
+
+  SolveTally tally;
+  std::vector<double> latencies_ms;
+  long epochs_from[2] = {0, 0};
+  bool failed[2] = {false, false};
+  auto flush = [&] {
+    solver::LiveEpochPairer::Decision d;
+    while (pairer.Pop(seconds(Clock::now()), &d)) {
+      const auto result = pipeline.Process(d.base, d.rover ? &*d.rover : nullptr);
+      const double latency_ms = 1e3 * (seconds(Clock::now()) - d.ready_s);
+      writer->Write(ToRecord(result.fix), {latency_ms});
+      latencies_ms.push_back(latency_ms);
+      tally.Add(result.fix);
+    }
+  };
+
+  auto last_item = Clock::now();
+  bool idled_out = false;
+  while (!pairer.Finished()) {
+    flush();
+    if (pairer.Finished()) break;
+    auto deadline = Clock::now() + std::chrono::milliseconds(200);
+    if (const auto due = pairer.NextDeadline())
+      deadline = std::min(deadline, t0 + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(*due)));
+    if (live.idle_exit_s > 0)
+      deadline =
+          std::min(deadline, last_item + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(live.idle_exit_s)));
+    io::LiveObsFeed::Item item;
+    if (feed.Pop(deadline, &item)) {
+      last_item = Clock::now();
+      const int k = item.source;
+      switch (item.kind) {
+        case io::LiveObsFeed::Item::Kind::kEpoch:
+          if (!item.nav.kepler.empty() || !item.nav.glonass.empty()) ephemeris->Add(item.nav);
+          ++epochs_from[k];
+          if (k == 0)
+            pairer.AddBase(std::move(item.epoch), seconds(item.arrival));
+          else
+            pairer.AddRover(std::move(item.epoch), seconds(item.arrival));
+          break;
+        case io::LiveObsFeed::Item::Kind::kError:
+          std::fprintf(stderr, "solve: %s\n", item.error.c_str());
+          failed[k] = true;
+          break;
+        case io::LiveObsFeed::Item::Kind::kEnd:
+          if (k == 0)
+            pairer.EndBase();
+          else
+            pairer.EndRover();
+          break;
+      }
+    } else if (live.idle_exit_s > 0 &&
+               seconds(Clock::now()) - seconds(last_item) >= live.idle_exit_s) {
+      idled_out = true;
+      pairer.EndBase();
+      pairer.EndRover();
+    }
+  }
+  flush();
+  feed.Stop();
+
+  if (!live.quiet) {
+    tally.Print(stderr);
+    const auto& c = pairer.counts();
+    std::fprintf(stderr,
+                 "live: paired %ld, base only %ld, timed out %ld (partner timeout %.2f s), rover "
+                 "only %ld, rover late %ld%s\n",
+                 c.paired, c.base_only, c.timed_out, live.partner_timeout_s, c.rover_only,
+                 c.rover_late, idled_out ? "; ended after the idle timeout" : "");
+    if (!latencies_ms.empty()) {
+      double sum = 0;
+      for (double l : latencies_ms) sum += l;
+      std::fprintf(stderr,
+                   "latency per epoch [ms]: mean %.2f  median %.2f  p95 %.2f  max %.2f (%zu "
+                   "epochs)\n",
+                   sum / static_cast<double>(latencies_ms.size()), Percentile(latencies_ms, 0.5),
+                   Percentile(latencies_ms, 0.95),
+                   *std::max_element(latencies_ms.begin(), latencies_ms.end()),
+                   latencies_ms.size());
+    }
+    for (int k = 0; k < 2; ++k) {
+      const auto& w = feed.warnings(k);
+      std::fprintf(stderr, "%s: %s, %ld epochs, warnings %zu\n", k == 0 ? "base" : "rover",
+                   io::ObsFormatName(feed.format(k)), epochs_from[k], w.count());
+      for (std::size_t i = 0; i < w.messages().size() && i < 3; ++i)
+        std::fprintf(stderr, "  warning: %s\n", w.messages()[i].c_str());
+    }
+  }
+  for (int k = 0; k < 2; ++k)
+    if (failed[k]) return epochs_from[k] == 0 ? kExitUsage : kExitRuntime;
+  return kExitOk;
+}
+
+}  // namespace dualheading::apps
