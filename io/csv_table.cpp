@@ -55,7 +55,8 @@ CsvTable::CsvTable(const std::string& path) : path_(path), in_(path) {
 }
 
 std::vector<std::size_t> CsvTable::RequireColumns(const std::vector<std::string>& names,
-                                                  bool allow_extra_columns) const {
+                                                  bool allow_extra_columns,
+                                                  const std::vector<std::string>& ignored) const {
   std::vector<std::size_t> indices;
   for (const auto& name : names) {
     const int c = Find(name);
@@ -64,7 +65,8 @@ std::vector<std::size_t> CsvTable::RequireColumns(const std::vector<std::string>
   }
   if (!allow_extra_columns)
     for (const auto& c : columns_)
-      if (std::find(names.begin(), names.end(), c) == names.end())
+      if (std::find(names.begin(), names.end(), c) == names.end() &&
+          std::find(ignored.begin(), ignored.end(), c) == ignored.end())
         throw ParseError(path_, header_line_, "unknown column " + c);
   return indices;
 }

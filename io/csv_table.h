@@ -35,10 +35,12 @@ class CsvTable {
   // Index of column `name`, or -1 if the header has no such column.
   int Find(const std::string& name) const;
   // Indices of `names` in the header, in that order. Throws ParseError for a
-  // missing column and, unless `allow_extra_columns`, for a column not in
-  // `names` (a misspelt optional column would otherwise be silently ignored).
+  // missing column and, unless `allow_extra_columns`, for a column neither in
+  // `names` nor in `ignored` (a misspelt column would otherwise be silently
+  // ignored).
   std::vector<std::size_t> RequireColumns(const std::vector<std::string>& names,
-                                          bool allow_extra_columns = false) const;
+                                          bool allow_extra_columns = false,
+                                          const std::vector<std::string>& ignored = {}) const;
 
   // Next non-blank, non-comment row. A row whose field count differs from the
   // header is returned anyway; the format reader decides (and warns).

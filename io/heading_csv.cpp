@@ -27,12 +27,16 @@ const char* HeadingCsv::kHeader =
     "gps_week,tow_s,status,heading_deg,pitch_deg,sigma_heading_deg,sigma_pitch_deg,"
     "baseline_e_m,baseline_n_m,baseline_u_m,length_m,num_sats,ratio";
 
+const std::vector<std::string> HeadingCsv::kOptionalColumns = {
+    "latency_ms", "relposned_heading_deg", "relposned_valid", "heading_minus_relposned_deg"};
+
 std::vector<HeadingRecord> HeadingCsv::Read(const std::string& path, WarningLog* warnings) {
   CsvTable table(path);
   const auto col =
       table.RequireColumns({"gps_week", "tow_s", "status", "heading_deg", "pitch_deg",
                             "sigma_heading_deg", "sigma_pitch_deg", "baseline_e_m", "baseline_n_m",
-                            "baseline_u_m", "length_m", "num_sats", "ratio"});
+                            "baseline_u_m", "length_m", "num_sats", "ratio"},
+                           /*allow_extra_columns=*/false, kOptionalColumns);
   const auto parse = [&col](const CsvRow& row, HeadingRecord* r) -> const char* {
     const auto f = [&](std::size_t i) -> const std::string& { return row.fields[col[i]]; };
     long long week = 0;

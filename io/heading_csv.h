@@ -1,7 +1,10 @@
 // Heading solutions in CSV, as written by `dualheading solve`. Format (one
-// header line, all 13 columns required, any order, no others):
+// header line, all 13 columns required, any order):
 //   gps_week,tow_s,status,heading_deg,pitch_deg,sigma_heading_deg,
 //   sigma_pitch_deg,baseline_e_m,baseline_n_m,baseline_u_m,length_m,num_sats,ratio
+// plus, optionally, the columns `solve --live` and `--compare-relposned` add
+// (HeadingCsv::kOptionalColumns), which are read past; any other column is an
+// error.
 // status is one of fixed, float, none. Rows with status none carry no
 // solution: their numeric fields after status may be empty or nan and are
 // read as NaN. For fixed and float rows every field must be finite; a bad row
@@ -38,6 +41,7 @@ class HeadingCsv {
  public:
   static constexpr std::size_t kReorderWindow = 16;
   static const char* kHeader;  // the header line, without newline
+  static const std::vector<std::string> kOptionalColumns;
   // Throws ParseError on an unreadable file, missing header, missing or
   // unknown column.
   static std::vector<HeadingRecord> Read(const std::string& path, WarningLog* warnings = nullptr);

@@ -22,21 +22,6 @@ GnssTime WallClockGpst() {
 
 }  // namespace
 
-ObsFormat DetectObsFormatFromHead(std::string_view head) {
-  const auto eol = head.find('\n');
-  if (eol != std::string_view::npos &&
-      head.substr(0, eol).find("RINEX VERSION / TYPE") != std::string_view::npos)
-    return ObsFormat::kRinex;
-  // Binary formats may follow text (NMEA, comments): look for their sync.
-  for (std::size_t i = 0; i + 1 < head.size(); ++i) {
-    const auto c0 = static_cast<unsigned char>(head[i]);
-    const auto c1 = static_cast<unsigned char>(head[i + 1]);
-    if (c0 == 0xB5 && c1 == 0x62) return ObsFormat::kUbx;
-    if (c0 == 0xD3 && (c1 & 0xFC) == 0) return ObsFormat::kRtcm3;
-  }
-  return ObsFormat::kUnknown;
-}
-
 LiveObsFeed::LiveObsFeed(const std::vector<std::string>& specs, const Options& options)
     : options_(options) {
   for (const auto& spec : specs) {

@@ -27,10 +27,6 @@
 
 namespace dualheading::io {
 
-// Format of a stream from its first bytes: RINEX needs its complete first
-// line, UBX and RTCM 3 their sync (after any text). kUnknown while undecided.
-ObsFormat DetectObsFormatFromHead(std::string_view head);
-
 class LiveObsFeed {
  public:
   using Clock = std::chrono::steady_clock;

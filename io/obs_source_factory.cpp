@@ -23,15 +23,11 @@ const char* ObsFormatName(ObsFormat format) {
   return "unknown";
 }
 
-ObsFormat DetectObsFormat(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(path, 0, "cannot open file");
-  std::string head(4096, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
+ObsFormat DetectObsFormatFromHead(std::string_view head) {
   // RINEX: the first line carries the label in columns 61-80.
   const auto eol = head.find('\n');
-  if (head.substr(0, eol).find("RINEX VERSION / TYPE") != std::string::npos)
+  if (eol != std::string_view::npos &&
+      head.substr(0, eol).find("RINEX VERSION / TYPE") != std::string_view::npos)
     return ObsFormat::kRinex;
   // Binary formats may follow text (NMEA, comments): look for their sync.
   for (std::size_t i = 0; i + 1 < head.size(); ++i) {
@@ -41,6 +37,15 @@ ObsFormat DetectObsFormat(const std::string& path) {
     if (c0 == 0xD3 && (c1 & 0xFC) == 0) return ObsFormat::kRtcm3;
   }
   return ObsFormat::kUnknown;
+}
+
+ObsFormat DetectObsFormat(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ParseError(path, 0, "cannot open file");
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return DetectObsFormatFromHead(head);
 }
 
 std::unique_ptr<ObsSource> OpenObsSource(const std::string& path, WarningLog* warnings) {

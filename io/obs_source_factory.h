@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "io/diagnostics.h"
 #include "io/obs_source.h"
@@ -13,6 +14,9 @@ namespace dualheading::io {
 enum class ObsFormat { kRinex, kUbx, kRtcm3, kUnknown };
 const char* ObsFormatName(ObsFormat format);
 
+// The format of a log starting with `head`: RINEX needs its complete first
+// line, UBX and RTCM 3 their sync (after any text). kUnknown while undecided.
+ObsFormat DetectObsFormatFromHead(std::string_view head);
 // Looks at the first bytes of `path`. Throws ParseError (line 0) if it
 // cannot be opened.
 ObsFormat DetectObsFormat(const std::string& path);

@@ -51,6 +51,16 @@ TEST(HeadingCsv, HeaderProblemsAreFatal) {
       ParseError);
 }
 
+TEST(HeadingCsv, ReadsPastTheColumnsOfLiveAndRelposnedRuns) {
+  const auto records = HeadingCsv::Read(
+      WriteFile("heading_live.csv", std::string(HeadingCsv::kHeader) +
+                                        ",latency_ms,relposned_valid\n"
+                                        "2300,10.0,fixed,12.5,1,0.1,0.2,1,0,0,1,9,5,0.42,1\n"));
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_DOUBLE_EQ(records[0].heading_deg, 12.5);
+  EXPECT_EQ(records[0].num_sats, 9);
+}
+
 TEST(HeadingCsv, RoundTrip) {
   HeadingRecord a;
   a.gps_week = 2300;
