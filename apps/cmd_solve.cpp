@@ -14,8 +14,10 @@
 #include "apps/solve_live.h"
 #include "apps/solve_output.h"
 #include "io/heading_writer.h"
+#include "io/imu_csv.h"
 #include "io/rinex_nav_reader.h"
 #include "io/rinex_obs_reader.h"
+#include "nav/gyro_aided_heading.h"
 #include "solver/epoch_pairer.h"
 #include "solver/heading_pipeline.h"
 
@@ -30,6 +32,11 @@ struct SolveArgs {
   double elevation_mask_deg = 10.0, ratio_threshold = -1.0, pitch_range_deg = 30.0;
   double mounting_yaw_deg = 0.0, mounting_pitch_deg = 0.0, phase_sigma_m = 0.003;
   bool quiet = false;
+  // Gyro-validated fixing (--imu): the z gyro's noise and axis direction.
+  std::string imu;
+  double gyro_arw_mdps_rthz = 1.54, gyro_bis_dph = 0.46;
+  bool gyro_z_up = true;
+  double gyro_alignment_turn_deg = 30.0, gyro_alignment_span_s = 300.0;
   bool compare_relposned = false;
   bool live = false;
   double live_timeout_s = 1.0, live_idle_exit_s = 0.0;
@@ -103,7 +110,22 @@ int RunSolveLive(const SolveArgs& a, const solver::HeadingPipeline::Options& opt
 int RunSolve(const SolveArgs& a) {
   solver::HeadingPipeline::Options options;
   if (!BuildOptions(a, &options)) return kExitUsage;
+  if (a.live && !a.imu.empty()) {
+    std::cerr << "solve: --imu validates fixes of recorded logs and cannot be used with --live\n";
+    return kExitUsage;
+  }
   if (a.live) return RunSolveLive(a, options);
+  nav::GyroAidedHeading::Options gyro_options;
+  gyro_options.gyro.arw_mdps_rthz = a.gyro_arw_mdps_rthz;
+  gyro_options.gyro.bis_dph = a.gyro_bis_dph;
+  gyro_options.gyro.gyro_z_up = a.gyro_z_up;
+  gyro_options.gyro.mounting_yaw_deg = a.mounting_yaw_deg;
+  gyro_options.alignment_min_turn_deg = a.gyro_alignment_turn_deg;
+  gyro_options.alignment_min_span_s = a.gyro_alignment_span_s;
+  if (std::string why; !gyro_options.IsValid(&why)) {
+    std::cerr << "solve: gyro options: " << why << "\n";
+    return kExitUsage;
+  }
   for (const auto* path : {&a.base, &a.rover}) {
     std::error_code ec;
     if (path->rfind("tcp://", 0) == 0 || std::filesystem::is_fifo(*path, ec)) {
@@ -131,6 +153,19 @@ int RunSolve(const SolveArgs& a) {
     std::cerr << "solve: no usable ephemeris in the --nav files\n";
     return kExitUsage;
   }
+  std::vector<io::ImuSample> imu;
+  if (!a.imu.empty()) {
+    try {
+      imu = io::ImuCsv::Read(a.imu, &warnings);
+    } catch (const io::ParseError& e) {
+      std::cerr << "solve: " << e.what() << "\n";
+      return kExitUsage;
+    }
+    if (imu.size() < 2) {
+      std::cerr << "solve: --imu " << a.imu << ": fewer than 2 usable samples\n";
+      return kExitUsage;
+    }
+  }
   std::unique_ptr<io::HeadingWriter> writer;
   try {
     writer = std::make_unique<io::HeadingWriter>(
@@ -143,6 +178,9 @@ int RunSolve(const SolveArgs& a) {
 
   const auto start = std::chrono::steady_clock::now();
   solver::HeadingPipeline pipeline(options, in->ephemeris);
+  std::unique_ptr<nav::GyroAidedHeading> gyro;
+  if (!imu.empty())
+    gyro = std::make_unique<nav::GyroAidedHeading>(gyro_options, &pipeline, std::move(imu));
   solver::EpochPairer pairer(*in->base, *in->rover);
   io::ObsEpoch base_epoch;
   std::optional<io::ObsEpoch> rover_epoch;
@@ -151,7 +189,9 @@ int RunSolve(const SolveArgs& a) {
   try {
     while (pairer.Next(&base_epoch, &rover_epoch)) {
       in->DrainStreamedNav();
-      const auto result = pipeline.Process(base_epoch, rover_epoch ? &*rover_epoch : nullptr);
+      const io::ObsEpoch* rover = rover_epoch ? &*rover_epoch : nullptr;
+      const auto result =
+          gyro ? gyro->Process(base_epoch, rover).pipeline : pipeline.Process(base_epoch, rover);
       const io::HeadingRecord record = ToRecord(result.fix);
       writer->Write(
           record, relposned ? relposned->Compare(base_epoch.time, record) : std::vector<double>{});
@@ -168,6 +208,7 @@ int RunSolve(const SolveArgs& a) {
   if (progress) std::fprintf(stderr, "\n");
   if (!a.quiet) {
     tally.Print(stderr);
+    if (gyro) std::fprintf(stderr, "%s\n", gyro->summary().BriefReport().c_str());
     if (relposned) relposned->PrintSummary(stderr);
     const auto& c = pairer.counts();
     std::fprintf(stderr, "paired %ld, base only %ld, rover only %ld; warnings %zu\n", c.paired,
@@ -264,6 +305,36 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
                   "instantaneous: every epoch on its own")
       ->check(CLI::IsMember({"continuous", "instantaneous"}))
       ->capture_default_str();
+  auto* imu = cmd->add_option("--imu", args->imu,
+                              "IMU CSV (time = GPS seconds of week): gyro-validated fixing, a "
+                              "fix the gyro-propagated heading contradicts is reported as float")
+                  ->check(CLI::ExistingFile);
+  cmd->add_option("--gyro-arw-mdps-rthz", args->gyro_arw_mdps_rthz,
+                  "--imu: z-gyro angle random walk [mdeg/s/sqrt(Hz)]")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(imu)
+      ->capture_default_str();
+  cmd->add_option("--gyro-bis-dph", args->gyro_bis_dph,
+                  "--imu: z-gyro bias instability (Allan minimum) [deg/h]")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(imu)
+      ->capture_default_str();
+  cmd->add_flag("--gyro-z-up,!--gyro-z-down", args->gyro_z_up,
+                "--imu: body z axis up (default; x forward, y left) or down")
+      ->needs(imu);
+  // A wrong fix repeated while the vehicle stands still agrees with the gyro,
+  // so the gyro can confirm the first fixes only through a turn or satellite
+  // motion; until then fixes are float.
+  cmd->add_option("--gyro-alignment-turn-deg", args->gyro_alignment_turn_deg,
+                  "--imu: turn that confirms the first fixes [deg]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str()
+      ->needs(imu);
+  cmd->add_option("--gyro-alignment-span-s", args->gyro_alignment_span_s,
+                  "--imu: or this span of agreeing fixes without a turn [s]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str()
+      ->needs(imu);
   cmd->add_flag("--quiet", args->quiet, "No summary on stderr");
   cmd->callback([args, &exit_code] { exit_code = RunSolve(*args); });
 }

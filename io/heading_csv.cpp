@@ -55,16 +55,24 @@ std::vector<HeadingRecord> HeadingCsv::Read(const std::string& path, WarningLog*
     }
     r->gps_week = static_cast<int>(week);
     r->time_s = static_cast<double>(week) * kSecondsPerWeek + r->tow_s;
-    const std::array<double*, 9> doubles = {
-        &r->heading_deg,     &r->pitch_deg,    &r->sigma_heading_deg,
-        &r->sigma_pitch_deg, &r->baseline_e_m, &r->baseline_n_m,
-        &r->baseline_u_m,    &r->length_m,     &r->ratio};
-    const std::array<std::size_t, 9> idx = {3, 4, 5, 6, 7, 8, 9, 10, 12};
+    const std::array<double*, 8> doubles = {
+        &r->heading_deg,  &r->pitch_deg,    &r->sigma_heading_deg, &r->sigma_pitch_deg,
+        &r->baseline_e_m, &r->baseline_n_m, &r->baseline_u_m,      &r->length_m};
     bool ok = true;
     for (std::size_t i = 0; i < doubles.size(); ++i) {
-      if (!ParseFiniteDouble(f(idx[i]), doubles[i])) {
+      if (!ParseFiniteDouble(f(3 + i), doubles[i])) {
         *doubles[i] = std::numeric_limits<double>::quiet_NaN();
         ok = false;
+      }
+    }
+    // The ratio is inf when there was no second candidate and nan when a
+    // search (LAMBDA on a float solution) has none to give; only garbage is bad.
+    if (!ParseFiniteDouble(f(12), &r->ratio)) {
+      if (f(12) == "inf") {
+        r->ratio = std::numeric_limits<double>::infinity();
+      } else {
+        r->ratio = std::numeric_limits<double>::quiet_NaN();
+        ok = ok && (f(12) == "nan" || f(12) == "-nan");
       }
     }
     long long sats = 0;

@@ -7,7 +7,8 @@
 // error.
 // status is one of fixed, float, none. Rows with status none carry no
 // solution: their numeric fields after status may be empty or nan and are
-// read as NaN. For fixed and float rows every field must be finite; a bad row
+// read as NaN. For fixed and float rows every field must be finite (the
+// ratio may also be inf or nan: no second candidate / none computed); a bad row
 // is skipped with a warning, as are unknown status words and wrong field
 // counts. Rows up to 16 lines out of time order are re-sorted.
 #pragma once

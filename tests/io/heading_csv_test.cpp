@@ -51,6 +51,16 @@ TEST(HeadingCsv, HeaderProblemsAreFatal) {
       ParseError);
 }
 
+TEST(HeadingCsv, RatioMayBeInfiniteOrUnknown) {
+  const std::string row = "2300,10.0,fixed,12.5,1,0.1,0.2,1,0,0,1,9,";
+  const auto records = HeadingCsv::Read(WriteFile(
+      "heading_ratio.csv", std::string(HeadingCsv::kHeader) + "\n" + row + "inf\n" + "2300,11.0" +
+                               row.substr(9) + "nan\n" + "2300,12.0" + row.substr(9) + "x\n"));
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_TRUE(std::isinf(records[0].ratio));
+  EXPECT_TRUE(std::isnan(records[1].ratio));
+}
+
 TEST(HeadingCsv, ReadsPastTheColumnsOfLiveAndRelposnedRuns) {
   const auto records = HeadingCsv::Read(
       WriteFile("heading_live.csv", std::string(HeadingCsv::kHeader) +
