@@ -2,10 +2,10 @@
 // SSR / dof of the double-difference phase model, accumulated over validated
 // fixes. The DD covariance is built from a nominal zenith phase sigma (3 mm by
 // default); real receivers on a short baseline are often several times
-// better, so the formal heading sigma would overstate the error (4x on the
-// bundled Septentrio pair). Scaling the reported covariance by the measured
-// factor keeps sigma honest in both directions without the user tuning
-// --phase-sigma-m.
+// better, so the formal heading sigma would overstate the error (4.2x for GPS
+// L1 on the bundled Septentrio pair). Scaling the reported covariance by the
+// measured factor (bounded, see min_factor) brings sigma near the error
+// without the user tuning --phase-sigma-m.
 #pragma once
 
 #include "solver/heading_fix.h"
@@ -23,10 +23,13 @@ class VarianceFactorEstimator {
     // then it is 1 (one epoch of 5-10 DDs gives a factor good to only
     // ~50%).
     double min_dof = 30.0;
-    // Bounds on sigma0^2: a factor far outside means the model is wrong, not
-    // that the noise is; the clamp keeps one bad stretch from making sigma
-    // absurd.
-    double min_factor = 0.02;
+    // Bounds on sigma0^2. The residuals of one epoch show white noise only:
+    // multipath that changes slowly (a static antenna pair) biases every
+    // epoch's heading alike and is invisible to SSR / dof, so the factor may
+    // shrink sigma by at most 2x (on the bundled pair, Galileo E1 alone has a
+    // 0.27 deg bias over 5 minutes with an SSR / dof of 0.07). The upper
+    // bound keeps one bad stretch from making sigma absurd.
+    double min_factor = 0.25;
     double max_factor = 25.0;
   };
 

@@ -65,9 +65,19 @@ TEST(SolveCli, GpsL1AloneEveryEpochOnItsOwn) {
   EXPECT_LE(s.rmse_deg, 0.1);
   // The reported sigma neither claims more than the data give nor hides how
   // good they are: the nominal 3 mm phase model alone gave 4.2x the RMSE,
-  // the a-posteriori variance factor brings it to ~1.2x.
+  // the (floored) a-posteriori variance factor brings it to ~2.1x.
   EXPECT_GE(s.mean_sigma_deg, s.rmse_deg);
-  EXPECT_LE(s.mean_sigma_deg, 2.0 * s.rmse_deg);
+  EXPECT_LE(s.mean_sigma_deg, 2.5 * s.rmse_deg);
+  EXPECT_GE(s.within_2sigma, 0.95 * s.fixed);
+}
+
+TEST(SolveCli, SigmaCoversTheSlowMultipathBiasOfGalileoE1) {
+  // E1 alone: 6 satellites, a 0.27 deg bias over the 5 minutes that no single
+  // epoch's residuals show; sigma must still cover it.
+  const Stats s =
+      SolveAndEvaluate("--systems E --frequencies single --mode instantaneous", "gal_e1.csv");
+  EXPECT_EQ(s.wrong, 0);
+  ASSERT_GT(s.fixed, 100);
   EXPECT_GE(s.within_2sigma, 0.9 * s.fixed);
 }
 
@@ -83,7 +93,7 @@ TEST(SolveCli, AllSystemsAndFrequenciesAreBetterStill) {
   EXPECT_LE(all.rmse_deg, 0.06);
   EXPECT_GE(all.mean_sigma_deg, all.rmse_deg);
   EXPECT_LE(all.mean_sigma_deg, 2.0 * all.rmse_deg);
-  EXPECT_GE(all.within_2sigma, 0.9 * all.fixed);
+  EXPECT_GE(all.within_2sigma, 0.95 * all.fixed);
 }
 
 TEST(SolveCli, CsvColumnsAndJsonLines) {

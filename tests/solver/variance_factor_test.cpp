@@ -11,6 +11,7 @@ namespace {
 TEST(VarianceFactorTest, IsOneUntilEnoughDegreesOfFreedom) {
   VarianceFactorEstimator::Options o;
   o.min_dof = 30;
+  o.min_factor = 0.01;
   VarianceFactorEstimator v(o);
   v.Add(0.5, 8);
   v.Add(0.5, 8);
@@ -24,7 +25,9 @@ TEST(VarianceFactorTest, RecoversTheNoiseRatioOfChiSquareDraws) {
   // SSR of a model whose sigma is 4x the true one: sigma0^2 = 1/16.
   std::mt19937 rng(7);
   std::chi_squared_distribution<double> chi2(8);
-  VarianceFactorEstimator v;
+  VarianceFactorEstimator::Options o;
+  o.min_factor = 0.01;
+  VarianceFactorEstimator v(o);
   for (int i = 0; i < 2000; ++i) v.Add(chi2(rng) / 16.0, 8);
   EXPECT_NEAR(v.factor(), 1.0 / 16, 0.2 / 16);
 }
@@ -42,7 +45,8 @@ TEST(VarianceFactorTest, ForgetsOldEpochs) {
 TEST(VarianceFactorTest, ClampsAndIgnoresMeaninglessInput) {
   VarianceFactorEstimator v;
   for (int i = 0; i < 50; ++i) v.Add(0.0, 8);
-  EXPECT_DOUBLE_EQ(v.factor(), VarianceFactorEstimator::Options().min_factor);
+  // The floor: sigma never shrinks more than 2x below the nominal model.
+  EXPECT_DOUBLE_EQ(v.factor(), 0.25);
   const double dof = v.accumulated_dof();
   v.Add(1.0, 0);
   v.Add(-1.0, 5);
