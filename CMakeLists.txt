@@ -28,6 +28,11 @@ add_compile_definitions(EIGEN_DONT_PARALLELIZE)
 if(DUALHEADING_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen turns its hand-made aligned malloc on under ASan (__SANITIZE_ADDRESS__), but the
+  # Debian Ceres library was built with plain malloc/free: the linker mixes both copies of
+  # Eigen's inline allocators and ASan reports bad-free inside ceres::Covariance. Keep ours
+  # the same as Ceres' (glibc malloc is 16-byte aligned on x86-64).
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 # Adds one library target dualheading::<name> built from every .cpp in its

@@ -1,10 +1,51 @@
 // PairInputs and the systems option.
 #include "apps/log_inputs.h"
 
+#include <map>
+#include <utility>
+
 #include "io/obs_source_factory.h"
 #include "io/rinex_nav_reader.h"
 
 namespace dualheading::apps {
+namespace {
+
+// The store leaves records flagged unhealthy out; one counted warning per
+// file lists those satellites, so a satellite missing from the solution has a
+// visible cause.
+template <class Ephemeris>
+void CollectUnhealthy(const std::vector<Ephemeris>& records,
+                      std::map<io::SatId, std::pair<int, const Ephemeris*>>* flagged) {
+  for (const auto& eph : records) {
+    if (solver::EphemerisStore::IsHealthy(eph)) continue;
+    auto& f = (*flagged)[eph.sat];
+    if (f.first++ == 0) f.second = &eph;
+  }
+}
+
+void WarnUnhealthy(const std::string& path, const io::NavData& nav, io::WarningLog* warnings) {
+  std::map<io::SatId, std::pair<int, const io::KeplerEphemeris*>> kepler;
+  std::map<io::SatId, std::pair<int, const io::GlonassEphemeris*>> glonass;
+  CollectUnhealthy(nav.kepler, &kepler);
+  CollectUnhealthy(nav.glonass, &glonass);
+  if (kepler.empty() && glonass.empty()) return;
+  std::string list;
+  const auto add = [&](const auto& flagged) {
+    for (const auto& [sat, f] : flagged) {
+      // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on the long + chain.
+      list.append(" ").append(sat.ToString()).append(" (").append(std::to_string(f.first));
+      list.append(" record(s), health ").append(std::to_string(f.second->health));
+      list.append(" at toe ").append(f.second->toe.ToString(io::TimeScale::kGps, 0)).append(")");
+    }
+  };
+  add(kepler);
+  add(glonass);
+  warnings->Add(path, 0,
+                std::to_string(kepler.size() + glonass.size()) +
+                    " satellite(s) flagged unhealthy, those records not used:" + list);
+}
+
+}  // namespace
 
 bool ParseSystems(const std::string& text, std::vector<io::GnssSystem>* out) {
   out->clear();
@@ -19,7 +60,11 @@ bool ParseSystems(const std::string& text, std::vector<io::GnssSystem>* out) {
 
 PairInputs::PairInputs(const std::string& base_path, const std::string& rover_path,
                        const std::vector<std::string>& nav_paths, io::WarningLog* warnings) {
-  for (const auto& path : nav_paths) ephemeris.Add(io::ReadRinexNav(path, warnings));
+  for (const auto& path : nav_paths) {
+    const io::NavData nav = io::ReadRinexNav(path, warnings);
+    if (warnings) WarnUnhealthy(path, nav, warnings);
+    ephemeris.Add(nav);
+  }
   base = io::OpenObsSource(base_path, warnings);
   rover = io::OpenObsSource(rover_path, warnings);
 }

@@ -1,16 +1,18 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses of tests/fuzz with clang in build-fuzz and runs
-# each for FUZZ_SECONDS (default 60), one after another. Exits non-zero if any
-# harness finds a crash, sanitizer report, leak or time-out; the reproducer is
-# left in build-fuzz/fuzz/artifacts/<name>/ (rerun: build-fuzz/fuzz/<name>_fuzzer FILE).
-# Not part of CI (too slow); run by hand or on a schedule.
+# each for FUZZ_SECONDS (default 60), one after another, from the seeds in
+# tests/fuzz/corpus. Exits non-zero if any harness finds a crash, sanitizer
+# report, leak or time-out; the reproducer is left in
+# build-fuzz/fuzz/artifacts/<name>/ (rerun: build-fuzz/fuzz/<name>_fuzzer FILE).
+# CI (.ci/run) runs it with FUZZ_SECONDS=30; longer runs by hand, e.g.
+# FUZZ_SECONDS=3600 scripts/fuzz.sh rinex_obs.
 #
-# The libraries are compiled with -fsanitize=fuzzer-no-link,address,undefined
-# through CMAKE_CXX_FLAGS so that libFuzzer sees their coverage and ASan/UBSan
-# check them; the harnesses themselves link -fsanitize=fuzzer,address,undefined.
+# The io library is compiled with -fsanitize=fuzzer-no-link,address,undefined
+# through CMAKE_CXX_FLAGS so that libFuzzer sees its coverage and ASan/UBSan
+# check it; the harnesses themselves link -fsanitize=fuzzer,address,undefined.
 #
 # Usage: scripts/fuzz.sh [name...]     (names: rinex_obs rinex_nav rtcm3 ubx imu_csv
-#        wheel_csv heading_csv scenario_json sp3; default all that were built)
+#        wheel_csv heading_csv scenario_json sp3; default all)
 # Env:   FUZZ_SECONDS (60), BUILD_DIR (build-fuzz), JOBS (2), FUZZ_UBX (ON)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,21 +20,33 @@ FUZZ_SECONDS=${FUZZ_SECONDS:-60}
 BUILD_DIR=${BUILD_DIR:-build-fuzz}
 JOBS=${JOBS:-2}
 
-# clang 14 ships libFuzzer in libclang-rt-14-dev (Debian bookworm).
-if ! command -v clang++ >/dev/null || ! compgen -G "/usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a" >/dev/null; then
-  apt-get update
-  apt-get install -y clang libclang-rt-14-dev
+# clang 14 ships libFuzzer and the sanitizer runtimes in libclang-rt-14-dev
+# (Debian bookworm); installed like scripts/bootstrap.sh does, only if missing.
+packages=(clang libclang-rt-14-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "installing: ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
 SAN="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS="$SAN" \
   -DDUALHEADING_FUZZ=ON -DDUALHEADING_FUZZ_UBX="${FUZZ_UBX:-ON}" \
   -DDUALHEADING_BUILD_TESTS=OFF -DDUALHEADING_BUILD_BENCHMARKS=OFF
 
 names=("$@")
 if [ ${#names[@]} -eq 0 ]; then
-  names=(rinex_obs rinex_nav rtcm3 imu_csv wheel_csv heading_csv scenario_json sp3)
+  names=(rinex_obs rinex_nav rtcm3 imu_csv wheel_csv heading_csv scenario_json sp3
+    imu_calibration position_csv)
   [ "${FUZZ_UBX:-ON}" = ON ] && names+=(ubx)
 fi
 targets=()

@@ -84,7 +84,8 @@ TEST(DdSimulatorTest, SampleCovarianceMatchesQ) {
     }
   // Elevation weighting: sigma0 / sin(el) per receiver, doubled variance in SD.
   const double lambda = DdSimulator::GpsL1Wavelength_m();
-  const auto& r0 = DdSimulator::Simulate(sky, b, opt, rng).system.rows[0];
+  // A copy: a reference into the temporary result dangles (ASan: heap-use-after-free).
+  const auto r0 = DdSimulator::Simulate(sky, b, opt, rng).system.rows[0];
   const double sd_var = [&] {
     const double s_m = 0.003 / std::sin(r0.elevation_rad);
     const double s_ref_m = 0.003 / std::sin(r0.ref_elevation_rad);
