@@ -32,13 +32,7 @@ if [[ ! -x $DH ]]; then
   echo "compare_rtklib.sh: $DH not found; build first (cmake --build $BUILD_DIR --target dualheading)" >&2
   exit 2
 fi
-if ! command -v rnx2rtkp >/dev/null; then
-  echo "rnx2rtkp missing: installing the Debian rtklib package"
-  SUDO=""
-  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends rtklib
-fi
+command -v rnx2rtkp >/dev/null || "$ROOT/scripts/install_missing.sh" rtklib
 [[ -x /usr/bin/time ]] || { echo "compare_rtklib.sh: needs /usr/bin/time (Debian package time)" >&2; exit 2; }
 mkdir -p "$OUT"
 

@@ -11,26 +11,16 @@
 
 #include "io/constants.h"
 #include "io/diagnostics.h"
+#include "io/json_key_reader.h"
 
 namespace dualheading::io {
 namespace {
 
 using nlohmann::json;
 
-class Reader {
+class Reader : public JsonKeyReader {
  public:
-  explicit Reader(std::string name) : name_(std::move(name)) {}
-
-  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
-    throw ParseError(name_, 0, "key '" + key + "': " + what);
-  }
-
-  void CheckKeys(const json& j, const std::string& key,
-                 const std::set<std::string>& allowed) const {
-    if (!j.is_object()) Fail(key, "must be an object");
-    for (auto it = j.begin(); it != j.end(); ++it)
-      if (!allowed.count(it.key())) Fail(key + "." + it.key(), "unknown key");
-  }
+  using JsonKeyReader::JsonKeyReader;
 
   const json& Required(const json& j, const std::string& path, const std::string& key) const {
     if (!j.contains(key)) Fail(path + "." + key, "missing");
@@ -123,9 +113,6 @@ class Reader {
     }
     return out;
   }
-
- private:
-  std::string name_;
 };
 
 }  // namespace

@@ -3,8 +3,8 @@
 
 #include <cctype>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -14,31 +14,16 @@
 
 #include "io/constants.h"
 #include "io/diagnostics.h"
+#include "io/json_key_reader.h"
 
 namespace dualheading::io {
 namespace {
 
 using nlohmann::json;
 
-class Reader {
+class Reader : public JsonKeyReader {
  public:
-  explicit Reader(std::string name) : name_(std::move(name)) {}
-
-  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
-    throw ParseError(name_, 0, "key '" + key + "': " + what);
-  }
-
-  // Rejects keys of object `j` (at path `key`) not in `allowed`.
-  void CheckKeys(const json& j, const std::string& key,
-                 const std::set<std::string>& allowed) const {
-    if (!j.is_object()) Fail(key, "must be an object");
-    for (auto it = j.begin(); it != j.end(); ++it)
-      if (!allowed.count(it.key())) Fail(Join(key, it.key()), "unknown key");
-  }
-
-  static std::string Join(const std::string& a, const std::string& b) {
-    return a.empty() ? b : a + "." + b;
-  }
+  using JsonKeyReader::JsonKeyReader;
 
   void Number(const json& j, const std::string& path, const char* key, double* out) const {
     if (!j.contains(key)) return;
@@ -408,9 +393,6 @@ class Reader {
     }
     return s;
   }
-
- private:
-  std::string name_;
 };
 
 }  // namespace
