@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -131,27 +130,11 @@ Eigen::Matrix3d ImuCalibration::AccelDistortion() const {
 
 std::vector<ImuCalibration> ImuCalibrationFile::Parse(const std::string& text,
                                                       const std::string& name) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    long line = 1;
-    for (std::size_t i = 0; i < text.size() && i + 1 < e.byte; ++i)
-      if (text[i] == '\n') ++line;
-    throw ParseError(name, line, std::string("invalid JSON: ") + e.what());
-  } catch (const json::exception& e) {
-    // json::parse throws out_of_range for a number beyond double ("1e1024").
-    throw ParseError(name, 0, std::string("invalid JSON: ") + e.what());
-  }
-  return Reader(name).Parse(root);
+  return Reader(name).Parse(JsonKeyReader::ParseText(text, name));
 }
 
 std::vector<ImuCalibration> ImuCalibrationFile::Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(path, 0, "cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return Parse(ss.str(), path);
+  return Parse(JsonKeyReader::ReadFile(path), path);
 }
 
 bool ImuCalibrationFile::Write(const std::string& path,

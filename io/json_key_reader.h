@@ -1,12 +1,15 @@
-// JsonKeyReader: the strict-key checks shared by the JSON formats in io/
-// (scenario, IMU calibration): errors name the file and the key path
+// JsonKeyReader: what the JSON formats in io/ (scenario, IMU calibration)
+// share: reading and parsing with the error's line, and strict-key checks
+// whose errors name the file and the key path
 // ("sensors[0].gyro.cross_axis"), unknown keys are rejected so a misspelt
 // option cannot be silently ignored. Internal to io's .cpp files (io links
 // nlohmann_json privately; do not include from a public header).
 #pragma once
 
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 #include <string>
 #include <utility>
 
@@ -17,6 +20,30 @@ namespace dualheading::io {
 class JsonKeyReader {
  public:
   explicit JsonKeyReader(std::string name) : name_(std::move(name)) {}
+
+  // The whole file; ParseError if it cannot be opened.
+  static std::string ReadFile(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ParseError(path, 0, "cannot open file");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+
+  // Parses `text` (from `name`); a syntax error names its line.
+  static nlohmann::json ParseText(const std::string& text, const std::string& name) {
+    try {
+      return nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+      long line = 1;
+      for (std::size_t i = 0; i < text.size() && i + 1 < e.byte; ++i)
+        if (text[i] == '\n') ++line;
+      throw ParseError(name, line, std::string("invalid JSON: ") + e.what());
+    } catch (const nlohmann::json::exception& e) {
+      // json::parse also throws out_of_range for a number beyond double ("1e1024").
+      throw ParseError(name, 0, std::string("invalid JSON: ") + e.what());
+    }
+  }
 
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
     throw ParseError(name_, 0, "key '" + key + "': " + what);

@@ -5,12 +5,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 
 #include "io/constants.h"
 #include "io/diagnostics.h"
@@ -398,28 +396,11 @@ class Reader : public JsonKeyReader {
 }  // namespace
 
 Scenario ParseScenarioJson(const std::string& text, const std::string& name) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    // Byte offset -> line number for the message.
-    long line = 1;
-    for (std::size_t i = 0; i < text.size() && i + 1 < e.byte; ++i)
-      if (text[i] == '\n') ++line;
-    throw ParseError(name, line, std::string("invalid JSON: ") + e.what());
-  } catch (const json::exception& e) {
-    // json::parse also throws out_of_range for a number beyond double ("1e1024").
-    throw ParseError(name, 0, std::string("invalid JSON: ") + e.what());
-  }
-  return Reader(name).Parse(root);
+  return Reader(name).Parse(JsonKeyReader::ParseText(text, name));
 }
 
 Scenario ReadScenarioJson(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(path, 0, "cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseScenarioJson(ss.str(), path);
+  return ParseScenarioJson(JsonKeyReader::ReadFile(path), path);
 }
 
 }  // namespace dualheading::io
