@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace dualheading::test {
@@ -20,5 +21,11 @@ inline std::string TmpPath(const std::string& name) {
     return d;
   }();
   return dir + "/" + name;
+}
+// Writes `text` to the scratch file `name`; returns its path.
+inline std::string WriteTmpFile(const std::string& name, const std::string& text) {
+  const std::string path = TmpPath(name);
+  std::ofstream(path) << text;
+  return path;
 }
 }  // namespace dualheading::test

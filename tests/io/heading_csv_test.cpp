@@ -5,18 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 
 #include "test_paths.h"
 
 namespace dualheading::io {
 namespace {
-
-std::string WriteFile(const std::string& name, const std::string& text) {
-  const std::string path = test::TmpPath(name);
-  std::ofstream(path) << text;
-  return path;
-}
 
 TEST(HeadingCsv, ReadsStatusesAndTime) {
   const std::string text = std::string(HeadingCsv::kHeader) +
@@ -28,7 +21,7 @@ TEST(HeadingCsv, ReadsStatusesAndTime) {
                            "2201,3.0,fixed,nan,1,0.2,1,1,1,1,1,8,3\n"  // line 6
                            "2201,4.0,fixed,10,1,0,1,1,1,1,1,8,3\n";    // zero sigma
   WarningLog w;
-  const auto r = HeadingCsv::Read(WriteFile("heading.csv", text), &w);
+  const auto r = HeadingCsv::Read(test::WriteTmpFile("heading.csv", text), &w);
   ASSERT_EQ(r.size(), 3u);
   EXPECT_EQ(r[0].status, HeadingStatus::kFixed);
   EXPECT_EQ(r[1].status, HeadingStatus::kFloat);
@@ -44,16 +37,16 @@ TEST(HeadingCsv, ReadsStatusesAndTime) {
 }
 
 TEST(HeadingCsv, HeaderProblemsAreFatal) {
-  EXPECT_THROW(HeadingCsv::Read(WriteFile("heading_bad.csv", "gps_week,tow_s,status\n")),
+  EXPECT_THROW(HeadingCsv::Read(test::WriteTmpFile("heading_bad.csv", "gps_week,tow_s,status\n")),
                ParseError);
-  EXPECT_THROW(
-      HeadingCsv::Read(WriteFile("heading_unk.csv", std::string(HeadingCsv::kHeader) + ",extra\n")),
-      ParseError);
+  EXPECT_THROW(HeadingCsv::Read(test::WriteTmpFile("heading_unk.csv",
+                                                   std::string(HeadingCsv::kHeader) + ",extra\n")),
+               ParseError);
 }
 
 TEST(HeadingCsv, RatioMayBeInfiniteOrUnknown) {
   const std::string row = "2300,10.0,fixed,12.5,1,0.1,0.2,1,0,0,1,9,";
-  const auto records = HeadingCsv::Read(WriteFile(
+  const auto records = HeadingCsv::Read(test::WriteTmpFile(
       "heading_ratio.csv", std::string(HeadingCsv::kHeader) + "\n" + row + "inf\n" + "2300,11.0" +
                                row.substr(9) + "nan\n" + "2300,12.0" + row.substr(9) + "x\n"));
   ASSERT_EQ(records.size(), 2u);
@@ -62,10 +55,10 @@ TEST(HeadingCsv, RatioMayBeInfiniteOrUnknown) {
 }
 
 TEST(HeadingCsv, ReadsPastTheColumnsOfLiveAndRelposnedRuns) {
-  const auto records = HeadingCsv::Read(
-      WriteFile("heading_live.csv", std::string(HeadingCsv::kHeader) +
-                                        ",latency_ms,relposned_valid\n"
-                                        "2300,10.0,fixed,12.5,1,0.1,0.2,1,0,0,1,9,5,0.42,1\n"));
+  const auto records = HeadingCsv::Read(test::WriteTmpFile(
+      "heading_live.csv", std::string(HeadingCsv::kHeader) +
+                              ",latency_ms,relposned_valid\n"
+                              "2300,10.0,fixed,12.5,1,0.1,0.2,1,0,0,1,9,5,0.42,1\n"));
   ASSERT_EQ(records.size(), 1u);
   EXPECT_DOUBLE_EQ(records[0].heading_deg, 12.5);
   EXPECT_EQ(records[0].num_sats, 9);
@@ -98,7 +91,7 @@ TEST(HeadingCsv, IntegerFieldsBeyondIntAreRejected) {
                            "2200,2.0,fixed,10,1,0.2,0.4,0,1,0,1,4294967305,4.5\n"
                            "2200,3.0,fixed,10,1,0.2,0.4,0,1,0,1,9,4.5\n";
   WarningLog w;
-  const auto r = HeadingCsv::Read(WriteFile("heading_bigint.csv", text), &w);
+  const auto r = HeadingCsv::Read(test::WriteTmpFile("heading_bigint.csv", text), &w);
   ASSERT_EQ(r.size(), 1u);
   EXPECT_EQ(r[0].gps_week, 2200);
   EXPECT_DOUBLE_EQ(r[0].tow_s, 3.0);

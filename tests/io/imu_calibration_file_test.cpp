@@ -5,7 +5,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <fstream>
 
 #include "io/constants.h"
 #include "test_paths.h"
@@ -14,12 +13,6 @@ namespace dualheading::io {
 namespace {
 
 using ::testing::HasSubstr;
-
-std::string WriteFile(const std::string& name, const std::string& text) {
-  const std::string path = test::TmpPath(name);
-  std::ofstream(path) << text;
-  return path;
-}
 
 const char* kGood = R"({
   "format": "dualheading-imu-calibration",
@@ -49,7 +42,7 @@ std::string Variant(const std::string& from, const std::string& to) {
 
 // Parses `text` expecting a ParseError; returns its message.
 std::string ErrorOf(const std::string& text, long* line = nullptr) {
-  const std::string path = WriteFile("bad_cal.json", text);
+  const std::string path = test::WriteTmpFile("bad_cal.json", text);
   try {
     ImuCalibrationFile::Read(path);
   } catch (const ParseError& e) {
@@ -62,7 +55,7 @@ std::string ErrorOf(const std::string& text, long* line = nullptr) {
 }
 
 TEST(ImuCalibrationFile, ReadsTwoSensors) {
-  const auto cal = ImuCalibrationFile::Read(WriteFile("good_cal.json", kGood));
+  const auto cal = ImuCalibrationFile::Read(test::WriteTmpFile("good_cal.json", kGood));
   ASSERT_EQ(cal.size(), 2u);
   const ImuCalibration& a = cal[0];
   EXPECT_EQ(a.id, "imu00");
@@ -86,7 +79,7 @@ TEST(ImuCalibrationFile, ReadsTwoSensors) {
 }
 
 TEST(ImuCalibrationFile, WriteReadRoundTrip) {
-  const auto cal = ImuCalibrationFile::Read(WriteFile("good_cal.json", kGood));
+  const auto cal = ImuCalibrationFile::Read(test::WriteTmpFile("good_cal.json", kGood));
   const std::string path = test::TmpPath("roundtrip_cal.json");
   ASSERT_TRUE(ImuCalibrationFile::Write(path, cal));
   const auto back = ImuCalibrationFile::Read(path);

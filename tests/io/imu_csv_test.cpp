@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 
 #include "io/constants.h"
 #include "io/diagnostics.h"
@@ -14,19 +13,13 @@
 namespace dualheading::io {
 namespace {
 
-std::string WriteFile(const std::string& name, const std::string& text) {
-  const std::string path = test::TmpPath(name);
-  std::ofstream(path) << text;
-  return path;
-}
-
 constexpr const char* kHeaderDps =
     "time_s,gyro_x_dps,gyro_y_dps,gyro_z_dps,accel_x_mps2,accel_y_mps2,accel_z_mps2\n";
 
 TEST(ImuCsv, ReadsDegreesAndConvertsToRadians) {
-  const auto path = WriteFile("imu_dps.csv", std::string(kHeaderDps) +
-                                                 "0.000,1,2,90,0.1,0.2,9.81\n"
-                                                 "0.005,0,0,-45,0,0,9.8\n");
+  const auto path = test::WriteTmpFile("imu_dps.csv", std::string(kHeaderDps) +
+                                                          "0.000,1,2,90,0.1,0.2,9.81\n"
+                                                          "0.005,0,0,-45,0,0,9.8\n");
   WarningLog w;
   const auto s = ImuCsv::Read(path, &w);
   ASSERT_EQ(s.size(), 2u);
@@ -39,9 +32,9 @@ TEST(ImuCsv, ReadsDegreesAndConvertsToRadians) {
 }
 
 TEST(ImuCsv, RadpsColumnsInAnyOrder) {
-  const auto path = WriteFile("imu_radps.csv",
-                              "accel_z_mps2,gyro_z_radps,time_s,gyro_x_radps,gyro_y_radps,"
-                              "accel_x_mps2,accel_y_mps2\n9.8,0.5,1.0,0.1,0.2,0,0\n");
+  const auto path = test::WriteTmpFile("imu_radps.csv",
+                                       "accel_z_mps2,gyro_z_radps,time_s,gyro_x_radps,gyro_y_radps,"
+                                       "accel_x_mps2,accel_y_mps2\n9.8,0.5,1.0,0.1,0.2,0,0\n");
   const auto s = ImuCsv::Read(path);
   ASSERT_EQ(s.size(), 1u);
   EXPECT_DOUBLE_EQ(s[0].gyro_radps.z(), 0.5);
@@ -51,15 +44,15 @@ TEST(ImuCsv, RadpsColumnsInAnyOrder) {
 }
 
 TEST(ImuCsv, TolerantToBlankReorderedAndBadRows) {
-  const auto path = WriteFile("imu_messy.csv", std::string("# comment\n\n") + kHeaderDps +
-                                                   "0.00,0,0,1,0,0,9.8\n"
-                                                   "\n"
-                                                   "0.02,0,0,3,0,0,9.8\n"
-                                                   "0.01,0,0,2,0,0,9.8\n"    // reordered
-                                                   "0.03,nan,0,4,0,0,9.8\n"  // line 8: NaN
-                                                   "0.04,0,abc,5,0,0,9.8\n"  // line 9
-                                                   "0.05,0,0,6,0,0\n"        // line 10: short
-                                                   "0.06,0,0,7,0,0,9.8\n");
+  const auto path = test::WriteTmpFile("imu_messy.csv", std::string("# comment\n\n") + kHeaderDps +
+                                                            "0.00,0,0,1,0,0,9.8\n"
+                                                            "\n"
+                                                            "0.02,0,0,3,0,0,9.8\n"
+                                                            "0.01,0,0,2,0,0,9.8\n"    // reordered
+                                                            "0.03,nan,0,4,0,0,9.8\n"  // line 8: NaN
+                                                            "0.04,0,abc,5,0,0,9.8\n"  // line 9
+                                                            "0.05,0,0,6,0,0\n"  // line 10: short
+                                                            "0.06,0,0,7,0,0,9.8\n");
   WarningLog w;
   const auto s = ImuCsv::Read(path, &w);
   ASSERT_EQ(s.size(), 4u);
@@ -75,26 +68,29 @@ TEST(ImuCsv, RowBeyondReorderWindowIsDroppedWithWarning) {
   for (int i = 1; i <= 40; ++i) text += std::to_string(i) + ",0,0,0,0,0,9.8\n";
   text += "0.5,0,0,0,0,0,9.8\n";  // 40 rows late
   WarningLog w;
-  const auto s = ImuCsv::Read(WriteFile("imu_late.csv", text), &w);
+  const auto s = ImuCsv::Read(test::WriteTmpFile("imu_late.csv", text), &w);
   EXPECT_EQ(s.size(), 40u);
   EXPECT_EQ(w.count(), 1u);
 }
 
 TEST(ImuCsv, HeaderProblemsAreFatal) {
   EXPECT_THROW(ImuCsv::Read(test::TmpPath("no_such_imu.csv")), ParseError);
-  EXPECT_THROW(ImuCsv::Read(WriteFile("imu_empty.csv", "\n\n")), ParseError);
-  EXPECT_THROW(ImuCsv::Read(WriteFile("imu_missing.csv", "time_s,gyro_x_dps,gyro_y_dps\n")),
-               ParseError);
-  EXPECT_THROW(ImuCsv::Read(WriteFile("imu_unknown.csv",
+  EXPECT_THROW(ImuCsv::Read(test::WriteTmpFile("imu_empty.csv", "\n\n")), ParseError);
+  EXPECT_THROW(
+      ImuCsv::Read(test::WriteTmpFile("imu_missing.csv", "time_s,gyro_x_dps,gyro_y_dps\n")),
+      ParseError);
+  EXPECT_THROW(
+      ImuCsv::Read(test::WriteTmpFile("imu_unknown.csv",
                                       "time_s,gyro_x_dps,gyro_y_dps,gyro_z_dps,accel_x_mps2,"
                                       "accel_y_mps2,accel_z_mps2,temp_c\n")),
-               ParseError);
-  EXPECT_THROW(ImuCsv::Read(WriteFile("imu_mixed.csv",
+      ParseError);
+  EXPECT_THROW(
+      ImuCsv::Read(test::WriteTmpFile("imu_mixed.csv",
                                       "time_s,gyro_x_dps,gyro_y_radps,gyro_z_dps,accel_x_mps2,"
                                       "accel_y_mps2,accel_z_mps2\n")),
-               ParseError);
+      ParseError);
   try {
-    ImuCsv::Read(WriteFile("imu_line.csv", "\ntime_s,gyro_x_dps\n"));
+    ImuCsv::Read(test::WriteTmpFile("imu_line.csv", "\ntime_s,gyro_x_dps\n"));
     FAIL();
   } catch (const ParseError& e) {
     EXPECT_EQ(e.line(), 2);

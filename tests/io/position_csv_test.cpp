@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
 
 #include "io/constants.h"
 #include "test_paths.h"
@@ -12,21 +11,16 @@
 namespace dualheading::io {
 namespace {
 
-std::string WriteFile(const std::string& name, const std::string& text) {
-  const std::string path = test::TmpPath(name);
-  std::ofstream(path) << text;
-  return path;
-}
-
 TEST(PositionCsv, ReadsTrajectoryCsvLayout) {
-  const auto path = WriteFile("traj.csv",
-                              "gps_week,tow_s,east_m,north_m,up_m,speed_mps,heading_deg\n"
-                              "2320,117000.000,0.0,0.0,0.0,0.0,80.0\n"
-                              "2320,117002.000,2.0,0.5,0.1,5.0,80.0\n"
-                              "2320,117001.000,1.0,0.2,0.0,5.0,80.0\n"  // out of order
-                              "2320,117003.000,nan,0.5,0.1,5.0,80.0\n"  // line 5
-                              "2320,117004.000,4.0,0.9\n"               // line 6: short
-                              "2320,117005.000,5.0,1.0,0.1,x,80.0\n");  // extra columns unparsed
+  const auto path =
+      test::WriteTmpFile("traj.csv",
+                         "gps_week,tow_s,east_m,north_m,up_m,speed_mps,heading_deg\n"
+                         "2320,117000.000,0.0,0.0,0.0,0.0,80.0\n"
+                         "2320,117002.000,2.0,0.5,0.1,5.0,80.0\n"
+                         "2320,117001.000,1.0,0.2,0.0,5.0,80.0\n"  // out of order
+                         "2320,117003.000,nan,0.5,0.1,5.0,80.0\n"  // line 5
+                         "2320,117004.000,4.0,0.9\n"               // line 6: short
+                         "2320,117005.000,5.0,1.0,0.1,x,80.0\n");  // extra columns unparsed
   WarningLog w;
   PositionCsv::Frame frame = PositionCsv::Frame::kEcef;
   const auto r = PositionCsv::Read(path, &w, &frame);
@@ -62,16 +56,18 @@ TEST(PositionCsv, TimeSecondsAndEcefRoundTrip) {
 TEST(PositionCsv, HeaderErrorsAreFatal) {
   EXPECT_THROW(PositionCsv::Read(test::TmpPath("no_such_positions.csv")), ParseError);
   // truth.csv has no positions.
-  EXPECT_THROW(PositionCsv::Read(WriteFile("p1.csv", "gps_week,tow_s,heading_deg\n1,2,3\n")),
-               ParseError);
-  EXPECT_THROW(PositionCsv::Read(WriteFile("p2.csv", "time_s,east_m,north_m\n1,2,3\n")),
-               ParseError);
-  EXPECT_THROW(PositionCsv::Read(WriteFile("p3.csv", "east_m,north_m,up_m\n1,2,3\n")), ParseError);
   EXPECT_THROW(
-      PositionCsv::Read(WriteFile("p4.csv", "time_s,east_m,north_m,up_m,x_ecef_m\n1,2,3,4,5\n")),
+      PositionCsv::Read(test::WriteTmpFile("p1.csv", "gps_week,tow_s,heading_deg\n1,2,3\n")),
       ParseError);
+  EXPECT_THROW(PositionCsv::Read(test::WriteTmpFile("p2.csv", "time_s,east_m,north_m\n1,2,3\n")),
+               ParseError);
+  EXPECT_THROW(PositionCsv::Read(test::WriteTmpFile("p3.csv", "east_m,north_m,up_m\n1,2,3\n")),
+               ParseError);
+  EXPECT_THROW(PositionCsv::Read(test::WriteTmpFile(
+                   "p4.csv", "time_s,east_m,north_m,up_m,x_ecef_m\n1,2,3,4,5\n")),
+               ParseError);
   try {
-    PositionCsv::Read(WriteFile("p5.csv", "# comment\ntime_s,east_m,up_m,north\n"));
+    PositionCsv::Read(test::WriteTmpFile("p5.csv", "# comment\ntime_s,east_m,up_m,north\n"));
     FAIL();
   } catch (const ParseError& e) {
     EXPECT_EQ(e.line(), 2);

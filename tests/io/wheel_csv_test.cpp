@@ -3,29 +3,22 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
 
 #include "test_paths.h"
 
 namespace dualheading::io {
 namespace {
 
-std::string WriteFile(const std::string& name, const std::string& text) {
-  const std::string path = test::TmpPath(name);
-  std::ofstream(path) << text;
-  return path;
-}
-
 TEST(WheelCsv, ReadsTicksAndSkipsBadRows) {
-  const auto path = WriteFile("wheel.csv",
-                              "time_s,left_ticks,right_ticks\n"
-                              "0.00,0,0\n"
-                              "0.02,20,22\n"
-                              "0.01,10,11\n"
-                              "\n"
-                              "0.03,3.5,33\n"  // line 6: not an integer
-                              "nan,40,44\n"    // line 7
-                              "0.05,-5,50\n");
+  const auto path = test::WriteTmpFile("wheel.csv",
+                                       "time_s,left_ticks,right_ticks\n"
+                                       "0.00,0,0\n"
+                                       "0.02,20,22\n"
+                                       "0.01,10,11\n"
+                                       "\n"
+                                       "0.03,3.5,33\n"  // line 6: not an integer
+                                       "nan,40,44\n"    // line 7
+                                       "0.05,-5,50\n");
   WarningLog w;
   const auto s = WheelCsv::Read(path, &w);
   ASSERT_EQ(s.size(), 4u);
@@ -39,7 +32,7 @@ TEST(WheelCsv, ReadsTicksAndSkipsBadRows) {
 TEST(WheelCsv, DuplicateTimeIsWarned) {
   WarningLog w;
   const auto s = WheelCsv::Read(
-      WriteFile("wheel_dup.csv", "right_ticks,time_s,left_ticks\n1,0,2\n3,0,4\n"), &w);
+      test::WriteTmpFile("wheel_dup.csv", "right_ticks,time_s,left_ticks\n1,0,2\n3,0,4\n"), &w);
   ASSERT_EQ(s.size(), 1u);
   EXPECT_EQ(s[0].left_ticks, 2);
   EXPECT_EQ(s[0].right_ticks, 1);
@@ -47,13 +40,14 @@ TEST(WheelCsv, DuplicateTimeIsWarned) {
 }
 
 TEST(WheelCsv, HeaderProblemsAreFatal) {
-  EXPECT_THROW(WheelCsv::Read(WriteFile("wheel_nohdr.csv", "")), ParseError);
-  EXPECT_THROW(WheelCsv::Read(WriteFile("wheel_miss.csv", "time_s,left_ticks\n0,1\n")), ParseError);
-  EXPECT_THROW(
-      WheelCsv::Read(WriteFile("wheel_unk.csv", "time_s,left_ticks,right_ticks,speed_mps\n")),
-      ParseError);
+  EXPECT_THROW(WheelCsv::Read(test::WriteTmpFile("wheel_nohdr.csv", "")), ParseError);
+  EXPECT_THROW(WheelCsv::Read(test::WriteTmpFile("wheel_miss.csv", "time_s,left_ticks\n0,1\n")),
+               ParseError);
+  EXPECT_THROW(WheelCsv::Read(test::WriteTmpFile("wheel_unk.csv",
+                                                 "time_s,left_ticks,right_ticks,speed_mps\n")),
+               ParseError);
   // A data row where the header should be: its fields are not column names.
-  EXPECT_THROW(WheelCsv::Read(WriteFile("wheel_data.csv", "0.0,1,2\n")), ParseError);
+  EXPECT_THROW(WheelCsv::Read(test::WriteTmpFile("wheel_data.csv", "0.0,1,2\n")), ParseError);
 }
 
 TEST(WheelCsv, RoundTrip) {
