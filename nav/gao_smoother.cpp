@@ -13,6 +13,7 @@
 #include <memory>
 
 #include "io/constants.h"
+#include "nav/specific_force_tilt.h"
 
 namespace dualheading::nav {
 namespace {
@@ -573,13 +574,9 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
       // bias-instability level, which the mean cannot beat.
       prior.sigma_bias = std::hypot(arw_rad_rts / std::sqrt(tb - ta), 0.1 * b_flicker);
       sm.alignment_bias_dps = prior.bias * kRadToDeg;
-      // Standing, f is the reaction to gravity: nose up (pitch > 0) gives
-      // f_x = +g sin(pitch) whether z is up or down; right side down
-      // (roll > 0) gives f_y = +g sin(roll) cos(pitch) with y left, - with y
-      // right (z down, where f_z = -g cos).
-      const double up = o.gyro_z_up ? 1.0 : -1.0;
-      sm.alignment_roll_deg = std::atan2(up * f.y(), up * f.z()) * kRadToDeg;
-      sm.alignment_pitch_deg = std::atan2(f.x(), std::hypot(f.y(), f.z())) * kRadToDeg;
+      const Tilt tilt = TiltFromSpecificForce(f, o.gyro_z_up);
+      sm.alignment_roll_deg = tilt.roll_rad * kRadToDeg;
+      sm.alignment_pitch_deg = tilt.pitch_rad * kRadToDeg;
     }
   }
   if (!pfix.empty()) {

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "nav/specific_force_tilt.h"
+
 namespace dualheading::nav {
 namespace {
 
@@ -157,8 +159,9 @@ SmcNavigator::Result SmcNavigator::Run(const std::vector<io::ImuSample>& imu_in,
     const double span = std::min(o.alignment_s, imu.back().time_s - t0);
     if (n > 10 && span > 0.0) {
       const Eigen::Vector3d f = sum_f / n, w = sum_w / n;
-      roll = std::atan2(f.y(), f.z());
-      pitch = std::atan2(f.x(), std::hypot(f.y(), f.z()));
+      const Tilt tilt = TiltFromSpecificForce(f);  // body frame FLU
+      roll = tilt.roll_rad;
+      pitch = tilt.pitch_rad;
       for (int j = 0; j < 3; ++j) {
         const double var_mean = n_g[j] * n_g[j] / span;
         const double var_post = 1.0 / (1.0 / var_bg[j] + 1.0 / var_mean);
