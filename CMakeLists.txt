@@ -15,11 +15,16 @@ option(DUALHEADING_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DUALHEADING_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(DUALHEADING_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(DUALHEADING_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang; scripts/fuzz.sh)" OFF)
+option(DUALHEADING_STATIC_CERES_DEPS
+  "Link Ceres' SuiteSparse/BLAS/LAPACK/glog chain from static archives (faster start-up)" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 include(GNUInstallDirs)
 include(cmake/FindDependencies.cmake)
+if(DUALHEADING_STATIC_CERES_DEPS)
+  include(cmake/StaticCeresDeps.cmake)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # Our matrices are small: Eigen's own OpenMP threading of products only adds
@@ -36,17 +41,32 @@ if(DUALHEADING_SANITIZE)
 endif()
 
 # Adds one library target dualheading::<name> built from every .cpp in its
-# folder; headers install under include/dualheading/<name>/.
+# folder but those after EXCLUDE, or only from those after SOURCES; its headers
+# (those of its sources in the SOURCES form) install under
+# include/dualheading/<folder>/.
 function(dualheading_add_library name)
-  file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-  file(GLOB _headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+  cmake_parse_arguments(PARSE_ARGV 1 _arg "" "" "SOURCES;EXCLUDE")
+  set(_dir ${CMAKE_CURRENT_SOURCE_DIR})
+  if(_arg_SOURCES)
+    list(TRANSFORM _arg_SOURCES PREPEND ${_dir}/ OUTPUT_VARIABLE _sources)
+    list(TRANSFORM _sources REPLACE "\\.cpp$" ".h" OUTPUT_VARIABLE _headers)
+  else()
+    file(GLOB _sources CONFIGURE_DEPENDS ${_dir}/*.cpp)
+    file(GLOB _headers CONFIGURE_DEPENDS ${_dir}/*.h)
+    foreach(_excluded ${_arg_EXCLUDE})
+      string(REGEX REPLACE "\\.cpp$" ".h" _excluded_header ${_excluded})
+      list(REMOVE_ITEM _sources ${_dir}/${_excluded})
+      list(REMOVE_ITEM _headers ${_dir}/${_excluded_header})
+    endforeach()
+  endif()
+  get_filename_component(_folder ${_dir} NAME)
   add_library(dualheading_${name} ${_sources} ${_headers})
   add_library(dualheading::${name} ALIAS dualheading_${name})
   set_target_properties(dualheading_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME dualheading_${name})
   target_include_directories(dualheading_${name} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/dualheading>)
-  install(FILES ${_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dualheading/${name})
+  install(FILES ${_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dualheading/${_folder})
   install(TARGETS dualheading_${name} EXPORT dualheadingTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -2,8 +2,23 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 file(GLOB _app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+set(_plot_sources ${CMAKE_CURRENT_SOURCE_DIR}/cmd_plot.cpp ${CMAKE_CURRENT_SOURCE_DIR}/plot_main.cpp)
+list(REMOVE_ITEM _app_sources ${_plot_sources})
+
+# What both programs share, compiled once.
+add_library(dualheading_apps_common OBJECT cli_main.cpp log_inputs.cpp)
+list(REMOVE_ITEM _app_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli_main.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/log_inputs.cpp)
+target_compile_definitions(dualheading_apps_common PRIVATE DUALHEADING_VERSION="${PROJECT_VERSION}")
+target_link_libraries(dualheading_apps_common PUBLIC dualheading::solver dualheading::io
+  CLI11::CLI11)
+
 add_executable(dualheading ${_app_sources})
-target_compile_definitions(dualheading PRIVATE DUALHEADING_VERSION="${PROJECT_VERSION}")
-target_link_libraries(dualheading PRIVATE dualheading::nav dualheading::solver dualheading::io
-  CLI11::CLI11 nlohmann_json::nlohmann_json)
-install(TARGETS dualheading RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+target_link_libraries(dualheading PRIVATE dualheading_apps_common dualheading::nav
+  dualheading::solver dualheading::io CLI11::CLI11 nlohmann_json::nlohmann_json)
+# `dualheading plot` runs this one (plot_forward.cpp): only it links cairo.
+add_executable(dualheading-plot ${_plot_sources})
+target_link_libraries(dualheading-plot PRIVATE dualheading_apps_common dualheading::plot
+  dualheading::solver dualheading::io CLI11::CLI11)
+add_dependencies(dualheading dualheading-plot)
+install(TARGETS dualheading dualheading-plot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <initializer_list>
 
 namespace dualheading::apps {
 
@@ -19,6 +20,14 @@ void RegisterAllan(CLI::App& app, int& exit_code);
 void RegisterFuse(CLI::App& app, int& exit_code);
 void RegisterCalibrateWheels(CLI::App& app, int& exit_code);
 void RegisterSimulate(CLI::App& app, int& exit_code);
+// The figures; lives in the dualheading-plot program (cmd_plot.cpp).
 void RegisterPlot(CLI::App& app, int& exit_code);
+// In dualheading: a `plot` that runs dualheading-plot (plot_forward.cpp).
+void RegisterPlotForward(CLI::App& app, int& exit_code);
+
+using RegisterFunction = void (*)(CLI::App& app, int& exit_code);
+// Parses the command line into the subcommands `commands` register, runs the
+// chosen one and returns the process exit code (cli_main.cpp).
+int RunCommandLine(int argc, char** argv, std::initializer_list<RegisterFunction> commands);
 
 }  // namespace dualheading::apps

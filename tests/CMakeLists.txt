@@ -17,6 +17,7 @@ foreach(_src ${_tests})
     DUALHEADING_CLI="$<TARGET_FILE:dualheading>"
     DUALHEADING_TEST_TMP="${CMAKE_BINARY_DIR}/test_tmp")
   target_link_libraries(${_target} PRIVATE dualheading::nav dualheading::solver dualheading::io
+    dualheading::plot
     Ceres::ceres GTest::gtest_main GTest::gmock)
   if(_dir STREQUAL "apps")
     add_dependencies(${_target} dualheading)
