@@ -146,9 +146,7 @@ int RunSolve(const SolveArgs& a) {
     return kExitUsage;
   }
   // RINEX readers skip the systems and bands the solution does not use.
-  const auto used = solver::PairDifferencer::ObservationsUsed(options.spp, options.dd);
-  for (auto* source : {in->base.get(), in->rover.get()})
-    if (auto* rinex = dynamic_cast<io::RinexObsReader*>(source)) rinex->SetFilter(used);
+  in->StartReading(solver::PairDifferencer::ObservationsUsed(options.spp, options.dd));
   if (!a.nav.empty() && in->ephemeris.size() == 0) {
     std::cerr << "solve: no usable ephemeris in the --nav files\n";
     return kExitUsage;

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "io/obs_source_factory.h"
+#include "io/prefetch_obs_source.h"
 #include "io/rinex_nav_reader.h"
 
 namespace dualheading::apps {
@@ -67,6 +68,13 @@ PairInputs::PairInputs(const std::string& base_path, const std::string& rover_pa
   }
   base = io::OpenObsSource(base_path, warnings);
   rover = io::OpenObsSource(rover_path, warnings);
+}
+
+void PairInputs::StartReading(const io::RinexObsReader::Filter& used) {
+  for (auto* source : {&base, &rover}) {
+    if (auto* rinex = dynamic_cast<io::RinexObsReader*>(source->get())) rinex->SetFilter(used);
+    *source = std::make_unique<io::PrefetchObsSource>(std::move(*source));
+  }
 }
 
 void PairInputs::DrainStreamedNav() {

@@ -9,6 +9,7 @@
 
 #include "io/diagnostics.h"
 #include "io/obs_source.h"
+#include "io/rinex_obs_reader.h"
 #include "io/sat_id.h"
 #include "solver/ephemeris_store.h"
 
@@ -25,6 +26,9 @@ struct PairInputs {
   // io::ParseError naming the file that cannot be read.
   PairInputs(const std::string& base_path, const std::string& rover_path,
              const std::vector<std::string>& nav_paths, io::WarningLog* warnings);
+  // Narrows RINEX logs to what `used` names (RinexObsReader::SetFilter) and
+  // reads both logs ahead on threads of their own (io::PrefetchObsSource).
+  void StartReading(const io::RinexObsReader::Filter& used);
   // Moves ephemerides decoded from the logs since the last call into the store.
   void DrainStreamedNav();
 };

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,19 +25,28 @@ class ParseError : public std::runtime_error {
 };
 
 // Counts every warning; keeps the first `max_kept` messages verbatim so a
-// damaged multi-hour log does not grow memory.
+// damaged multi-hour log does not grow memory. Readers on their own threads
+// (PrefetchObsSource) may share one log.
 class WarningLog {
  public:
   explicit WarningLog(std::size_t max_kept = 100) : max_kept_(max_kept) {}
   void Add(const std::string& file, long line, const std::string& message) {
+    std::lock_guard<std::mutex> lock(mutex_);
     ++count_;
     if (messages_.size() < max_kept_)
       messages_.push_back(file + ":" + std::to_string(line) + ": " + message);
   }
-  std::size_t count() const { return count_; }
-  const std::vector<std::string>& messages() const { return messages_; }
+  std::size_t count() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return count_;
+  }
+  std::vector<std::string> messages() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return messages_;
+  }
 
  private:
+  mutable std::mutex mutex_;
   std::size_t max_kept_;
   std::size_t count_ = 0;
   std::vector<std::string> messages_;
