@@ -15,15 +15,19 @@ option(DUALHEADING_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DUALHEADING_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(DUALHEADING_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(DUALHEADING_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang; scripts/fuzz.sh)" OFF)
-option(DUALHEADING_STATIC_CERES_DEPS
-  "Link Ceres' SuiteSparse/BLAS/LAPACK/glog chain from static archives (faster start-up)" ON)
+option(DUALHEADING_STATIC_DEPS
+  "Link Ceres' SuiteSparse/BLAS/LAPACK/glog chain, GeographicLib and libstdc++ statically (faster start-up)"
+  ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 include(GNUInstallDirs)
 include(cmake/FindDependencies.cmake)
-if(DUALHEADING_STATIC_CERES_DEPS)
-  include(cmake/StaticCeresDeps.cmake)
+if(DUALHEADING_STATIC_DEPS)
+  include(cmake/StaticDeps.cmake)
+else()
+  function(dualheading_static_runtime target)
+  endfunction()
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)

@@ -21,4 +21,6 @@ add_executable(dualheading-plot ${_plot_sources})
 target_link_libraries(dualheading-plot PRIVATE dualheading_apps_common dualheading::plot
   dualheading::solver dualheading::io CLI11::CLI11)
 add_dependencies(dualheading dualheading-plot)
+dualheading_static_runtime(dualheading)
+dualheading_static_runtime(dualheading-plot)
 install(TARGETS dualheading dualheading-plot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

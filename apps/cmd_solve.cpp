@@ -173,6 +173,7 @@ int RunSolve(const SolveArgs& a) {
     std::cerr << "solve: " << e.what() << "\n";
     return kExitRuntime;
   }
+  writer->set_flush_each_line(false);
 
   const auto start = std::chrono::steady_clock::now();
   solver::HeadingPipeline pipeline(options, in->ephemeris);

@@ -6,10 +6,12 @@
 #   (b) a long simulated 10 Hz multi-GNSS pair (LONG_DURATION_S, default 600 s);
 #   (c) growth of the time per epoch with signals (real pair) and with the
 #       baseline length (short simulated 0.5 / 1 / 2 m runs).
-# Every run is timed once with /usr/bin/time -f "%e %M %U %S" (wall seconds,
-# peak RSS, user + system CPU seconds); the machine is shared, so read the
-# ratios rather than the absolutes, and on a loaded machine the CPU ratio
-# (wall time there is mostly waiting for a core).
+# Every run is timed by benchmarks/timed_run.py (wall seconds, peak RSS, user
+# + system CPU seconds, microsecond resolution); the short real-pair runs are
+# repeated REAL_RUNS times (default 5) and their medians taken, the others run
+# once. The machine is shared, so read the ratios rather than the absolutes,
+# and on a loaded machine the CPU ratio (wall time there is mostly waiting
+# for a core).
 #
 # Usage: benchmarks/compare_rtklib.sh [BUILD_DIR]   (or env BUILD_DIR; default build)
 # Builds nothing: expects BUILD_DIR/bin/dualheading. Installs rtklib with
@@ -33,7 +35,8 @@ if [[ ! -x $DH ]]; then
   exit 2
 fi
 command -v rnx2rtkp >/dev/null || "$ROOT/scripts/install_missing.sh" rtklib
-[[ -x /usr/bin/time ]] || { echo "compare_rtklib.sh: needs /usr/bin/time (Debian package time)" >&2; exit 2; }
+REAL_RUNS=${REAL_RUNS:-5}
+RUNS=1  # repeats of each timed run in the current part
 mkdir -p "$OUT"
 
 # RTKLIB options variant: navsys bitmask (1 GPS, 8 GAL, 16 QZS, 32 BDS), frequency
@@ -101,16 +104,15 @@ else:
 PY
 }
 
-# Runs a command under /usr/bin/time; sets T_S (wall s), T_KB (peak RSS) and
-# T_CPU (user + system s).
+# Runs a command RUNS times; sets T_S (median wall s), T_KB (peak RSS) and
+# T_CPU (median user + system s).
 timed() {  # label cmd...
-  local label=$1 user sys
+  local label=$1
   shift
-  /usr/bin/time -f "%e %M %U %S" -o "$OUT/$label.time" "$@" >"$OUT/$label.stdout" \
+  python3 "$ROOT/benchmarks/timed_run.py" "$OUT/$label.time" "$RUNS" "$@" >"$OUT/$label.stdout" \
     2>"$OUT/$label.stderr" ||
     { echo "FAILED: $*" >&2; tail -n 5 "$OUT/$label.stderr" >&2; exit 1; }
-  read -r T_S T_KB user sys <"$OUT/$label.time"
-  T_CPU=$(awk -v u="$user" -v s="$sys" 'BEGIN{printf "%.2f", u + s}')
+  read -r T_S T_KB T_CPU <"$OUT/$label.time"
 }
 
 row() {  # label epochs seconds kb evaluation...   (uses T_CPU)
@@ -119,7 +121,7 @@ row() {  # label epochs seconds kb evaluation...   (uses T_CPU)
   read -r _ fixed avail rms p95 _ gt1 <<<"$*"
   awk -v l="$label" -v n="$epochs" -v s="$s" -v kb="$kb" -v f="$fixed" -v a="$avail" -v r="$rms" \
       -v p="$p95" -v g="$gt1" -v c="$T_CPU" \
-      'BEGIN{printf "%-34s %6d %8.2f %8.3f %8.2f %8.1f %7d %5.1f%% %7s %7s %7s\n",
+      'BEGIN{printf "%-34s %6d %8.3f %8.3f %8.3f %8.1f %7d %5.1f%% %7s %7s %7s\n",
       l, n, s, 1e3 * s / n, c, kb / 1024, f, a, r, p, g}'
 }
 ratio() {  # label rtk_s dh_s [rtk_cpu dh_cpu]
@@ -170,7 +172,8 @@ printf '%-34s %6s %8s %8s %8s %8s %7s %6s %7s %7s %7s\n' run epochs seconds ms/e
   fixed avail rms_deg p95_deg gt1deg
 
 echo
-echo "## (a) real pair $REAL ($REAL_LENGTH_M m, truth $REAL_HEADING_DEG deg)"
+echo "## (a) real pair $REAL ($REAL_LENGTH_M m, truth $REAL_HEADING_DEG deg), median of $REAL_RUNS runs"
+RUNS=$REAL_RUNS
 dh_solve real_gps_l1.dualheading "$REAL/base.obs" "$REAL/rover.obs" $REAL_LENGTH_M \
   $REAL_HEADING_DEG --systems G --frequencies single
 rtk_variants real_gps_l1 "$REAL/base.obs" "$REAL/rover.obs" $REAL_HEADING_DEG 1 l1 \
@@ -179,6 +182,8 @@ dh_solve real_all.dualheading "$REAL/base.obs" "$REAL/rover.obs" $REAL_LENGTH_M 
   $REAL_HEADING_DEG --systems GECJ --frequencies all
 rtk_variants real_all "$REAL/base.obs" "$REAL/rover.obs" $REAL_HEADING_DEG 57 l1+2+3 \
   $REAL_LENGTH_M "$DH_S"
+
+RUNS=1
 
 # A static scenario at the real pair's place and time (ephemerides of base.nav).
 scenario() {  # file duration_s rate_hz length_m

@@ -126,7 +126,7 @@ std::string HeadingWriter::Format(const HeadingRecord& r, HeadingFormat format,
 void HeadingWriter::Write(const HeadingRecord& record, const std::vector<double>& extras) {
   const std::string text = Format(record, format_, extra_columns_, extras);
   std::fprintf(file_, "%s%s", text.c_str(), format_ == HeadingFormat::kNmea ? "\r\n" : "\n");
-  std::fflush(file_);
+  if (flush_each_line_) std::fflush(file_);
 }
 
 }  // namespace dualheading::io

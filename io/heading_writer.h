@@ -54,6 +54,10 @@ class HeadingWriter {
   // `extras` holds one value per extra column (missing ones are written as
   // non-finite); NMEA ignores them.
   void Write(const HeadingRecord& record, const std::vector<double>& extras = {});
+  // Each line is flushed by default, so that whoever follows the file or pipe
+  // sees every epoch at once (live use); a batch run turns that off and
+  // writes in whole buffers.
+  void set_flush_each_line(bool flush) { flush_each_line_ = flush; }
   // Formats one record without the trailing newline (NMEA: the sentences
   // joined by "\r\n", without the last one).
   static std::string Format(const HeadingRecord& record, HeadingFormat format,
@@ -67,6 +71,7 @@ class HeadingWriter {
  private:
   std::FILE* file_ = nullptr;
   bool owns_ = false;
+  bool flush_each_line_ = true;
   HeadingFormat format_;
   std::vector<ExtraColumn> extra_columns_;
 };

@@ -1,11 +1,13 @@
-# Re-points Ceres' link interface at static archives of its dependencies.
+# Links the dependencies of our programs from static archives where Debian
+# ships them: Ceres' SuiteSparse, ATLAS BLAS/LAPACK, gfortran, glog and gflags
+# chain, and GeographicLib (dualheading_static_runtime adds libstdc++).
 #
-# Debian's Ceres is itself a static library, but its link interface names the
-# shared SuiteSparse, ATLAS BLAS/LAPACK, gfortran, glog and gflags libraries:
-# 25 of the 48 libraries the dynamic loader maps and relocates at every start
-# of the CLI. That start-up is a fixed cost of every run, and on a 300-epoch
-# log it is a tenth of the run (benchmarks/results/speed.md). Only the objects
-# Ceres references are taken from the archives, so the binaries grow by ~3 MB.
+# Debian's Ceres is itself a static library, but its link interface names 25
+# shared libraries, and every shared library is mapped and relocated by the
+# dynamic loader at each start of the CLI. That start-up is a fixed cost of
+# every run, and on a 300-epoch log it was a fifth of the run
+# (benchmarks/results/speed.md). Only the objects that are referenced are
+# taken from the archives, so the programs grow by ~3 MB.
 #
 # Each dependency without an archive (or not position-independent, like
 # Debian's libunwind.a) stays shared: metis has no archive in Debian.
@@ -36,9 +38,28 @@ function(_dualheading_compiler_archive_or out name fallback)
   endif()
 endfunction()
 
-# Static CHOLMOD still needs METIS and libgomp (after the group: earlier ones
-# do not resolve it), static glog libunwind, both only shared
-# in Debian (METIS without its -dev symlink); without them nothing changes.
+# GeographicLib's archive holds position-independent code like its .so. Only
+# the interface target FindDependencies makes from Debian's Find module.
+find_library(_dualheading_geographiclib NAMES libGeographicLib.a NO_CACHE)
+get_target_property(_dualheading_geographiclib_type GeographicLib::GeographicLib TYPE)
+if(_dualheading_geographiclib AND _dualheading_geographiclib_type STREQUAL "INTERFACE_LIBRARY")
+  set_property(TARGET GeographicLib::GeographicLib PROPERTY INTERFACE_LINK_LIBRARIES
+    ${_dualheading_geographiclib})
+endif()
+
+# libstdc++ and libgcc linked into `target` (a program): with GeographicLib
+# static nothing else needs the shared libstdc++. Not under the sanitizers,
+# whose runtimes expect the shared one.
+function(dualheading_static_runtime target)
+  if(NOT DUALHEADING_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_link_options(${target} PRIVATE -static-libstdc++ -static-libgcc)
+  endif()
+endfunction()
+
+# Static CHOLMOD still needs METIS and libgomp (after the group: an earlier
+# libgomp does not resolve it), and static glog needs libunwind, all three
+# only shared in Debian (METIS without its -dev symlink, libunwind.a not
+# position-independent); without them Ceres stays as Debian links it.
 find_library(_dualheading_metis NAMES metis libmetis.so.5 NO_CACHE)
 find_library(_dualheading_unwind NAMES unwind libunwind.so.8 NO_CACHE)
 if(NOT _dualheading_metis OR NOT _dualheading_unwind)
