@@ -1,6 +1,7 @@
 // HeadingWriter: fixed-precision CSV, JSON lines and NMEA 0183.
 #include "io/heading_writer.h"
 
+#include <charconv>
 #include <cmath>
 
 #include "io/diagnostics.h"
@@ -8,20 +9,19 @@
 namespace dualheading::io {
 namespace {
 
-// JSON has no NaN: solution fields of a `none` epoch are written as null.
-std::string JsonNumber(double v, int decimals) {
-  if (!std::isfinite(v)) return "null";
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  return buf;
+// `v` with `decimals` digits after the point, as printf's %.*f writes it
+// (to_chars is specified to match it) at a fraction of its cost: formatting
+// was a twentieth of a batch `solve`. `non_finite` stands for NaN and inf.
+std::string FixedNumber(double v, int decimals, const char* non_finite) {
+  if (!std::isfinite(v)) return non_finite;
+  char buf[400];  // |v| < 1.8e308: 309 digits, the point, the sign, the decimals
+  const auto end = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::fixed, decimals);
+  return std::string(buf, end.ec == std::errc() ? end.ptr : buf);
 }
 
-std::string CsvNumber(double v, int decimals) {
-  if (!std::isfinite(v)) return "nan";
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  return buf;
-}
+// JSON has no NaN: solution fields of a `none` epoch are written as null.
+std::string JsonNumber(double v, int decimals) { return FixedNumber(v, decimals, "null"); }
+std::string CsvNumber(double v, int decimals) { return FixedNumber(v, decimals, "nan"); }
 
 // NMEA: an absent value is an empty field.
 std::string NmeaNumber(double v, int decimals) {
