@@ -29,14 +29,15 @@ inline CliRun RunCli(const std::string& args) {
   return r;
 }
 
-// As RunCli, with standard error kept in `err` (through a scratch file, so a
-// long stderr cannot block the child while stdout is read). exit_code is -1
-// also when the shell reports the CLI killed by a signal (128 + signal).
-inline CliRun RunCliCapturingStderr(const std::string& args) {
+// Runs `program` (a path) with `args`, standard error kept in `err` (through
+// a scratch file, so a long stderr cannot block the child while stdout is
+// read). exit_code is -1 also when the shell reports the program killed by a
+// signal (128 + signal).
+inline CliRun RunProgramCapturingStderr(const std::string& program, const std::string& args) {
   static int calls = 0;
   const std::string err_path = TmpPath("cli_stderr_" + std::to_string(++calls) + ".txt");
   CliRun r;
-  const std::string cmd = CliPath() + " " + args + " 2>" + err_path;
+  const std::string cmd = program + " " + args + " 2>" + err_path;
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return r;
   char buf[512];
@@ -49,6 +50,11 @@ inline CliRun RunCliCapturingStderr(const std::string& args) {
   }
   std::remove(err_path.c_str());
   return r;
+}
+
+// As RunCli, with standard error kept in `err`.
+inline CliRun RunCliCapturingStderr(const std::string& args) {
+  return RunProgramCapturingStderr(CliPath(), args);
 }
 
 }  // namespace dualheading::test
