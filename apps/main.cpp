@@ -3,8 +3,8 @@
 
 int main(int argc, char** argv) {
   using namespace dualheading::apps;
-  return RunCommandLine(argc, argv,
-                        {RegisterInfo, RegisterSolve, RegisterZeroBaseline, RegisterBudget,
-                         RegisterAllan, RegisterFuse, RegisterCalibrateWheels, RegisterSimulate,
-                         RegisterPlotForward});
+  return RunCommandLine(
+      argc, argv,
+      {RegisterInfo, RegisterSolve, RegisterZeroBaseline, RegisterBudget, RegisterAllan,
+       RegisterFuse, RegisterCalibrateWheels, RegisterSimulate, RegisterPlotForward});
 }

@@ -46,8 +46,7 @@ void PrefetchObsSource::Run() {
       if (queue_.size() >= options_.max_queued) {
         // Resume at half: one wake-up per max_queued/2 epochs, not per epoch.
         producer_waiting_ = true;
-        space_.wait(lock,
-                    [this] { return stopping_ || queue_.size() <= options_.max_queued / 2; });
+        space_.wait(lock, [this] { return stopping_ || queue_.size() <= options_.max_queued / 2; });
         producer_waiting_ = false;
       }
       if (stopping_) return;

@@ -56,8 +56,8 @@ class PrefetchObsSource : public ObsSource {
   std::mutex mutex_;
   std::condition_variable ready_, space_;
   std::deque<Item> queue_;
-  bool done_ = false;           // the thread has queued its last item
-  std::exception_ptr error_;    // what ended it, thrown after the queue
+  bool done_ = false;         // the thread has queued its last item
+  std::exception_ptr error_;  // what ended it, thrown after the queue
   bool stopping_ = false;
   // Each side signals only a waiting other side: a wake-up per epoch would
   // cost more than the parsing it hands over.

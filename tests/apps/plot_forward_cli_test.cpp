@@ -19,9 +19,9 @@ TEST(PlotForwardCli, ArgumentsAndHelpReachDualheadingPlot) {
   EXPECT_NE(help.out.find("Usage: dualheading plot"), std::string::npos) << help.out;
   EXPECT_NE(help.out.find("solution-space"), std::string::npos) << help.out;
   // A usage error of dualheading-plot's parser comes back with its exit code.
-  const CliRun bad = RunCliCapturingStderr(
-      "plot heading --input " + DataPath("real/septentrio_static_1m/base.nav") +
-      " --output x.png --no-such-option");
+  const CliRun bad = RunCliCapturingStderr("plot heading --input " +
+                                           DataPath("real/septentrio_static_1m/base.nav") +
+                                           " --output x.png --no-such-option");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--no-such-option"), std::string::npos) << bad.err;
   // Real figures through the forwarder: plot_cli_test.cpp.
@@ -41,8 +41,8 @@ TEST(PlotForwardCli, MissingSiblingIsAClearRuntimeError) {
 }
 
 TEST(PlotForwardCli, OnlyDualheadingPlotLoadsCairo) {
-  const std::filesystem::path plot = std::filesystem::path(CliPath()).parent_path() /
-                                     "dualheading-plot";
+  const std::filesystem::path plot =
+      std::filesystem::path(CliPath()).parent_path() / "dualheading-plot";
   const CliRun cli = RunProgramCapturingStderr("ldd", CliPath());
   const CliRun figures = RunProgramCapturingStderr("ldd", plot.string());
   ASSERT_EQ(cli.exit_code, 0) << cli.err;

@@ -95,8 +95,8 @@ TEST(PrefetchObsSource, EndsCleanlyAndStopsEarlyWithoutHanging) {
   // Destroyed while its thread waits for queue space.
   PrefetchObsSource::Options o;
   o.max_queued = 2;
-  auto source = std::make_unique<PrefetchObsSource>(
-      std::make_unique<CountingSource>(1000000, false), o);
+  auto source =
+      std::make_unique<PrefetchObsSource>(std::make_unique<CountingSource>(1000000, false), o);
   ObsEpoch epoch;
   ASSERT_TRUE(source->Next(&epoch));
   std::this_thread::sleep_for(std::chrono::milliseconds(5));
