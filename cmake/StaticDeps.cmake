@@ -26,16 +26,19 @@ function(_dualheading_archive_or out name fallback)
   endif()
 endfunction()
 
-# gfortran's runtime lives in the compiler's own directory.
-function(_dualheading_compiler_archive_or out name fallback)
+# gfortran's runtime archives live in the compiler's own directory and come
+# with gfortran (libgfortran-12-dev), which Ceres does not depend on; without
+# them the runtime library `so_name` that libatlas3-base brings is linked.
+function(_dualheading_compiler_archive_or out name so_name)
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=lib${name}.a
     OUTPUT_VARIABLE _path OUTPUT_STRIP_TRAILING_WHITESPACE)
   if(IS_ABSOLUTE "${_path}" AND EXISTS "${_path}")
     set(${out} ${_path} PARENT_SCOPE)
-  else()
-    set(${out} ${fallback} PARENT_SCOPE)
-    set(_dualheading_static_missing "${_dualheading_static_missing} ${name}" PARENT_SCOPE)
+    return()
   endif()
+  find_library(_shared_${name} NAMES ${name} ${so_name} NO_CACHE)
+  set(${out} ${_shared_${name}} PARENT_SCOPE)
+  set(_dualheading_static_missing "${_dualheading_static_missing} ${name}" PARENT_SCOPE)
 endfunction()
 
 # GeographicLib's archive holds position-independent code like its .so. Only
@@ -75,10 +78,13 @@ foreach(name glog gflags spqr cholmod ccolamd camd colamd amd suitesparseconfig 
   _dualheading_archive_or(_lib ${name} ${name})
   list(APPEND _archives ${_lib})
 endforeach()
-foreach(name gfortran quadmath)
-  _dualheading_compiler_archive_or(_lib ${name} ${name})
-  list(APPEND _archives ${_lib})
-endforeach()
+_dualheading_compiler_archive_or(_gfortran gfortran libgfortran.so.5)
+_dualheading_compiler_archive_or(_quadmath quadmath libquadmath.so.0)
+if(NOT _gfortran OR NOT _quadmath)
+  message(STATUS "Ceres dependencies linked shared (no gfortran runtime found)")
+  return()
+endif()
+list(APPEND _archives ${_gfortran} ${_quadmath})
 
 string(JOIN "," _group ${_archives})
 set_property(TARGET Ceres::ceres PROPERTY INTERFACE_LINK_LIBRARIES Threads::Threads
