@@ -226,12 +226,14 @@ fi
 
 if [[ ${SKIP_GROWTH:-0} != 1 ]]; then
   echo
-  echo "## (c1) dualheading time per epoch vs signals, real pair"
+  echo "## (c1) dualheading time per epoch vs signals, real pair, median of $REAL_RUNS runs"
+  RUNS=$REAL_RUNS
   for v in "G single" "G all" "GECJ single" "GECJ all"; do
     read -r sys freq <<<"$v"
     dh_solve "real_${sys}_$freq.dualheading" "$REAL/base.obs" "$REAL/rover.obs" $REAL_LENGTH_M \
       $REAL_HEADING_DEG --systems "$sys" --frequencies "$freq"
   done
+  RUNS=1
   echo
   echo "## (c2) dualheading time per epoch vs baseline length, simulated 30 s at 10 Hz, G E C J"
   for len in 0.5 1.0 2.0; do

@@ -51,10 +51,16 @@ void PrefetchObsSource::Run() {
       }
       if (stopping_) return;
       queue_.push_back(std::move(item));
+      item = Item();
+      // Read the next epoch into storage the consumer handed back: its vectors
+      // keep their capacity, so steady state allocates nothing.
+      if (!spare_.empty()) {
+        item.epoch = std::move(spare_.back());
+        spare_.pop_back();
+      }
       const bool wake = consumer_waiting_;
       lock.unlock();
       if (wake) ready_.notify_one();
-      item = Item();
     }
   } catch (...) {
     error = std::current_exception();
@@ -80,10 +86,12 @@ bool PrefetchObsSource::Next(ObsEpoch* epoch) {
   }
   Item item = std::move(queue_.front());
   queue_.pop_front();
+  // The caller's previous epoch goes back to the reader as storage.
+  std::swap(*epoch, item.epoch);
+  if (spare_.size() < options_.max_queued) spare_.push_back(std::move(item.epoch));
   const bool wake = producer_waiting_ && queue_.size() <= options_.max_queued / 2;
   lock.unlock();
   if (wake) space_.notify_one();
-  *epoch = std::move(item.epoch);
   MoveNav(&item.nav, &nav_);
   return true;
 }

@@ -15,6 +15,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "io/nav_data.h"
 #include "io/obs_epoch.h"
@@ -39,6 +40,9 @@ class PrefetchObsSource : public ObsSource {
   PrefetchObsSource(const PrefetchObsSource&) = delete;
   PrefetchObsSource& operator=(const PrefetchObsSource&) = delete;
 
+  // The previous contents of `epoch` are kept as storage for a later read
+  // (allocations stay off the consumer's path), so pass the same epoch object
+  // every time where possible.
   bool Next(ObsEpoch* epoch) override;
   const std::string& name() const override { return name_; }
   void DrainNavData(NavData* out) override;
@@ -56,8 +60,9 @@ class PrefetchObsSource : public ObsSource {
   std::mutex mutex_;
   std::condition_variable ready_, space_;
   std::deque<Item> queue_;
-  bool done_ = false;         // the thread has queued its last item
-  std::exception_ptr error_;  // what ended it, thrown after the queue
+  std::vector<ObsEpoch> spare_;  // storage of epochs the consumer is done with
+  bool done_ = false;            // the thread has queued its last item
+  std::exception_ptr error_;     // what ended it, thrown after the queue
   bool stopping_ = false;
   // Each side signals only a waiting other side: a wake-up per epoch would
   // cost more than the parsing it hands over.

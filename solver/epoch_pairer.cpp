@@ -6,19 +6,23 @@ namespace dualheading::solver {
 bool EpochPairer::Next(io::ObsEpoch* base, std::optional<io::ObsEpoch>* rover) {
   if (!base_.Next(base)) return false;
   ++counts_.base_epochs;
+  // The caller's previous rover epoch becomes the storage of the next read.
+  if (*rover) spare_rover_ = std::move(**rover);
   rover->reset();
   while (!rover_done_) {
     if (!pending_rover_) {
-      io::ObsEpoch next;
-      if (!rover_.Next(&next)) {
+      pending_rover_.emplace(std::move(spare_rover_));
+      spare_rover_ = io::ObsEpoch();
+      if (!rover_.Next(&*pending_rover_)) {
+        pending_rover_.reset();
         rover_done_ = true;
         break;
       }
-      pending_rover_ = std::move(next);
     }
     const double dt = pending_rover_->time - base->time;
     if (dt < -options_.max_tag_difference_s) {  // rover epoch with no base
       ++counts_.rover_only;
+      spare_rover_ = std::move(*pending_rover_);
       pending_rover_.reset();
       continue;
     }

@@ -37,6 +37,10 @@ class EpochPairer {
   io::ObsSource& rover_;
   Options options_;
   std::optional<io::ObsEpoch> pending_rover_;
+  // Storage of a rover epoch no longer needed, reused for the next read: the
+  // readers keep vector capacity across epochs (RinexObsReader) or hand it
+  // back to their thread (PrefetchObsSource).
+  io::ObsEpoch spare_rover_;
   bool rover_done_ = false;
   Counts counts_;
 };
