@@ -14,6 +14,7 @@
 #include "io/diagnostics.h"
 #include "io/imu_csv.h"
 #include "nav/allan_deviation.h"
+#include "nav/sample_spacing.h"
 
 namespace dualheading::apps {
 namespace {
@@ -40,10 +41,7 @@ int RunAllan(const AllanArgs& args) {
   }
   // The sample period is the median spacing; gaps would bias the curve, so
   // say how many there are.
-  std::vector<double> dt(imu.size() - 1);
-  for (std::size_t i = 1; i < imu.size(); ++i) dt[i - 1] = imu[i].time_s - imu[i - 1].time_s;
-  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
-  const double tau0_s = dt[dt.size() / 2];
+  const double tau0_s = nav::MedianSpacing_s(imu);
   std::size_t gaps = 0;
   for (std::size_t i = 1; i < imu.size(); ++i)
     if (imu[i].time_s - imu[i - 1].time_s > 1.5 * tau0_s) ++gaps;

@@ -71,7 +71,7 @@ AllanDeviation::NoiseFit AllanDeviation::Fit(const Curve& curve, const Options& 
       std::min_element(curve.adev.begin(), curve.adev.end()) - curve.adev.begin());
   fit.bis = curve.adev[imin];
   fit.tau_at_minimum_s = curve.tau_s[imin];
-  fit.bias_instability = fit.bis / std::sqrt(2.0 * std::log(2.0) / io::kPi);
+  fit.bias_instability = FlickerCoefficient(fit.bis);
   fit.minimum_found = imin > 0 && imin + 1 < n;
   if (!fit.minimum_found)
     fit.message = imin == 0 ? "adev rises from the first tau: no white-noise region"

@@ -4,10 +4,20 @@
 // instability from the flat minimum.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
+#include "io/constants.h"
+
 namespace dualheading::nav {
+
+// The flicker-noise coefficient B of a bias whose Allan deviation bottoms out
+// at `allan_minimum` (the "bias instability" of a data sheet, Table I):
+// B = sigma_min / sqrt(2 ln2 / pi) = sigma_min / 0.664, in the same units.
+inline double FlickerCoefficient(double allan_minimum) {
+  return allan_minimum / std::sqrt(2.0 * std::log(2.0) / io::kPi);
+}
 
 struct AllanDeviationOptions {
   // Cluster sizes m are log-spaced with about this many per decade of tau.

@@ -4,15 +4,14 @@
 #include <cmath>
 
 #include "io/constants.h"
+#include "nav/allan_deviation.h"
 
 namespace dualheading::nav {
 
 ErrorBudget ErrorBudget::Compute(const ErrorBudgetInput& in) {
   using io::kDegToRad;
-  using io::kPi;
   ErrorBudget out;
-  // The Allan minimum of a flicker bias sits sqrt(2 ln2 / pi) below B.
-  out.bias_instability_dph = in.bis_dph / std::sqrt(2.0 * std::log(2.0) / kPi);
+  out.bias_instability_dph = FlickerCoefficient(in.bis_dph);
   const double n_rad_rts = in.arw_mdps_rthz * 1e-3 * kDegToRad;
   const double b_radps = out.bias_instability_dph / 3600.0 * kDegToRad;
   const double t = in.duration_s;

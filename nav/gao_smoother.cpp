@@ -13,6 +13,8 @@
 #include <memory>
 
 #include "io/constants.h"
+#include "nav/allan_deviation.h"
+#include "nav/sample_spacing.h"
 #include "nav/specific_force_tilt.h"
 
 namespace dualheading::nav {
@@ -448,18 +450,13 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
     left[i] = static_cast<double>(wheels[i].left_ticks);
     right[i] = static_cast<double>(wheels[i].right_ticks);
   }
-  std::vector<double> dts(ti.size() - 1);
-  for (std::size_t i = 1; i < ti.size(); ++i) dts[i - 1] = ti[i] - ti[i - 1];
-  std::nth_element(dts.begin(), dts.begin() + static_cast<std::ptrdiff_t>(dts.size() / 2),
-                   dts.end());
-  const double imu_hz = 1.0 / dts[dts.size() / 2];
+  const double imu_hz = 1.0 / MedianSpacing_s(ti);
   const double arw_rad_rts = o.arw_mdps_rthz * 1e-3 * kDegToRad;
   const double still_gyro_std = o.standstill_gyro_std_dps > 0.0
                                     ? o.standstill_gyro_std_dps * kDegToRad
                                     : 4.0 * arw_rad_rts * std::sqrt(imu_hz);
   const double m_per_tick = o.wheel_circumference_m / o.ticks_per_revolution;
-  // Flicker coefficient B = BIS / sqrt(2 ln2 / pi) [rad/s].
-  const double b_flicker = o.bis_dph / std::sqrt(2.0 * std::log(2.0) / kPi) / 3600.0 * kDegToRad;
+  const double b_flicker = FlickerCoefficient(o.bis_dph) / 3600.0 * kDegToRad;  // [rad/s]
 
   std::vector<Step> steps(static_cast<std::size_t>(num_states - 1));
   std::size_t i_imu = 0;

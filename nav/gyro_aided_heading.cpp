@@ -63,6 +63,8 @@ bool GyroAidedHeading::Agree(double a_deg, double sigma_a_deg, double b_deg,
 
 GyroAidedHeading::Votes GyroAidedHeading::Vote(std::deque<Candidate>* pool,
                                                const Candidate& c) const {
+  while (!pool->empty() && c.time_s - pool->front().time_s > options_.alignment_window_s)
+    pool->pop_front();
   Votes v;
   double turn_min = 0.0, turn_max = 0.0, t_min = c.time_s;
   const double bias = predictor_.bias_dps();
@@ -137,8 +139,6 @@ GyroAidedHeading::EpochResult GyroAidedHeading::Process(const io::ObsEpoch& base
     } else if (r.pipeline.prior_rejected) {
       r.rejected_by_gyro = true;
       ++summary_.rejected_by_gyro;
-      while (!rejected_.empty() && t - rejected_.front().time_s > options_.alignment_window_s)
-        rejected_.pop_front();
       const Votes v = Vote(&rejected_, c);
       char buf[160];
       std::snprintf(buf, sizeof(buf),
@@ -168,8 +168,6 @@ GyroAidedHeading::EpochResult GyroAidedHeading::Process(const io::ObsEpoch& base
     }
   } else if (fix.status == solver::FixStatus::kFixed) {
     // Not aligned: the fix must be confirmed by earlier ones through the gyro.
-    while (!candidates_.empty() && t - candidates_.front().time_s > options_.alignment_window_s)
-      candidates_.pop_front();
     const Votes v = Vote(&candidates_, c);
     if (Confirmed(v, options_.alignment_fixes)) {
       StartChain(c);

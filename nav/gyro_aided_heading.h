@@ -121,8 +121,8 @@ class GyroAidedHeading {
     double turn_deg = 0.0;        // heading change spanned by the agreeing fixes
     double span_s = 0.0;          // time spanned by them
   };
-  // Candidates agreeing with `c` once carried to its time by the gyro; drops
-  // candidates the gyro cannot carry.
+  // Candidates agreeing with `c` once carried to its time by the gyro; first
+  // drops those older than alignment_window_s and those the gyro cannot carry.
   Votes Vote(std::deque<Candidate>* pool, const Candidate& c) const;
   bool Confirmed(const Votes& v, int needed) const;
   void StartChain(const Candidate& c);

@@ -5,19 +5,15 @@
 #include <cmath>
 
 #include "io/constants.h"
-#include "nav/error_budget.h"
+#include "nav/allan_deviation.h"
+#include "nav/sample_spacing.h"
+#include "solver/heading_angle.h"
 
 namespace dualheading::nav {
 
 namespace {
 using io::kDegToRad;
 using io::kRadToDeg;
-
-double Wrap360(double deg) {
-  double h = std::fmod(deg, 360.0);
-  if (h < 0.0) h += 360.0;
-  return h >= 360.0 ? 0.0 : h;
-}
 
 double Wrap180(double deg) { return std::remainder(deg, 360.0); }
 }  // namespace
@@ -46,9 +42,7 @@ GyroHeadingPredictor::GyroHeadingPredictor(const Options& options, std::vector<i
     : options_(options) {
   sign_ = options_.gyro_z_up ? -1.0 : 1.0;
   arw_deg_rts_ = options_.arw_mdps_rthz * 1e-3;
-  ErrorBudgetInput budget;
-  budget.bis_dph = options_.bis_dph;
-  b_flicker_dps_ = ErrorBudget::Compute(budget).bias_instability_dph / 3600.0;
+  b_flicker_dps_ = FlickerCoefficient(options_.bis_dph) / 3600.0;
   t_.reserve(imu.size());
   gyro_z_.reserve(imu.size());
   for (const io::ImuSample& s : imu) {
@@ -65,7 +59,7 @@ GyroHeadingPredictor::GyroHeadingPredictor(const Options& options, std::vector<i
   gaps_before_.assign(t_.size(), 0);
   for (std::size_t i = 1; i < t_.size(); ++i) {
     const double dt = t_[i] - t_[i - 1];
-    const double rate = options_.rate_over_previous_interval ? gyro_z_[i] : gyro_z_[i - 1];
+    const double rate = options_.gyro_rate_is_preceding_mean ? gyro_z_[i] : gyro_z_[i - 1];
     theta_[i] = theta_[i - 1] + rate * dt;
     gaps_before_[i] = gaps_before_[i - 1] + (dt > options_.max_sample_gap_s ? 1 : 0);
   }
@@ -149,11 +143,7 @@ GyroHeadingPredictor::BiasEstimate GyroHeadingPredictor::DetectInitialStandstill
     return none;
   }
   // White-noise standard deviation of one sample: N sqrt(f).
-  std::vector<double> dts(t_.size() - 1);
-  for (std::size_t i = 1; i < t_.size(); ++i) dts[i - 1] = t_[i] - t_[i - 1];
-  std::nth_element(dts.begin(), dts.begin() + static_cast<std::ptrdiff_t>(dts.size() / 2),
-                   dts.end());
-  const double rate_hz = 1.0 / dts[dts.size() / 2];
+  const double rate_hz = 1.0 / MedianSpacing_s(t_);
   const double white_dps = arw_deg_rts_ * std::sqrt(rate_hz);
   const double std_max_dps = options_.standstill_std_factor * std::max(white_dps, 1e-6);
   double end = t_.front();
@@ -200,7 +190,7 @@ void GyroHeadingPredictor::SetBias(double bias_dps, double sigma_dps) {
 void GyroHeadingPredictor::Initialize(double time_s, double heading_deg, double sigma_deg) {
   initialized_ = true;
   time_s_ = time_s;
-  x_(0) = Wrap360(heading_deg);
+  x_(0) = solver::Wrap360_deg(heading_deg);
   p_(0, 0) = sigma_deg * sigma_deg;
   p_(0, 1) = p_(1, 0) = 0.0;
 }
@@ -208,7 +198,7 @@ void GyroHeadingPredictor::Initialize(double time_s, double heading_deg, double 
 void GyroHeadingPredictor::PropagateState(double dt_s, double change_deg, Eigen::Vector2d* x,
                                           Eigen::Matrix2d* p) const {
   // change_deg already has the bias of x removed; F = [1 -s dt; 0 1].
-  (*x)(0) = Wrap360((*x)(0) + change_deg);
+  (*x)(0) = solver::Wrap360_deg((*x)(0) + change_deg);
   Eigen::Matrix2d f = Eigen::Matrix2d::Identity();
   f(0, 1) = -sign_ * dt_s;
   const double q_bias =
@@ -240,7 +230,7 @@ GyroHeadingPredictor::Prediction GyroHeadingPredictor::Predict(double time_s) co
   PropagateState(out.dt_s, change, &x, &p);
   out.ok = true;
   out.heading_deg = x(0);
-  out.baseline_heading_deg = Wrap360(x(0) + options_.mounting_yaw_deg);
+  out.baseline_heading_deg = solver::Wrap360_deg(x(0) + options_.mounting_yaw_deg);
   out.sigma_deg = std::max(options_.min_sigma_deg, std::sqrt(std::max(0.0, p(0, 0))));
   out.sigma_gyro_deg = std::sqrt(GyroVariance(out.dt_s));
   return out;
@@ -266,7 +256,7 @@ bool GyroHeadingPredictor::Update(double time_s, double heading_deg, double sigm
   const Eigen::Vector2d k = p_.col(0) / s;
   const double innovation = Wrap180(heading_deg - x_(0));
   x_ += k * innovation;
-  x_(0) = Wrap360(x_(0));
+  x_(0) = solver::Wrap360_deg(x_(0));
   // Joseph form keeps P symmetric and positive.
   Eigen::Matrix2d ikh = Eigen::Matrix2d::Identity();
   ikh.col(0) -= k;

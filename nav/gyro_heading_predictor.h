@@ -51,7 +51,7 @@ struct GyroHeadingPredictorOptions {
   bool gyro_z_up = true;
   // true: sample i is the mean rate over (t_{i-1}, t_i] (an integrating gyro,
   // as solver::SimulateImu writes it); false: over [t_i, t_{i+1}).
-  bool rate_over_previous_interval = true;
+  bool gyro_rate_is_preceding_mean = true;
   // Antenna axis yaw relative to the vehicle axis [deg]: baseline heading =
   // vehicle heading + this.
   double mounting_yaw_deg = 0.0;

@@ -7,21 +7,14 @@
 #include <cstdio>
 #include <limits>
 
+#include "nav/sample_spacing.h"
+
 namespace dualheading::nav {
 namespace {
 
 // Time stamps closer than this are the same instant (rate grids computed as
 // t0 + k / rate differ from logged stamps by rounding only).
 constexpr double kSameTime_s = 1e-9;
-
-double MedianInterval(const std::vector<io::ImuSample>& s) {
-  if (s.size() < 2) return 0.0;
-  std::vector<double> d(s.size() - 1);
-  for (std::size_t i = 1; i < s.size(); ++i) d[i - 1] = s[i].time_s - s[i - 1].time_s;
-  auto mid = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
-  std::nth_element(d.begin(), mid, d.end());
-  return *mid;
-}
 
 }  // namespace
 
@@ -73,7 +66,7 @@ ImuArray::Result ImuArray::Combine(const std::vector<std::vector<io::ImuSample>>
   double t_last = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < streams.size(); ++i) {
     sum.per_sensor[i].input_samples = streams[i].size();
-    sum.per_sensor[i].median_interval_s = MedianInterval(streams[i]);
+    sum.per_sensor[i].median_interval_s = MedianSpacing_s(streams[i]);
     if (!streams[i].empty()) {
       t_first = std::min(t_first, streams[i].front().time_s);
       t_last = std::max(t_last, streams[i].back().time_s);

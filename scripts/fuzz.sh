@@ -12,7 +12,7 @@
 # check it; the harnesses themselves link -fsanitize=fuzzer,address,undefined.
 #
 # Usage: scripts/fuzz.sh [name...]     (names: rinex_obs rinex_nav rtcm3 ubx imu_csv
-#        wheel_csv heading_csv scenario_json sp3; default all)
+#        wheel_csv heading_csv scenario_json sp3 imu_calibration position_csv; default all)
 # Env:   FUZZ_SECONDS (60), BUILD_DIR (build-fuzz), JOBS (2), FUZZ_UBX (ON)
 set -euo pipefail
 cd "$(dirname "$0")/.."

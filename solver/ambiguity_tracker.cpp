@@ -15,19 +15,13 @@
 #include "io/constants.h"
 #include "solver/ambiguity_validation.h"
 #include "solver/cramer_rao.h"
+#include "solver/heading_angle.h"
 
 namespace dualheading::solver {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-double Wrap360(double deg) {
-  double h = std::fmod(deg, 360.0);
-  if (h < 0.0) h += 360.0;
-  if (h >= 360.0) h -= 360.0;
-  return h;
-}
 
 double AngleDiffDeg(double a, double b) {
   double d = std::fmod(a - b, 360.0);
@@ -549,7 +543,7 @@ HeadingFix AmbiguityTracker::Track(const DdSystem& system, Summary* summary, boo
   const auto& h = options_.heading;
   fix.baseline_enu_m = fit.b;
   fix.length_m = fit.b.norm();
-  fix.heading_deg = Wrap360(CramerRao::HeadingDeg(fit.b) - h.mounting_yaw_deg);
+  fix.heading_deg = Wrap360_deg(CramerRao::HeadingDeg(fit.b) - h.mounting_yaw_deg);
   fix.pitch_deg = CramerRao::PitchDeg(fit.b) - h.mounting_pitch_deg;
   // Fisher information of (heading, pitch) with the integers known: what
   // ceres::Covariance gives at the optimum of this linear problem.

@@ -10,6 +10,7 @@
 
 #include "io/constants.h"
 #include "solver/cramer_rao.h"
+#include "solver/heading_angle.h"
 #include "solver/lambda_heading.h"
 #include "solver/wrapped_phase_cost.h"
 
@@ -19,13 +20,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
-}
-
-double Wrap360(double deg) {
-  double h = std::fmod(deg, 360.0);
-  if (h < 0.0) h += 360.0;
-  if (h >= 360.0) h -= 360.0;
-  return h;
 }
 
 }  // namespace
@@ -195,7 +189,7 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
   for (const auto& r : refined) {
     vin.candidates.push_back({r.ssr, r.pitch_deg - options_.mounting_pitch_deg, r.b_enu_m.norm()});
     Candidate c;
-    c.heading_deg = Wrap360(r.heading_deg - options_.mounting_yaw_deg);
+    c.heading_deg = Wrap360_deg(r.heading_deg - options_.mounting_yaw_deg);
     c.pitch_deg = r.pitch_deg - options_.mounting_pitch_deg;
     c.ssr = r.ssr;
     c.converged = r.converged;
@@ -212,7 +206,7 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
   const SphereRefiner::Result& win = best.converged && best.covariance_valid ? best : best0;
   fix.baseline_enu_m = win.b_enu_m;
   fix.length_m = win.b_enu_m.norm();
-  fix.heading_deg = Wrap360(win.heading_deg - options_.mounting_yaw_deg);
+  fix.heading_deg = Wrap360_deg(win.heading_deg - options_.mounting_yaw_deg);
   fix.pitch_deg = win.pitch_deg - options_.mounting_pitch_deg;
   fix.covariance_deg2 =
       win.covariance_valid

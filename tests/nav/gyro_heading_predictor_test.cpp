@@ -73,7 +73,7 @@ TEST(GyroHeadingPredictorTest, NoiseFreeChangeIsTheTrueChangeForBothAxisConventi
     ASSERT_TRUE(p.HeadingChange(1012.3, 1047.9, 0.0, &change));
     EXPECT_NEAR(change, TrueHeadingDeg(47.9) - TrueHeadingDeg(12.3), 1e-6) << z_up;
     // The other sample convention is off by one sample of motion.
-    o.rate_over_previous_interval = false;
+    o.gyro_rate_is_preceding_mean = false;
     const GyroHeadingPredictor q(o, MakeLog(60.0, 0.0, 0.0, 1, 1000.0, z_up).imu);
     ASSERT_TRUE(q.HeadingChange(1012.3, 1047.9, 0.0, &change));
     EXPECT_GT(std::abs(change - (TrueHeadingDeg(47.9) - TrueHeadingDeg(12.3))), 1e-4);
