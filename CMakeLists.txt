@@ -21,6 +21,13 @@ option(DUALHEADING_STATIC_DEPS
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+# A rebuild after a small change (or in a second build tree) reuses the objects
+# ccache already holds; without ccache nothing changes.
+find_program(DUALHEADING_CCACHE ccache)
+if(DUALHEADING_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${DUALHEADING_CCACHE})
+endif()
+
 include(GNUInstallDirs)
 include(cmake/FindDependencies.cmake)
 if(DUALHEADING_STATIC_DEPS)
