@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages dualheading needs (only those missing), then
-# configures a Release build in build/ and builds it with -j2.
+# configures a Release build in build/ and builds it with -j2: everything, or
+# only the given targets (the demo builds just the programs it runs).
+# Usage: scripts/bootstrap.sh [TARGET...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -10,4 +12,8 @@ packages=(build-essential cmake pkg-config libeigen3-dev libceres-dev libnlopt-c
 scripts/install_missing.sh "${packages[@]}"
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${DUALHEADING_CMAKE_ARGS:-} >/dev/null
-cmake --build build -j2
+if (($#)); then
+  cmake --build build -j2 --target "$@"
+else
+  cmake --build build -j2
+fi

@@ -3,7 +3,7 @@
 # heading of every epoch of the Septentrio 1 m pair (reference 193.028 deg).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/bootstrap.sh
+scripts/bootstrap.sh dualheading dualheading-plot
 d=data/real/septentrio_static_1m
 mkdir -p build/demo
 echo "== dualheading info (the two logs) =="
