@@ -184,6 +184,7 @@ int RunSolve(const SolveArgs& a) {
   io::ObsEpoch base_epoch;
   std::optional<io::ObsEpoch> rover_epoch;
   SolveTally tally;
+  long glonass_left_out_epochs = 0;
   const bool progress = !a.quiet && isatty(STDERR_FILENO);
   try {
     while (pairer.Next(&base_epoch, &rover_epoch)) {
@@ -195,6 +196,7 @@ int RunSolve(const SolveArgs& a) {
       writer->Write(
           record, relposned ? relposned->Compare(base_epoch.time, record) : std::vector<double>{});
       tally.Add(result.fix);
+      if (result.dd_summary.glonass_left_out > 0) ++glonass_left_out_epochs;
       if (progress && tally.epochs % 100 == 0)
         std::fprintf(stderr, "\r%ld epochs, %ld fixed", tally.epochs, tally.fixed);
     }
@@ -204,6 +206,11 @@ int RunSolve(const SolveArgs& a) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (glonass_left_out_epochs > 0)
+    warnings.Add("--systems", 0,
+                 "GLONASS (R) left out of the integer search in " +
+                     std::to_string(glonass_left_out_epochs) +
+                     " epochs: FDMA double differences are not modelled yet");
   if (progress) std::fprintf(stderr, "\n");
   if (!a.quiet) {
     tally.Print(stderr);
@@ -269,7 +276,9 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
                   "stream only; growing files need it)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_option("--systems", args->systems, "Systems to difference: letters of G E C J")
+  cmd->add_option("--systems", args->systems,
+                  "Systems to difference: letters of G E C J (R: GLONASS is accepted but left "
+                  "out of the integer search, with a warning)")
       ->capture_default_str();
   cmd->add_option("--frequencies", args->frequencies,
                   "all (every band both logs carry) or single (L1/E1/B1I only)")

@@ -50,6 +50,9 @@ double ComputedRange_m(const SatState& state, const io::GnssTime& t_state, io::G
   return (pos - receiver_ecef_m).norm();
 }
 
+constexpr const char* kGlonassLeftOutMessage =
+    "GLONASS left out of the integer search (FDMA double differences not modelled)";
+
 // One satellite's usable single difference on one signal.
 struct SingleDifference {
   io::SatId sat;
@@ -111,6 +114,10 @@ DdSystem DoubleDifferencer::Form(const io::ObsEpoch& base, const io::ObsEpoch& r
         options_.systems.end())
       continue;
     ++summary.common_satellites;
+    if (sb.sat.system == io::GnssSystem::kGlonass) {
+      ++summary.glonass_left_out;
+      continue;
+    }
     // The base SPP's orbit of this satellite, if it has one: its transmit
     // time is within the code noise (tens of ns) of t_b - rho / c, which
     // ComputedRange_m bridges with the velocity.
@@ -234,6 +241,8 @@ DdSystem DoubleDifferencer::Form(const io::ObsEpoch& base, const io::ObsEpoch& r
     dd.code_covariance_m2(i, i) += var_code[i];
   }
   if (n == 0) summary.message = "no common satellite pair with usable phase";
+  if (summary.glonass_left_out > 0)
+    summary.message += std::string(summary.message.empty() ? "" : "; ") + kGlonassLeftOutMessage;
   if (summary_out) *summary_out = summary;
   return dd;
 }

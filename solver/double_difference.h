@@ -22,7 +22,11 @@ class DoubleDifferencer {
     double elevation_mask_deg = 10.0;
     // Systems differenced, each with its own reference satellite per band.
     // GLONASS is off by default: FDMA wavelengths differ per satellite, so
-    // its double differences keep single-difference ambiguity terms.
+    // its double differences keep single-difference ambiguity terms. Until
+    // those are modelled, GLONASS satellites listed here are left out of the
+    // differences (Summary::glonass_left_out): a cycle-level DD of two
+    // channels carries c * dt * (f_k - f_ref) / c of receiver clock, which
+    // the integer search would absorb into wrong integers.
     std::vector<io::GnssSystem> systems = {io::GnssSystem::kGps, io::GnssSystem::kGalileo,
                                            io::GnssSystem::kBeidou, io::GnssSystem::kQzss};
     // RINEX band digits used per system; a system not listed uses every band
@@ -39,12 +43,13 @@ class DoubleDifferencer {
   };
 
   struct Summary {
-    int common_satellites = 0;   // satellites both receivers observed
+    int common_satellites = 0;  // satellites both receivers observed
     int below_mask = 0;
     int no_ephemeris = 0;
-    int half_cycle_flagged = 0;  // signals dropped for the half-cycle bit
-    int slip_flagged = 0;         // dropped, or kept and marked in DdRow::slip
-    int groups = 0;              // (system, band) groups with >= 2 satellites
+    int half_cycle_flagged = 0;      // signals dropped for the half-cycle bit
+    int slip_flagged = 0;            // dropped, or kept and marked in DdRow::slip
+    int groups = 0;                  // (system, band) groups with >= 2 satellites
+    int glonass_left_out = 0;        // GLONASS satellites in view but not differenced
     double sampling_offset_s = 0.0;  // t_rover - t_base, true sampling instants
     // Largest disagreement [cycles] between the geometric alignment and a
     // Doppler propagation of the rover phase to the base instant (DD level).
