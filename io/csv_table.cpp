@@ -36,12 +36,23 @@ bool Skippable(const std::string& line) {
 
 }  // namespace
 
-CsvTable::CsvTable(const std::string& path) : path_(path), in_(path) {
+CsvTable::CsvTable(const std::string& path, WarningLog* warnings)
+    : path_(path), in_(path, std::ios::binary), lines_(&in_, path, warnings) {
   if (!in_) throw ParseError(path, 0, "cannot open file");
   std::string line;
-  while (std::getline(in_, line)) {
-    ++line_;
-    if (Skippable(line)) continue;
+  while (lines_.Next(&line)) {
+    line_ = lines_.line();
+    if (Skippable(line)) {
+      if (line_ >= kMaxHeaderLines)
+        throw ParseError(path, line_,
+                         "no header line in the first " + std::to_string(kMaxHeaderLines) +
+                             " lines: not a CSV file");
+      continue;
+    }
+    // Column names are printable text: control bytes mean a binary file.
+    for (const char c : line)
+      if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7F)
+        throw ParseError(path, line_, "binary data in the header line: not a CSV file");
     header_line_ = line_;
     columns_ = Split(line);
     std::set<std::string> seen;
@@ -51,7 +62,7 @@ CsvTable::CsvTable(const std::string& path) : path_(path), in_(path) {
     }
     return;
   }
-  throw ParseError(path, line_, "no header line");
+  throw ParseError(path, std::max(line_, 1L), "no header line");
 }
 
 std::vector<std::size_t> CsvTable::RequireColumns(const std::vector<std::string>& names,
@@ -79,8 +90,8 @@ int CsvTable::Find(const std::string& name) const {
 
 bool CsvTable::Next(CsvRow* row) {
   std::string line;
-  while (std::getline(in_, line)) {
-    ++line_;
+  while (lines_.Next(&line)) {
+    line_ = lines_.line();
     if (Skippable(line)) continue;
     row->line = line_;
     row->fields = Split(line);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "io/diagnostics.h"
+#include "io/text_line_reader.h"
 
 namespace dualheading::io {
 
@@ -27,7 +28,11 @@ class CsvTable {
   // Opens `path` and reads the header (the first line that is neither blank nor
   // a '#' comment). Throws ParseError when the file cannot be opened, has no
   // header, or the header repeats a column or has an empty name.
-  explicit CsvTable(const std::string& path);
+  // Lines are read through TextLineReader (capped at kMaxTextLineBytes; NUL
+  // padding ends the file with a warning in `warnings`, which may be null);
+  // the header must come within kMaxHeaderLines lines and be text (a binary
+  // or random file is refused at its first line).
+  explicit CsvTable(const std::string& path, WarningLog* warnings = nullptr);
 
   const std::string& path() const { return path_; }
   const std::vector<std::string>& columns() const { return columns_; }
@@ -49,6 +54,7 @@ class CsvTable {
  private:
   std::string path_;
   std::ifstream in_;
+  TextLineReader lines_;
   std::vector<std::string> columns_;
   long line_ = 0;
   long header_line_ = 0;

@@ -1,14 +1,28 @@
 // Error policy of the io layer: fatal problems throw ParseError naming file
-// and line; recoverable ones are counted in a WarningLog and reading goes on.
+// and line (byte offset for binary inputs); recoverable ones are counted in a
+// WarningLog and reading goes on.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace dualheading::io {
+
+// NULs in a row outside any frame of a binary log (UBX, RTCM 3) that can
+// only be padding: frames carry zeros only inside their length, and no
+// receiver fills 4 kB between frames with them. The reader ends there.
+inline constexpr std::size_t kNulPaddingBinaryBytes = 4096;
+
+// "file: byte offset N: ", the location prefix of messages about binary
+// inputs (UBX, RTCM 3), which have no lines.
+inline std::string OffsetLocation(const std::string& file, std::uint64_t offset) {
+  return file + ": byte offset " + std::to_string(offset) + ": ";
+}
 
 class ParseError : public std::runtime_error {
  public:
@@ -16,12 +30,26 @@ class ParseError : public std::runtime_error {
       : std::runtime_error(file + ":" + std::to_string(line) + ": " + message),
         file_(std::move(file)),
         line_(line) {}
+  // For binary inputs: "file: byte offset N: message", line() 0.
+  static ParseError AtOffset(std::string file, std::uint64_t offset, const std::string& message) {
+    return ParseError(std::move(file), offset, message, OffsetTag{});
+  }
   const std::string& file() const { return file_; }
   long line() const { return line_; }  // 1-based; 0 when not line oriented
+  // Byte offset of a binary input's problem, when it was given one.
+  std::optional<std::uint64_t> offset() const { return offset_; }
 
  private:
+  struct OffsetTag {};
+  ParseError(std::string file, std::uint64_t offset, const std::string& message, OffsetTag)
+      : std::runtime_error(OffsetLocation(file, offset) + message),
+        file_(std::move(file)),
+        line_(0),
+        offset_(offset) {}
+
   std::string file_;
   long line_;
+  std::optional<std::uint64_t> offset_;
 };
 
 // Counts every warning; keeps the first `max_kept` messages verbatim so a
@@ -31,10 +59,11 @@ class WarningLog {
  public:
   explicit WarningLog(std::size_t max_kept = 100) : max_kept_(max_kept) {}
   void Add(const std::string& file, long line, const std::string& message) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    ++count_;
-    if (messages_.size() < max_kept_)
-      messages_.push_back(file + ":" + std::to_string(line) + ": " + message);
+    AddFormatted(file + ":" + std::to_string(line) + ": " + message);
+  }
+  // A warning about a binary input, located by byte offset.
+  void AddAtOffset(const std::string& file, std::uint64_t offset, const std::string& message) {
+    AddFormatted(OffsetLocation(file, offset) + message);
   }
   std::size_t count() const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -46,6 +75,12 @@ class WarningLog {
   }
 
  private:
+  void AddFormatted(std::string text) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++count_;
+    if (messages_.size() < max_kept_) messages_.push_back(std::move(text));
+  }
+
   mutable std::mutex mutex_;
   std::size_t max_kept_;
   std::size_t count_ = 0;

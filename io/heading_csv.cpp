@@ -31,7 +31,7 @@ const std::vector<std::string> HeadingCsv::kOptionalColumns = {
     "latency_ms", "relposned_heading_deg", "relposned_valid", "heading_minus_relposned_deg"};
 
 std::vector<HeadingRecord> HeadingCsv::Read(const std::string& path, WarningLog* warnings) {
-  CsvTable table(path);
+  CsvTable table(path, warnings);
   const auto col =
       table.RequireColumns({"gps_week", "tow_s", "status", "heading_deg", "pitch_deg",
                             "sigma_heading_deg", "sigma_pitch_deg", "baseline_e_m", "baseline_n_m",

@@ -2,6 +2,7 @@
 #include "io/imu_csv.h"
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -11,7 +12,7 @@
 namespace dualheading::io {
 
 std::vector<ImuSample> ImuCsv::Read(const std::string& path, WarningLog* warnings) {
-  CsvTable table(path);
+  CsvTable table(path, warnings);
   const bool dps = table.Find("gyro_x_dps") >= 0 || table.Find("gyro_y_dps") >= 0 ||
                    table.Find("gyro_z_dps") >= 0;
   const bool radps = table.Find("gyro_x_radps") >= 0 || table.Find("gyro_y_radps") >= 0 ||
@@ -27,6 +28,14 @@ std::vector<ImuSample> ImuCsv::Read(const std::string& path, WarningLog* warning
     for (std::size_t i = 0; i < v.size(); ++i)
       if (!ParseFiniteDouble(row.fields[col[i]], &v[i]))
         return "non-numeric or non-finite field, row skipped";
+    if (!(std::abs(v[0]) <= kMaxAbsTime_s)) return "absurd time (beyond 1e10 s), row skipped";
+    const double max_rate = radps ? kMaxAbsRate_dps * kDegToRad : kMaxAbsRate_dps;
+    for (int i = 1; i <= 3; ++i)
+      if (!(std::abs(v[i]) <= max_rate))
+        return "gyro rate beyond 5000 deg/s (not a motion, a damaged value), row skipped";
+    for (int i = 4; i <= 6; ++i)
+      if (!(std::abs(v[i]) <= kMaxAbsSpecificForce_mps2))
+        return "specific force beyond 2000 m/s^2 (not a motion, a damaged value), row skipped";
     s->time_s = v[0];
     s->gyro_radps = Eigen::Vector3d(v[1], v[2], v[3]) * to_radps;
     s->accel_mps2 = Eigen::Vector3d(v[4], v[5], v[6]);

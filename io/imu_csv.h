@@ -5,8 +5,9 @@
 // required and no others are allowed. Gyro rates are angular rates in the
 // body frame (x forward, y left, z up), accelerations are specific force.
 // Blank and '#' lines are skipped; rows up to 16 lines out of time order are
-// re-sorted; rows with a non-numeric or non-finite field, a wrong field count
-// or a time older than the window are skipped with a warning.
+// re-sorted; rows with a non-numeric or non-finite field, a value beyond the
+// physical limits below, a wrong field count or a time older than the window
+// are skipped with a warning naming file and line.
 #pragma once
 
 #include <Eigen/Core>
@@ -27,6 +28,13 @@ class ImuCsv {
  public:
   enum class GyroUnit { kDps, kRadps };
   static constexpr std::size_t kReorderWindow = 16;
+  // Physical limits of a row: beyond them a value is damage (1e308, a unit
+  // slip), not motion, and the row is skipped with a warning. Vehicle and
+  // handheld MEMS gyros saturate at 2000-4000 deg/s and accelerometers at
+  // 16-200 g; no sensor time lies beyond ~300 years.
+  static constexpr double kMaxAbsRate_dps = 5000.0;
+  static constexpr double kMaxAbsSpecificForce_mps2 = 2000.0;
+  static constexpr double kMaxAbsTime_s = 1e10;
 
   // Reads the whole file in time order. Throws ParseError when the file cannot
   // be opened, the header is missing, a required column is missing or an

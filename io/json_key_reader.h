@@ -21,13 +21,25 @@ class JsonKeyReader {
  public:
   explicit JsonKeyReader(std::string name) : name_(std::move(name)) {}
 
-  // The whole file; ParseError if it cannot be opened.
+  // Largest JSON file read [bytes]: the scenario and calibration files are a
+  // few kB, so this only stops an endless stream (/dev/zero) or a wrong file.
+  static constexpr std::size_t kMaxFileBytes = 16u << 20;
+
+  // The whole file; ParseError if it cannot be opened or is larger than
+  // kMaxFileBytes (read no further than that).
   static std::string ReadFile(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw ParseError(path, 0, "cannot open file");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    std::string text;
+    char chunk[65536];
+    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+      text.append(chunk, static_cast<std::size_t>(in.gcount()));
+      if (text.size() > kMaxFileBytes)
+        throw ParseError(path, 0,
+                         "larger than " + std::to_string(kMaxFileBytes >> 20) +
+                             " MiB: not a JSON file of this library");
+    }
+    return text;
   }
 
   // Parses `text` (from `name`); a syntax error names its line.

@@ -11,7 +11,7 @@ namespace dualheading::io {
 
 std::vector<PositionRecord> PositionCsv::Read(const std::string& path, WarningLog* warnings,
                                               Frame* frame) {
-  CsvTable table(path);
+  CsvTable table(path, warnings);
   const bool enu =
       table.Find("east_m") >= 0 || table.Find("north_m") >= 0 || table.Find("up_m") >= 0;
   const bool ecef =

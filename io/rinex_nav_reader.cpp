@@ -5,14 +5,17 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <limits>
-#include <fstream>
 #include <optional>
 #include <string_view>
+#include <system_error>
 #include <vector>
 
 #include "io/constants.h"
+#include "io/text_line_reader.h"
 
 namespace dualheading::io {
 namespace {
@@ -80,16 +83,10 @@ struct RawRecord {
 
 class NavParser {
  public:
-  NavParser(std::string path, WarningLog* warnings) : path_(std::move(path)), warnings_(warnings) {}
+  NavParser(std::istream* in, std::string path, WarningLog* warnings, const RinexNavLimits& limits)
+      : path_(std::move(path)), warnings_(warnings), limits_(limits), lines_(in, path_, warnings) {}
 
   NavData Run() {
-    std::ifstream in(path_);
-    if (!in) throw ParseError(path_, 0, "cannot open navigation file");
-    std::string line;
-    while (std::getline(in, line)) {
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      lines_.push_back(line);
-    }
     ReadHeader();
     ReadRecords();
     return std::move(nav_);
@@ -100,10 +97,35 @@ class NavParser {
     if (warnings_) warnings_->Add(path_, line, msg);
   }
 
+  // Next line (the one pushed back first, if any); false at the end.
+  bool NextLine(std::string* line, long* line_no) {
+    if (has_pushed_back_) {
+      has_pushed_back_ = false;
+      line->swap(pushed_back_);
+      *line_no = pushed_back_line_;
+      return true;
+    }
+    if (!lines_.Next(line)) return false;
+    *line_no = lines_.line();
+    if (*line_no > limits_.max_lines)
+      throw ParseError(path_, *line_no,
+                       "more than " + std::to_string(limits_.max_lines) +
+                           " lines: not a navigation file (or one too long to read)");
+    return true;
+  }
+  void PushBack(std::string* line, long line_no) {
+    pushed_back_.swap(*line);
+    pushed_back_line_ = line_no;
+    has_pushed_back_ = true;
+  }
+
   void ReadHeader() {
-    if (lines_.empty() || Label(lines_[0]) != "RINEX VERSION / TYPE")
+    std::string first;
+    long line_no = 0;
+    // The first line decides: anything else (binary data, /dev/zero, an
+    // observation file) is refused before more is read.
+    if (!NextLine(&first, &line_no) || Label(first) != "RINEX VERSION / TYPE")
       throw ParseError(path_, 1, "not a RINEX file (no RINEX VERSION / TYPE)");
-    const std::string& first = lines_[0];
     double v = 0;
     if (ParseNumber(Column(first, 0, 9), &v) != FieldState::kOk)
       throw ParseError(path_, 1, "unreadable RINEX version");
@@ -124,15 +146,17 @@ class NavParser {
       throw ParseError(path_, 1, std::string("not a navigation file (type '") + type + "')");
     }
     bool have_alpha = false, have_beta = false;
-    for (std::size_t i = 1; i < lines_.size(); ++i) {
-      const std::string& l = lines_[i];
+    std::string l;
+    while (NextLine(&l, &line_no)) {
       const std::string label = Label(l);
-      const long line_no = static_cast<long>(i) + 1;
       if (label == "END OF HEADER") {
-        body_start_ = i + 1;
         nav_.klobuchar.valid = have_alpha && have_beta;
         return;
       }
+      if (line_no > kMaxHeaderLines)
+        throw ParseError(path_, line_no,
+                         "no END OF HEADER in the first " + std::to_string(kMaxHeaderLines) +
+                             " lines: not a RINEX navigation file");
       std::array<double, 4>* target = nullptr;
       std::size_t start = 2;
       if (label == "ION ALPHA") {
@@ -149,7 +173,7 @@ class NavParser {
         if (auto leap = ParseInt(Column(l, 0, 6))) nav_.leap_seconds = *leap;
       }
     }
-    throw ParseError(path_, static_cast<long>(lines_.size()), "no END OF HEADER");
+    throw ParseError(path_, std::max(line_no, 1L), "no END OF HEADER");
   }
 
   bool ReadIono(const std::string& l, std::size_t start, std::array<double, 4>* out, long line_no) {
@@ -185,46 +209,70 @@ class NavParser {
     return true;
   }
 
+  // A body that yields no record for this many lines in a row is not a
+  // navigation file (random bytes after a plausible header): refused.
+  void CountUnusable(long line_no) {
+    if (++unusable_in_a_row_ > kMaxUnusableNavLinesInARow)
+      throw ParseError(path_, line_no,
+                       std::to_string(kMaxUnusableNavLinesInARow) +
+                           " lines in a row without a readable record: not a navigation file");
+  }
+
   void ReadRecords() {
-    std::size_t i = body_start_;
-    while (i < lines_.size()) {
-      const std::string& head = lines_[i];
-      const long line_no = static_cast<long>(i) + 1;
+    std::string head;
+    long line_no = 0;
+    std::vector<std::string> record(8);
+    while (NextLine(&head, &line_no)) {
       if (head.find_first_not_of(' ') == std::string::npos) {
-        ++i;
+        CountUnusable(line_no);
         continue;
       }
       RawRecord rec;
       rec.first_line = line_no;
       std::size_t data_col = 0;
       std::size_t cont_col = 0;
+      std::string l;
+      long l_no = 0;
       if (!ParseRecordHead(head, &rec, &data_col, &cont_col)) {
         Warn(line_no, "unreadable record header line, skipped");
-        ++i;
-        while (i < lines_.size() && IsContinuation(lines_[i])) ++i;
+        CountUnusable(line_no);
+        while (NextLine(&l, &l_no)) {
+          if (!IsContinuation(l)) {
+            PushBack(&l, l_no);
+            break;
+          }
+          CountUnusable(l_no);
+        }
         continue;
       }
       const int n_lines = RecordLines(rec.sat.system);
       // Gather continuation lines.
-      std::size_t j = i + 1;
-      while (j < lines_.size() && static_cast<int>(j - i) < n_lines && IsContinuation(lines_[j]))
-        ++j;
-      if (static_cast<int>(j - i) < n_lines) {
-        Warn(line_no, "truncated " + rec.sat.ToString() + " record (" + std::to_string(j - i) +
+      if (record.size() < static_cast<std::size_t>(n_lines)) record.resize(n_lines);
+      record[0].swap(head);
+      int got = 1;
+      while (got < n_lines && NextLine(&l, &l_no)) {
+        if (!IsContinuation(l)) {
+          PushBack(&l, l_no);
+          break;
+        }
+        record[got++].swap(l);
+      }
+      if (got < n_lines) {
+        Warn(line_no, "truncated " + rec.sat.ToString() + " record (" + std::to_string(got) +
                           " of " + std::to_string(n_lines) + " lines), dropped");
-        i = j;
+        CountUnusable(line_no);
         continue;
       }
-      for (std::size_t k = i; k < j; ++k) {
-        const std::size_t col = k == i ? data_col : cont_col;
-        const int n = k == i ? 3 : 4;
+      unusable_in_a_row_ = 0;
+      for (int k = 0; k < n_lines; ++k) {
+        const std::size_t col = k == 0 ? data_col : cont_col;
+        const int n = k == 0 ? 3 : 4;
         for (int f = 0; f < n; ++f) {
           double v = 0;
-          rec.state.push_back(ParseNumber(Column(lines_[k], col + 19 * f, 19), &v));
+          rec.state.push_back(ParseNumber(Column(record[k], col + 19 * f, 19), &v));
           rec.data.push_back(v);
         }
       }
-      i = j;
       Convert(rec);
     }
   }
@@ -453,17 +501,31 @@ class NavParser {
 
   std::string path_;
   WarningLog* warnings_;
-  std::vector<std::string> lines_;
+  RinexNavLimits limits_;
+  TextLineReader lines_;
+  std::string pushed_back_;
+  long pushed_back_line_ = 0;
+  bool has_pushed_back_ = false;
+  long unusable_in_a_row_ = 0;
   double version_ = 0;
   GnssSystem rinex2_system_ = GnssSystem::kGps;
-  std::size_t body_start_ = 0;
   NavData nav_;
 };
 
 }  // namespace
 
 NavData ReadRinexNav(const std::string& path, WarningLog* warnings) {
-  return NavParser(path, warnings).Run();
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ParseError(path, 0, "is a directory, not a navigation file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ParseError(path, 0, "cannot open navigation file");
+  return ReadRinexNav(in, path, warnings);
+}
+
+NavData ReadRinexNav(std::istream& in, const std::string& name, WarningLog* warnings,
+                     const RinexNavLimits& limits) {
+  return NavParser(&in, name, warnings, limits).Run();
 }
 
 }  // namespace dualheading::io

@@ -190,6 +190,14 @@ bool IsV2EpochLine(const std::string& s) {
   return IsBlank(s.data(), 26) && s[28] >= '2' && s[28] <= '5';
 }
 
+// Days of `month` (1-12) in `year`: a 31 June or 29 February 2023 is a
+// damaged field, not a date to roll over.
+int DaysInMonth(int year, int month) {
+  static constexpr int kDays[] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  const bool leap = (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
+  return month == 2 && leap ? 29 : kDays[month - 1];
+}
+
 // Epoch date and time of a RINEX 3 ('>' record: year at column 2, 4 digits)
 // or RINEX 2 (year at column 1, 2 digits) epoch line; the fields after the
 // year sit at the same offsets from it. False for a missing or impossible value.
@@ -202,8 +210,8 @@ bool EpochCalendarAt(const std::string& line, std::size_t year_col, std::size_t 
          IntAt(line, mo + 6, 2, &c->hour) == Field::kOk &&
          IntAt(line, mo + 9, 2, &c->minute) == Field::kOk &&
          RealAt(line, mo + 11, 11, &c->second) == Field::kOk && c->month >= 1 && c->month <= 12 &&
-         c->day >= 1 && c->day <= 31 && c->hour <= 24 && c->minute <= 59 && c->second >= 0 &&
-         c->second < 61;
+         c->day >= 1 && c->day <= DaysInMonth(c->year, c->month) && c->hour >= 0 && c->hour <= 23 &&
+         c->minute >= 0 && c->minute <= 59 && c->second >= 0 && c->second < 60;
 }
 
 }  // namespace
@@ -215,12 +223,14 @@ RinexObsReader::RinexObsReader(const std::string& path, WarningLog* warnings)
     throw ParseError(path, 0, "is a directory, not a RINEX observation file");
   in_ = std::make_unique<std::ifstream>(path, std::ios::binary);
   if (!*in_) throw ParseError(path, 0, "cannot open file");
+  lines_ = std::make_unique<TextLineReader>(in_.get(), path_, warnings_);
   ReadHeader();
 }
 
 RinexObsReader::RinexObsReader(std::unique_ptr<std::istream> in, std::string name,
                                WarningLog* warnings)
     : path_(std::move(name)), in_(std::move(in)), warnings_(warnings) {
+  lines_ = std::make_unique<TextLineReader>(in_.get(), path_, warnings_);
   ReadHeader();
 }
 
@@ -230,15 +240,14 @@ bool RinexObsReader::ReadLine(std::string* line) {
     line->swap(pending_line_);
     return true;
   }
-  if (!std::getline(*in_, *line)) return false;
-  ++line_;
-  if (in_->eof() && !IsBlank(line->data(), line->size())) {
+  if (!lines_->Next(line)) return false;
+  line_ = lines_->line();
+  if (lines_->last_line_unterminated() && !IsBlank(line->data(), line->size())) {
     // No line end: the log was cut inside this line (copied while being
     // written), so its last field may be a cut number. Not read as data.
     Warn("file ends inside this line (no line end), line dropped");
     return false;
   }
-  if (!line->empty() && line->back() == '\r') line->pop_back();
   return true;
 }
 
@@ -267,14 +276,42 @@ void RinexObsReader::ReadHeader() {
       end = true;
       break;
     }
+    if (line_ > kMaxHeaderLines)
+      throw ParseError(path_, line_,
+                       "no END OF HEADER in the first " + std::to_string(kMaxHeaderLines) +
+                           " lines: not a RINEX observation file");
     ParseHeaderLine(line);
   }
   if (!end) throw ParseError(path_, line_, "missing END OF HEADER");
+  CheckObsTypeCounts();
+  in_header_ = false;
   if (v < 300) BuildV2ObsTypes();
   if (header_.obs_types.empty())
     throw ParseError(path_, line_,
                      v < 300 ? "missing # / TYPES OF OBSERV" : "missing SYS / # / OBS TYPES");
   BuildLayouts();
+}
+
+void RinexObsReader::HeaderProblem(const std::string& message) {
+  if (in_header_) throw ParseError(path_, line_, message);
+  Warn(message + " (in an event record, ignored)");
+}
+
+void RinexObsReader::CheckObsTypeCounts() {
+  // Every announced table must be complete: a count the continuation lines
+  // do not fill would shift every later column onto the wrong type.
+  for (const auto& a : obs_types_announced_) {
+    const std::size_t listed = header_.obs_types[a.system].size();
+    if (listed != a.count)
+      throw ParseError(path_, a.line,
+                       "SYS / # / OBS TYPES announces " + std::to_string(a.count) + " types for " +
+                           std::string(1, SystemLetter(a.system)) + " but lists " +
+                           std::to_string(listed));
+  }
+  if (version_x100_ < 300 && v2_types_.size() != v2_types_expected_)
+    throw ParseError(path_, v2_types_line_,
+                     "# / TYPES OF OBSERV announces " + std::to_string(v2_types_expected_) +
+                         " types but lists " + std::to_string(v2_types_.size()));
 }
 
 bool RinexObsReader::ParseHeaderLine(const std::string& line) {
@@ -321,13 +358,18 @@ bool RinexObsReader::ParseHeaderLine(const std::string& line) {
     if (!sys_text.empty() && sys_text[0] != ' ') {
       const auto sys = SystemFromLetter(sys_text[0]);
       int n = 0;
-      if (!sys || IntAt(line, 3, 3, &n) != Field::kOk || n < 0) {
-        Warn("unreadable SYS / # / OBS TYPES line");
+      if (!sys || IntAt(line, 3, 3, &n) != Field::kOk || n <= 0 || n > kMaxObsTypesPerSystem) {
+        // A count of 0 would silently drop the system, and one that the
+        // lines cannot hold misaligns every record: not a usable header.
+        HeaderProblem("impossible SYS / # / OBS TYPES line (system '" +
+                      std::string(sys_text.substr(0, 1)) + "', count '" + Trim(Col(line, 3, 3)) +
+                      "'; 1.." + std::to_string(kMaxObsTypesPerSystem) + " types expected)");
         obs_types_system_ = 0;
         return true;
       }
       obs_types_system_ = sys_text[0];
       obs_types_expected_ = static_cast<std::size_t>(n);
+      obs_types_announced_.push_back({*sys, obs_types_expected_, line_});
       h.obs_types[*sys].clear();
     }
     if (!obs_types_system_) return true;
@@ -342,12 +384,14 @@ bool RinexObsReader::ParseHeaderLine(const std::string& line) {
   } else if (label == "# / TYPES OF OBSERV") {
     int n = 0;
     if (!IsBlank(Col(line, 0, 6).data(), Col(line, 0, 6).size())) {
-      if (IntAt(line, 0, 6, &n) != Field::kOk || n < 0) {
-        Warn("unreadable # / TYPES OF OBSERV line");
+      if (IntAt(line, 0, 6, &n) != Field::kOk || n <= 0 || n > kMaxObsTypesPerSystem) {
+        HeaderProblem("impossible # / TYPES OF OBSERV count '" + Trim(Col(line, 0, 6)) + "' (1.." +
+                      std::to_string(kMaxObsTypesPerSystem) + " types expected)");
         return true;
       }
       v2_types_.clear();
       v2_types_expected_ = static_cast<std::size_t>(n);
+      v2_types_line_ = line_;
     }
     for (int i = 0; i < 9 && v2_types_.size() < v2_types_expected_; ++i) {
       std::string code = Trim(Col(line, 10 + 6 * i, 2));
@@ -571,8 +615,72 @@ bool RinexObsReader::ConsumeEventLines(int /*flag*/, int count) {
   return true;
 }
 
+bool RinexObsReader::IsRepeated(const SatId& id, const GnssTime& t) {
+  const std::size_t letter = static_cast<unsigned char>(SystemLetter(id.system)) & 127;
+  if (id.prn < 0 || id.prn >= kPrnSlots) return false;
+  std::uint32_t& seen = sat_seen_in_epoch_[letter * kPrnSlots + static_cast<std::size_t>(id.prn)];
+  if (seen != epoch_serial_) {
+    seen = epoch_serial_;
+    return false;
+  }
+  Warn("satellite " + id.ToString() + " listed twice in epoch " + t.ToString() +
+       ", the first occurrence kept");
+  return true;
+}
+
+bool RinexObsReader::ReadEpoch(ObsEpoch* epoch, long* line) {
+  const bool ok = version_x100_ >= 300 ? NextV3(epoch) : NextV2(epoch);
+  *line = epoch_line_;
+  return ok;
+}
+
+bool RinexObsReader::IsForwardJump(const GnssTime& t) const {
+  const double step_s = min_step_s_ > 0 ? min_step_s_ : header_.interval_s;
+  return step_s > 0 && t - *last_time_ > kEpochJumpSteps * step_s;
+}
+
+void RinexObsReader::WarnAt(long line, const std::string& message) {
+  if (warnings_) warnings_->Add(path_, line, message);
+}
+
 bool RinexObsReader::Next(ObsEpoch* epoch) {
-  return version_x100_ >= 300 ? NextV3(epoch) : NextV2(epoch);
+  while (true) {
+    long line = 0;
+    if (has_ahead_) {
+      std::swap(*epoch, ahead_);
+      line = ahead_line_;
+      has_ahead_ = false;
+    } else if (!ReadEpoch(epoch, &line)) {
+      return false;
+    }
+    const GnssTime t = epoch->time;
+    if (last_time_ && (t < *last_time_ || (t == *last_time_ && epoch->flag != 6))) {
+      WarnAt(line, std::string(t == *last_time_ ? "duplicate" : "out-of-order") + " epoch " +
+                       t.ToString() + ", skipped");
+      continue;
+    }
+    // One epoch of look-ahead after a jump of several epochs: when the next
+    // epoch is back in sequence with those before the jump, the jumped one
+    // has a damaged time (a typo in its hour or year) and is the one to drop;
+    // when it follows the jumped one, the jump was real (a data gap or a
+    // receiver restart). A swap of two neighbours is no such jump and keeps
+    // the plain out-of-order rule.
+    if (last_time_ && IsForwardJump(t) && ReadEpoch(&ahead_, &ahead_line_)) {
+      has_ahead_ = true;
+      if (ahead_.time > *last_time_ && ahead_.time < t) {
+        WarnAt(line, "epoch " + t.ToString() + " jumps " + std::to_string(t - *last_time_) +
+                         " s ahead of its neighbours (previous " + last_time_->ToString() +
+                         ", next " + ahead_.time.ToString() + "): damaged time, skipped");
+        continue;
+      }
+    }
+    if (last_time_ && t > *last_time_) {
+      const double step_s = t - *last_time_;
+      if (min_step_s_ <= 0 || step_s < min_step_s_) min_step_s_ = step_s;
+    }
+    last_time_ = t;
+    return true;
+  }
 }
 
 bool RinexObsReader::NextV3(ObsEpoch* epoch) {
@@ -604,12 +712,8 @@ bool RinexObsReader::NextV3(ObsEpoch* epoch) {
       continue;
     }
     const GnssTime t = GnssTime::FromCalendar(cal, header_.time_system);
-    if (last_time_ && (t < *last_time_ || (t == *last_time_ && flag != 6))) {
-      Warn(std::string(t == *last_time_ ? "duplicate" : "out-of-order") + " epoch " + t.ToString() +
-           ", skipped");
-      resyncing_ = true;
-      continue;
-    }
+    epoch_line_ = line_;
+    ++epoch_serial_;
     double clock = kMissing;
     if (RealAt(line, 41, 15, &clock) == Field::kBad) clock = kMissing;
 
@@ -638,6 +742,7 @@ bool RinexObsReader::NextV3(ObsEpoch* epoch) {
       }
       const Layout& layout = layouts_[static_cast<unsigned char>(SystemLetter(id->system)) & 127];
       if (layout.columns.empty()) continue;  // system without obs types: nothing to keep
+      if (IsRepeated(*id, t)) continue;
       if (epoch->sats.size() <= used) epoch->sats.resize(used + 1);
       SatObs& sat = epoch->sats[used];
       ResetSat(header_, *id, layout.signals, &sat);
@@ -659,7 +764,6 @@ bool RinexObsReader::NextV3(ObsEpoch* epoch) {
       continue;
     }
     epoch->sats.resize(used);
-    last_time_ = t;
     return true;
   }
 }
@@ -695,6 +799,8 @@ bool RinexObsReader::NextV2(ObsEpoch* epoch) {
     }
     cal.year += cal.year >= 80 ? 1900 : 2000;
     const GnssTime t = GnssTime::FromCalendar(cal, header_.time_system);
+    epoch_line_ = line_;
+    ++epoch_serial_;
     double clock = kMissing;
     if (RealAt(line, 68, 12, &clock) == Field::kBad) clock = kMissing;
 
@@ -717,7 +823,6 @@ bool RinexObsReader::NextV2(ObsEpoch* epoch) {
       resyncing_ = true;
       continue;
     }
-    const bool out_of_order = last_time_ && (t < *last_time_ || (t == *last_time_ && flag != 6));
 
     const std::size_t ntypes = v2_types_.size();
     const int lines_per_sat = static_cast<int>((ntypes + 4) / 5);
@@ -729,7 +834,7 @@ bool RinexObsReader::NextV2(ObsEpoch* epoch) {
     for (const SatId& id : ids) {
       const Layout& layout = layouts_[static_cast<unsigned char>(SystemLetter(id.system)) & 127];
       SatObs* sat = nullptr;
-      if (!layout.columns.empty() && !out_of_order) {
+      if (!layout.columns.empty() && !IsRepeated(id, t)) {
         if (epoch->sats.size() <= used) epoch->sats.resize(used + 1);
         sat = &epoch->sats[used];
         ResetSat(header_, id, layout.signals, sat);
@@ -762,17 +867,11 @@ bool RinexObsReader::NextV2(ObsEpoch* epoch) {
       return false;
     }
     if (restart) continue;
-    if (out_of_order) {
-      Warn(std::string(t == *last_time_ ? "duplicate" : "out-of-order") + " epoch " + t.ToString() +
-           ", skipped");
-      continue;
-    }
     if (bad) {
       Warn("epoch " + t.ToString() + " skipped because of malformed observation fields");
       continue;
     }
     epoch->sats.resize(used);
-    last_time_ = t;
     return true;
   }
 }

@@ -15,6 +15,7 @@
 
 #include "io/diagnostics.h"
 #include "io/obs_source.h"
+#include "io/text_line_reader.h"
 
 namespace dualheading::io {
 
@@ -42,6 +43,14 @@ struct RinexObsHeader {
   int leap_seconds = -1;
   std::string signal_strength_unit;
 };
+
+// Most observation types one system may announce: RINEX 3.05 defines about
+// 30 signals per system, four kinds each.
+inline constexpr int kMaxObsTypesPerSystem = 200;
+// A forward step longer than this many epoch intervals (the smallest step
+// seen so far, else the header INTERVAL) is checked against the next epoch
+// before it is believed: see RinexObsReader::Next().
+inline constexpr double kEpochJumpSteps = 2.5;
 
 class RinexObsReader : public ObsSource {
  public:
@@ -72,7 +81,11 @@ class RinexObsReader : public ObsSource {
   // Next observation epoch (flags 0, 1 and 6). Event records (flags 2-5) and
   // their header lines are consumed; a header-change event updates header().
   // A malformed epoch is skipped with a warning; out-of-order epochs are
-  // skipped with a warning.
+  // skipped with a warning. An epoch that jumps ahead of both its neighbours
+  // (its successor is back in sequence with the epochs before it) has a
+  // damaged time and is skipped with one warning; a jump that the next epoch
+  // continues (a data gap, a receiver restart) is kept. A satellite listed
+  // twice in one epoch keeps its first occurrence, with a warning.
   bool Next(ObsEpoch* epoch) override;
   const std::string& name() const override { return path_; }
   // Applies from the next epoch on (header() still lists every type).
@@ -99,10 +112,25 @@ class RinexObsReader : public ObsSource {
   // Parses one header line (also used for the header lines inside event
   // records); returns false if the label is not one we know.
   bool ParseHeaderLine(const std::string& line);
+  // An impossible header value: ParseError in the header, a warning inside
+  // an event record (the file has already been accepted).
+  void HeaderProblem(const std::string& message);
+  // ParseError naming the announcing line when an observation-type table
+  // lists fewer types than its count.
+  void CheckObsTypeCounts();
   void BuildV2ObsTypes();
   void BuildLayouts();
+  // The next well-formed epoch in file order, whatever its time, and the line
+  // of its epoch record; Next() applies the time-order rules.
+  bool ReadEpoch(ObsEpoch* epoch, long* line);
   bool NextV2(ObsEpoch* epoch);
   bool NextV3(ObsEpoch* epoch);
+  // True (with a warning) when `id` was already listed in the current epoch.
+  bool IsRepeated(const SatId& id, const GnssTime& t);
+  // True when `t` lies more than kEpochJumpSteps epoch intervals after the
+  // last epoch returned.
+  bool IsForwardJump(const GnssTime& t) const;
+  void WarnAt(long line, const std::string& message);
   // Reads `count` event lines after an event epoch (flags 2-5), parsing
   // recognised header lines. False at end of file.
   bool ConsumeEventLines(int flag, int count);
@@ -116,11 +144,22 @@ class RinexObsReader : public ObsSource {
   std::string path_;
   std::unique_ptr<std::istream> in_;
   WarningLog* warnings_;
+  std::unique_ptr<TextLineReader> lines_;
   RinexObsHeader header_;
   Filter filter_;
   long line_ = 0;
   std::size_t events_seen_ = 0;
   std::optional<GnssTime> last_time_;
+  double min_step_s_ = 0;  // smallest interval between returned epochs so far
+  ObsEpoch ahead_;         // the epoch read ahead after a forward jump
+  long ahead_line_ = 0;
+  bool has_ahead_ = false;
+  long epoch_line_ = 0;  // line of the epoch record ReadEpoch() read last
+  // Duplicate-satellite check: slot (system letter, PRN) holds the serial of
+  // the last epoch that listed it.
+  static constexpr int kPrnSlots = 256;
+  std::uint32_t epoch_serial_ = 0;
+  std::vector<std::uint32_t> sat_seen_in_epoch_ = std::vector<std::uint32_t>(128 * kPrnSlots, 0);
   int version_x100_ = 0;
   std::string line_buf_;
   std::string pending_line_;  // a line read ahead that starts the next epoch
@@ -131,6 +170,14 @@ class RinexObsReader : public ObsSource {
   std::size_t obs_types_expected_ = 0;
   std::vector<std::string> v2_types_;
   std::size_t v2_types_expected_ = 0;
+  long v2_types_line_ = 0;
+  struct AnnouncedTypes {
+    GnssSystem system;
+    std::size_t count;
+    long line;
+  };
+  std::vector<AnnouncedTypes> obs_types_announced_;
+  bool in_header_ = true;
   std::size_t glonass_slots_expected_ = 0;
   std::array<Layout, 128> layouts_;  // by system letter
   std::vector<SatId> v2_ids_;        // satellite list of the current RINEX 2 epoch

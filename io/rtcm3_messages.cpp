@@ -83,6 +83,55 @@ std::uint32_t Crc24q(const std::uint8_t* data, std::size_t size) {
   return crc & 0xFFFFFFu;
 }
 
+namespace {
+
+constexpr std::uint32_t kCrc24qPoly = 0x1864CFBu;
+
+struct Crc24qTables {
+  std::array<std::uint32_t, 256> byte{};                           // per leading byte
+  std::array<std::uint32_t, kCrc24qMaxShiftBytes + 1> x_pow_8n{};  // x^(8n) mod G
+  Crc24qTables() {
+    for (std::uint32_t b = 0; b < 256; ++b) {
+      std::uint32_t crc = b << 16;
+      for (int k = 0; k < 8; ++k) {
+        crc <<= 1;
+        if (crc & 0x1000000u) crc ^= kCrc24qPoly;
+      }
+      byte[b] = crc & 0xFFFFFFu;
+    }
+    std::uint32_t p = 1;
+    for (std::size_t n = 0; n <= kCrc24qMaxShiftBytes; ++n) {
+      x_pow_8n[n] = p;
+      for (int k = 0; k < 8; ++k) {
+        p <<= 1;
+        if (p & 0x1000000u) p ^= kCrc24qPoly;
+      }
+    }
+  }
+};
+
+const Crc24qTables& Tables() {
+  static const Crc24qTables tables;
+  return tables;
+}
+
+}  // namespace
+
+std::uint32_t Crc24qExtend(std::uint32_t crc, std::uint8_t byte) {
+  return ((crc << 8) ^ Tables().byte[((crc >> 16) ^ byte) & 0xFFu]) & 0xFFFFFFu;
+}
+
+std::uint32_t Crc24qShift(std::uint32_t crc, std::size_t bytes) {
+  // Carry-less product of two polynomials of degree < 24, reduced mod G.
+  const std::uint64_t b = Tables().x_pow_8n[bytes];
+  std::uint64_t r = 0;
+  for (int i = 0; i < 24; ++i)
+    if ((crc >> i) & 1u) r ^= b << i;
+  for (int i = 46; i >= 24; --i)
+    if ((r >> i) & 1u) r ^= static_cast<std::uint64_t>(kCrc24qPoly) << (i - 24);
+  return static_cast<std::uint32_t>(r);
+}
+
 int RtcmMessageNumber(const std::uint8_t* payload, std::size_t size) {
   if (size < 2) return 0;
   return (payload[0] << 4) | (payload[1] >> 4);

@@ -43,6 +43,14 @@ class BitReader {
 // CRC-24Q (generator 0x1864CFB, initial value 0) over `size` bytes, as the
 // RTCM 3 transport layer computes it over preamble, length and payload.
 std::uint32_t Crc24q(const std::uint8_t* data, std::size_t size);
+// CRC-24Q algebra for O(1) checks of any byte range: with running values
+// P[k] = CRC of the first k bytes (Crc24qExtend byte by byte from 0), the
+// CRC of bytes [s, e) is P[e] ^ Crc24qShift(P[s], e - s), since the CRC is
+// linear with zero start and no final xor. Crc24qShift(crc, n) is
+// crc * x^(8n) mod the generator, n <= kCrc24qMaxShiftBytes.
+inline constexpr std::size_t kCrc24qMaxShiftBytes = 1029;
+std::uint32_t Crc24qExtend(std::uint32_t crc, std::uint8_t byte);
+std::uint32_t Crc24qShift(std::uint32_t crc, std::size_t bytes);
 
 // DF002 of a payload; 0 if shorter than 12 bits.
 int RtcmMessageNumber(const std::uint8_t* payload, std::size_t size);

@@ -54,6 +54,7 @@ bool Rtcm3Framer::Fill(std::size_t n) {
       buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(start_));
       buf_offset_ += start_;
       start_ = 0;
+      crc_end_ = 0;  // the running CRC starts again at the new buf_[0]
     }
     const std::size_t old = buf_.size();
     buf_.resize(old + kChunk);
@@ -65,21 +66,47 @@ bool Rtcm3Framer::Fill(std::size_t n) {
   return true;
 }
 
+void Rtcm3Framer::Warn(std::uint64_t offset, const std::string& message) {
+  if (warnings_) warnings_->AddAtOffset(name_, offset, message);
+}
+
+std::uint32_t Rtcm3Framer::RangeCrc(std::size_t b, std::size_t e) {
+  if (crc_prefix_.size() < buf_.size() + 1) crc_prefix_.resize(buf_.size() + 1);
+  if (crc_end_ == 0) {
+    crc_prefix_[0] = 0;
+    crc_end_ = 1;
+  }
+  for (; crc_end_ <= e; ++crc_end_) {
+    crc_prefix_[crc_end_] = Crc24qExtend(crc_prefix_[crc_end_ - 1], buf_[crc_end_ - 1]);
+    ++crc_bytes_;
+  }
+  return crc_prefix_[e] ^ Crc24qShift(crc_prefix_[b], e - b);
+}
+
 bool Rtcm3Framer::Next(Frame* frame) {
   for (;;) {
     if (!Fill(1)) return false;
     const std::uint8_t* p = buf_.data() + start_;
     if (p[0] != 0xD3) {
+      nul_run_ = p[0] == 0 ? nul_run_ + 1 : 0;
       ++start_;
       ++skipped_bytes_;
+      if (nul_run_ == kNulPaddingBinaryBytes) {
+        nul_padding_ = true;
+        Warn(buf_offset_ + start_ - nul_run_,
+             std::to_string(kNulPaddingBinaryBytes) +
+                 " NUL bytes outside any frame (zero-filled tail of a log that was not closed "
+                 "cleanly): the rest of the stream is ignored");
+        start_ = buf_.size();
+        return false;
+      }
       continue;
     }
+    nul_run_ = 0;
     const std::uint64_t offset = buf_offset_ + start_;
     if (!Fill(3)) {
       ++truncated_frames_;
-      if (warnings_)
-        warnings_->Add(name_, 0,
-                       "truncated RTCM frame header at byte offset " + std::to_string(offset));
+      Warn(offset, "truncated RTCM frame header");
       skipped_bytes_ += buf_.size() - start_;
       start_ = buf_.size();
       return false;
@@ -94,11 +121,8 @@ bool Rtcm3Framer::Next(Frame* frame) {
     const std::size_t total = 3 + length + 3;
     if (!Fill(total)) {
       ++truncated_frames_;
-      if (warnings_)
-        warnings_->Add(name_, 0,
-                       "truncated RTCM frame at byte offset " + std::to_string(offset) + " (" +
-                           std::to_string(buf_.size() - start_) + " of " + std::to_string(total) +
-                           " bytes)");
+      Warn(offset, "truncated RTCM frame (" + std::to_string(buf_.size() - start_) + " of " +
+                       std::to_string(total) + " bytes)");
       // Bytes after the cut preamble may still hold whole frames.
       ++start_;
       ++skipped_bytes_;
@@ -107,12 +131,10 @@ bool Rtcm3Framer::Next(Frame* frame) {
     p = buf_.data() + start_;
     const std::uint32_t crc = (static_cast<std::uint32_t>(p[3 + length]) << 16) |
                               (static_cast<std::uint32_t>(p[4 + length]) << 8) | p[5 + length];
-    if (Crc24q(p, 3 + length) != crc) {
+    if (RangeCrc(start_, start_ + 3 + length) != crc) {
       ++crc_errors_;
-      if (warnings_)
-        warnings_->Add(name_, 0,
-                       "RTCM CRC-24Q mismatch in frame at byte offset " + std::to_string(offset) +
-                           " (length " + std::to_string(length) + "); resynchronising");
+      Warn(offset, "RTCM CRC-24Q mismatch in frame (length " + std::to_string(length) +
+                       "); resynchronising");
       ++start_;
       ++skipped_bytes_;
       continue;
@@ -148,9 +170,10 @@ Rtcm3Reader::Rtcm3Reader(std::unique_ptr<std::istream> in, std::string name, War
       framer_(in_.get(), path_, warnings) {
   reference_ = options_.approximate_time;
   if (!reference_ && warnings_)
-    warnings_->Add(path_, 0,
-                   "a stream cannot be scanned ahead for an ephemeris: the week is unknown and "
-                   "MSM epochs cannot be dated (set Rtcm3Reader::Options::approximate_time)");
+    warnings_->AddAtOffset(
+        path_, 0,
+        "a stream cannot be scanned ahead for an ephemeris: the week is unknown and "
+        "MSM epochs cannot be dated (set Rtcm3Reader::Options::approximate_time)");
 }
 
 void Rtcm3Reader::FindReference() {
@@ -182,18 +205,18 @@ void Rtcm3Reader::FindReference() {
   }
   if (!week) {
     if (warnings_)
-      warnings_->Add(path_, 0,
-                     "no ephemeris message in the first " +
-                         std::to_string(options_.reference_scan_bytes) +
-                         " bytes: the week is unknown and MSM epochs cannot be dated (set "
-                         "Rtcm3Reader::Options::approximate_time)");
+      warnings_->AddAtOffset(path_, 0,
+                             "no ephemeris message in the first " +
+                                 std::to_string(options_.reference_scan_bytes) +
+                                 " bytes: the week is unknown and MSM epochs cannot be dated (set "
+                                 "Rtcm3Reader::Options::approximate_time)");
     return;
   }
   reference_ = GnssTime::FromWeekTow(*week, tow_before.value_or(0.0));
 }
 
 void Rtcm3Reader::Warn(std::uint64_t offset, const std::string& message) {
-  if (warnings_) warnings_->Add(path_, 0, "byte offset " + std::to_string(offset) + ": " + message);
+  if (warnings_) warnings_->AddAtOffset(path_, offset, message);
 }
 
 std::optional<GnssTime> Rtcm3Reader::MsmTime(const MsmMessage& m) const {

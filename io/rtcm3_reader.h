@@ -33,7 +33,10 @@ namespace dualheading::io {
 // Splits a byte stream into RTCM 3 frames. Bytes outside frames (NMEA,
 // other protocols, noise) are skipped and counted; a frame with a bad CRC or
 // cut off at the end is a counted warning naming its byte offset, and the
-// search resumes one byte after its preamble.
+// search resumes one byte after its preamble. Each candidate's CRC comes
+// from running values in O(1), so false preambles cost O(n) in all. A run of
+// kNulPaddingBinaryBytes NULs outside a frame (a zero-filled log tail) ends
+// the stream with one warning.
 class Rtcm3Framer {
  public:
   struct Frame {
@@ -50,10 +53,17 @@ class Rtcm3Framer {
   std::uint64_t skipped_bytes() const { return skipped_bytes_; }
   std::size_t crc_errors() const { return crc_errors_; }
   std::size_t truncated_frames() const { return truncated_frames_; }
+  // Bytes fed to the CRC: each byte about once, however many false frame
+  // candidates cover it, so resynchronising costs O(n).
+  std::uint64_t crc_bytes() const { return crc_bytes_; }
+  bool ended_at_nul_padding() const { return nul_padding_; }
 
  private:
   // Makes at least `n` bytes available from buf_[start_]; false at EOF.
   bool Fill(std::size_t n);
+  // CRC-24Q of buf_[b, e) from the running CRC values (extended to e).
+  std::uint32_t RangeCrc(std::size_t b, std::size_t e);
+  void Warn(std::uint64_t offset, const std::string& message);
 
   std::istream* in_;
   std::string name_;
@@ -64,6 +74,12 @@ class Rtcm3Framer {
   std::uint64_t skipped_bytes_ = 0;
   std::size_t crc_errors_ = 0;
   std::size_t truncated_frames_ = 0;
+  std::uint64_t crc_bytes_ = 0;
+  // crc_prefix_[k]: CRC-24Q of buf_[0, k), valid for k < crc_end_.
+  std::vector<std::uint32_t> crc_prefix_;
+  std::size_t crc_end_ = 0;
+  std::size_t nul_run_ = 0;  // NULs in a row while looking for a preamble
+  bool nul_padding_ = false;
 };
 
 class Rtcm3Reader : public ObsSource {

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "io/text_line_reader.h"
+
 namespace dualheading::io {
 namespace {
 
@@ -34,7 +36,7 @@ TimeScale ScaleFromName(const std::string& name) {
 }  // namespace
 
 Sp3Data ReadSp3(const std::string& path, WarningLog* warnings) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ParseError(path, 0, "cannot open SP3 file");
   Sp3Data data;
   std::string line;
@@ -42,9 +44,9 @@ Sp3Data ReadSp3(const std::string& path, WarningLog* warnings) {
   bool have_epoch = false;
   GnssTime epoch;
   bool time_system_read = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  TextLineReader lines(&in, path, warnings);
+  while (lines.Next(&line)) {
+    line_no = lines.line();
     if (line_no == 1) {
       if (line.size() < 3 || line[0] != '#' || (line[1] != 'c' && line[1] != 'd'))
         throw ParseError(path, 1, "not an SP3-c/SP3-d file");

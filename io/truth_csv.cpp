@@ -14,7 +14,7 @@ const char* TruthCsv::kHeader =
     "crb_heading_deg,crb_pitch_deg";
 
 std::vector<TruthRecord> TruthCsv::Read(const std::string& path, WarningLog* warnings) {
-  CsvTable table(path);
+  CsvTable table(path, warnings);
   const auto col = table.RequireColumns(
       {"gps_week", "tow_s", "heading_deg", "pitch_deg", "baseline_e_m", "baseline_n_m",
        "baseline_u_m", "num_sats", "crb_heading_deg", "crb_pitch_deg"},

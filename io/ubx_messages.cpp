@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "io/constants.h"
@@ -325,6 +326,8 @@ bool DecodeRawx(const std::uint8_t* p, std::size_t length, UbxRawx* out, std::st
   out->clock_reset = (p[12] & 0x2) != 0;
   out->version = p[13];
   out->time = GnssTime::FromWeekTow(out->week, out->rcv_tow_s, TimeScale::kGps);
+  out->damaged_measurements = 0;
+  out->first_damage.clear();
   out->measurements.resize(static_cast<std::size_t>(num));
   for (int i = 0; i < num; ++i) {
     const std::uint8_t* m = p + 16 + 32 * i;
@@ -345,6 +348,25 @@ bool DecodeRawx(const std::uint8_t* p, std::size_t length, UbxRawx* out, std::st
     r.cp_valid = (trk & 0x2) != 0;
     r.half_cycle_valid = (trk & 0x4) != 0;
     r.half_cycle_subtracted = (trk & 0x8) != 0;
+    const char* bad = nullptr;
+    double value = 0;
+    if (r.pr_valid && !(r.pseudorange_m > 0 && r.pseudorange_m <= kRawxMaxPseudorange_m)) {
+      bad = "prMes";
+      value = r.pseudorange_m;
+    } else if (r.cp_valid && !(std::abs(r.phase_cycles) <= kRawxMaxAbsPhase_cycles)) {
+      bad = "cpMes";
+      value = r.phase_cycles;
+    } else if (!(std::abs(r.doppler_hz) <= kRawxMaxAbsDoppler_hz)) {
+      bad = "doMes";
+      value = r.doppler_hz;
+    }
+    r.damaged = bad != nullptr;
+    if (r.damaged && out->damaged_measurements++ == 0) {
+      char text[96];
+      std::snprintf(text, sizeof text, "gnssId %d svId %d sigId %d %s %g", r.gnss_id, r.sv_id,
+                    r.sig_id, bad, value);
+      out->first_damage = text;
+    }
   }
   return true;
 }
@@ -357,6 +379,7 @@ void RawxEpochBuilder::Build(const UbxRawx& rawx, ObsEpoch* epoch) {
   const double dt_s = previous_time_ ? rawx.time - *previous_time_ : 0.0;
   std::map<std::pair<SatId, Signal>, Lock> current;
   for (const auto& m : rawx.measurements) {
+    if (m.damaged) continue;  // counted and warned by the reader
     const auto sat = UbxSatId(m.gnss_id, m.sv_id);
     const auto sig = UbxSignal(m.gnss_id, m.sig_id);
     if (!sat || !sig) {

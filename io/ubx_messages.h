@@ -79,7 +79,17 @@ struct UbxRawxMeasurement {
   bool half_cycle_subtracted = false;  // trkStat bit 3: half cycle subtracted from phase
   double pr_std_m = 0.0;               // 0.01 * 2^n m
   double cp_std_cycles = 0.0;          // 0.004 * n cycles
+  // A used field (prMes when prValid, cpMes when cpValid, doMes) that is NaN,
+  // infinite or beyond the limits below: the measurement is not used.
+  bool damaged = false;
 };
+
+// Limits of plausible RAWX values; beyond them a field is damage. GNSS
+// pseudoranges are 2e7-4e7 m (plus at most a few 1e5 m of receiver clock),
+// Dopplers a few kHz, carrier phases accumulate to ~1e9 cycles in a day.
+inline constexpr double kRawxMaxPseudorange_m = 1e8;
+inline constexpr double kRawxMaxAbsPhase_cycles = 1e12;
+inline constexpr double kRawxMaxAbsDoppler_hz = 1e5;
 
 struct UbxRawx {
   double rcv_tow_s = 0.0;
@@ -89,6 +99,10 @@ struct UbxRawx {
   bool clock_reset = false;  // recStat bit 1
   int version = 0;
   GnssTime time;  // rcvTow/week on GPST
+  // Measurements marked damaged, and the first one's description for the
+  // reader's warning ("G05 L1C cpMes inf").
+  std::size_t damaged_measurements = 0;
+  std::string first_damage;
   std::vector<UbxRawxMeasurement> measurements;
 };
 

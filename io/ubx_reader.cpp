@@ -35,8 +35,32 @@ UbxFrameReader::UbxFrameReader(std::unique_ptr<std::istream> in, std::string nam
                                WarningLog* warnings, const Options& options)
     : path_(std::move(name)), warnings_(warnings), options_(options), in_(std::move(in)) {}
 
-void UbxFrameReader::Warn(const std::string& message) {
-  if (warnings_) warnings_->Add(path_, 0, message);
+void UbxFrameReader::Warn(std::uint64_t offset, const std::string& message) {
+  if (warnings_) warnings_->AddAtOffset(path_, offset, message);
+}
+
+std::pair<std::uint8_t, std::uint8_t> UbxFrameReader::Checksum(std::size_t b, std::size_t e) {
+  // ck_a = sum_a_[e] - sum_a_[b]; ck_b = sum over k in [b, e) of
+  // (sum_a_[k + 1] - sum_a_[b]) = sum_b_[e + 1] - sum_b_[b + 1] - (e - b) sum_a_[b].
+  if (sum_a_.size() < end_ + 2) {
+    sum_a_.resize(buf_.size() + 2);
+    sum_b_.resize(buf_.size() + 2);
+  }
+  if (sums_end_ == 0) {
+    sum_a_[0] = sum_b_[0] = 0;
+    sums_end_ = 1;
+  }
+  for (std::size_t k = sums_end_; k <= e + 1; ++k) {
+    sum_a_[k] = static_cast<std::uint8_t>(sum_a_[k - 1] + buf_[k - 1]);
+    sum_b_[k] = static_cast<std::uint8_t>(sum_b_[k - 1] + sum_a_[k - 1]);
+  }
+  if (e + 2 > sums_end_) {
+    summary_.checksum_bytes += e + 2 - sums_end_;
+    sums_end_ = e + 2;
+  }
+  const auto a = static_cast<std::uint8_t>(sum_a_[e] - sum_a_[b]);
+  const auto c = static_cast<std::uint8_t>(sum_b_[e + 1] - sum_b_[b + 1] - (e - b) * sum_a_[b]);
+  return {a, c};
 }
 
 bool UbxFrameReader::Ensure(std::size_t n) {
@@ -47,6 +71,7 @@ bool UbxFrameReader::Ensure(std::size_t n) {
     base_offset_ += pos_;
     end_ -= pos_;
     pos_ = 0;
+    sums_end_ = 0;  // the running sums start again at the new buf_[0]
   }
   const std::size_t want = std::max(n, kReadChunk);
   if (buf_.size() < want) buf_.resize(want);
@@ -70,14 +95,25 @@ bool UbxFrameReader::Next(UbxFrame* frame) {
         return false;
       }
       if (buf_[pos_] == kSync1 && buf_[pos_ + 1] == kSync2) break;
+      nul_run_ = buf_[pos_] == 0 ? nul_run_ + 1 : 0;
       ++pos_;
       ++summary_.skipped_bytes;
+      if (nul_run_ == kNulPaddingBinaryBytes) {
+        summary_.ended_at_nul_padding = true;
+        Warn(Offset() - nul_run_, std::to_string(kNulPaddingBinaryBytes) +
+                                      " NUL bytes outside any frame (zero-filled tail of a log "
+                                      "that was not closed cleanly): the rest of the file is "
+                                      "ignored");
+        eof_ = true;
+        pos_ = end_;
+        return false;
+      }
     }
+    nul_run_ = 0;
     const std::uint64_t offset = Offset();
     if (!Ensure(6)) {
       ++summary_.truncated_frames;
-      Warn("UBX frame at byte " + std::to_string(offset) +
-           " truncated by the end of the file inside its header");
+      Warn(offset, "UBX frame truncated by the end of the file inside its header");
       summary_.skipped_bytes += end_ - pos_;
       pos_ = end_;
       return false;
@@ -86,34 +122,32 @@ bool UbxFrameReader::Next(UbxFrame* frame) {
     const std::size_t length = static_cast<std::size_t>(h[4] | (h[5] << 8));
     if (length > options_.max_payload_bytes) {
       ++summary_.oversize_lengths;
-      Warn("UBX frame at byte " + std::to_string(offset) + " (class " + Hex2(h[2]) + " id " +
-           Hex2(h[3]) + ") announces " + std::to_string(length) +
-           " payload bytes, more than any message: resynchronising");
+      Warn(offset, "UBX frame (class " + Hex2(h[2]) + " id " + Hex2(h[3]) + ") announces " +
+                       std::to_string(length) +
+                       " payload bytes, more than any message: resynchronising");
       ++pos_;
       ++summary_.skipped_bytes;
       continue;
     }
     if (!Ensure(8 + length)) {
       ++summary_.truncated_frames;
-      Warn("UBX frame at byte " + std::to_string(offset) + " (class " + Hex2(buf_[pos_ + 2]) +
-           " id " + Hex2(buf_[pos_ + 3]) + ", " + std::to_string(length) +
-           " payload bytes) truncated by the end of the file");
+      Warn(offset, "UBX frame (class " + Hex2(buf_[pos_ + 2]) + " id " + Hex2(buf_[pos_ + 3]) +
+                       ", " + std::to_string(length) +
+                       " payload bytes) truncated by the end of the file");
       // A frame may still start inside the cut one (false sync): rescan.
       ++pos_;
       ++summary_.skipped_bytes;
       continue;
     }
     const std::uint8_t* f = buf_.data() + pos_;
-    std::uint8_t ck_a = 0, ck_b = 0;
-    for (std::size_t i = 2; i < 6 + length; ++i) {
-      ck_a = static_cast<std::uint8_t>(ck_a + f[i]);
-      ck_b = static_cast<std::uint8_t>(ck_b + ck_a);
-    }
+    // The running sums make each failed candidate O(1): a stream of false
+    // syncs is not re-summed frame by frame.
+    const auto [ck_a, ck_b] = Checksum(pos_ + 2, pos_ + 6 + length);
     if (ck_a != f[6 + length] || ck_b != f[7 + length]) {
       ++summary_.checksum_failures;
-      Warn("UBX frame at byte " + std::to_string(offset) + " (class " + Hex2(f[2]) + " id " +
-           Hex2(f[3]) + ", " + std::to_string(length) +
-           " payload bytes) has a bad checksum: resynchronising");
+      Warn(offset, "UBX frame (class " + Hex2(f[2]) + " id " + Hex2(f[3]) + ", " +
+                       std::to_string(length) +
+                       " payload bytes) has a bad checksum: resynchronising");
       ++pos_;
       ++summary_.skipped_bytes;
       continue;
@@ -148,9 +182,7 @@ UbxReader::UbxReader(std::unique_ptr<std::istream> in, std::string name, Warning
       builder_(options.rawx) {}
 
 void UbxReader::Warn(std::uint64_t offset, const std::string& message) {
-  if (warnings_)
-    warnings_->Add(frames_.path(), 0,
-                   "UBX frame at byte " + std::to_string(offset) + ": " + message);
+  if (warnings_) warnings_->AddAtOffset(frames_.path(), offset, "UBX frame: " + message);
 }
 
 bool UbxReader::Next(ObsEpoch* epoch) {
@@ -170,6 +202,12 @@ bool UbxReader::Next(ObsEpoch* epoch) {
              "RXM-RAWX epoch " + rawx_.time.ToString() + " not after the previous one, skipped");
         continue;
       }
+      if (rawx_.damaged_measurements > 0)
+        Warn(frame_.offset, "RXM-RAWX " + rawx_.time.ToString() + ": " +
+                                std::to_string(rawx_.damaged_measurements) +
+                                " measurement(s) with a NaN, infinite or absurd value dropped "
+                                "(first: " +
+                                rawx_.first_damage + ")");
       last_time_ = rawx_.time;
       if (rawx_.leap_valid) leap_s_ = rawx_.leap_s;
       nav_.SetReferenceTime(rawx_.time);

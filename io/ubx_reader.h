@@ -41,6 +41,10 @@ class UbxFrameReader {
     std::size_t truncated_frames = 0;   // a frame cut by the end of the file, warned
     std::size_t oversize_lengths = 0;   // implausible length field, warned
     std::uint64_t skipped_bytes = 0;    // bytes outside good frames (NMEA, text, damage)
+    // Bytes added to the running checksum sums: each byte about once, so a
+    // stream of false syncs costs O(n), not O(n x frame length).
+    std::uint64_t checksum_bytes = 0;
+    bool ended_at_nul_padding = false;  // warned: the rest of the file was not read
   };
 
   // Throws ParseError (line 0) when `path` cannot be opened. `warnings` may be null.
@@ -53,7 +57,10 @@ class UbxFrameReader {
                  const Options& options);
 
   // Next frame with a good checksum; false at the end of the file. Damage is
-  // warned (with the byte offset) and skipped, never thrown.
+  // warned (with the byte offset) and skipped, never thrown. A run of
+  // kNulPaddingBinaryBytes NULs outside a frame (the zero-filled tail of a
+  // log that was not closed cleanly; UBX has no use for it) ends the file
+  // with one warning.
   bool Next(UbxFrame* frame);
   const Summary& summary() const { return summary_; }
   // Good frames seen so far per (class, id).
@@ -67,7 +74,9 @@ class UbxFrameReader {
   // Makes at least n bytes available from pos_; false if the file ends first.
   bool Ensure(std::size_t n);
   std::uint64_t Offset() const { return base_offset_ + pos_; }
-  void Warn(const std::string& message);
+  void Warn(std::uint64_t offset, const std::string& message);
+  // Fletcher checksum of buf_[b, e) from the running sums (extends them to e).
+  std::pair<std::uint8_t, std::uint8_t> Checksum(std::size_t b, std::size_t e);
 
   std::string path_;
   WarningLog* warnings_;
@@ -77,6 +86,12 @@ class UbxFrameReader {
   std::size_t pos_ = 0, end_ = 0;
   std::uint64_t base_offset_ = 0;  // file offset of buf_[0]
   bool eof_ = false;
+  // Running sums over buf_ from its start (mod 256): sum_a_[k] = b[0] + ... +
+  // b[k-1], sum_b_[k] = sum_a_[0] + ... + sum_a_[k-1], valid for k < sums_end_.
+  // Any checksum range is then two differences (see Checksum()).
+  std::vector<std::uint8_t> sum_a_, sum_b_;
+  std::size_t sums_end_ = 0;
+  std::size_t nul_run_ = 0;  // NULs in a row while looking for a sync
   Summary summary_;
   std::map<std::pair<std::uint8_t, std::uint8_t>, std::size_t> counts_;
 };

@@ -23,6 +23,11 @@ struct WheelSample {
 class WheelCsv {
  public:
   static constexpr std::size_t kReorderWindow = 16;
+  // Tick counts beyond 2^53 are not exact as doubles (and no counter gets
+  // there), times beyond ~300 years are damage: such rows are skipped with a
+  // warning.
+  static constexpr long long kMaxAbsTicks = 1LL << 53;
+  static constexpr double kMaxAbsTime_s = 1e10;
   // Throws ParseError on an unreadable file, missing header, missing or
   // unknown column.
   static std::vector<WheelSample> Read(const std::string& path, WarningLog* warnings = nullptr);

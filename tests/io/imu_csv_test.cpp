@@ -118,3 +118,59 @@ TEST(ImuCsv, WriteThenReadRoundTrips) {
 
 }  // namespace
 }  // namespace dualheading::io
+
+namespace dualheading::io {
+namespace {
+
+// A gyro value of 1e308 made `allan` print inf and `fuse` die: values beyond
+// the physical limits are rows skipped with a warning naming file and line.
+TEST(ImuCsv, AbsurdValuesAreSkippedWithAWarningNamingTheLine) {
+  const auto path = test::WriteTmpFile("imu_absurd.csv", std::string(kHeaderDps) +
+                                                             "0.00,1,2,3,0,0,9.8\n"
+                                                             "0.01,1e308,2,3,0,0,9.8\n"
+                                                             "0.02,1,-6000,3,0,0,9.8\n"
+                                                             "0.03,1,2,3,0,2500,9.8\n"
+                                                             "1e300,1,2,3,0,0,9.8\n"
+                                                             "0.05,4999,2,3,0,0,1999\n");
+  WarningLog w;
+  const auto s = ImuCsv::Read(path, &w);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_DOUBLE_EQ(s[1].time_s, 0.05);
+  ASSERT_EQ(w.count(), 4u);
+  const auto m = w.messages();
+  EXPECT_EQ(m[0].rfind(path + ":3: gyro rate beyond", 0), 0u) << m[0];
+  EXPECT_EQ(m[1].rfind(path + ":4: gyro rate beyond", 0), 0u) << m[1];
+  EXPECT_EQ(m[2].rfind(path + ":5: specific force beyond", 0), 0u) << m[2];
+  EXPECT_EQ(m[3].rfind(path + ":6: absurd time", 0), 0u) << m[3];
+  // The same limit in rad/s.
+  const auto radps = test::WriteTmpFile(
+      "imu_absurd_radps.csv",
+      "time_s,gyro_x_radps,gyro_y_radps,gyro_z_radps,accel_x_mps2,accel_y_mps2,accel_z_mps2\n"
+      "0,80,0,0,0,0,9.8\n1,90,0,0,0,0,9.8\n");
+  WarningLog w2;
+  EXPECT_EQ(ImuCsv::Read(radps, &w2).size(), 1u);
+  EXPECT_EQ(w2.count(), 1u);
+}
+
+// Endless or binary input is refused at once, a zero-filled tail ends the
+// file with a warning.
+TEST(ImuCsv, DevZeroRandomBytesAndNulTail) {
+  EXPECT_THROW(ImuCsv::Read("/dev/zero"), ParseError);
+  try {
+    ImuCsv::Read("/dev/urandom");
+    FAIL();
+  } catch (const ParseError& e) {
+    EXPECT_LE(e.line(), 2) << e.what();
+  }
+  const auto path = test::WriteTmpFile("imu_nul.csv", std::string(kHeaderDps) +
+                                                          "0.00,1,2,3,0,0,9.8\n"
+                                                          "0.01,1,2,3,0,0,9.8\n" +
+                                                          std::string(100000, '\0'));
+  WarningLog w;
+  EXPECT_EQ(ImuCsv::Read(path, &w).size(), 2u);
+  ASSERT_EQ(w.count(), 1u);
+  EXPECT_EQ(w.messages()[0].rfind(path + ":4: NUL bytes", 0), 0u) << w.messages()[0];
+}
+
+}  // namespace
+}  // namespace dualheading::io

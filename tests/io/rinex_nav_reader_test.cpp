@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -273,6 +274,116 @@ TEST(RinexNavReader, OutOfRangeIntegerFieldsDropTheRecord) {
   for (const auto& m : warnings.messages())
     overflow_warnings += m.find("out of integer range") != std::string::npos;
   EXPECT_EQ(overflow_warnings, 2);
+}
+
+}  // namespace
+}  // namespace dualheading::io
+
+namespace dualheading::io {
+namespace {
+
+// A streambuf that delivers `prefix`, then repeats `pattern` for ever, and
+// counts what it delivered: an endless FIFO or socket.
+class EndlessBuf : public std::streambuf {
+ public:
+  EndlessBuf(std::string prefix, const std::string& pattern) : prefix_(std::move(prefix)) {
+    while (block_.size() < 65536) block_ += pattern;
+    setg(prefix_.data(), prefix_.data(), prefix_.data() + prefix_.size());
+    delivered_ = prefix_.size();
+  }
+  std::uint64_t delivered() const { return delivered_; }
+
+ protected:
+  int_type underflow() override {
+    setg(block_.data(), block_.data(), block_.data() + block_.size());
+    delivered_ += block_.size();
+    return traits_type::to_int_type(block_[0]);
+  }
+
+ private:
+  std::string prefix_, block_;
+  std::uint64_t delivered_ = 0;
+};
+
+void ExpectNavParseError(const std::string& path, long line, const std::string& fragment) {
+  try {
+    ReadRinexNav(path);
+    FAIL() << "no ParseError for " << path;
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path + ":" + std::to_string(line) + ": "),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+// `--nav /dev/zero` grew to 2.6 GB and never ended: now it is refused at
+// line 1, as is random data.
+TEST(RinexNavReader, DevZeroAndRandomBytesRefusedAtLineOne) {
+  ExpectNavParseError("/dev/zero", 1, "not a RINEX file");
+  try {
+    ReadRinexNav("/dev/urandom");
+    FAIL();
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.line(), 1) << e.what();
+  }
+}
+
+// Endless streams end in bounded time and memory: zeros, one long line, a
+// header that never ends, garbage after a good header, and good records
+// repeated for ever (stopped by the line limit).
+TEST(RinexNavReader, EndlessStreamsEnd) {
+  const auto lines = ReadLines(DataPath("real/septentrio_static_1m/base.nav"));
+  std::size_t end = 0;
+  while (lines[end].find("END OF HEADER") == std::string::npos) ++end;
+  std::string header;
+  for (std::size_t i = 0; i <= end; ++i) header += lines[i] + "\n";
+  std::string records;
+  for (std::size_t i = end + 1; i < end + 9; ++i) records += lines[i] + "\n";
+  const std::string comment =
+      "                                                            COMMENT             \n";
+  struct Case {
+    std::string name, prefix, pattern, fragment;
+  };
+  const std::vector<Case> cases = {
+      {"zeros", "", std::string(1, '\0'), "not a RINEX file"},
+      {"long line", lines[0].substr(0, 60), "x", "line longer than"},
+      {"endless header", lines[0] + "\n", comment, "no END OF HEADER in the first"},
+      {"garbage body", header, "\x01garbage\xff\n", "without a readable record"},
+      {"endless records", header, records, "more than 20000 lines"},
+  };
+  for (const auto& c : cases) {
+    EndlessBuf buf(c.prefix, c.pattern);
+    std::istream chained(&buf);
+    WarningLog log;
+    try {
+      ReadRinexNav(chained, "endless", &log, RinexNavLimits{20000});
+      ADD_FAILURE() << c.name << ": no ParseError";
+    } catch (const ParseError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.fragment), std::string::npos)
+          << c.name << ": " << e.what();
+    }
+    EXPECT_LT(buf.delivered(), 64ull << 20) << c.name;
+  }
+}
+
+// A nav file with a 2 GB zero-filled tail reads every record, with one
+// warning naming the line where the NULs start.
+TEST(RinexNavReader, SparseNulTailEndsTheFileWithOneWarning) {
+  const std::string src = DataPath("real/septentrio_static_1m/base.nav");
+  const std::string path = TmpPath("sparse.nav");
+  std::filesystem::copy_file(src, path, std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::resize_file(path, 2ull << 30);
+  WarningLog log;
+  const NavData nav = ReadRinexNav(path, &log);
+  EXPECT_EQ(nav.kepler.size(), ReadRinexNav(src).kepler.size());
+  ASSERT_EQ(log.count(), 1u);
+  EXPECT_EQ(
+      log.messages()[0].rfind(path + ":" + std::to_string(ReadLines(src).size() + 1) + ": NUL", 0),
+      0u)
+      << log.messages()[0];
+  std::filesystem::remove(path);
 }
 
 }  // namespace

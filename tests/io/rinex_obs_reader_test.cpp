@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <random>
 #include <sstream>
@@ -559,6 +560,137 @@ TEST(RinexObsReader, FilterDefaultKeepsEverything) {
   EXPECT_FALSE(f.Keeps(GnssSystem::kGps, '2'));
   EXPECT_TRUE(f.Keeps(GnssSystem::kGalileo, '7'));
   EXPECT_FALSE(f.Keeps(GnssSystem::kBeidou, '2'));
+}
+
+}  // namespace
+}  // namespace dualheading::io
+
+namespace dualheading::io {
+namespace {
+
+// Copy of `lines` with the epoch line of epoch `n` (0-based) edited by `edit`;
+// returns the path and sets `*line_no` to that line's number.
+std::string WithEditedEpoch(const std::string& name, int n, long* line_no,
+                            const std::function<void(std::string*)>& edit) {
+  auto lines = ReadLines(kBase);
+  const std::size_t e = FindNth(lines, ">", n);
+  edit(&lines[e]);
+  *line_no = static_cast<long>(e) + 1;
+  return WriteLines(name, lines);
+}
+
+// One typo in one epoch's time costs that epoch and nothing else: before,
+// a forward jump made every later epoch "out of order" (291 warnings).
+TEST(RinexObsReader, EpochWithTypoInItsTimeCostsOneEpoch) {
+  const std::vector<std::pair<std::string, std::function<void(std::string*)>>> typos = {
+      {"hour", [](std::string* l) { l->replace(13, 2, "09"); }},
+      {"year", [](std::string* l) { l->replace(2, 4, "2025"); }},
+      {"minute", [](std::string* l) { l->replace(16, 2, "40"); }},
+      {"seconds_60", [](std::string* l) { l->replace(19, 2, "60"); }},
+      {"day_31_june", [](std::string* l) { l->replace(10, 2, "31"); }},
+  };
+  for (const auto& [name, edit] : typos) {
+    long line = 0;
+    WarningLog log;
+    const auto epochs = ReadAll(WithEditedEpoch("typo_" + name + ".obs", 100, &line, edit), &log);
+    EXPECT_EQ(epochs.size(), 300u) << name;
+    ASSERT_EQ(log.count(), 1u) << name;
+    EXPECT_EQ(log.messages()[0].rfind(
+                  test::TmpPath("typo_" + name + ".obs") + ":" + std::to_string(line) + ": ", 0),
+              0u)
+        << log.messages()[0];
+    for (std::size_t i = 1; i < epochs.size(); ++i)
+      ASSERT_DOUBLE_EQ(epochs[i].time - epochs[i - 1].time, i == 100 ? 2.0 : 1.0) << name << i;
+  }
+}
+
+// A real jump forward (a data gap, a receiver restart) followed by epochs
+// that continue from it is kept: nothing is lost and nothing is warned.
+TEST(RinexObsReader, RealTimeJumpIsKept) {
+  auto lines = ReadLines(kBase);
+  const std::size_t from = FindNth(lines, ">", 100), to = FindNth(lines, ">", 200);
+  lines.erase(lines.begin() + static_cast<long>(from), lines.begin() + static_cast<long>(to));
+  WarningLog log;
+  const auto epochs = ReadAll(WriteLines("gap.obs", lines), &log);
+  EXPECT_EQ(epochs.size(), 201u);
+  EXPECT_EQ(log.count(), 0u);
+  EXPECT_DOUBLE_EQ(epochs[100].time - epochs[99].time, 101.0);
+  // The same jump as the very last epoch: nothing follows to contradict it.
+  auto tail = ReadLines(kBase);
+  const std::size_t last = FindNth(tail, ">", 300);
+  tail[last].replace(13, 2, "09");
+  WarningLog log2;
+  EXPECT_EQ(ReadAll(WriteLines("jump_last.obs", tail), &log2).size(), 301u);
+  EXPECT_EQ(log2.count(), 0u);
+}
+
+// Observation-type counts the header lines cannot hold, or that would drop
+// a system, are ParseErrors naming the line.
+TEST(RinexObsReader, ImpossibleObsTypeCountsAreParseErrors) {
+  for (const std::string count : {"  0", " -3", " 40", "999"}) {
+    auto lines = ReadLines(kBase);
+    ASSERT_EQ(lines[9].substr(0, 6), "G   17");
+    lines[9].replace(3, 3, count);
+    ExpectParseError(WriteLines("types_" + std::to_string(std::stoi(count)) + ".obs", lines), 10,
+                     "OBS TYPES");
+  }
+  // A RINEX 2 count with too few types listed.
+  auto lines = ReadLines(kRinex2);
+  ASSERT_NE(lines[11].find("# / TYPES OF OBSERV"), std::string::npos);
+  lines[11].replace(0, 6, "    12");
+  ExpectParseError(WriteLines("types_v2.obs", lines), 12, "TYPES OF OBSERV announces 12");
+}
+
+// A satellite listed twice in one epoch keeps its first occurrence, with a
+// warning naming the line of the second.
+TEST(RinexObsReader, SatelliteListedTwiceKeepsTheFirst) {
+  auto lines = ReadLines(kBase);
+  const std::size_t e = FindNth(lines, ">", 5);
+  const std::string first = lines[e + 1];
+  std::string copy = first;
+  copy.replace(19, 14, "  20000000.000");  // a different first pseudorange
+  lines.insert(lines.begin() + static_cast<long>(e) + 3, copy);
+  lines[e].replace(32, 3, " 58");
+  WarningLog log;
+  const auto epochs = ReadAll(WriteLines("dup_sat.obs", lines), &log);
+  const auto clean = ReadAll(kBase);
+  ASSERT_EQ(epochs.size(), clean.size());
+  ASSERT_EQ(log.count(), 1u);
+  EXPECT_NE(log.messages()[0].find(":" + std::to_string(e + 4) + ": satellite " +
+                                   first.substr(0, 3) + " listed twice"),
+            std::string::npos)
+      << log.messages()[0];
+  ASSERT_EQ(epochs[5].sats.size(), clean[5].sats.size());
+  const SatId id = *SatId::Parse(first.substr(0, 3));
+  EXPECT_EQ(epochs[5].Find(id)->signals[0].pseudorange_m,
+            clean[5].Find(id)->signals[0].pseudorange_m);
+}
+
+// A 2 GB sparse copy (real content, then NULs: a log preallocated or not
+// closed cleanly) is read to its real end with one warning, at once.
+TEST(RinexObsReader, SparseNulTailEndsTheFileWithOneWarning) {
+  const std::string path = test::TmpPath("sparse.obs");
+  std::filesystem::copy_file(kBase, path, std::filesystem::copy_options::overwrite_existing);
+  const auto lines = ReadLines(kBase);
+  std::filesystem::resize_file(path, 2ull << 30);
+  WarningLog log;
+  const auto epochs = ReadAll(path, &log);
+  EXPECT_EQ(epochs.size(), 301u);
+  ASSERT_EQ(log.count(), 1u);
+  EXPECT_EQ(log.messages()[0].rfind(path + ":" + std::to_string(lines.size() + 1) + ": NUL", 0), 0u)
+      << log.messages()[0];
+  std::filesystem::remove(path);
+}
+
+// Endless input that is not RINEX is refused at its first line.
+TEST(RinexObsReader, DevZeroAndRandomBytesRefusedAtOnce) {
+  ExpectParseError("/dev/zero", 1, "RINEX VERSION / TYPE");
+  try {
+    RinexObsReader r("/dev/urandom");
+    FAIL();
+  } catch (const ParseError& e) {
+    EXPECT_LE(e.line(), 1);
+  }
 }
 
 }  // namespace

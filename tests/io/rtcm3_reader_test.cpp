@@ -9,11 +9,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
 #include <random>
 #include <set>
+#include <sstream>
 #include <tuple>
 
 #include "io/constants.h"
@@ -540,6 +542,74 @@ TEST(Rtcm3Reader, SinglePointPositionsFromItsOwnEphemeridesMatchTheStation) {
             << max_err << " m\n";
   EXPECT_LT(sum_err / solved, 5.0);
   EXPECT_LT(max_err, 10.0);
+}
+
+}  // namespace
+}  // namespace dualheading::io
+
+namespace dualheading::io {
+namespace {
+
+// The CRC of any byte range from running values: the algebra the framer
+// uses to check a candidate frame in O(1).
+TEST(Rtcm3Framer, RangeCrcFromRunningValuesMatchesDirectCrc) {
+  std::mt19937 rng(5);
+  std::vector<std::uint8_t> bytes(5000);
+  for (auto& b : bytes) b = static_cast<std::uint8_t>(rng());
+  std::vector<std::uint32_t> prefix(bytes.size() + 1, 0);
+  for (std::size_t k = 0; k < bytes.size(); ++k) prefix[k + 1] = Crc24qExtend(prefix[k], bytes[k]);
+  EXPECT_EQ(prefix.back(), Crc24q(bytes.data(), bytes.size()));
+  for (int t = 0; t < 2000; ++t) {
+    const std::size_t b = rng() % 3900, n = rng() % (kCrc24qMaxShiftBytes + 1);
+    EXPECT_EQ(prefix[b + n] ^ Crc24qShift(prefix[b], n), Crc24q(bytes.data() + b, n))
+        << b << " " << n;
+  }
+}
+
+// 0.9 MB of fake frame headers (0xD3, a plausible length, a bad CRC) took
+// 6 s: each candidate re-ran the CRC over its whole length. Now every byte
+// goes through the CRC about once.
+TEST(Rtcm3Framer, FakeFrameHeadersCostLinearTime) {
+  std::vector<char> data;
+  while (data.size() < (4u << 20)) {
+    const char fake[] = {'\xD3', '\x03', '\xF0', 'a', 'b', 'c', 'd'};  // length 1008
+    data.insert(data.end(), std::begin(fake), std::end(fake));
+  }
+  const auto real = ReadAll(StreamPath());
+  data.insert(data.end(), real.begin(), real.end());
+  std::istringstream in(std::string(data.begin(), data.end()));
+  Rtcm3Framer framer(&in, "fake", nullptr);
+  Rtcm3Framer::Frame frame;
+  std::size_t frames = 0;
+  while (framer.Next(&frame)) ++frames;
+  std::istringstream clean_in(std::string(real.begin(), real.end()));
+  Rtcm3Framer clean(&clean_in, "clean", nullptr);
+  std::size_t clean_frames = 0;
+  while (clean.Next(&frame)) ++clean_frames;
+  EXPECT_EQ(frames, clean_frames);
+  EXPECT_GT(framer.crc_errors(), 500000u);
+  EXPECT_LE(framer.crc_bytes(), 3 * data.size());
+}
+
+// A 2 GB zero-filled tail ends the stream with one warning at its offset.
+TEST(Rtcm3Framer, NulTailEndsTheStreamWithOneWarning) {
+  const std::string path = test::TmpPath("sparse.rtcm3");
+  std::filesystem::copy_file(StreamPath(), path, std::filesystem::copy_options::overwrite_existing);
+  const auto size = std::filesystem::file_size(StreamPath());
+  std::filesystem::resize_file(path, 2ull << 30);
+  const ReadStats full = ReadThrough(StreamPath());
+  WarningLog log;
+  Rtcm3Reader reader(path, &log);
+  std::size_t epochs = 0;
+  for (ObsEpoch e; reader.Next(&e);) ++epochs;
+  EXPECT_EQ(epochs, full.epochs);
+  EXPECT_TRUE(reader.framer().ended_at_nul_padding());
+  EXPECT_EQ(log.count(), full.warnings + 1);
+  bool named = false;
+  for (const auto& m : log.messages())
+    named |= m.rfind(path + ": byte offset " + std::to_string(size) + ": 4096 NUL", 0) == 0;
+  EXPECT_TRUE(named) << log.messages().back();
+  std::filesystem::remove(path);
 }
 
 }  // namespace

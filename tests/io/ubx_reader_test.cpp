@@ -6,9 +6,12 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -525,6 +528,130 @@ TEST(UbxReader, SinglePointPositionsFromOwnEphemerides) {
       "RTKLIB header approx position %.2f m away\n",
       all.positions.size(), all.epochs, Scatter(all.positions), max_dev, all.rms_max_m,
       all.galileo_used_max, d_subsets, Scatter(gal.positions), Scatter(gps.positions), d_rtklib);
+}
+
+}  // namespace
+}  // namespace dualheading::io
+
+namespace dualheading::io {
+namespace {
+
+void FixChecksum(std::vector<char>* bytes, std::uint64_t offset, std::size_t length) {
+  std::uint8_t a = 0, b = 0;
+  for (std::size_t i = offset + 2; i < offset + 6 + length; ++i) {
+    a = static_cast<std::uint8_t>(a + static_cast<std::uint8_t>((*bytes)[i]));
+    b = static_cast<std::uint8_t>(b + a);
+  }
+  (*bytes)[offset + 6 + length] = static_cast<char>(a);
+  (*bytes)[offset + 7 + length] = static_cast<char>(b);
+}
+
+std::vector<ObsEpoch> ReadEpochs(const std::string& path, WarningLog* log) {
+  UbxReader r(path, log);
+  std::vector<ObsEpoch> out;
+  for (ObsEpoch e; r.Next(&e);) out.push_back(e);
+  return out;
+}
+
+std::size_t CountSignals(const ObsEpoch& e) {
+  std::size_t n = 0;
+  for (const auto& s : e.sats) n += s.signals.size();
+  return n;
+}
+
+// A cpMes of +inf (or a NaN pseudorange, an absurd Doppler) drops that one
+// measurement with a warning naming the frame's byte offset; before, every
+// epoch came out `none` with 0 warnings.
+TEST(UbxReader, NonFiniteAndAbsurdRawxValuesDropTheMeasurementWithAWarning) {
+  const auto bytes = ReadBytes(kPyLog);
+  WarningLog clean_log;
+  const auto clean = ReadEpochs(kPyLog, &clean_log);
+  FrameInfo rawx{};
+  for (const auto& f : ScanFrames(kPyLog))
+    if (f.cls == 0x02 && f.id == 0x15) {
+      rawx = f;
+      break;
+    }
+  ASSERT_GT(rawx.end, 0u);
+  const std::size_t length = rawx.end - rawx.offset - 8;
+  const std::vector<std::pair<std::string, std::function<void(char*)>>> damage = {
+      {"cpMes",
+       [](char* m) {
+         const double v = std::numeric_limits<double>::infinity();
+         std::memcpy(m + 8, &v, 8);
+         m[30] = static_cast<char>(m[30] | 0x3);  // prValid and cpValid
+       }},
+      {"prMes",
+       [](char* m) {
+         const double v = std::numeric_limits<double>::quiet_NaN();
+         std::memcpy(m, &v, 8);
+         m[30] = static_cast<char>(m[30] | 0x1);
+       }},
+      {"doMes",
+       [](char* m) {
+         const float v = 1e30f;
+         std::memcpy(m + 16, &v, 4);
+       }},
+  };
+  for (const auto& [field, edit] : damage) {
+    auto copy = bytes;
+    edit(copy.data() + rawx.offset + 6 + 16);  // first measurement
+    FixChecksum(&copy, rawx.offset, length);
+    WarningLog log;
+    const auto epochs = ReadEpochs(WriteBytes("damaged_" + field + ".ubx", copy), &log);
+    ASSERT_EQ(epochs.size(), clean.size()) << field;
+    EXPECT_EQ(log.count(), clean_log.count() + 1) << field;
+    EXPECT_EQ(CountSignals(epochs[0]) + 1, CountSignals(clean[0])) << field;
+    for (std::size_t i = 1; i < epochs.size(); ++i)
+      EXPECT_EQ(CountSignals(epochs[i]), CountSignals(clean[i])) << field;
+    bool named = false;
+    for (const auto& m : log.messages())
+      named |= m.find(": byte offset " + std::to_string(rawx.offset) + ": ") != std::string::npos &&
+               m.find(field) != std::string::npos;
+    EXPECT_TRUE(named) << field << ": " << log.messages().back();
+  }
+}
+
+// A stream of false syncs announcing long frames: each candidate's checksum
+// comes from running sums, so the bytes summed stay within a small multiple
+// of the input (before: 8 kB summed per candidate).
+TEST(UbxFrameReader, FalseSyncsCostLinearTime) {
+  std::vector<char> bytes;
+  while (bytes.size() < (4u << 20)) {
+    const char fake[] = {'\xB5', '\x62', '\x02', '\x15', '\x00', '\x20', 'x', 'y', 'z', 'w'};
+    bytes.insert(bytes.end(), std::begin(fake), std::end(fake));
+  }
+  const auto real = ReadBytes(kPyLog);
+  bytes.insert(bytes.end(), real.begin(), real.end());
+  UbxFrameReader r(WriteBytes("false_syncs.ubx", bytes), nullptr);
+  UbxFrame f;
+  std::size_t frames = 0;
+  while (r.Next(&f)) ++frames;
+  EXPECT_EQ(frames, ScanFrames(kPyLog).size());
+  EXPECT_GT(r.summary().checksum_failures, 400000u);
+  EXPECT_LE(r.summary().checksum_bytes, 3 * bytes.size());
+}
+
+// A log with a 2 GB zero-filled tail: every frame read, one warning naming
+// the byte offset where the NULs start, no 2 GB scan.
+TEST(UbxFrameReader, NulTailEndsTheLogWithOneWarning) {
+  const std::string path = test::TmpPath("sparse.ubx");
+  std::filesystem::copy_file(kPyLog, path, std::filesystem::copy_options::overwrite_existing);
+  const auto size = std::filesystem::file_size(kPyLog);
+  std::filesystem::resize_file(path, 2ull << 30);
+  WarningLog log;
+  UbxFrameReader r(path, &log);
+  UbxFrame f;
+  std::size_t frames = 0;
+  while (r.Next(&f)) ++frames;
+  EXPECT_EQ(frames, ScanFrames(kPyLog).size());
+  EXPECT_TRUE(r.summary().ended_at_nul_padding);
+  ASSERT_EQ(log.count(), 1u);
+  EXPECT_EQ(
+      log.messages()[0].rfind(path + ": byte offset " + std::to_string(size) + ": 4096 NUL", 0), 0u)
+      << log.messages()[0];
+  EXPECT_LT(r.summary().skipped_bytes, 1u << 20);
+  std::filesystem::remove(path);
 }
 
 }  // namespace

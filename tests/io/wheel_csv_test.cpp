@@ -3,7 +3,6 @@
 
 #include <gtest/gtest.h>
 
-
 #include "test_paths.h"
 
 namespace dualheading::io {
@@ -58,6 +57,28 @@ TEST(WheelCsv, RoundTrip) {
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[1].left_ticks, 100000000000LL);
   EXPECT_EQ(out[1].right_ticks, -7);
+}
+
+}  // namespace
+}  // namespace dualheading::io
+
+namespace dualheading::io {
+namespace {
+
+TEST(WheelCsv, AbsurdTicksAndTimesAreSkippedWithAWarning) {
+  const auto path = test::WriteTmpFile("wheel_absurd.csv",
+                                       "time_s,left_ticks,right_ticks\n"
+                                       "0.0,0,0\n"
+                                       "0.1,9007199254740993,5\n"
+                                       "9e99,1,1\n"
+                                       "0.2,20,21\n");
+  WarningLog w;
+  const auto s = WheelCsv::Read(path, &w);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[1].left_ticks, 20);
+  ASSERT_EQ(w.count(), 2u);
+  EXPECT_EQ(w.messages()[0].rfind(path + ":3: tick count beyond", 0), 0u) << w.messages()[0];
+  EXPECT_EQ(w.messages()[1].rfind(path + ":4: absurd time", 0), 0u) << w.messages()[1];
 }
 
 }  // namespace
