@@ -345,8 +345,9 @@ TEST(BadInputCli, UbxTruncatedMidFrame) {
     const auto info = Info(path, "ubx cut in " + name);
     EXPECT_EQ(info.value("epochs", -1L), clean_epochs - 1) << name;
     EXPECT_GE(info.value("warnings", 0L), 1) << name;
-    EXPECT_TRUE(AnyWarning(info, "byte " + std::to_string(offset) + ".*truncated")) << name << "\n"
-                                                                                    << info.dump(1);
+    EXPECT_TRUE(AnyWarning(info, "byte offset " + std::to_string(offset) + ": .*truncated"))
+        << name << "\n"
+        << info.dump(1);
   }
 }
 
@@ -390,7 +391,8 @@ TEST(BadInputCli, RtcmTruncatedMidMessage) {
   const auto info = Info(path, "rtcm cut");
   EXPECT_GE(info.value("epochs", -1L), clean_epochs - 1);
   EXPECT_LE(info.value("epochs", -1L), clean_epochs);
-  EXPECT_TRUE(AnyWarning(info, "truncated RTCM frame at byte offset " + std::to_string(msm.offset)))
+  EXPECT_TRUE(
+      AnyWarning(info, "byte offset " + std::to_string(msm.offset) + ": truncated RTCM frame"))
       << info.dump(1);
 }
 
