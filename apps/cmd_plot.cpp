@@ -331,6 +331,7 @@ int RunSolutionSpace(const PlotArgs& a) {
     std::cerr << "plot solution-space: " << e.what() << "\n";
     return kExitUsage;
   }
+  in->ConfigureGlonass(&diff_options.dd, &warnings);
   solver::EpochPairer pairer(*in->base, *in->rover);
   io::ObsEpoch base_epoch;
   std::optional<io::ObsEpoch> rover_epoch;

@@ -2,6 +2,7 @@
 // here or live from streams (--live, apps/solve_live.cpp).
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -87,7 +88,7 @@ bool BuildOptions(const SolveArgs& a, solver::HeadingPipeline::Options* options)
 }
 
 // --live: the streams are opened by the live loop, only the nav files here.
-int RunSolveLive(const SolveArgs& a, const solver::HeadingPipeline::Options& options) {
+int RunSolveLive(const SolveArgs& a, solver::HeadingPipeline::Options options) {
   if (a.compare_relposned) {
     std::cerr << "solve: --compare-relposned reads the logs ahead and cannot be used with --live\n";
     return kExitUsage;
@@ -99,6 +100,14 @@ int RunSolveLive(const SolveArgs& a, const solver::HeadingPipeline::Options& opt
   } catch (const io::ParseError& e) {
     std::cerr << "solve: " << e.what() << "\n";
     return kExitUsage;
+  }
+  if (std::find(options.dd.systems.begin(), options.dd.systems.end(), io::GnssSystem::kGlonass) !=
+      options.dd.systems.end()) {
+    // Streams do not name their receiver types (PairInputs::ConfigureGlonass).
+    options.dd.glonass_fdma = false;
+    if (!a.quiet)
+      std::cerr << "solve: --live: GLONASS left out of the differences (receiver types of live "
+                   "streams are not known to be the same)\n";
   }
   LiveSolveOptions live;
   live.partner_timeout_s = a.live_timeout_s;
@@ -145,6 +154,7 @@ int RunSolve(const SolveArgs& a) {
     std::cerr << "solve: " << e.what() << "\n";
     return kExitUsage;
   }
+  in->ConfigureGlonass(&options.dd, &warnings);
   // RINEX readers skip the systems and bands the solution does not use.
   in->StartReading(solver::PairDifferencer::ObservationsUsed(options.spp, options.dd));
   if (!a.nav.empty() && in->ephemeris.size() == 0) {
@@ -184,7 +194,6 @@ int RunSolve(const SolveArgs& a) {
   io::ObsEpoch base_epoch;
   std::optional<io::ObsEpoch> rover_epoch;
   SolveTally tally;
-  long glonass_left_out_epochs = 0;
   const bool progress = !a.quiet && isatty(STDERR_FILENO);
   try {
     while (pairer.Next(&base_epoch, &rover_epoch)) {
@@ -196,7 +205,6 @@ int RunSolve(const SolveArgs& a) {
       writer->Write(
           record, relposned ? relposned->Compare(base_epoch.time, record) : std::vector<double>{});
       tally.Add(result.fix);
-      if (result.dd_summary.glonass_left_out > 0) ++glonass_left_out_epochs;
       if (progress && tally.epochs % 100 == 0)
         std::fprintf(stderr, "\r%ld epochs, %ld fixed", tally.epochs, tally.fixed);
     }
@@ -206,11 +214,6 @@ int RunSolve(const SolveArgs& a) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (glonass_left_out_epochs > 0)
-    warnings.Add("--systems", 0,
-                 "GLONASS (R) left out of the integer search in " +
-                     std::to_string(glonass_left_out_epochs) +
-                     " epochs: FDMA double differences are not modelled yet");
   if (progress) std::fprintf(stderr, "\n");
   if (!a.quiet) {
     tally.Print(stderr);
@@ -277,8 +280,8 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--systems", args->systems,
-                  "Systems to difference: letters of G E C J (R: GLONASS is accepted but left "
-                  "out of the integer search, with a warning)")
+                  "Systems to difference: letters of G E C J R (R: GLONASS G1/G2, FDMA; used "
+                  "when both RINEX headers name one receiver type, else left out with a warning)")
       ->capture_default_str();
   cmd->add_option("--frequencies", args->frequencies,
                   "all (every band both logs carry) or single (L1/E1/B1I only)")

@@ -1,6 +1,8 @@
 // PairInputs and the systems option.
 #include "apps/log_inputs.h"
 
+#include <algorithm>
+#include <cctype>
 #include <map>
 #include <utility>
 
@@ -68,6 +70,33 @@ PairInputs::PairInputs(const std::string& base_path, const std::string& rover_pa
   }
   base = io::OpenObsSource(base_path, warnings);
   rover = io::OpenObsSource(rover_path, warnings);
+  if (const auto* r = dynamic_cast<const io::RinexObsReader*>(base.get()))
+    base_receiver_type = r->header().receiver_type;
+  if (const auto* r = dynamic_cast<const io::RinexObsReader*>(rover.get()))
+    rover_receiver_type = r->header().receiver_type;
+}
+
+void PairInputs::ConfigureGlonass(solver::DoubleDifferencer::Options* dd,
+                                  io::WarningLog* warnings) const {
+  if (std::find(dd->systems.begin(), dd->systems.end(), io::GnssSystem::kGlonass) ==
+      dd->systems.end())
+    return;
+  auto upper = [](std::string t) {
+    for (char& c : t) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    return t;
+  };
+  if (!base_receiver_type.empty() && upper(base_receiver_type) == upper(rover_receiver_type))
+    return;
+  dd->glonass_fdma = false;
+  auto name = [](const std::string& t) {
+    return t.empty() ? std::string("unknown") : "'" + t + "'";
+  };
+  if (warnings)
+    warnings->Add(base->name(), 0,
+                  "GLONASS left out of the differences: receiver types " +
+                      name(base_receiver_type) + " (base) and " + name(rover_receiver_type) +
+                      " (rover) are not known to be the same, so the GLONASS inter-frequency "
+                      "biases may not cancel");
 }
 
 void PairInputs::StartReading(const io::RinexObsReader::Filter& used) {

@@ -11,6 +11,7 @@
 #include "io/obs_source.h"
 #include "io/rinex_obs_reader.h"
 #include "io/sat_id.h"
+#include "solver/double_difference.h"
 #include "solver/ephemeris_store.h"
 
 namespace dualheading::apps {
@@ -21,6 +22,8 @@ bool ParseSystems(const std::string& text, std::vector<io::GnssSystem>* out);
 struct PairInputs {
   solver::EphemerisStore ephemeris;
   std::unique_ptr<io::ObsSource> base, rover;
+  // REC # / TYPE of RINEX logs; empty for formats that do not name it.
+  std::string base_receiver_type, rover_receiver_type;
 
   // Opens both logs (any supported format) and reads every nav file. Throws
   // io::ParseError naming the file that cannot be read.
@@ -31,6 +34,11 @@ struct PairInputs {
   void StartReading(const io::RinexObsReader::Filter& used);
   // Moves ephemerides decoded from the logs since the last call into the store.
   void DrainStreamedNav();
+  // GLONASS FDMA double differences need receivers of one type (their
+  // inter-frequency biases cancel; solver::DoubleDifferencer::Options::
+  // glonass_fdma). When `dd` differences GLONASS and the types differ or are
+  // not known, turns it off with one counted warning naming both types.
+  void ConfigureGlonass(solver::DoubleDifferencer::Options* dd, io::WarningLog* warnings) const;
 };
 
 }  // namespace dualheading::apps

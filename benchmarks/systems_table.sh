@@ -12,7 +12,7 @@ trap 'rm -rf "$OUT"' EXIT
 echo "| mode | systems | frequencies | fixed | heading RMSE [deg] | pitch RMSE [deg] | mean sigma_heading [deg] | ms/epoch |"
 echo "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: |"
 for mode in instantaneous continuous; do
-  for sys in G E C GE GEC GECJ; do
+  for sys in G E C GE GEC GECJ R GR GECJR; do
     for freq in single all; do
       csv=$OUT/$mode-$sys-$freq.csv
       ms=$("$DH" solve --base "$D/base.obs" --rover "$D/rover.obs" --nav "$D/base.nav" \

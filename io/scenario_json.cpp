@@ -366,8 +366,9 @@ class Reader : public JsonKeyReader {
         const std::string path = "signals." + it.key();
         const auto sys = it.key().size() == 1 ? SystemFromLetter(it.key()[0]) : std::nullopt;
         if (!sys || (*sys != GnssSystem::kGps && *sys != GnssSystem::kGalileo &&
-                     *sys != GnssSystem::kBeidou && *sys != GnssSystem::kQzss))
-          Fail(path, "system must be one of G, E, C, J");
+                     *sys != GnssSystem::kBeidou && *sys != GnssSystem::kQzss &&
+                     *sys != GnssSystem::kGlonass))
+          Fail(path, "system must be one of G, E, C, J, R");
         if (!it.value().is_array() || it.value().empty())
           Fail(path, "must be a non-empty array of signals like \"1C\"");
         std::vector<Signal>& list = s.signals[*sys];

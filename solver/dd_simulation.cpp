@@ -6,6 +6,7 @@
 #include <map>
 
 #include "io/constants.h"
+#include "io/signal.h"
 #include "solver/wrapped_phase_cost.h"
 
 namespace dualheading::solver {
@@ -63,7 +64,14 @@ DdSimulator::Result DdSimulator::Simulate(const std::vector<SimSatellite>& sky,
     const SimSatellite& ref = *sats.front();
     const Eigen::Vector3d e_ref = WrappedPhaseCost::Direction(ref.azimuth_rad, ref.elevation_rad);
     for (const auto& carrier : options.carriers) {
-      const double lambda = carrier.wavelength_m;
+      // GLONASS G1/G2: each satellite's own channel (FDMA).
+      const bool fdma = system == io::GnssSystem::kGlonass &&
+                        (carrier.signal.band == '1' || carrier.signal.band == '2');
+      auto wavelength = [&](const SimSatellite& s) {
+        return fdma ? *io::Wavelength_m(system, carrier.signal.band, s.glonass_k)
+                    : carrier.wavelength_m;
+      };
+      const double lambda_ref = wavelength(ref);
       // SD noise of every satellite on this carrier, drawn once (the
       // reference's SD noise is shared by all rows of the group).
       auto sd_sigma_m = [&](double sigma0_m, double el) {
@@ -74,16 +82,18 @@ DdSimulator::Result DdSimulator::Simulate(const std::vector<SimSatellite>& sky,
       const double ref_noise_m = options.add_noise ? ref_sd_sigma_m * gauss(rng) : 0.0;
       const double ref_code_noise_m =
           options.add_noise && options.code_sigma_m > 0 ? ref_sd_code_sigma_m * gauss(rng) : 0.0;
-      Block block{result.system.NumRows(), 0, std::pow(ref_sd_sigma_m / lambda, 2),
+      Block block{result.system.NumRows(), 0, std::pow(ref_sd_sigma_m / lambda_ref, 2),
                   ref_sd_code_sigma_m * ref_sd_code_sigma_m};
       for (std::size_t k = 1; k < sats.size(); ++k) {
         const SimSatellite& s = *sats[k];
         const Eigen::Vector3d e = WrappedPhaseCost::Direction(s.azimuth_rad, s.elevation_rad);
+        const double lambda = wavelength(s);
         DdRow row;
         row.sat = s.sat;
         row.ref = ref.sat;
         row.signal = carrier.signal;
         row.wavelength_m = lambda;
+        row.ref_wavelength_m = lambda_ref;
         row.h_enu_cpm = -(e - e_ref) / lambda;
         row.elevation_rad = s.elevation_rad;
         row.ref_elevation_rad = ref.elevation_rad;
@@ -112,7 +122,9 @@ DdSimulator::Result DdSimulator::Simulate(const std::vector<SimSatellite>& sky,
   Eigen::MatrixXd q = Eigen::MatrixXd::Zero(n, n);
   Eigen::MatrixXd qc = Eigen::MatrixXd::Zero(n, n);
   for (const Block& b : blocks) {
-    q.block(b.first_row, b.first_row, b.num_rows, b.num_rows).setConstant(b.ref_var_cycles2);
+    for (int i = b.first_row; i < b.first_row + b.num_rows; ++i)
+      for (int j = b.first_row; j < b.first_row + b.num_rows; ++j)
+        q(i, j) = b.ref_var_cycles2 * result.system.RefScale(i) * result.system.RefScale(j);
     qc.block(b.first_row, b.first_row, b.num_rows, b.num_rows).setConstant(b.ref_code_var_m2);
   }
   for (int i = 0; i < n; ++i) {

@@ -5,6 +5,9 @@
 //   undifferenced phase sigma  s(el) = sigma0 / sin(el)   (per receiver),
 //   single difference variance s_SD^2(el) = 2 s(el)^2,
 //   DD covariance per group    Q = diag(s_SD,k^2) + s_SD,ref^2 11^T  [cycles^2].
+// GLONASS satellites on G1/G2 get their channel's wavelength (FDMA): a row is
+// in cycles of its own satellite, the reference's noise enters it scaled by
+// lambda_ref / lambda_k, as DoubleDifferencer forms them (s v v^T above).
 // The noise is drawn per receiver and satellite and then differenced, so the
 // correlation of the DD rows comes from the differencing itself (a test checks
 // that it matches Q).
@@ -25,6 +28,7 @@ struct SimSatellite {
   io::SatId sat;
   double azimuth_rad = 0.0;    // clockwise from north
   double elevation_rad = 0.0;  // above the local horizon
+  int glonass_k = 0;           // GLONASS frequency channel (-7..6)
 };
 
 // One carrier the simulated receivers track on every satellite.

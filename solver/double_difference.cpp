@@ -51,18 +51,23 @@ double ComputedRange_m(const SatState& state, const io::GnssTime& t_state, io::G
 }
 
 constexpr const char* kGlonassLeftOutMessage =
-    "GLONASS left out of the integer search (FDMA double differences not modelled)";
+    "GLONASS left out of the differences (Options::glonass_fdma off: receivers of different "
+    "types, whose inter-frequency biases do not cancel)";
 
 // One satellite's usable single difference on one signal.
 struct SingleDifference {
   io::SatId sat;
   double elevation_rad;
   Eigen::Vector3d los_enu;  // unit vector base -> satellite
+  double wavelength_m;      // of this satellite (GLONASS FDMA: its channel)
   double sd_phase_cycles;
   double sd_code_m;                // NaN if either code is missing
   double doppler_mismatch_cycles;  // geometric minus Doppler alignment, rover
   double sd_doppler_hz;            // rover - base Doppler, NaN if either is missing
   bool slip;                       // LLI slip bit on either receiver
+  // GLONASS FDMA: the SD ambiguity from code minus phase (SdAmbiguitySmoother),
+  // NaN without code; unused for CDMA signals.
+  double sd_ambiguity_cycles;
 };
 
 bool Usable(const io::SignalObs* o, const DoubleDifferencer::Options& opt,
@@ -80,12 +85,127 @@ bool Usable(const io::SignalObs* o, const DoubleDifferencer::Options& opt,
   return true;
 }
 
+// The single difference (rover - base) of one signal both receivers
+// tracked, computed ranges rho_b, rho_r removed at each one's own sampling
+// instant; the FDMA SD ambiguity is left to the caller.
+SingleDifference MakeSingleDifference(const io::SatId& sat, double elevation_rad,
+                                      const Eigen::Vector3d& los_enu, double lambda,
+                                      const io::SignalObs& ob, const io::SignalObs& orv,
+                                      double rho_b, double rho_r, double sampling_offset_s) {
+  SingleDifference sd;
+  sd.sat = sat;
+  sd.elevation_rad = elevation_rad;
+  sd.los_enu = los_enu;
+  sd.wavelength_m = lambda;
+  sd.sd_phase_cycles = (orv.phase_cycles - rho_r / lambda) - (ob.phase_cycles - rho_b / lambda);
+  sd.sd_code_m = (ob.HasPseudorange() && orv.HasPseudorange())
+                     ? (orv.pseudorange_m - rho_r) - (ob.pseudorange_m - rho_b)
+                     : io::kMissing;
+  // phi(t_b) = phi(t_r) + D (t_r - t_b) predicts the same correction.
+  sd.doppler_mismatch_cycles = orv.HasDoppler()
+                                   ? (rho_r - rho_b) / lambda + orv.doppler_hz * sampling_offset_s
+                                   : io::kMissing;
+  sd.sd_doppler_hz =
+      ob.HasDoppler() && orv.HasDoppler() ? orv.doppler_hz - ob.doppler_hz : io::kMissing;
+  sd.slip = ((ob.phase_lli | orv.phase_lli) & io::kLliSlip) != 0;
+  sd.sd_ambiguity_cycles = io::kMissing;
+  return sd;
+}
+
+// GLONASS G1 and G2 are FDMA: one wavelength per frequency channel.
+bool IsFdma(io::GnssSystem system, char band) {
+  return system == io::GnssSystem::kGlonass && (band == '1' || band == '2');
+}
+
+// The frequency channel of a GLONASS satellite: the broadcast one (every
+// GLONASS ephemeris carries it), which a log's own channel (RINEX header
+// slot list, UBX freqId, RTCM) must not contradict; 0 there means "not
+// given". nullopt when they disagree or the channel is outside -7..6.
+std::optional<int> GlonassChannel(const io::SatObs& base, const io::SatObs& rover,
+                                  const SatState& state) {
+  const int k = state.glonass_k;
+  if (k < -7 || k > 6) return std::nullopt;
+  for (const io::SatObs* o : {&base, &rover})
+    if (o->glonass_k != 0 && o->glonass_k != k) return std::nullopt;
+  return k;
+}
+
+// The reference of a group: its highest satellite; for FDMA groups the
+// highest one whose SD ambiguity is known (its (lambda_k - lambda_ref) N_ref
+// term is removed with it). nullptr when there is none.
+const SingleDifference* Reference(const std::vector<SingleDifference>& sds, bool fdma) {
+  const SingleDifference* ref = nullptr;
+  for (const SingleDifference& sd : sds) {
+    if (fdma && !std::isfinite(sd.sd_ambiguity_cycles)) continue;
+    if (ref == nullptr || sd.elevation_rad > ref->elevation_rad) ref = &sd;
+  }
+  return ref;
+}
+
+// Per-row covariance terms: the satellite's SD variance in its own cycles,
+// the reference's in the reference's cycles, and lambda_ref / lambda_k.
+struct RowVariances {
+  std::vector<double> phase, code, ref_phase, ref_code, scale;
+};
+
+// The DD rows of one group against `ref`. CDMA: dd = SD_k - SD_ref [cycles].
+// FDMA (DESIGN.md "GLONASS FDMA"), in metres divided by lambda_k:
+//   dd = SD_k - s SD_ref - (1 - s) N_ref,  s = lambda_ref / lambda_k,
+//      = h.b + (N_k - N_ref) + (1 - s)(N_ref - N^_ref) + noise,
+// so the receiver clocks (common in metres) cancel and the integer is
+// N_k - N_ref, as for CDMA; the error of the code estimate N^_ref enters
+// scaled by |1 - s| <= 4.6e-3. The noise of the reference enters every row
+// as s * its SD noise in its own cycles: Q_ij = s_i s_j sigma_ref^2 (+ the
+// satellite's own on the diagonal).
+void AppendGroupRows(const std::vector<SingleDifference>& sds, const SingleDifference& ref,
+                     io::Signal signal, bool fdma, int group,
+                     const DoubleDifferencer::Options& options, DdSystem* dd, RowVariances* var,
+                     DoubleDifferencer::Summary* summary) {
+  auto sd_var = [&](double sigma_m, double el, double unit) {
+    const double s = sigma_m / std::sin(el) / unit;
+    return 2.0 * s * s;
+  };
+  for (const SingleDifference& sd : sds) {
+    if (sd.sat == ref.sat) continue;
+    const double scale = fdma ? ref.wavelength_m / sd.wavelength_m : 1.0;
+    DdRow row;
+    row.sat = sd.sat;
+    row.ref = ref.sat;
+    row.signal = signal;
+    row.wavelength_m = sd.wavelength_m;
+    row.ref_wavelength_m = ref.wavelength_m;
+    row.dd_cycles = fdma ? sd.sd_phase_cycles - scale * ref.sd_phase_cycles -
+                               (1.0 - scale) * ref.sd_ambiguity_cycles
+                         : sd.sd_phase_cycles - ref.sd_phase_cycles;
+    row.dd_code_m = sd.sd_code_m - ref.sd_code_m;
+    row.h_enu_cpm = -(sd.los_enu - ref.los_enu) / sd.wavelength_m;
+    row.elevation_rad = sd.elevation_rad;
+    row.ref_elevation_rad = ref.elevation_rad;
+    row.group = group;
+    row.slip = sd.slip;
+    row.ref_slip = ref.slip;
+    row.dd_doppler_hz =
+        fdma ? sd.sd_doppler_hz - scale * ref.sd_doppler_hz : sd.sd_doppler_hz - ref.sd_doppler_hz;
+    dd->rows.push_back(row);
+    var->phase.push_back(sd_var(options.phase_sigma_m, sd.elevation_rad, sd.wavelength_m));
+    var->ref_phase.push_back(sd_var(options.phase_sigma_m, ref.elevation_rad, ref.wavelength_m));
+    var->code.push_back(sd_var(options.code_sigma_m, sd.elevation_rad, 1.0));
+    var->ref_code.push_back(sd_var(options.code_sigma_m, ref.elevation_rad, 1.0));
+    var->scale.push_back(scale);
+    const double mismatch = sd.doppler_mismatch_cycles - scale * ref.doppler_mismatch_cycles;
+    if (mismatch == mismatch)
+      summary->doppler_check_max_cycles =
+          std::max(summary->doppler_check_max_cycles, std::abs(mismatch));
+  }
+}
+
 }  // namespace
 
 DdSystem DoubleDifferencer::Form(const io::ObsEpoch& base, const io::ObsEpoch& rover,
                                  const SppSolution& base_spp, const SppSolution& rover_spp,
                                  const EphemerisStore& ephemeris, Summary* summary_out,
-                                 const Eigen::Vector3d* base_position_ecef_m) const {
+                                 const Eigen::Vector3d* base_position_ecef_m,
+                                 SdAmbiguitySmoother* sd_ambiguities) const {
   Summary summary;
   DdSystem dd;
   dd.time = base.time;
@@ -114,7 +234,8 @@ DdSystem DoubleDifferencer::Form(const io::ObsEpoch& base, const io::ObsEpoch& r
         options_.systems.end())
       continue;
     ++summary.common_satellites;
-    if (sb.sat.system == io::GnssSystem::kGlonass) {
+    const bool glonass = sb.sat.system == io::GnssSystem::kGlonass;
+    if (glonass && !options_.glonass_fdma) {
       ++summary.glonass_left_out;
       continue;
     }
@@ -138,6 +259,11 @@ DdSystem DoubleDifferencer::Form(const io::ObsEpoch& base, const io::ObsEpoch& r
       ++summary.no_ephemeris;
       continue;
     }
+    const std::optional<int> channel = glonass ? GlonassChannel(sb, *sr, *state) : 0;
+    if (!channel) {
+      ++summary.glonass_channel_mismatch;
+      continue;
+    }
     Eigen::Vector3d sat_pos;
     const double rho_b = ComputedRange_m(*state, t_state, sb.sat.system, t_b, x_b, &sat_pos);
     const double rho_r = ComputedRange_m(*state, t_state, sb.sat.system, t_r, x_b);
@@ -153,33 +279,29 @@ DdSystem DoubleDifferencer::Form(const io::ObsEpoch& base, const io::ObsEpoch& r
           allowed->second.find(ob.signal.band) == std::string::npos)
         continue;
       const io::SignalObs* orv = sr->Find(ob.signal);
+      const bool fdma = IsFdma(sb.sat.system, ob.signal.band);
+      // A phase that may have slipped restarts its SD ambiguity mean even
+      // when it is dropped here.
+      if (fdma && sd_ambiguities && orv &&
+          ((ob.phase_lli | orv->phase_lli) & (io::kLliSlip | io::kLliHalfCycle)))
+        sd_ambiguities->Forget(sb.sat, ob.signal);
       if (!Usable(&ob, options_, &summary) || !Usable(orv, options_, &summary)) continue;
-      const auto lambda = io::Wavelength_m(sb.sat.system, ob.signal.band, sb.glonass_k);
+      const auto lambda = io::Wavelength_m(sb.sat.system, ob.signal.band, *channel);
       if (!lambda) continue;
-      SingleDifference sd;
-      sd.sat = sb.sat;
-      sd.elevation_rad = elevation_rad;
-      sd.los_enu = los_enu;
-      sd.sd_phase_cycles =
-          (orv->phase_cycles - rho_r / *lambda) - (ob.phase_cycles - rho_b / *lambda);
-      sd.sd_code_m = (ob.HasPseudorange() && orv->HasPseudorange())
-                         ? (orv->pseudorange_m - rho_r) - (ob.pseudorange_m - rho_b)
-                         : io::kMissing;
-      // phi(t_b) = phi(t_r) + D (t_r - t_b) predicts the same correction.
-      sd.doppler_mismatch_cycles =
-          orv->HasDoppler()
-              ? (rho_r - rho_b) / *lambda + orv->doppler_hz * summary.sampling_offset_s
-              : io::kMissing;
-      sd.sd_doppler_hz =
-          ob.HasDoppler() && orv->HasDoppler() ? orv->doppler_hz - ob.doppler_hz : io::kMissing;
-      sd.slip = ((ob.phase_lli | orv->phase_lli) & io::kLliSlip) != 0;
+      SingleDifference sd = MakeSingleDifference(sb.sat, elevation_rad, los_enu, *lambda, ob, *orv,
+                                                 rho_b, rho_r, summary.sampling_offset_s);
+      if (fdma && std::isfinite(sd.sd_code_m)) {
+        sd.sd_ambiguity_cycles = sd.sd_phase_cycles - sd.sd_code_m / *lambda;
+        if (sd_ambiguities)
+          sd.sd_ambiguity_cycles =
+              sd_ambiguities->Update(sb.sat, ob.signal, base.time, sd.sd_ambiguity_cycles, sd.slip);
+      }
       candidates[{sb.sat.system, ob.signal.band}][ob.signal.attribute].push_back(sd);
     }
   }
 
   int group = 0;
-  std::vector<double> var_phase, var_code;  // per row, SD variance of the satellite
-  std::vector<double> ref_var_phase, ref_var_code;
+  RowVariances var;
   for (auto& [key, by_attr] : candidates) {
     // One signal per band: the attribute both receivers share on most
     // satellites (e.g. L2W vs L2L carry the same carrier; using both would
@@ -187,43 +309,16 @@ DdSystem DoubleDifferencer::Form(const io::ObsEpoch& base, const io::ObsEpoch& r
     auto best = by_attr.begin();
     for (auto it = by_attr.begin(); it != by_attr.end(); ++it)
       if (it->second.size() > best->second.size()) best = it;
-    std::vector<SingleDifference>& sds = best->second;
+    const std::vector<SingleDifference>& sds = best->second;
     if (sds.size() < 2) continue;
-    const auto lambda = *io::Wavelength_m(key.system, key.band);
-    const auto ref_it = std::max_element(sds.begin(), sds.end(), [](const auto& a, const auto& b) {
-      return a.elevation_rad < b.elevation_rad;
-    });
-    const SingleDifference ref = *ref_it;
-    auto sd_var = [&](double sigma_m, double el, double unit) {
-      const double s = sigma_m / std::sin(el) / unit;
-      return 2.0 * s * s;
-    };
-    for (const SingleDifference& sd : sds) {
-      if (sd.sat == ref.sat) continue;
-      DdRow row;
-      row.sat = sd.sat;
-      row.ref = ref.sat;
-      row.signal = io::Signal{key.band, best->first};
-      row.wavelength_m = lambda;
-      row.dd_cycles = sd.sd_phase_cycles - ref.sd_phase_cycles;
-      row.dd_code_m = sd.sd_code_m - ref.sd_code_m;
-      row.h_enu_cpm = -(sd.los_enu - ref.los_enu) / lambda;
-      row.elevation_rad = sd.elevation_rad;
-      row.ref_elevation_rad = ref.elevation_rad;
-      row.group = group;
-      row.slip = sd.slip;
-      row.ref_slip = ref.slip;
-      row.dd_doppler_hz = sd.sd_doppler_hz - ref.sd_doppler_hz;
-      dd.rows.push_back(row);
-      var_phase.push_back(sd_var(options_.phase_sigma_m, sd.elevation_rad, lambda));
-      ref_var_phase.push_back(sd_var(options_.phase_sigma_m, ref.elevation_rad, lambda));
-      var_code.push_back(sd_var(options_.code_sigma_m, sd.elevation_rad, 1.0));
-      ref_var_code.push_back(sd_var(options_.code_sigma_m, ref.elevation_rad, 1.0));
-      const double mismatch = sd.doppler_mismatch_cycles - ref.doppler_mismatch_cycles;
-      if (mismatch == mismatch)
-        summary.doppler_check_max_cycles =
-            std::max(summary.doppler_check_max_cycles, std::abs(mismatch));
+    const bool fdma = IsFdma(key.system, key.band);
+    const SingleDifference* ref = Reference(sds, fdma);
+    if (ref == nullptr) {
+      ++summary.glonass_no_code_reference;
+      continue;
     }
+    AppendGroupRows(sds, *ref, io::Signal{key.band, best->first}, fdma, group, options_, &dd, &var,
+                    &summary);
     ++group;
   }
   summary.groups = group;
@@ -234,11 +329,11 @@ DdSystem DoubleDifferencer::Form(const io::ObsEpoch& base, const io::ObsEpoch& r
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
       if (dd.rows[i].group != dd.rows[j].group) continue;
-      dd.covariance_cycles2(i, j) = ref_var_phase[i];
-      dd.code_covariance_m2(i, j) = ref_var_code[i];
+      dd.covariance_cycles2(i, j) = var.ref_phase[i] * var.scale[i] * var.scale[j];
+      dd.code_covariance_m2(i, j) = var.ref_code[i];
     }
-    dd.covariance_cycles2(i, i) += var_phase[i];
-    dd.code_covariance_m2(i, i) += var_code[i];
+    dd.covariance_cycles2(i, i) += var.phase[i];
+    dd.code_covariance_m2(i, i) += var.code[i];
   }
   if (n == 0) summary.message = "no common satellite pair with usable phase";
   if (summary.glonass_left_out > 0)

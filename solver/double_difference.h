@@ -12,6 +12,7 @@
 #include "io/obs_epoch.h"
 #include "solver/dd_system.h"
 #include "solver/ephemeris_store.h"
+#include "solver/sd_ambiguity_smoother.h"
 #include "solver/spp.h"
 
 namespace dualheading::solver {
@@ -21,12 +22,7 @@ class DoubleDifferencer {
   struct Options {
     double elevation_mask_deg = 10.0;
     // Systems differenced, each with its own reference satellite per band.
-    // GLONASS is off by default: FDMA wavelengths differ per satellite, so
-    // its double differences keep single-difference ambiguity terms. Until
-    // those are modelled, GLONASS satellites listed here are left out of the
-    // differences (Summary::glonass_left_out): a cycle-level DD of two
-    // channels carries c * dt * (f_k - f_ref) / c of receiver clock, which
-    // the integer search would absorb into wrong integers.
+    // GLONASS is not in the default list (add kGlonass): see glonass_fdma.
     std::vector<io::GnssSystem> systems = {io::GnssSystem::kGps, io::GnssSystem::kGalileo,
                                            io::GnssSystem::kBeidou, io::GnssSystem::kQzss};
     // RINEX band digits used per system; a system not listed uses every band
@@ -40,16 +36,33 @@ class DoubleDifferencer {
     // false: they are kept and marked in DdRow::slip / ref_slip instead.
     bool exclude_slip_flagged = true;
     double min_snr_dbhz = 0.0;  // drop weaker signals (0 = keep all)
+    // GLONASS G1/G2 (FDMA, one wavelength per frequency channel) when
+    // kGlonass is in `systems`: true (default) differences them in metres
+    // with each satellite's own wavelength and removes the reference's
+    // (lambda_k - lambda_ref) * N_ref term with its code-minus-phase SD
+    // ambiguity (DESIGN.md "GLONASS FDMA"; AppendGroupRows in the .cpp).
+    // That is right for two receivers of one type, whose inter-frequency
+    // biases cancel. false leaves GLONASS out (Summary::glonass_left_out):
+    // for receivers of different types the per-channel biases would be
+    // taken for integers. A cycle-level DD of two channels would carry
+    // c * dt_r * (1 / lambda_k - 1 / lambda_ref) of receiver clock, which is
+    // why GLONASS is never differenced in cycles.
+    bool glonass_fdma = true;
   };
 
   struct Summary {
     int common_satellites = 0;  // satellites both receivers observed
     int below_mask = 0;
     int no_ephemeris = 0;
-    int half_cycle_flagged = 0;      // signals dropped for the half-cycle bit
-    int slip_flagged = 0;            // dropped, or kept and marked in DdRow::slip
-    int groups = 0;                  // (system, band) groups with >= 2 satellites
-    int glonass_left_out = 0;        // GLONASS satellites in view but not differenced
+    int half_cycle_flagged = 0;  // signals dropped for the half-cycle bit
+    int slip_flagged = 0;        // dropped, or kept and marked in DdRow::slip
+    int groups = 0;              // (system, band) groups with >= 2 satellites
+    int glonass_left_out = 0;    // GLONASS satellites not differenced (glonass_fdma off)
+    // GLONASS satellites whose channel in a log contradicts the broadcast one.
+    int glonass_channel_mismatch = 0;
+    // FDMA groups dropped: no satellite had code on both receivers (the
+    // reference needs it for its SD ambiguity).
+    int glonass_no_code_reference = 0;
     double sampling_offset_s = 0.0;  // t_rover - t_base, true sampling instants
     // Largest disagreement [cycles] between the geometric alignment and a
     // Doppler propagation of the rover phase to the base instant (DD level).
@@ -62,10 +75,12 @@ class DoubleDifferencer {
 
   // base_spp supplies the approximate position (its position_ecef_m, or
   // `base_position_ecef_m` if given) and base clock; rover_spp the rover clock.
+  // `sd_ambiguities` (may be null: this epoch's code alone) averages the
+  // GLONASS SD ambiguities over the epochs; one per receiver pair.
   DdSystem Form(const io::ObsEpoch& base, const io::ObsEpoch& rover, const SppSolution& base_spp,
                 const SppSolution& rover_spp, const EphemerisStore& ephemeris,
-                Summary* summary = nullptr,
-                const Eigen::Vector3d* base_position_ecef_m = nullptr) const;
+                Summary* summary = nullptr, const Eigen::Vector3d* base_position_ecef_m = nullptr,
+                SdAmbiguitySmoother* sd_ambiguities = nullptr) const;
 
   const Options& options() const { return options_; }
 

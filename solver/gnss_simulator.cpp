@@ -111,6 +111,8 @@ GnssSimulator::GnssSimulator(const io::NavData& nav, const Options& options) : o
   store_.Add(nav);
   std::map<io::GnssSystem, std::set<io::SatId>> sats;
   for (const auto& k : nav.kepler) sats[k.sat.system].insert(k.sat);
+  // GLONASS only when a scenario asks for it (not among the default signals).
+  for (const auto& g : nav.glonass) sats[g.sat.system].insert(g.sat);
   for (const auto& [sys, set] : sats) sats_[sys] = std::vector<io::SatId>(set.begin(), set.end());
 }
 
@@ -277,8 +279,14 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
           const double iono_l1_rate = (ip - im) / (2.0 * h);
           io::SatObs so;
           so.sat = sat;
+          // GLONASS FDMA: the broadcast frequency channel, listed in both
+          // headers (GLONASS SLOT / FRQ #) as a receiver would.
+          if (sys == io::GnssSystem::kGlonass) {
+            so.glonass_k = rs->state.glonass_k;
+            result.base_header.glonass_k[sat] = result.rover_header.glonass_k[sat] = so.glonass_k;
+          }
           for (const auto& sig : sigs) {
-            const double f = *io::CarrierFrequency_hz(sys, sig.band);
+            const double f = *io::CarrierFrequency_hz(sys, sig.band, so.glonass_k);
             const double lambda = kC / f;
             const double iono = iono_l1 * (io::kFreqGpsL1_hz / f) * (io::kFreqGpsL1_hz / f);
             const Key key{r, sat, sig};
@@ -373,6 +381,8 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
       if (list.size() < 2) continue;
       std::sort(list.begin(), list.end(),
                 [](const auto& a, const auto& b) { return a.first > b.first; });
+      // GLONASS FDMA: the channel-0 wavelength for every row (the bound
+      // moves by < 0.5 %).
       const double lambda = kC / *io::CarrierFrequency_hz(g.first, g.second.band);
       // Unit zenith sigma of 1 m; the bound scales linearly with sigma0.
       auto var = [&](double el) {

@@ -29,15 +29,16 @@ void BandIndices(double z_min, double z_max, long long total, long long* first, 
 }
 
 // The DD covariance that DoubleDifferencer and DdSimulator form is, per group
-// of rows sharing a reference satellite, D + c 1 1^T (D diagonal, c the
-// reference's SD variance) and zero between groups. Sherman-Morrison then
-// gives r^T Q^-1 r = sum_g [sum_i r_i^2 / d_i - k_g (sum_i r_i / d_i)^2] with
-// k_g = 1 / (1 / c_g + sum_i 1 / d_i): O(n) per lattice point instead of the
-// O(n^2) triangular whitening, the same value up to rounding. `valid` is
-// false for any other covariance, which then takes the whitening.
+// of rows sharing a reference satellite, D + c v v^T (D diagonal, c the
+// reference's SD variance in its own cycles, v_i = lambda_ref / lambda_i:
+// 1 but for GLONASS FDMA) and zero between groups. Sherman-Morrison then
+// gives r^T Q^-1 r = sum_g [sum_i r_i^2 / d_i - k_g (sum_i v_i r_i / d_i)^2]
+// with k_g = 1 / (1 / c_g + sum_i v_i^2 / d_i): O(n) per lattice point
+// instead of the O(n^2) triangular whitening, the same value up to rounding.
+// `valid` is false for any other covariance, which then takes the whitening.
 struct GroupedCovariance {
   bool valid = false;
-  Eigen::VectorXd inv_d;
+  Eigen::VectorXd inv_d, v;
   std::vector<int> begin, end;  // rows [begin, end) of each group
   std::vector<double> k;
 
@@ -55,22 +56,24 @@ struct GroupedCovariance {
     }
     end.push_back(n);
     inv_d.resize(n);
+    v.resize(n);
+    for (int i = 0; i < n; ++i) v(i) = system.RefScale(i);
     for (std::size_t g = 0; g < begin.size(); ++g) {
       const int b = begin[g], e = end[g];
-      const double c = e - b > 1 ? q(b + 1, b) : 0.0;
+      const double c = e - b > 1 ? q(b + 1, b) / (v(b + 1) * v(b)) : 0.0;
       if (!(c >= 0.0)) return;
       const double tol = 1e-12 * c;
       double sum_inv_d = 0.0;
       for (int i = b; i < e; ++i) {
         for (int j = 0; j < n; ++j) {
           if (j == i) continue;
-          const double expected = (j >= b && j < e) ? c : 0.0;
+          const double expected = (j >= b && j < e) ? c * v(i) * v(j) : 0.0;
           if (!(std::abs(q(i, j) - expected) <= tol)) return;
         }
-        const double d = q(i, i) - c;
+        const double d = q(i, i) - c * v(i) * v(i);
         if (!(d > 0.0)) return;
         inv_d(i) = 1.0 / d;
-        sum_inv_d += inv_d(i);
+        sum_inv_d += v(i) * v(i) * inv_d(i);
       }
       k.push_back(c > 0.0 ? 1.0 / (1.0 / c + sum_inv_d) : 0.0);
     }
@@ -85,7 +88,7 @@ struct GroupedCovariance {
       for (int i = begin[g]; i < end[g]; ++i) {
         const double t = r[i] * inv_d(i);
         s1 += t * r[i];
-        s2 += t;
+        s2 += v(i) * t;
       }
       total += s1 - k[g] * s2 * s2;
     }

@@ -51,9 +51,9 @@ PairDifferencer::Result PairDifferencer::Difference(const io::ObsEpoch& base,
   }
   last_base_ecef_m_ = out.base_spp.position_ecef_m;
   if (!options_.rover_clock_only) last_rover_ecef_m_ = out.rover_spp.position_ecef_m;
-  out.dd =
-      differencer_.Form(base, rover, out.base_spp, out.rover_spp, ephemeris_, &out.dd_summary,
-                        options_.base_position_ecef_m ? &*options_.base_position_ecef_m : nullptr);
+  out.dd = differencer_.Form(
+      base, rover, out.base_spp, out.rover_spp, ephemeris_, &out.dd_summary,
+      options_.base_position_ecef_m ? &*options_.base_position_ecef_m : nullptr, &sd_ambiguities_);
   out.ok = true;
   return out;
 }

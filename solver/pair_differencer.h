@@ -58,6 +58,7 @@ class PairDifferencer {
   const EphemerisStore& ephemeris_;
   SppSolver spp_;
   DoubleDifferencer differencer_;
+  SdAmbiguitySmoother sd_ambiguities_;  // GLONASS reference SD ambiguities
   // Last good SPP positions: only a starting point for the next iteration.
   std::optional<Eigen::Vector3d> last_base_ecef_m_, last_rover_ecef_m_;
 };

@@ -7,6 +7,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <map>
 
 #include "io/rinex_nav_reader.h"
 #include "io/rinex_obs_reader.h"
@@ -142,6 +143,129 @@ TEST_F(DoubleDifferenceReal, NoCommonSatellitesGivesAnEmptySystem) {
   const DdSystem dd = differencer.Form(e.base, e.rover, e.base_spp, e.rover_spp, *store_, &s);
   EXPECT_EQ(dd.NumRows(), 0);
   EXPECT_FALSE(s.message.empty());
+}
+
+// GLONASS FDMA (DESIGN.md "GLONASS FDMA"): rows in each satellite's own
+// wavelength with the reference's SD ambiguity from code are integers at the
+// truth like CDMA rows; both receivers are mosaic-X5 (biases cancel).
+DoubleDifferencer GlonassOnly(bool fdma) {
+  DoubleDifferencer::Options options;
+  options.systems = {io::GnssSystem::kGlonass};
+  options.glonass_fdma = fdma;
+  return DoubleDifferencer(options);
+}
+
+TEST_F(DoubleDifferenceReal, GlonassFdmaRowsAreIntegersAtTruth) {
+  const DoubleDifferencer differencer = GlonassOnly(true);
+  for (const RealEpoch& e : *epochs_) {
+    std::map<int, double> ref_variance;  // group -> sigma_ref^2 [ref cycles^2]
+    DoubleDifferencer::Summary s;
+    const DdSystem dd = differencer.Form(e.base, e.rover, e.base_spp, e.rover_spp, *store_, &s);
+    ASSERT_GE(dd.NumRows(), 8) << e.base.time.ToString();  // G1 and G2, 5+ satellites
+    EXPECT_EQ(s.glonass_channel_mismatch, 0);
+    EXPECT_LT(MaxFraction(dd), 0.15) << e.base.time.ToString();
+    EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(dd.covariance_cycles2).info(), Eigen::Success);
+    for (int i = 0; i < dd.NumRows(); ++i) {
+      const DdRow& row = dd.rows[i];
+      const io::SatObs* sat = e.base.Find(row.sat);
+      ASSERT_NE(sat, nullptr);
+      // Own channel's wavelength, from the header's slot list (= broadcast).
+      EXPECT_DOUBLE_EQ(row.wavelength_m, *io::Wavelength_m(io::GnssSystem::kGlonass,
+                                                           row.signal.band, sat->glonass_k));
+      EXPECT_DOUBLE_EQ(dd.RefScale(i), row.ref_wavelength_m / row.wavelength_m);
+      // The reference's noise enters every row of its group scaled by
+      // lambda_ref / lambda_k: Q_ij / (s_i s_j) is one constant per group.
+      for (int j = 0; j < dd.NumRows(); ++j) {
+        if (j == i || dd.rows[j].group != row.group) continue;
+        const double c = dd.covariance_cycles2(i, j) / (dd.RefScale(i) * dd.RefScale(j));
+        const auto [it, first] = ref_variance.try_emplace(row.group, c);
+        if (!first) {
+          EXPECT_NEAR(c, it->second, 1e-12 * it->second);
+        }
+      }
+    }
+  }
+}
+
+TEST_F(DoubleDifferenceReal, GlonassReferenceAmbiguityTermIsRemoved) {
+  // These receivers start their phases near their codes, so the reference's
+  // SD ambiguity N_ref is small. A receiver that does not (or the same pair
+  // after a phase reset) has an arbitrary integer there: add 10^5 cycles to
+  // every rover GLONASS phase. The FDMA rows stay integers at the truth; a
+  // cycle-level DD (dd + (1 - s) N_ref) carries (1 - s) * 10^5 cycles.
+  RealEpoch e = epochs_->front();
+  for (io::SatObs& sat : e.rover.sats)
+    if (sat.sat.system == io::GnssSystem::kGlonass)
+      for (io::SignalObs& sig : sat.signals) sig.phase_cycles += 1e5;
+  const DdSystem dd = GlonassOnly(true).Form(e.base, e.rover, e.base_spp, e.rover_spp, *store_);
+  ASSERT_GE(dd.NumRows(), 8);
+  EXPECT_LT(MaxFraction(dd), 0.15);
+  DdSystem naive = dd;
+  for (int i = 0; i < dd.NumRows(); ++i) {
+    const io::SignalObs* ob = e.base.Find(dd.rows[i].ref)->Find(dd.rows[i].signal);
+    const io::SignalObs* orv = e.rover.Find(dd.rows[i].ref)->Find(dd.rows[i].signal);
+    ASSERT_TRUE(ob && orv);
+    // The reference's SD ambiguity, roughly: SD phase - SD code / lambda.
+    const double n_ref = (orv->phase_cycles - ob->phase_cycles) -
+                         (orv->pseudorange_m - ob->pseudorange_m) / dd.rows[i].ref_wavelength_m;
+    EXPECT_GT(std::abs(n_ref), 9e4);
+    naive.rows[i].dd_cycles += (1.0 - dd.RefScale(i)) * n_ref;
+  }
+  EXPECT_GT(MaxFraction(naive), 0.3);
+}
+
+TEST_F(DoubleDifferenceReal, GlonassLeftOutWhenFdmaIsOff) {
+  const RealEpoch& e = epochs_->front();
+  DoubleDifferencer::Summary s;
+  const DdSystem dd =
+      GlonassOnly(false).Form(e.base, e.rover, e.base_spp, e.rover_spp, *store_, &s);
+  EXPECT_EQ(dd.NumRows(), 0);
+  EXPECT_GE(s.glonass_left_out, 6);
+  EXPECT_NE(s.message.find("GLONASS left out"), std::string::npos) << s.message;
+}
+
+TEST_F(DoubleDifferenceReal, GlonassChannelContradictingTheBroadcastDropsTheSatellite) {
+  RealEpoch e = epochs_->front();
+  const DoubleDifferencer differencer = GlonassOnly(true);
+  const DdSystem before = differencer.Form(e.base, e.rover, e.base_spp, e.rover_spp, *store_);
+  ASSERT_GE(before.NumRows(), 8);
+  const io::SatId victim = before.rows.front().sat;
+  for (io::SatObs& sat : e.rover.sats)
+    if (sat.sat == victim) sat.glonass_k = sat.glonass_k == 6 ? 5 : sat.glonass_k + 1;
+  DoubleDifferencer::Summary s;
+  const DdSystem dd = differencer.Form(e.base, e.rover, e.base_spp, e.rover_spp, *store_, &s);
+  EXPECT_EQ(s.glonass_channel_mismatch, 1);
+  for (const DdRow& row : dd.rows) {
+    EXPECT_NE(row.sat, victim);
+    EXPECT_NE(row.ref, victim);
+  }
+  EXPECT_LT(MaxFraction(dd), 0.15);
+}
+
+TEST_F(DoubleDifferenceReal, GlonassWithoutCodeHasNoReference) {
+  RealEpoch e = epochs_->front();
+  for (io::SatObs& sat : e.rover.sats)
+    if (sat.sat.system == io::GnssSystem::kGlonass)
+      for (io::SignalObs& sig : sat.signals) sig.pseudorange_m = io::kMissing;
+  DoubleDifferencer::Summary s;
+  const DdSystem dd = GlonassOnly(true).Form(e.base, e.rover, e.base_spp, e.rover_spp, *store_, &s);
+  EXPECT_EQ(dd.NumRows(), 0);
+  EXPECT_GE(s.glonass_no_code_reference, 1);
+}
+
+TEST_F(DoubleDifferenceReal, SmoothedGlonassReferenceAmbiguityStaysInteger) {
+  // Every epoch of the fixture through one smoother (30 s apart: each
+  // restarts after max_gap_s, so use a longer gap here).
+  SdAmbiguitySmoother::Options so;
+  so.max_gap_s = 60.0;
+  SdAmbiguitySmoother smoother(so);
+  const DoubleDifferencer differencer = GlonassOnly(true);
+  for (const RealEpoch& e : *epochs_) {
+    const DdSystem dd = differencer.Form(e.base, e.rover, e.base_spp, e.rover_spp, *store_, nullptr,
+                                         nullptr, &smoother);
+    ASSERT_GE(dd.NumRows(), 8);
+    EXPECT_LT(MaxFraction(dd), 0.15) << e.base.time.ToString();
+  }
 }
 
 }  // namespace

@@ -234,5 +234,42 @@ TEST(GridSearchTest, LocalMinimaMatchTheUnprunedDefinition) {
   }
 }
 
+// GLONASS FDMA rows (one wavelength per channel, the reference's noise scaled
+// by lambda_ref / lambda_k in every row): the grouped O(n) cost equals the
+// whitened one, and the true basin is found as for CDMA.
+TEST(GridSearchTest, GlonassFdmaRowsSearchLikeAnyOther) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> heading(0, 360), pitch(-20, 20);
+  DdSimulator::Options sim_opt;
+  sim_opt.carriers = {SimCarrier{io::Signal{'1', 'C'}, 0.0}, SimCarrier{io::Signal{'2', 'C'}, 0.0}};
+  GridSearch::Options unpolished;
+  unpolished.polish_candidates = 0;
+  int best_is_true = 0;
+  const int trials = 40;
+  for (int t = 0; t < trials; ++t) {
+    auto sky = DdSimulator::RandomSky(9, 10.0, rng);
+    for (std::size_t i = 0; i < sky.size(); ++i) {
+      sky[i].sat.system = io::GnssSystem::kGlonass;
+      sky[i].glonass_k = static_cast<int>((5 * i) % 14) - 7;
+    }
+    const Eigen::Vector3d b = DdSimulator::Baseline(1.0, heading(rng), pitch(rng));
+    const auto sim = DdSimulator::Simulate(sky, b, sim_opt, rng);
+    ASSERT_EQ(sim.system.NumRows(), 16);
+    const WrappedPhaseCost cost(sim.system);
+    const auto raw = GridSearch::Run(sim.system, 1.0, unpolished);
+    ASSERT_FALSE(raw.seeds.empty());
+    for (const auto& seed : raw.seeds)
+      EXPECT_NEAR(seed.cost, cost(SeedDirection(seed)), 1e-9 * (1.0 + seed.cost));
+    const auto r = GridSearch::Run(sim.system, 1.0, GridSearch::Options{});
+    ASSERT_FALSE(r.seeds.empty());
+    bool found = false;
+    for (const auto& seed : r.seeds)
+      found = found || cost.NearestIntegers(SeedDirection(seed)) == sim.true_integers;
+    EXPECT_TRUE(found) << "trial " << t;
+    best_is_true += cost.NearestIntegers(SeedDirection(r.seeds[0])) == sim.true_integers;
+  }
+  EXPECT_GE(best_is_true, 0.94 * trials);
+}
+
 }  // namespace
 }  // namespace dualheading::solver
