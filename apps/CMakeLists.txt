@@ -6,9 +6,9 @@ set(_plot_sources ${CMAKE_CURRENT_SOURCE_DIR}/cmd_plot.cpp ${CMAKE_CURRENT_SOURC
 list(REMOVE_ITEM _app_sources ${_plot_sources})
 
 # What both programs share, compiled once.
-add_library(dualheading_apps_common OBJECT cli_main.cpp log_inputs.cpp)
+add_library(dualheading_apps_common OBJECT cli_main.cpp log_inputs.cpp option_checks.cpp)
 list(REMOVE_ITEM _app_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli_main.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/log_inputs.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/log_inputs.cpp ${CMAKE_CURRENT_SOURCE_DIR}/option_checks.cpp)
 target_compile_definitions(dualheading_apps_common PRIVATE DUALHEADING_VERSION="${PROJECT_VERSION}")
 target_link_libraries(dualheading_apps_common PUBLIC dualheading::solver dualheading::io
   CLI11::CLI11)

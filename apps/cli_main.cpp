@@ -1,12 +1,36 @@
 // RunCommandLine: the argument parsing and error reporting that every
 // dualheading program shares.
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iostream>
 #include <string>
 
 #include "apps/commands.h"
+#include "io/output_file.h"
 
 namespace dualheading::apps {
+namespace {
+
+// "dualheading solve" for the subcommand that ran, "dualheading" before one.
+std::string CommandName(const CLI::App& app) {
+  const auto subcommands = app.get_subcommands();
+  return subcommands.empty() ? "dualheading" : "dualheading " + subcommands.front()->get_name();
+}
+
+// Results printed to stdout (JSON of allan, budget, info, ...) are outputs
+// too: a full disk or /dev/full must not end in exit 0.
+bool StdoutWritten(const std::string& command) {
+  std::cout.flush();
+  errno = 0;
+  if (std::fflush(stdout) == 0 && !std::ferror(stdout) && std::cout.good()) return true;
+  std::cerr << command << ": error writing standard output"
+            << (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string()) << "\n";
+  return false;
+}
+
+}  // namespace
 
 int RunCommandLine(int argc, char** argv, std::initializer_list<RegisterFunction> commands) {
   CLI::App app{"dualheading: absolute heading from two GNSS antennas on one rigid mount"};
@@ -27,10 +51,16 @@ int RunCommandLine(int argc, char** argv, std::initializer_list<RegisterFunction
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return kExitUsage;
+  } catch (const io::OutputError& e) {
+    // A failed write anywhere: the output names itself, the run failed.
+    std::cerr << CommandName(app) << ": " << e.what() << "\n";
+    StdoutWritten(CommandName(app));
+    return kExitRuntime;
   } catch (const std::exception& e) {
-    std::cerr << "dualheading: " << e.what() << "\n";
+    std::cerr << CommandName(app) << ": " << e.what() << "\n";
     return kExitRuntime;
   }
+  if (!StdoutWritten(CommandName(app))) return kExitRuntime;
   return exit_code;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "apps/commands.h"
+#include "apps/option_checks.h"
 #include "nav/error_budget.h"
 
 namespace dualheading::apps {
@@ -18,21 +19,6 @@ struct BudgetArgs {
   bool json = false;
 };
 
-bool Valid(const nav::ErrorBudgetInput& in, std::string* why) {
-  const auto bad = [why](const char* name) {
-    *why = std::string(name) + " must be finite and >= 0";
-    return false;
-  };
-  if (!std::isfinite(in.arw_mdps_rthz) || in.arw_mdps_rthz < 0) return bad("--arw-mdps-rthz");
-  if (!std::isfinite(in.bis_dph) || in.bis_dph < 0) return bad("--bis-dph");
-  if (!std::isfinite(in.duration_s) || in.duration_s < 0) return bad("--duration-s");
-  if (!std::isfinite(in.speed_mps) || in.speed_mps < 0) return bad("--speed-mps");
-  if (!std::isfinite(in.distance_m) || in.distance_m < 0) return bad("--distance-m");
-  if (!std::isfinite(in.heading_sigma_deg) || in.heading_sigma_deg < 0)
-    return bad("--heading-sigma-deg");
-  return true;
-}
-
 }  // namespace
 
 void RegisterBudget(CLI::App& app, int& exit_code) {
@@ -40,23 +26,26 @@ void RegisterBudget(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("budget", "Position error budget of gyro-aided odometry");
   nav::ErrorBudgetInput& in = args->input;
   cmd->add_option("--arw-mdps-rthz", in.arw_mdps_rthz, "Gyro angle random walk N [mdps/sqrt(Hz)]")
+      ->check(FiniteRange(0, 1e4, "mdps/sqrt(Hz)"))
       ->capture_default_str();
   cmd->add_option("--bis-dph", in.bis_dph, "Gyro bias instability (Allan minimum) [deg/h]")
+      ->check(FiniteRange(0, 1e4, "deg/h"))
       ->capture_default_str();
-  cmd->add_option("--duration-s", in.duration_s, "Run duration t [s]")->capture_default_str();
-  cmd->add_option("--speed-mps", in.speed_mps, "Mean speed [m/s]")->capture_default_str();
+  cmd->add_option("--duration-s", in.duration_s, "Run duration t [s]")
+      ->check(FiniteRange(0, 1e7, "s"))
+      ->capture_default_str();
+  cmd->add_option("--speed-mps", in.speed_mps, "Mean speed [m/s]")
+      ->check(FiniteRange(0, 1000, "m/s"))
+      ->capture_default_str();
   cmd->add_option("--distance-m", in.distance_m, "Distance |u| from the start [m]")
+      ->check(FiniteRange(0, 1e7, "m"))
       ->capture_default_str();
   cmd->add_option("--heading-sigma-deg", in.heading_sigma_deg, "Initial heading sigma [deg]")
+      ->check(FiniteRange(0, 180, "deg"))
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print JSON instead of text");
+  // Every input is range-checked by its option (option_checks.h).
   cmd->callback([args, &exit_code] {
-    std::string why;
-    if (!Valid(args->input, &why)) {
-      std::cerr << "dualheading budget: " << why << "\n";
-      exit_code = kExitUsage;
-      return;
-    }
     const nav::ErrorBudget b = nav::ErrorBudget::Compute(args->input);
     if (args->json) {
       nlohmann::json j;

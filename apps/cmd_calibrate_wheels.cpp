@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/option_checks.h"
 #include "io/constants.h"
 #include "io/diagnostics.h"
 #include "io/position_csv.h"
@@ -101,6 +102,7 @@ void RegisterCalibrateWheels(CLI::App& app, int& exit_code) {
                   "x_ecef_m,y_ecef_m,z_ecef_m), e.g. the simulator's trajectory.csv")
       ->required();
   cmd->add_option("--ticks-per-rev", o.ticks_per_revolution, "Encoder ticks per revolution")
+      ->check(IntegerRange(1, 1000000))
       ->capture_default_str();
   cmd->add_option("--position-time", args->position_time,
                   "Position time scale matching the wheel time_s: tow (seconds of week) or gps "
@@ -108,18 +110,23 @@ void RegisterCalibrateWheels(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"tow", "gps"}))
       ->capture_default_str();
   cmd->add_option("--segment-length-m", o.segment_length_m, "GNSS path length per segment [m]")
+      ->check(FiniteRange(0, 1e5, "m", LowerBound::kExclusive))
       ->capture_default_str();
   cmd->add_option("--min-speed-mps", o.min_speed_mps, "Slower epochs break a segment [m/s]")
+      ->check(FiniteRange(0, 1000, "m/s", LowerBound::kExclusive))
       ->capture_default_str();
   cmd->add_option("--position-sigma-m", o.position_sigma_m,
                   "Position noise per axis [m], removed from the chord lengths")
+      ->check(FiniteRange(0, 100, "m"))
       ->capture_default_str();
   cmd->add_option("--min-chord-m", o.min_chord_m,
                   "Use positions at least this far apart [m] (0 = every epoch); longer chords "
                   "dilute position noise")
+      ->check(FiniteRange(0, 1e5, "m"))
       ->capture_default_str();
   cmd->add_option("--outlier-threshold", o.outlier_threshold,
                   "Reject segments beyond this many robust sigmas")
+      ->check(FiniteRange(1, 100))
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print JSON instead of text");
   cmd->callback([args, &exit_code] { exit_code = RunCalibrateWheels(*args); });

@@ -3,6 +3,7 @@
 // smoother step. Several --imu files are an IMU array: each is corrected with
 // its entry of --imu-calibration (nav::ImuPreprocessor), then they are
 // combined into one stream (nav::ImuArray) before the smoother.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -11,11 +12,13 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/option_checks.h"
 #include "io/constants.h"
 #include "io/diagnostics.h"
 #include "io/heading_csv.h"
 #include "io/imu_calibration_file.h"
 #include "io/imu_csv.h"
+#include "io/output_file.h"
 #include "io/wheel_csv.h"
 #include "nav/gao_smoother.h"
 #include "nav/imu_array.h"
@@ -35,6 +38,33 @@ struct FuseArgs {
   bool gyro_z_down = false;
 };
 
+// Smoother states at most: each costs memory and solve time, and a step of
+// 1e-6 s over a few minutes of data once grew to 8 GB before failing.
+constexpr double kMaxSmootherSteps = 2e6;
+
+// The step count the smoother would make over the IMU/wheel overlap; false
+// (after a message naming the limit) when it is beyond kMaxSmootherSteps.
+bool StepsWithinLimit(const std::vector<io::ImuSample>& imu,
+                      const std::vector<io::WheelSample>& wheels, double step_s) {
+  if (imu.empty() || wheels.empty()) return true;  // the smoother says why
+  const double span_s = std::min(imu.back().time_s, wheels.back().time_s) -
+                        std::max(imu.front().time_s, wheels.front().time_s);
+  const double steps = span_s / step_s;
+  if (!(steps > kMaxSmootherSteps)) return true;
+  std::cerr << "dualheading fuse: --step-s " << ReadableNumber(step_s) << " over "
+            << ReadableNumber(span_s) << " s of IMU and wheel data makes " << ReadableNumber(steps)
+            << " smoother steps; the limit is " << ReadableNumber(kMaxSmootherSteps)
+            << " (use a longer --step-s)\n";
+  return false;
+}
+
+// Every file fuse reads: the output must be none of them.
+std::vector<std::string> InputsOf(const FuseArgs& a) {
+  std::vector<std::string> inputs = a.imu_paths;
+  inputs.insert(inputs.end(), {a.imu_calibration_path, a.wheels_path, a.heading_path});
+  return inputs;
+}
+
 void PrintWarnings(const io::WarningLog& w) {
   for (const auto& m : w.messages()) std::cerr << "warning: " << m << "\n";
   if (w.count() > w.messages().size())
@@ -42,6 +72,11 @@ void PrintWarnings(const io::WarningLog& w) {
 }
 
 int RunFuse(FuseArgs args) {
+  if (const std::string why = io::OutputFile::CheckNotAnInput(args.output_path, InputsOf(args));
+      !why.empty()) {
+    std::cerr << "dualheading fuse: --output " << why << "\n";
+    return kExitUsage;
+  }
   io::WarningLog warnings;
   std::vector<std::vector<io::ImuSample>> imus;
   std::vector<io::ImuCalibration> calibrations;
@@ -111,23 +146,22 @@ int RunFuse(FuseArgs args) {
     std::cerr << "dualheading fuse: " << why << "\n";
     return kExitUsage;
   }
+  if (!StepsWithinLimit(imu, wheels, args.options.step_s)) return kExitUsage;
   const auto result = nav::GaoSmoother(args.options).Run(imu, wheels, headings);
   std::cerr << result.summary.BriefReport() << "\n";
   if (!result.summary.usable) return kExitRuntime;
 
-  std::FILE* f = std::fopen(args.output_path.c_str(), "w");
-  if (f == nullptr) {
-    std::cerr << "dualheading fuse: cannot write " << args.output_path << "\n";
-    return kExitRuntime;
-  }
+  // OUTPUT.partial, renamed by Commit(); a failed write throws OutputError
+  // (exit 1, RunCommandLine).
+  io::OutputFile::Options output;
+  output.inputs = InputsOf(args);
+  io::OutputFile out(args.output_path, output);
+  std::FILE* f = out.stream();
   std::fprintf(f, "time_s,heading_deg,sigma_heading_deg,east_m,north_m,gyro_bias_dps\n");
   for (const auto& s : result.states)
     std::fprintf(f, "%.4f,%.6f,%.6f,%.4f,%.4f,%.8f\n", s.time_s, s.heading_deg, s.sigma_heading_deg,
                  s.east_m, s.north_m, s.gyro_bias_dps);
-  if (std::fclose(f) != 0) {
-    std::cerr << "dualheading fuse: error writing " << args.output_path << "\n";
-    return kExitRuntime;
-  }
+  out.Commit();
   return kExitOk;
 }
 
@@ -145,29 +179,42 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
                   "sensor calibrates the i-th --imu file");
   cmd->add_option("--imu-array-rate-hz", args->imu_array_rate_hz,
                   "IMU array output rate [Hz]; 0 = the first IMU's time stamps")
-      ->check(CLI::NonNegativeNumber)
+      ->check(FiniteRange(0, 1e4, "Hz"))
       ->capture_default_str();
   cmd->add_option("--wheels", args->wheels_path, "Wheel tick CSV")->required();
   cmd->add_option("--heading", args->heading_path, "Heading CSV from `solve`")->required();
-  cmd->add_option("--output", args->output_path, "Output CSV")->required();
+  cmd->add_option("--output", args->output_path,
+                  "Output CSV, - for stdout; written as OUTPUT.partial and renamed at the end; "
+                  "never one of the inputs")
+      ->required();
   cmd->add_flag("--batch", args->batch, "One batch solve instead of the fixed-lag window");
   cmd->add_option("--heading-time", args->heading_time,
                   "Heading time scale matching IMU/wheel time_s: tow (seconds of week) or gps "
                   "(week * 604800 + tow)")
       ->check(CLI::IsMember({"tow", "gps"}))
       ->capture_default_str();
-  cmd->add_option("--step-s", o.step_s, "Smoother step [s]")->capture_default_str();
-  cmd->add_option("--arw-mdps-rthz", o.arw_mdps_rthz, "Gyro z ARW [mdps/sqrt(Hz)]")
+  cmd->add_option("--step-s", o.step_s,
+                  "Smoother step [s]; at most 2e6 steps over the IMU/wheel overlap")
+      ->check(FiniteRange(1e-3, 60, "s"))
       ->capture_default_str();
-  cmd->add_option("--bis-dph", o.bis_dph, "Gyro z bias instability [deg/h]")->capture_default_str();
+  cmd->add_option("--arw-mdps-rthz", o.arw_mdps_rthz, "Gyro z ARW [mdps/sqrt(Hz)]")
+      ->check(FiniteRange(0, 1e4, "mdps/sqrt(Hz)", LowerBound::kExclusive))
+      ->capture_default_str();
+  cmd->add_option("--bis-dph", o.bis_dph, "Gyro z bias instability [deg/h]")
+      ->check(FiniteRange(0, 1e4, "deg/h", LowerBound::kExclusive))
+      ->capture_default_str();
   cmd->add_option("--wheel-circumference-m", o.wheel_circumference_m, "Rear wheel circumference")
+      ->check(FiniteRange(0, 10, "m", LowerBound::kExclusive))
       ->capture_default_str();
   cmd->add_option("--ticks-per-rev", o.ticks_per_revolution, "Encoder ticks per revolution")
+      ->check(IntegerRange(1, 1000000))
       ->capture_default_str();
   cmd->add_option("--baseline-yaw-offset-deg", o.baseline_yaw_offset_deg,
                   "Antenna baseline yaw in the vehicle frame")
+      ->check(FiniteRange(-180, 180, "deg"))
       ->capture_default_str();
   cmd->add_option("--window-steps", o.window_steps, "Sliding window length [steps]")
+      ->check(IntegerRange(2, 100000))
       ->capture_default_str();
   cmd->add_flag("--use-float", o.use_float_fixes, "Also use float heading solutions");
   cmd->add_flag("--gyro-z-down", args->gyro_z_down, "IMU z axis points down (default up)");

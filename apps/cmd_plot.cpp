@@ -11,6 +11,7 @@
 
 #include "apps/commands.h"
 #include "apps/log_inputs.h"
+#include "apps/option_checks.h"
 #include "io/constants.h"
 #include "io/csv_table.h"
 #include "io/heading_csv.h"
@@ -71,15 +72,32 @@ io::Figure::Options FigureOptions(const PlotArgs& a, const std::string& default_
   return o;
 }
 
-int SaveFigure(const io::Figure& figure, const std::string& output, const char* kind) {
+// Every file the figure is drawn from: the image must be none of them.
+std::vector<std::string> InputsOf(const PlotArgs& a) {
+  std::vector<std::string> inputs = {a.input, a.truth, a.reference, a.base, a.rover};
+  inputs.insert(inputs.end(), a.nav.begin(), a.nav.end());
+  return inputs;
+}
+
+// Written as OUTPUT.partial and renamed when complete; a failed write or an
+// output that is one of the inputs is an error naming the file.
+int SaveFigure(const io::Figure& figure, const PlotArgs& a, const char* kind) {
   std::string error;
-  if (!figure.Save(output, &error)) {
-    std::cerr << "plot " << kind << ": " << error << "\n";
-    return kExitRuntime;
+  try {
+    io::OutputFile::Options options;
+    options.inputs = InputsOf(a);
+    io::OutputFile out(a.output, options);
+    if (figure.Save(&out, &error)) {
+      out.Commit();
+      std::printf("wrote %s (%d x %d px)\n", a.output.c_str(), figure.options().width_px,
+                  figure.options().height_px);
+      return kExitOk;
+    }
+  } catch (const io::OutputError& e) {
+    error = e.what();
   }
-  std::printf("wrote %s (%d x %d px)\n", output.c_str(), figure.options().width_px,
-              figure.options().height_px);
-  return kExitOk;
+  std::cerr << "plot " << kind << ": " << error << "\n";
+  return kExitRuntime;
 }
 
 std::string BaseName(const std::string& path) {
@@ -192,7 +210,7 @@ int RunHeading(const PlotArgs& a) {
   ap.SetYLabel("pitch [deg]");
   ap.SetXLabel(TimeLabel(r.front()));
   StatusPanel(&ap, t, pitch, sp, r, "pitch +-2 sigma");
-  return SaveFigure(fig, a.output, "heading");
+  return SaveFigure(fig, a, "heading");
 }
 
 int RunError(const PlotArgs& a) {
@@ -302,7 +320,7 @@ int RunError(const PlotArgs& a) {
   } else {
     ah.SetXLabel(TimeLabel(r.front()));
   }
-  return SaveFigure(fig, a.output, "error");
+  return SaveFigure(fig, a, "error");
 }
 
 int RunSolutionSpace(const PlotArgs& a) {
@@ -454,7 +472,7 @@ int RunSolutionSpace(const PlotArgs& a) {
     winner.label = std::string("solution (") + solver::ToString(fix.status) + ")";
     ax.AddMarkers(winner);
   }
-  return SaveFigure(fig, a.output, "solution-space");
+  return SaveFigure(fig, a, "solution-space");
 }
 
 // Reads named numeric columns of a CSV; `optional` ones may be absent
@@ -568,7 +586,7 @@ int RunTrajectory(const PlotArgs& a) {
   }
   hd.SetXLabel("time since start [s]");
   hd.SetYLabel("heading [deg]");
-  return SaveFigure(fig, a.output, "trajectory");
+  return SaveFigure(fig, a, "trajectory");
 }
 
 int RunAllan(const PlotArgs& a) {
@@ -616,16 +634,16 @@ int RunAllan(const PlotArgs& a) {
     s.label = names[k];
     ax.AddLine(s);
   }
-  return SaveFigure(fig, a.output, "allan");
+  return SaveFigure(fig, a, "allan");
 }
 
 void CommonOptions(CLI::App* cmd, PlotArgs* a) {
   cmd->add_option("--output", a->output, "Output image, .png or .svg")->required();
   cmd->add_option("--width-px", a->width_px, "Image width [pixels]")
-      ->check(CLI::Range(64, 16384))
+      ->check(IntegerRange(64, 16384, "px"))
       ->capture_default_str();
   cmd->add_option("--height-px", a->height_px, "Image height [pixels]")
-      ->check(CLI::Range(64, 16384))
+      ->check(IntegerRange(64, 16384, "px"))
       ->capture_default_str();
   cmd->add_option("--title", a->title, "Figure title (default: describes the data)");
 }
@@ -650,7 +668,8 @@ void RegisterPlot(CLI::App& app, int& exit_code) {
       ->required()
       ->check(CLI::ExistingFile);
   err->add_option("--truth", ea->truth, "Truth CSV from `simulate`")->check(CLI::ExistingFile);
-  err->add_option("--truth-heading-deg", ea->truth_heading_deg, "Constant true heading [deg]");
+  err->add_option("--truth-heading-deg", ea->truth_heading_deg, "Constant true heading [deg]")
+      ->check(FiniteRange(-360, 360, "deg"));
   CommonOptions(err, ea.get());
   err->callback([ea, &exit_code] { exit_code = RunError(*ea); });
 
@@ -668,20 +687,20 @@ void RegisterPlot(CLI::App& app, int& exit_code) {
       ->check(CLI::ExistingFile);
   space->add_option("--baseline-length", sa->baseline_length_m, "Antenna separation [m]")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(FiniteRange(0, 100, "m", LowerBound::kExclusive));
   space->add_option("--epoch-index", sa->epoch_index, "0-based index of the base epoch")
-      ->check(CLI::NonNegativeNumber)
+      ->check(IntegerRange(0, 10000000))
       ->capture_default_str();
   space->add_option("--systems", sa->systems, "Systems to difference: letters of G E C J")
       ->capture_default_str();
   space->add_option("--elevation-mask-deg", sa->elevation_mask_deg, "Elevation mask [deg]")
-      ->check(CLI::Range(0.0, 60.0))
+      ->check(FiniteRange(0, 60, "deg"))
       ->capture_default_str();
   space->add_option("--pitch-range-deg", sa->pitch_range_deg, "Searched band |pitch| <= this")
-      ->check(CLI::Range(0.0, 90.0))
+      ->check(FiniteRange(0, 90, "deg"))
       ->capture_default_str();
   space->add_option("--grid-step-deg", sa->grid_step_deg, "Heat-map cell size [deg]")
-      ->check(CLI::Range(0.05, 10.0))
+      ->check(FiniteRange(0.05, 10, "deg"))
       ->capture_default_str();
   CommonOptions(space, sa.get());
   space->callback([sa, &exit_code] { exit_code = RunSolutionSpace(*sa); });

@@ -10,10 +10,13 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "apps/commands.h"
 #include "io/diagnostics.h"
 #include "io/imu_csv.h"
+#include "io/output_file.h"
 #include "io/rinex_nav_reader.h"
 #include "io/rinex_obs_writer.h"
 #include "io/scenario_json.h"
@@ -96,21 +99,38 @@ UbxCounts WriteUbx(const std::string& path, const std::vector<io::ObsEpoch>& epo
   return c;
 }
 
+// The files of one run. Each is written as NAME.partial and all are renamed
+// together by CommitAll() after the last one is complete, so a failed run
+// leaves no set of files that looks finished; none may be an input.
+class SimulationOutputs {
+ public:
+  explicit SimulationOutputs(std::vector<std::string> inputs) : inputs_(std::move(inputs)) {}
+  // `open_stream` false: a writer that opens by name writes write_path().
+  io::OutputFile& Add(const std::string& path, bool open_stream) {
+    io::OutputFile::Options options;
+    options.inputs = inputs_;
+    options.open_stream = open_stream;
+    files_.push_back(std::make_unique<io::OutputFile>(path, options));
+    return *files_.back();
+  }
+  void CommitAll() {
+    for (auto& f : files_) f->Commit();
+  }
+
+ private:
+  std::vector<std::string> inputs_;
+  std::vector<std::unique_ptr<io::OutputFile>> files_;
+};
+
 // Vehicle path at the GNSS epochs (base antenna = vehicle reference point).
-bool WriteTrajectory(const std::string& path, const std::vector<solver::SimTruthEpoch>& truth) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) return false;
+void WriteTrajectory(std::FILE* f, const std::vector<solver::SimTruthEpoch>& truth) {
   std::fprintf(f, "gps_week,tow_s,east_m,north_m,up_m,speed_mps,heading_deg\n");
   for (const auto& t : truth)
     std::fprintf(f, "%d,%.3f,%.4f,%.4f,%.4f,%.4f,%.6f\n", t.time.Week(), t.time.Tow(),
                  t.base_enu_m.x(), t.base_enu_m.y(), t.base_enu_m.z(), t.speed_mps, t.heading_deg);
-  const bool ok = std::ferror(f) == 0;
-  return std::fclose(f) == 0 && ok;
 }
 
-bool WriteTruth(const std::string& path, const std::vector<solver::SimTruthEpoch>& truth) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) return false;
+void WriteTruth(std::FILE* f, const std::vector<solver::SimTruthEpoch>& truth) {
   std::fprintf(f,
                "gps_week,tow_s,heading_deg,pitch_deg,baseline_e_m,baseline_n_m,baseline_u_m,"
                "num_sats,crb_heading_deg,crb_pitch_deg\n");
@@ -124,8 +144,6 @@ bool WriteTruth(const std::string& path, const std::vector<solver::SimTruthEpoch
     std::fprintf(f, "%d,%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%s,%s\n", t.time.Week(), t.time.Tow(),
                  t.heading_deg, t.pitch_deg, t.b_enu_m.x(), t.b_enu_m.y(), t.b_enu_m.z(),
                  t.num_sats, num(t.crb_heading_deg, 6).c_str(), num(t.crb_pitch_deg, 6).c_str());
-  const bool ok = std::ferror(f) == 0;
-  return std::fclose(f) == 0 && ok;
 }
 
 int Run(const SimulateArgs& a) {
@@ -160,18 +178,38 @@ int Run(const SimulateArgs& a) {
               << "\n";
     return kExitRuntime;
   }
+  const std::string imu_path = !a.imu_out.empty()              ? a.imu_out
+                               : vehicle && scenario.imu.write ? a.out_dir + "/imu.csv"
+                                                               : "";
+  const std::string wheels_path = !a.wheels_out.empty()              ? a.wheels_out
+                                  : vehicle && scenario.wheels.write ? a.out_dir + "/wheels.csv"
+                                                                     : "";
+  // Every output is checked against the inputs before any is opened.
+  std::vector<std::string> names = {a.out_dir + "/base.obs", a.out_dir + "/rover.obs",
+                                    a.out_dir + "/truth.csv", imu_path, wheels_path};
+  if (a.ubx) names.insert(names.end(), {a.out_dir + "/base.ubx", a.out_dir + "/rover.ubx"});
+  for (const auto& name : names) {
+    if (const std::string why = io::OutputFile::CheckNotAnInput(name, {a.nav, a.scenario});
+        !why.empty()) {
+      std::cerr << "dualheading simulate: " << why << "\n";
+      return kExitUsage;
+    }
+  }
+  // A failed write throws (ParseError from the RINEX/UBX writers, OutputError
+  // from the others): every partial file is removed, nothing is renamed.
+  SimulationOutputs out({a.nav, a.scenario});
   try {
     for (int k = 0; k < 2; ++k) {
-      io::RinexObsWriter w(a.out_dir + (k == 0 ? "/base.obs" : "/rover.obs"),
-                           k == 0 ? r.base_header : r.rover_header);
+      auto& file = out.Add(a.out_dir + (k == 0 ? "/base.obs" : "/rover.obs"), false);
+      io::RinexObsWriter w(file.write_path(), k == 0 ? r.base_header : r.rover_header);
       for (const auto& e : k == 0 ? r.base : r.rover) w.Write(e);
       w.Close();
     }
     if (a.ubx) {
       for (int k = 0; k < 2; ++k) {
         const char* name = k == 0 ? "base" : "rover";
-        const UbxCounts c =
-            WriteUbx(a.out_dir + "/" + name + ".ubx", k == 0 ? r.base : r.rover, nav);
+        auto& file = out.Add(a.out_dir + "/" + name + ".ubx", false);
+        const UbxCounts c = WriteUbx(file.write_path(), k == 0 ? r.base : r.rover, nav);
         std::printf("ubx %s %zu frames, %zu ephemerides, %zu signals without a UBX sigId%s\n", name,
                     c.frames, c.ephemerides, c.unmapped_signals,
                     c.not_encodable ? " (some satellites' ephemerides not encodable)" : "");
@@ -181,29 +219,25 @@ int Run(const SimulateArgs& a) {
     std::cerr << "dualheading simulate: " << e.what() << "\n";
     return kExitRuntime;
   }
-  if (!WriteTruth(a.out_dir + "/truth.csv", r.truth)) {
-    std::cerr << "dualheading simulate: cannot write " << a.out_dir << "/truth.csv\n";
-    return kExitRuntime;
-  }
+  WriteTruth(out.Add(a.out_dir + "/truth.csv", true).stream(), r.truth);
   if (vehicle) {
-    const std::string imu_path = !a.imu_out.empty()   ? a.imu_out
-                                 : scenario.imu.write ? a.out_dir + "/imu.csv"
-                                                      : "";
-    const std::string wheels_path = !a.wheels_out.empty()   ? a.wheels_out
-                                    : scenario.wheels.write ? a.out_dir + "/wheels.csv"
-                                                            : "";
-    bool ok = WriteTrajectory(a.out_dir + "/trajectory.csv", r.truth);
-    if (ok && !imu_path.empty())
-      ok = io::ImuCsv::Write(imu_path, r.imu, io::ImuCsv::GyroUnit::kDps);
-    if (ok && !wheels_path.empty()) ok = io::WheelCsv::Write(wheels_path, r.wheels);
+    WriteTrajectory(out.Add(a.out_dir + "/trajectory.csv", true).stream(), r.truth);
+    bool ok = true;
+    if (!imu_path.empty())
+      ok = io::ImuCsv::Write(out.Add(imu_path, false).write_path(), r.imu,
+                             io::ImuCsv::GyroUnit::kDps);
+    if (ok && !wheels_path.empty())
+      ok = io::WheelCsv::Write(out.Add(wheels_path, false).write_path(), r.wheels);
     if (!ok) {
-      std::cerr << "dualheading simulate: cannot write the trajectory, IMU or wheel CSV\n";
+      std::cerr << "dualheading simulate: cannot write the IMU or wheel CSV\n";
       return kExitRuntime;
     }
+  }
+  out.CommitAll();  // throws OutputError naming the file (exit 1)
+  if (vehicle)
     std::printf("vehicle imu %zu samples%s, wheels %zu samples%s\n", r.imu.size(),
                 imu_path.empty() ? " (not written)" : "", r.wheels.size(),
                 wheels_path.empty() ? " (not written)" : "");
-  }
   std::string systems;
   for (const auto& [sys, sigs] : r.signals) {
     systems += io::SystemLetter(sys);

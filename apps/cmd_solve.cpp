@@ -10,11 +10,13 @@
 
 #include "apps/commands.h"
 #include "apps/log_inputs.h"
+#include "apps/option_checks.h"
 #include "apps/relposned_compare.h"
 #include "apps/solve_live.h"
 #include "apps/solve_output.h"
 #include "io/heading_writer.h"
 #include "io/imu_csv.h"
+#include "io/output_file.h"
 #include "io/rinex_nav_reader.h"
 #include "io/rinex_obs_reader.h"
 #include "nav/gyro_aided_heading.h"
@@ -39,8 +41,15 @@ struct SolveArgs {
   double gyro_alignment_turn_deg = 30.0, gyro_alignment_span_s = 300.0;
   bool compare_relposned = false;
   bool live = false;
-  double live_timeout_s = 1.0, live_idle_exit_s = 0.0;
+  LiveSolveOptions live_options;  // the --live-* options
 };
+
+// Every file the run reads: the output must be none of them.
+std::vector<std::string> InputsOf(const SolveArgs& a) {
+  std::vector<std::string> inputs = {a.base, a.rover, a.imu};
+  inputs.insert(inputs.end(), a.nav.begin(), a.nav.end());
+  return inputs;
+}
 
 io::HeadingFormat FormatOf(const std::string& name) {
   return name == "jsonl"  ? io::HeadingFormat::kJsonLines
@@ -100,16 +109,25 @@ int RunSolveLive(const SolveArgs& a, const solver::HeadingPipeline::Options& opt
     std::cerr << "solve: " << e.what() << "\n";
     return kExitUsage;
   }
-  LiveSolveOptions live;
-  live.partner_timeout_s = a.live_timeout_s;
-  live.idle_exit_s = a.live_idle_exit_s;
+  LiveSolveOptions live = a.live_options;
   live.quiet = a.quiet;
+  live.inputs = InputsOf(a);
+  if (live.reconnect_max_s < live.reconnect_initial_s) {
+    std::cerr << "solve: --live-reconnect-max-s must be >= --live-reconnect-initial-s\n";
+    return kExitUsage;
+  }
   return RunLiveSolve(a.base, a.rover, options, &ephemeris, a.output, FormatOf(a.format), live);
 }
 
 int RunSolve(const SolveArgs& a) {
   solver::HeadingPipeline::Options options;
   if (!BuildOptions(a, &options)) return kExitUsage;
+  // Before anything is opened for writing (a rover log became 18 kB of CSV).
+  if (const std::string why = io::OutputFile::CheckNotAnInput(a.output, InputsOf(a));
+      !why.empty()) {
+    std::cerr << "solve: --output " << why << "\n";
+    return kExitUsage;
+  }
   if (a.live && !a.imu.empty()) {
     std::cerr << "solve: --imu validates fixes of recorded logs and cannot be used with --live\n";
     return kExitUsage;
@@ -166,10 +184,13 @@ int RunSolve(const SolveArgs& a) {
   }
   std::unique_ptr<io::HeadingWriter> writer;
   try {
+    // Batch: OUT.partial, renamed when the last epoch is written.
+    io::OutputFile::Options output;
+    output.inputs = InputsOf(a);
     writer = std::make_unique<io::HeadingWriter>(
         a.output, FormatOf(a.format),
-        relposned ? RelPosNedComparison::Columns() : std::vector<io::ExtraColumn>{});
-  } catch (const io::ParseError& e) {
+        relposned ? RelPosNedComparison::Columns() : std::vector<io::ExtraColumn>{}, output);
+  } catch (const io::OutputError& e) {
     std::cerr << "solve: " << e.what() << "\n";
     return kExitRuntime;
   }
@@ -202,6 +223,7 @@ int RunSolve(const SolveArgs& a) {
     std::cerr << "\nsolve: " << e.what() << "\n";
     return kExitRuntime;
   }
+  writer->Close();  // throws OutputError (exit 1) when a write failed
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (progress) std::fprintf(stderr, "\n");
@@ -218,6 +240,38 @@ int RunSolve(const SolveArgs& a) {
                  tally.epochs ? 1e3 * seconds / tally.epochs : 0.0);
   }
   return kExitOk;
+}
+
+// The --live-* options: how long to wait, when to end, how to reconnect.
+void AddLiveOptions(CLI::App* cmd, LiveSolveOptions* o) {
+  cmd->add_option("--live-timeout-s", o->partner_timeout_s,
+                  "--live: wait this long for the partner epoch, then write the epoch as none")
+      ->check(FiniteRange(0, 3600, "s", LowerBound::kExclusive))
+      ->capture_default_str();
+  cmd->add_option("--live-idle-exit-s", o->idle_exit_s,
+                  "--live: end after this long without an epoch from either stream (growing "
+                  "files, a FIFO without a writer, a silent server)")
+      ->check(FiniteRange(0, 86400, "s", LowerBound::kExclusive))
+      ->capture_default_str();
+  cmd->add_option("--live-max-duration-s", o->max_duration_s,
+                  "--live: end after this long in all (0: no limit)")
+      ->check(FiniteRange(0, 1e7, "s"))
+      ->capture_default_str();
+  cmd->add_option("--live-connect-timeout-s", o->connect_timeout_s,
+                  "--live, tcp://: retry a refused connection this long, then exit 2")
+      ->check(FiniteRange(0, 3600, "s"))
+      ->capture_default_str();
+  cmd->add_flag("--live-reconnect", o->reconnect,
+                "--live, tcp://: reconnect with back-off when the connection is refused or "
+                "lost (the run then ends by the idle or overall timeout)");
+  cmd->add_option("--live-reconnect-initial-s", o->reconnect_initial_s,
+                  "--live-reconnect: first back-off [s], doubled after each failure")
+      ->check(FiniteRange(0, 60, "s", LowerBound::kExclusive))
+      ->capture_default_str();
+  cmd->add_option("--live-reconnect-max-s", o->reconnect_max_s,
+                  "--live-reconnect: longest back-off [s]")
+      ->check(FiniteRange(0, 3600, "s", LowerBound::kExclusive))
+      ->capture_default_str();
 }
 
 }  // namespace
@@ -248,8 +302,11 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--baseline-length", args->baseline_length_m, "Antenna separation [m]")
       ->required()
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--output", args->output, "Output file, - for stdout")->capture_default_str();
+      ->check(FiniteRange(0, 100, "m", LowerBound::kExclusive));
+  cmd->add_option("--output", args->output,
+                  "Output file, - for stdout; written as OUTPUT.partial and renamed at the end "
+                  "(with --live: written in place); never one of the inputs")
+      ->capture_default_str();
   cmd->add_option("--format", args->format,
                   "csv, jsonl (same fields) or nmea ($GNHDT, $GNTHS, $GNXDR pitch)")
       ->check(CLI::IsMember({"csv", "jsonl", "nmea"}))
@@ -260,15 +317,7 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
   cmd->add_flag("--live", args->live,
                 "Read growing files, FIFOs or tcp://host:port streams; one flushed line per "
                 "base epoch as soon as both epochs are in, with a latency_ms column");
-  cmd->add_option("--live-timeout-s", args->live_timeout_s,
-                  "--live: wait this long for the partner epoch, then write the epoch as none")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  cmd->add_option("--live-idle-exit-s", args->live_idle_exit_s,
-                  "--live: end after this long without any epoch (0: at the end of the base "
-                  "stream only; growing files need it)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  AddLiveOptions(cmd, &args->live_options);
   cmd->add_option("--systems", args->systems, "Systems to difference: letters of G E C J")
       ->capture_default_str();
   cmd->add_option("--frequencies", args->frequencies,
@@ -276,28 +325,31 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"all", "single"}))
       ->capture_default_str();
   cmd->add_option("--elevation-mask-deg", args->elevation_mask_deg, "Elevation mask [deg]")
-      ->check(CLI::Range(0.0, 60.0))
+      ->check(FiniteRange(0, 60, "deg"))
       ->capture_default_str();
   cmd->add_option("--ratio-threshold", args->ratio_threshold,
-                  "Ambiguity ratio test threshold (default: the solver's)");
+                  "Ambiguity ratio test threshold (default: the solver's)")
+      ->check(FiniteRange(1, 1000));
   cmd->add_option("--pitch-range-deg", args->pitch_range_deg, "Pitch prior: |pitch| <= this")
-      ->check(CLI::Range(0.0, 90.0))
+      ->check(FiniteRange(0, 90, "deg"))
       ->capture_default_str();
   cmd->add_option("--search", args->search, "Global search: grid, direct or lambda")
       ->check(CLI::IsMember({"grid", "direct", "lambda"}))
       ->capture_default_str();
   cmd->add_option("--baseline-sigma-m", args->baseline_sigma_m,
                   "0: length fixed on the sphere; > 0: length free with this prior sigma")
-      ->check(CLI::NonNegativeNumber)
+      ->check(FiniteRange(0, 10, "m"))
       ->capture_default_str();
   cmd->add_option("--mounting-yaw-deg", args->mounting_yaw_deg,
                   "Antenna axis yaw relative to the vehicle axis [deg]")
+      ->check(FiniteRange(-180, 180, "deg"))
       ->capture_default_str();
   cmd->add_option("--mounting-pitch-deg", args->mounting_pitch_deg,
                   "Antenna axis pitch relative to the vehicle axis [deg]")
+      ->check(FiniteRange(-90, 90, "deg"))
       ->capture_default_str();
   cmd->add_option("--phase-sigma-m", args->phase_sigma_m, "Zenith carrier-phase noise [m]")
-      ->check(CLI::PositiveNumber)
+      ->check(FiniteRange(0, 0.1, "m", LowerBound::kExclusive))
       ->capture_default_str();
   cmd->add_option("--mode", args->mode,
                   "continuous: integers kept across epochs (slips re-resolved); "
@@ -310,12 +362,12 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
                   ->check(CLI::ExistingFile);
   cmd->add_option("--gyro-arw-mdps-rthz", args->gyro_arw_mdps_rthz,
                   "--imu: z-gyro angle random walk [mdeg/s/sqrt(Hz)]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(FiniteRange(0, 1e4, "mdeg/s/sqrt(Hz)", LowerBound::kExclusive))
       ->needs(imu)
       ->capture_default_str();
   cmd->add_option("--gyro-bis-dph", args->gyro_bis_dph,
                   "--imu: z-gyro bias instability (Allan minimum) [deg/h]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(FiniteRange(0, 1e4, "deg/h", LowerBound::kExclusive))
       ->needs(imu)
       ->capture_default_str();
   cmd->add_flag("--gyro-z-up,!--gyro-z-down", args->gyro_z_up,
@@ -326,12 +378,12 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
   // motion; until then fixes are float.
   cmd->add_option("--gyro-alignment-turn-deg", args->gyro_alignment_turn_deg,
                   "--imu: turn that confirms the first fixes [deg]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(FiniteRange(0, 360, "deg"))
       ->capture_default_str()
       ->needs(imu);
   cmd->add_option("--gyro-alignment-span-s", args->gyro_alignment_span_s,
                   "--imu: or this span of agreeing fixes without a turn [s]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(FiniteRange(0, 86400, "s"))
       ->capture_default_str()
       ->needs(imu);
   cmd->add_flag("--quiet", args->quiet, "No summary on stderr");

@@ -7,6 +7,7 @@
 
 #include "apps/commands.h"
 #include "apps/log_inputs.h"
+#include "apps/option_checks.h"
 #include "solver/epoch_pairer.h"
 #include "solver/pair_differencer.h"
 #include "solver/zero_baseline.h"
@@ -66,7 +67,18 @@ int RunZeroBaseline(const ZeroBaselineArgs& args) {
   std::printf("%s\n", check.AllInteger()
                           ? "all double differences are integers"
                           : "NOT all double differences are integers (see half-cycle/outliers)");
-  return check.epochs() > 0 ? kExitOk : kExitRuntime;
+  // A failed check is a failed run: scripts must not have to parse the text.
+  if (check.epochs() == 0) {
+    std::cerr << "zerobaseline: check failed: no epoch could be differenced (paired "
+              << pairer.counts().paired << ", SPP failed " << failed << ")\n";
+    return kExitRuntime;
+  }
+  if (!check.AllInteger()) {
+    std::cerr << "zerobaseline: check failed: not all double differences are integers (see the "
+                 "half-cycle and outlier counts above)\n";
+    return kExitRuntime;
+  }
+  return kExitOk;
 }
 
 }  // namespace
@@ -83,7 +95,7 @@ void RegisterZeroBaseline(CLI::App& app, int& exit_code) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--nav", args->nav, "Navigation file(s), RINEX 2/3")->check(CLI::ExistingFile);
   cmd->add_option("--elevation-mask-deg", args->elevation_mask_deg, "Elevation mask [deg]")
-      ->check(CLI::Range(0.0, 60.0))
+      ->check(FiniteRange(0, 60, "deg"))
       ->capture_default_str();
   cmd->callback([args, &exit_code] { exit_code = RunZeroBaseline(*args); });
 }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "apps/commands.h"
@@ -32,10 +33,12 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
                  const std::string& output, io::HeadingFormat format,
                  const LiveSolveOptions& live) {
   std::unique_ptr<io::HeadingWriter> writer;
+  io::OutputFile::Options output_options = io::HeadingWriter::DirectOutput();
+  output_options.inputs = live.inputs;
   try {
-    writer = std::make_unique<io::HeadingWriter>(output, format,
-                                                 std::vector<io::ExtraColumn>{{"latency_ms", 2}});
-  } catch (const io::ParseError& e) {
+    writer = std::make_unique<io::HeadingWriter>(
+        output, format, std::vector<io::ExtraColumn>{{"latency_ms", 2}}, output_options);
+  } catch (const io::OutputError& e) {
     std::fprintf(stderr, "solve: %s\n", e.what());
     return kExitRuntime;
   }
@@ -46,6 +49,10 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
   io::LiveObsFeed::Options feed_options;
   feed_options.stream.follow = true;
   feed_options.stream.poll_interval_s = live.poll_interval_s;
+  feed_options.stream.connect_timeout_s = live.connect_timeout_s;
+  feed_options.stream.reconnect = live.reconnect;
+  feed_options.stream.reconnect_initial_s = live.reconnect_initial_s;
+  feed_options.stream.reconnect_max_s = live.reconnect_max_s;
   feed_options.rinex_filter = solver::PairDifferencer::ObservationsUsed(options.spp, options.dd);
   io::LiveObsFeed feed({base, rover}, feed_options);
   solver::LiveEpochPairer::Options pair_options;
@@ -69,18 +76,17 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
   };
 
   auto last_item = Clock::now();
-  bool idled_out = false;
+  const auto after = [](Clock::time_point t, double s) {
+    return t + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+  };
+  const char* ended_by = nullptr;  // why the loop ended early, for the summary
   while (!pairer.Finished()) {
     flush();
     if (pairer.Finished()) break;
     auto deadline = Clock::now() + std::chrono::milliseconds(200);
-    if (const auto due = pairer.NextDeadline())
-      deadline = std::min(deadline, t0 + std::chrono::duration_cast<Clock::duration>(
-                                             std::chrono::duration<double>(*due)));
-    if (live.idle_exit_s > 0)
-      deadline =
-          std::min(deadline, last_item + std::chrono::duration_cast<Clock::duration>(
-                                             std::chrono::duration<double>(live.idle_exit_s)));
+    if (const auto due = pairer.NextDeadline()) deadline = std::min(deadline, after(t0, *due));
+    deadline = std::min(deadline, after(last_item, live.idle_exit_s));
+    if (live.max_duration_s > 0) deadline = std::min(deadline, after(t0, live.max_duration_s));
     io::LiveObsFeed::Item item;
     if (feed.Pop(deadline, &item)) {
       last_item = Clock::now();
@@ -105,9 +111,14 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
             pairer.EndRover();
           break;
       }
-    } else if (live.idle_exit_s > 0 &&
-               seconds(Clock::now()) - seconds(last_item) >= live.idle_exit_s) {
-      idled_out = true;
+      continue;
+    }
+    const auto now = Clock::now();
+    if (live.max_duration_s > 0 && now >= after(t0, live.max_duration_s))
+      ended_by = "ended after --live-max-duration-s";
+    else if (now >= after(last_item, live.idle_exit_s))
+      ended_by = "ended after the idle timeout";
+    if (ended_by) {
       pairer.EndBase();
       pairer.EndRover();
     }
@@ -122,7 +133,7 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
                  "live: paired %ld, base only %ld, timed out %ld (partner timeout %.2f s), rover "
                  "only %ld, rover late %ld%s\n",
                  c.paired, c.base_only, c.timed_out, live.partner_timeout_s, c.rover_only,
-                 c.rover_late, idled_out ? "; ended after the idle timeout" : "");
+                 c.rover_late, ended_by ? (std::string("; ") + ended_by).c_str() : "");
     if (!latencies_ms.empty()) {
       double sum = 0;
       for (double l : latencies_ms) sum += l;
@@ -142,8 +153,17 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
         std::fprintf(stderr, "  warning: %s\n", w.messages()[i].c_str());
     }
   }
-  for (int k = 0; k < 2; ++k)
+  writer->Close();
+  const std::string specs[2] = {base, rover};
+  for (int k = 0; k < 2; ++k) {
     if (failed[k]) return epochs_from[k] == 0 ? kExitUsage : kExitRuntime;
+    // A FIFO nobody wrote to, a silent server, an empty file: nothing came.
+    if (epochs_from[k] == 0) {
+      std::fprintf(stderr, "solve: %s: no epoch received (%s)\n", specs[k].c_str(),
+                   ended_by ? ended_by : "the stream ended");
+      return kExitUsage;
+    }
+  }
   return kExitOk;
 }
 

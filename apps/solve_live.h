@@ -1,9 +1,22 @@
 // `solve --live`: headings from two receivers' streams (growing files, FIFOs,
 // tcp://host:port) written one line per base epoch as soon as both epochs
 // are in, with the latency of each line.
+//
+// End conditions (the run never waits forever):
+//  - the base stream ends: a file read without growth (never when followed),
+//    a FIFO whose writer closed, a TCP server that closed (without
+//    reconnect);
+//  - no epoch from either stream for idle_exit_s (growing files, a FIFO
+//    without a writer, a silent or reconnecting server);
+//  - max_duration_s of wall time, when set.
+// A stream that cannot be opened or connected, or that ends (or idles out)
+// before its first epoch, is an error: a message naming it and exit 2.
+// The output is written in place, not as OUT.partial, because a consumer
+// follows it while it grows.
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "io/heading_writer.h"
 #include "solver/ephemeris_store.h"
@@ -15,10 +28,18 @@ struct LiveSolveOptions {
   // Wall time [s] a base epoch waits for the rover's; then it is written
   // with status none and pairing goes on (a stalled stream).
   double partner_timeout_s = 1.0;
-  // End when no epoch arrived from either stream for this long [s]; 0 =
-  // only at the end of the base stream (FIFO writer or TCP server closed).
-  // Growing regular files never end by themselves.
-  double idle_exit_s = 0.0;
+  // End when no epoch arrived from either stream for this long [s] (> 0):
+  // the end of growing files, FIFOs without a writer and silent servers.
+  double idle_exit_s = 10.0;
+  // End after this long in all [s]; 0 = no limit.
+  double max_duration_s = 0.0;
+  // TCP: retry a refused first connection for this long [s].
+  double connect_timeout_s = 5.0;
+  // TCP: reconnect with back-off (io::ByteStream::Options::reconnect).
+  bool reconnect = false;
+  double reconnect_initial_s = 0.5, reconnect_max_s = 30.0;
+  // Inputs the output must not be (io::OutputFile::CheckNotAnInput).
+  std::vector<std::string> inputs;
   // Regular files: how often to look for growth [s].
   double poll_interval_s = 0.01;
   bool quiet = false;

@@ -11,6 +11,8 @@ target_link_libraries(dualheading_io PUBLIC Eigen3::Eigen
 # linking io (a fifth of a short `solve` run). Static builds export cairo by
 # its plain library name so the installed package needs no pkg-config target.
 dualheading_add_library(plot SOURCES plot.cpp)
+# Figures are written through io::OutputFile (checked writes, OUT.partial).
+target_link_libraries(dualheading_plot PUBLIC dualheading::io)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 target_link_libraries(dualheading_plot PRIVATE $<BUILD_INTERFACE:PkgConfig::CAIRO>

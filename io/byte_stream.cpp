@@ -27,41 +27,92 @@ double NowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-int ConnectTcp(const std::string& spec, double timeout_s) {
+// Connects `fd` (non-blocking) to `a` within `timeout_s`, watching
+// `cancelled`: a blocking connect to an unreachable host would wait minutes.
+bool ConnectWithin(int fd, const addrinfo* a, double timeout_s, const std::atomic<bool>* cancelled,
+                   std::string* error) {
+  if (connect(fd, a->ai_addr, a->ai_addrlen) == 0) return true;
+  if (errno != EINPROGRESS) {
+    *error = std::string("cannot connect: ") + std::strerror(errno);
+    return false;
+  }
+  const double deadline = NowS() + timeout_s;
+  for (;;) {
+    pollfd p{fd, POLLOUT, 0};
+    const int rc = poll(&p, 1, kPollSliceMs);
+    if (rc > 0) {
+      int so_error = 0;
+      socklen_t len = sizeof so_error;
+      getsockopt(fd, SOL_SOCKET, SO_ERROR, &so_error, &len);
+      if (so_error == 0) return true;
+      *error = std::string("cannot connect: ") + std::strerror(so_error);
+      return false;
+    }
+    if ((cancelled && *cancelled) || NowS() >= deadline) {
+      *error = "cannot connect: no answer (unreachable host?)";
+      return false;
+    }
+  }
+}
+
+// One connection attempt to each address of `spec`, each given `timeout_s`;
+// the (non-blocking) socket, or -1 with the reason in `error`.
+int TryConnectTcp(const std::string& spec, double timeout_s, const std::atomic<bool>* cancelled,
+                  std::string* error) {
   const std::string rest = spec.substr(6);  // after "tcp://"
   const auto colon = rest.rfind(':');
-  if (colon == std::string::npos || colon + 1 >= rest.size())
-    throw ParseError(spec, 0, "expected tcp://host:port");
-  const std::string host = rest.substr(0, colon), port = rest.substr(colon + 1);
+  if (colon == std::string::npos || colon + 1 >= rest.size()) {
+    *error = "expected tcp://host:port";
+    return -1;
+  }
   addrinfo hints{};
   hints.ai_family = AF_UNSPEC;
   hints.ai_socktype = SOCK_STREAM;
   addrinfo* list = nullptr;
-  if (const int rc = getaddrinfo(host.c_str(), port.c_str(), &hints, &list); rc != 0)
-    throw ParseError(spec, 0, std::string("cannot resolve: ") + gai_strerror(rc));
-  const double deadline = NowS() + timeout_s;
-  std::string last_error = "no address";
-  for (;;) {
-    for (addrinfo* a = list; a != nullptr; a = a->ai_next) {
-      const int fd = socket(a->ai_family, a->ai_socktype, a->ai_protocol);
-      if (fd < 0) continue;
-      if (connect(fd, a->ai_addr, a->ai_addrlen) == 0) {
-        freeaddrinfo(list);
-        return fd;
-      }
-      last_error = std::strerror(errno);
+  if (const int rc =
+          getaddrinfo(rest.substr(0, colon).c_str(), rest.substr(colon + 1).c_str(), &hints, &list);
+      rc != 0) {
+    *error = std::string("cannot resolve: ") + gai_strerror(rc);
+    return -1;
+  }
+  int fd = -1;
+  *error = "cannot connect: no address";
+  for (addrinfo* a = list; a != nullptr && fd < 0; a = a->ai_next) {
+    fd = socket(a->ai_family, a->ai_socktype | SOCK_CLOEXEC | SOCK_NONBLOCK, a->ai_protocol);
+    if (fd < 0) continue;
+    if (!ConnectWithin(fd, a, timeout_s, cancelled, error)) {
       close(fd);
+      fd = -1;
     }
-    if (NowS() >= deadline) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   freeaddrinfo(list);
-  throw ParseError(spec, 0, "cannot connect: " + last_error);
+  return fd;
+}
+
+// Connects, retrying a refused connection for `timeout_s`; throws ParseError
+// with the last reason.
+int ConnectTcp(const std::string& spec, double timeout_s) {
+  const double deadline = NowS() + timeout_s;
+  for (;;) {
+    std::string error;
+    const int fd = TryConnectTcp(spec, std::max(0.1, deadline - NowS()), nullptr, &error);
+    if (fd >= 0) return fd;
+    if (error.rfind("cannot connect", 0) != 0 || NowS() >= deadline)
+      throw ParseError(spec, 0, error);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
 }
 
 }  // namespace
 
 std::unique_ptr<ByteStream> ByteStream::Open(const std::string& spec, const Options& options) {
+  if (spec.rfind("tcp://", 0) == 0 && options.reconnect) {
+    // Connected by the first read, which Cancel() can interrupt; a bad spec
+    // still fails here.
+    if (spec.find(':', 6) == std::string::npos)
+      throw ParseError(spec, 0, "expected tcp://host:port");
+    return std::unique_ptr<ByteStream>(new ByteStream(-1, Kind::kTcp, spec, options));
+  }
   if (spec.rfind("tcp://", 0) == 0) {
     const int fd = ConnectTcp(spec, options.connect_timeout_s);
     return std::unique_ptr<ByteStream>(new ByteStream(fd, Kind::kTcp, spec, options));
@@ -79,6 +130,7 @@ std::unique_ptr<ByteStream> ByteStream::Open(const std::string& spec, const Opti
 
 ByteStream::ByteStream(int fd, Kind kind, std::string name, const Options& options)
     : fd_(fd), kind_(kind), name_(std::move(name)), options_(options) {
+  if (fd_ >= 0 && kind_ == Kind::kTcp) connections_ = 1;
   buf_.resize(std::max<std::size_t>(options_.buffer_bytes, 64));
   setg(buf_.data(), buf_.data(), buf_.data());
 }
@@ -101,6 +153,7 @@ bool ByteStream::Fill(double deadline_s) {
   char* dst = egptr();
   const std::size_t room = buf_.size() - unread;
   while (!eof_ && !cancelled_) {
+    if (fd_ < 0 && !Reconnect(deadline_s)) return false;
     if (kind_ != Kind::kFile) {
       pollfd p{fd_, POLLIN, 0};
       const int rc = poll(&p, 1, kPollSliceMs);
@@ -112,6 +165,7 @@ bool ByteStream::Fill(double deadline_s) {
     }
     const ssize_t n = read(fd_, dst, room);
     if (n > 0) {
+      if (options_.reconnect) backoff_s_ = 0.0;  // a working connection: next loss retries at once
       bytes_read_ += static_cast<std::uint64_t>(n);
       setg(buf_.data(), gptr(), egptr() + n);
       return true;
@@ -122,9 +176,42 @@ bool ByteStream::Fill(double deadline_s) {
       std::this_thread::sleep_for(std::chrono::duration<double>(options_.poll_interval_s));
       continue;
     }
+    if (kind_ == Kind::kTcp && options_.reconnect) {
+      close(fd_);  // server closed or the connection failed: connect again
+      fd_ = -1;
+      continue;
+    }
     eof_ = true;  // end of file, writer or server closed, or a read error
   }
   return false;
+}
+
+bool ByteStream::Reconnect(double deadline_s) {
+  for (;;) {
+    if (backoff_s_ > 0) {
+      // Wait in slices so that Cancel() is noticed within one.
+      const double until = NowS() + backoff_s_;
+      while (!cancelled_ && NowS() < until) {
+        if (NowS() >= deadline_s) return false;
+        std::this_thread::sleep_for(std::chrono::milliseconds(
+            std::max(1, std::min(kPollSliceMs, static_cast<int>(1e3 * (until - NowS()))))));
+      }
+    }
+    if (cancelled_) return false;
+    std::string error;
+    constexpr double kAttemptTimeout_s = 10.0;  // one attempt to a silent host
+    fd_ = TryConnectTcp(name_, kAttemptTimeout_s, &cancelled_, &error);
+    // Doubles after each failure and after each lost connection, so a
+    // server that accepts and drops at once is not hammered; a connection
+    // that delivered data starts the next back-off afresh (Fill).
+    backoff_s_ = backoff_s_ > 0 ? std::min(2 * backoff_s_, options_.reconnect_max_s)
+                                : options_.reconnect_initial_s;
+    if (fd_ >= 0) {
+      ++connections_;
+      return true;
+    }
+    if (NowS() >= deadline_s) return false;
+  }
 }
 
 ByteStream::int_type ByteStream::underflow() {

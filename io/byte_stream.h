@@ -6,6 +6,14 @@
 // live sources when each runs in its own thread. ReadAvailable() is the read
 // the binary readers use: it returns what a read delivers instead of waiting
 // for a full chunk.
+//
+// TCP with Options::reconnect: a refused connection and a connection the
+// server closes (or that fails) are retried with exponential back-off
+// (reconnect_initial_s doubling up to reconnect_max_s) until Cancel(); the
+// stream then never ends by itself, so its reader needs another end
+// condition (`solve --live`: the idle and overall timeouts). Bytes resume
+// from the new connection; the binary readers resynchronise on the next
+// frame header.
 #pragma once
 
 #include <atomic>
@@ -31,8 +39,14 @@ class ByteStream : public std::streambuf {
     // latency a followed file adds.
     double poll_interval_s = 0.01;
     // TCP: keep retrying the connection for this long [s] (the server may
-    // start after us).
+    // start after us); then Open() throws "cannot connect".
     double connect_timeout_s = 5.0;
+    // TCP: reconnect with back-off after a refused, failed or closed
+    // connection instead of failing or ending (see above). The first
+    // connection is then made by the first read, not by Open().
+    bool reconnect = false;
+    double reconnect_initial_s = 0.5;  // first back-off [s]
+    double reconnect_max_s = 30.0;     // back-off doubles up to this [s]
     std::size_t buffer_bytes = 65536;
   };
 
@@ -52,6 +66,8 @@ class ByteStream : public std::streambuf {
   Kind kind() const { return kind_; }
   const std::string& name() const { return name_; }
   std::uint64_t bytes_read() const { return bytes_read_; }
+  // TCP: connections made so far (more than 1 after reconnects).
+  int connections() const { return connections_; }
 
   // Waits until `n` bytes are buffered or the stream ends (or
   // `max_wait_s` > 0 passes) and returns the buffered bytes (possibly more
@@ -67,6 +83,9 @@ class ByteStream : public std::streambuf {
   // Appends bytes after egptr(); false at the end of the stream (or on
   // cancel, or when `deadline_s` of steady time passes with nothing read).
   bool Fill(double deadline_s);
+  // Reconnecting TCP: (re)connects with back-off; false on cancel or when
+  // `deadline_s` passes first.
+  bool Reconnect(double deadline_s);
 
   int fd_ = -1;
   Kind kind_;
@@ -76,6 +95,8 @@ class ByteStream : public std::streambuf {
   std::atomic<bool> cancelled_{false};
   bool eof_ = false;
   std::uint64_t bytes_read_ = 0;
+  std::atomic<int> connections_{0};
+  double backoff_s_ = 0.0;  // next reconnect wait; 0 before the first failure
 };
 
 // std::istream owning its ByteStream.

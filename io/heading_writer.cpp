@@ -43,24 +43,20 @@ std::string FormatNmea(const HeadingRecord& r) {
 }  // namespace
 
 HeadingWriter::HeadingWriter(const std::string& path, HeadingFormat format,
-                             std::vector<ExtraColumn> extra_columns)
-    : format_(format), extra_columns_(std::move(extra_columns)) {
-  if (path == "-") {
-    file_ = stdout;
-  } else {
-    file_ = std::fopen(path.c_str(), "w");
-    owns_ = true;
-    if (file_ == nullptr) throw ParseError(path, 0, "cannot open for writing");
-  }
+                             std::vector<ExtraColumn> extra_columns,
+                             const OutputFile::Options& output)
+    : out_(std::make_unique<OutputFile>(path, output)),
+      format_(format),
+      extra_columns_(std::move(extra_columns)) {
   if (format_ == HeadingFormat::kCsv) {
-    std::fprintf(file_, "%s\n", CsvHeader(extra_columns_).c_str());
-    std::fflush(file_);
+    out_->Write(CsvHeader(extra_columns_) + "\n");
+    out_->Flush();
   }
 }
 
-HeadingWriter::~HeadingWriter() {
-  if (owns_ && file_ != nullptr) std::fclose(file_);
-}
+HeadingWriter::~HeadingWriter() = default;
+
+void HeadingWriter::Close() { out_->Commit(); }
 
 std::string HeadingWriter::CsvHeader(const std::vector<ExtraColumn>& extra_columns) {
   std::string header = HeadingCsv::kHeader;
@@ -124,9 +120,10 @@ std::string HeadingWriter::Format(const HeadingRecord& r, HeadingFormat format,
 }
 
 void HeadingWriter::Write(const HeadingRecord& record, const std::vector<double>& extras) {
-  const std::string text = Format(record, format_, extra_columns_, extras);
-  std::fprintf(file_, "%s%s", text.c_str(), format_ == HeadingFormat::kNmea ? "\r\n" : "\n");
-  if (flush_each_line_) std::fflush(file_);
+  std::string text = Format(record, format_, extra_columns_, extras);
+  text += format_ == HeadingFormat::kNmea ? "\r\n" : "\n";
+  out_->Write(text);
+  if (flush_each_line_) out_->Flush();
 }
 
 }  // namespace dualheading::io

@@ -26,10 +26,12 @@
 #pragma once
 
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "io/heading_csv.h"
+#include "io/output_file.h"
 
 namespace dualheading::io {
 
@@ -44,16 +46,31 @@ struct ExtraColumn {
 
 class HeadingWriter {
  public:
-  // `path` "-" writes to stdout. Throws ParseError (line 0) if it cannot open.
+  // `path` "-" writes to stdout. `output` says how (io::OutputFile); the
+  // default writes `path` directly, as a live consumer following it needs;
+  // a batch run passes atomic output (PATH.partial, renamed by Close()).
+  // Throws OutputError if it cannot open or `path` is one of output.inputs.
   HeadingWriter(const std::string& path, HeadingFormat format,
-                std::vector<ExtraColumn> extra_columns = {});
+                std::vector<ExtraColumn> extra_columns = {},
+                const OutputFile::Options& output = DirectOutput());
+  // Without Close(): closes, and removes an uncommitted partial file.
   ~HeadingWriter();
   HeadingWriter(const HeadingWriter&) = delete;
   HeadingWriter& operator=(const HeadingWriter&) = delete;
 
   // `extras` holds one value per extra column (missing ones are written as
   // non-finite); NMEA ignores them.
+  // Throws OutputError naming the file when the write fails.
   void Write(const HeadingRecord& record, const std::vector<double>& extras = {});
+  // Flushes and closes, checking every write and the close, and commits
+  // (renames) a partial file; throws OutputError naming the file on failure.
+  void Close();
+  // Output options writing straight to the path (the constructor's default).
+  static OutputFile::Options DirectOutput() {
+    OutputFile::Options o;
+    o.atomic = false;
+    return o;
+  }
   // Each line is flushed by default, so that whoever follows the file or pipe
   // sees every epoch at once (live use); a batch run turns that off and
   // writes in whole buffers.
@@ -69,8 +86,7 @@ class HeadingWriter {
   static std::string NmeaSentence(const std::string& body);
 
  private:
-  std::FILE* file_ = nullptr;
-  bool owns_ = false;
+  std::unique_ptr<OutputFile> out_;
   bool flush_each_line_ = true;
   HeadingFormat format_;
   std::vector<ExtraColumn> extra_columns_;

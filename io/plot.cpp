@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string_view>
 
 namespace dualheading::io {
 namespace {
@@ -292,6 +293,17 @@ bool HasColorbar(const std::vector<ImageSeries>& images) {
   return false;
 }
 
+// cairo's write callback: the bytes go through OutputFile's checked write.
+cairo_status_t WriteToOutput(void* closure, const unsigned char* data, unsigned int length) {
+  try {
+    static_cast<OutputFile*>(closure)->Write(
+        std::string_view(reinterpret_cast<const char*>(data), length));
+    return CAIRO_STATUS_SUCCESS;
+  } catch (const OutputError&) {
+    return CAIRO_STATUS_WRITE_ERROR;
+  }
+}
+
 std::string LowerExtension(const std::string& path) {
   const auto dot = path.find_last_of('.');
   const auto slash = path.find_last_of('/');
@@ -487,6 +499,19 @@ bool CheckSeries(const std::vector<LineSeries>& lines, const std::vector<Scatter
 }  // namespace
 
 bool Figure::Save(const std::string& path, std::string* error) const {
+  try {
+    OutputFile out(path);  // PATH.partial until Commit()
+    if (!Save(&out, error)) return false;
+    out.Commit();
+    return true;
+  } catch (const OutputError& e) {
+    if (error) *error = e.what();
+    return false;
+  }
+}
+
+bool Figure::Save(OutputFile* out, std::string* error) const {
+  const std::string& path = out->path();
   const auto fail = [&](const std::string& m) {
     if (error) *error = m;
     return false;
@@ -500,8 +525,9 @@ bool Figure::Save(const std::string& path, std::string* error) const {
     return fail("unknown plot format '" + ext + "' (use .png or .svg): " + path);
 
   const int w = options_.width_px, h = options_.height_px;
-  cairo_surface_t* surface = ext == "png" ? cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h)
-                                          : cairo_svg_surface_create(path.c_str(), w, h);
+  cairo_surface_t* surface = ext == "png"
+                                 ? cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h)
+                                 : cairo_svg_surface_create_for_stream(WriteToOutput, out, w, h);
   if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
     const std::string m = cairo_status_to_string(cairo_surface_status(surface));
     cairo_surface_destroy(surface);
@@ -778,7 +804,7 @@ bool Figure::Save(const std::string& path, std::string* error) const {
   cairo_destroy(cr);
   cairo_status_t status = CAIRO_STATUS_SUCCESS;
   if (ext == "png") {
-    status = cairo_surface_write_to_png(surface, path.c_str());
+    status = cairo_surface_write_to_png_stream(surface, WriteToOutput, out);
   } else {
     cairo_surface_finish(surface);
     status = cairo_surface_status(surface);

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "io/output_file.h"
+
 namespace dualheading::io {
 
 // Colour with components in [0, 1].
@@ -154,7 +156,10 @@ class Figure {
   // Writes the figure; the format follows the extension (.png or .svg, any
   // case). Returns false with a message on an unknown extension, invalid
   // options, no axes, inconsistent series sizes or a failed write.
+  // Written as PATH.partial and renamed when complete (io::OutputFile).
   bool Save(const std::string& path, std::string* error) const;
+  // The same into `out` (format from out->path()); the caller commits it.
+  bool Save(OutputFile* out, std::string* error) const;
 
   // Where the plotting area of axes `i` lies, and the pixel of a data point
   // in it, as Save draws them (layout does not depend on the text).

@@ -52,6 +52,24 @@ class Reader : public JsonKeyReader {
     return v.get<std::string>();
   }
 
+  // The number of epochs and samples the run would hold (see the header).
+  void CheckCounts(const Scenario& s) const {
+    const auto check = [&](const char* key, double rate_hz, double limit, const char* what) {
+      const double count = s.duration_s * rate_hz;
+      if (!(count <= limit)) {
+        char msg[200];
+        std::snprintf(msg, sizeof msg,
+                      "%g s at %g Hz makes %.3g %s; the limit is %g (shorten the run)",
+                      s.duration_s, rate_hz, count, what, limit);
+        Fail(key, msg);
+      }
+    };
+    check("time.duration_s", s.rate_hz, kMaxScenarioEpochs, "GNSS epochs");
+    if (s.motion.kind != ScenarioMotion::Kind::kVehicle) return;  // no IMU or wheels
+    check("time.duration_s", s.imu.rate_hz, kMaxScenarioSensorSamples, "IMU samples");
+    check("time.duration_s", s.wheels.rate_hz, kMaxScenarioSensorSamples, "wheel samples");
+  }
+
   ScenarioReceiver Receiver(const json& j, const std::string& path, bool allow_both) const {
     if (!j.contains("receiver"))
       return allow_both ? ScenarioReceiver::kBoth : ScenarioReceiver::kRover;
@@ -385,6 +403,7 @@ class Reader : public JsonKeyReader {
     if ((root.contains("imu") || root.contains("wheels")) &&
         s.motion.kind != ScenarioMotion::Kind::kVehicle)
       Fail(root.contains("imu") ? "imu" : "wheels", "simulated for motion kind vehicle only");
+    CheckCounts(s);
     if (root.contains("seed")) {
       if (!root.at("seed").is_number_unsigned()) Fail("seed", "must be a non-negative integer");
       s.seed = root.at("seed").get<std::uint64_t>();

@@ -32,6 +32,12 @@
 //     "seed": 1
 //   }
 // Times of events are seconds after the start.
+//
+// The simulator keeps every epoch and sample of a run in memory, so the
+// counts are bounded, not only the values: time.duration_s x time.rate_hz at
+// most kMaxScenarioEpochs GNSS epochs, and duration x imu/wheels rate_hz at
+// most kMaxScenarioSensorSamples samples each (a duration of 1e9 s once ran
+// without limit).
 #pragma once
 
 #include <string>
@@ -39,6 +45,11 @@
 #include "io/scenario.h"
 
 namespace dualheading::io {
+
+// 100000 epochs: 27.8 h at 1 Hz, 2.8 h at 10 Hz.
+inline constexpr double kMaxScenarioEpochs = 1e5;
+// 1e7 samples: 13.9 h of a 200 Hz IMU.
+inline constexpr double kMaxScenarioSensorSamples = 1e7;
 
 // Reads and validates the file. Throws ParseError naming the file and the
 // offending JSON key (line 0; JSON syntax errors give the line).

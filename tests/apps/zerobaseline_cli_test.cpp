@@ -38,7 +38,8 @@ TEST(ZeroBaselineCli, HalfCycleShiftIsReported) {
   }
   const test::CliRun run = test::RunCli("zerobaseline --a " + kDir + "base.obs --b " + shifted +
                                         " --nav " + kDir + "base.nav");
-  EXPECT_EQ(run.exit_code, 0) << run.out;
+  // A failed check exits 1 (issue 13; it used to exit 0).
+  EXPECT_EQ(run.exit_code, 1) << run.out;
   EXPECT_NE(run.out.find("NOT all double differences are integers"), std::string::npos) << run.out;
 }
 
