@@ -189,12 +189,12 @@ int RunSolve(const SolveArgs& a) {
     while (pairer.Next(&base_epoch, &rover_epoch)) {
       in->DrainStreamedNav();
       const io::ObsEpoch* rover = rover_epoch ? &*rover_epoch : nullptr;
-      const auto result =
-          gyro ? gyro->Process(base_epoch, rover).pipeline : pipeline.Process(base_epoch, rover);
+      const auto result = gyro ? WithGyroReason(gyro->Process(base_epoch, rover))
+                               : pipeline.Process(base_epoch, rover);
       const io::HeadingRecord record = ToRecord(result.fix);
       writer->Write(
           record, relposned ? relposned->Compare(base_epoch.time, record) : std::vector<double>{});
-      tally.Add(result.fix);
+      tally.Add(result.fix, result.message);
       if (progress && tally.epochs % 100 == 0)
         std::fprintf(stderr, "\r%ld epochs, %ld fixed", tally.epochs, tally.fixed);
     }
@@ -217,7 +217,13 @@ int RunSolve(const SolveArgs& a) {
     std::fprintf(stderr, "time %.3f s (%.3f ms per epoch)\n", seconds,
                  tally.epochs ? 1e3 * seconds / tally.epochs : 0.0);
   }
-  return kExitOk;
+  const SolveContext context{!a.nav.empty(), a.baseline_length_m, a.baseline_sigma_m,
+                             pairer.counts()};
+  // What dominated; with --quiet only when the run failed.
+  if (!a.quiet || !tally.AnySolution())
+    for (const auto& line : ExplainRun(tally, context))
+      std::fprintf(stderr, "solve: %s\n", line.c_str());
+  return tally.AnySolution() ? kExitOk : kExitRuntime;
 }
 
 }  // namespace

@@ -64,7 +64,7 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
       const double latency_ms = 1e3 * (seconds(Clock::now()) - d.ready_s);
       writer->Write(ToRecord(result.fix), {latency_ms});
       latencies_ms.push_back(latency_ms);
-      tally.Add(result.fix);
+      tally.Add(result.fix, result.message);
     }
   };
 
@@ -117,6 +117,12 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
 
   if (!live.quiet) {
     tally.Print(stderr);
+    SolveContext context;
+    context.nav_given = ephemeris->size() > 0;
+    context.baseline_length_m = options.heading.baseline_length_m;
+    context.baseline_sigma_m = options.heading.baseline_sigma_m;
+    for (const auto& line : ExplainRun(tally, context))
+      std::fprintf(stderr, "solve: %s\n", line.c_str());
     const auto& c = pairer.counts();
     std::fprintf(stderr,
                  "live: paired %ld, base only %ld, timed out %ld (partner timeout %.2f s), rover "

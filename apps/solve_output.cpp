@@ -1,12 +1,55 @@
-// Fix -> record conversion and the solve summary.
+// Fix -> record conversion, the solve summary and its explanations.
 #include "apps/solve_output.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "io/constants.h"
 #include "io/obs_epoch.h"
 
 namespace dualheading::apps {
+namespace {
+
+std::string Printf(const char* format, double a, double b, double c) {
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), format, a, b, c);
+  return buf;
+}
+
+// "2024-06-24 08:20–08:25" style span of two time tags (whole seconds).
+std::string Span(const std::optional<io::GnssTime>& first,
+                 const std::optional<io::GnssTime>& last) {
+  if (!first || !last) return "no epochs";
+  return first->ToString(io::TimeScale::kGps, 0) + " to " + last->ToString(io::TimeScale::kGps, 0);
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+long Count(const SolveTally& t, solver::FixReason r) {
+  const auto it = t.reasons.find(r);
+  return it == t.reasons.end() ? 0 : it->second;
+}
+
+// A sentence for the reason that kept every epoch from a solution.
+std::string DominantReason(const SolveTally& t) {
+  solver::FixReason top = solver::FixReason::kNone;
+  long n = 0;
+  for (const auto& [reason, count] : t.reasons)
+    if (count > n) top = reason, n = count;
+  if (n == 0) return "no epochs were read";
+  const auto it = t.example.find(top);
+  std::string s = std::to_string(n) + " epochs " + solver::ToString(top);
+  if (it != t.example.end() && !it->second.empty()) s += " (first: " + it->second + ")";
+  return s;
+}
+
+}  // namespace
 
 io::HeadingRecord ToRecord(const solver::HeadingFix& fix) {
   io::HeadingRecord r;
@@ -16,6 +59,8 @@ io::HeadingRecord ToRecord(const solver::HeadingFix& fix) {
              : fix.status == solver::FixStatus::kFloat ? io::HeadingStatus::kFloat
                                                        : io::HeadingStatus::kNone;
   r.num_sats = fix.num_sats;
+  r.reason = r.status == io::HeadingStatus::kFixed ? "" : solver::ToString(fix.reason);
+  r.chi2_ratio = fix.chi2_ratio;
   if (r.status == io::HeadingStatus::kNone) {
     r.heading_deg = r.pitch_deg = r.sigma_heading_deg = r.sigma_pitch_deg = io::kMissing;
     r.baseline_e_m = r.baseline_n_m = r.baseline_u_m = r.length_m = r.ratio = io::kMissing;
@@ -33,16 +78,46 @@ io::HeadingRecord ToRecord(const solver::HeadingFix& fix) {
   return r;
 }
 
-void SolveTally::Add(const solver::HeadingFix& fix) {
+solver::HeadingPipeline::EpochResult WithGyroReason(nav::GyroAidedHeading::EpochResult r) {
+  solver::HeadingFix& fix = r.pipeline.fix;
+  if (fix.status == solver::FixStatus::kFixed)
+    fix.reason = solver::FixReason::kNone;  // e.g. a realignment at a rejected fix
+  else if (r.awaiting_alignment)
+    fix.reason = solver::FixReason::kGyroAlignment;
+  else if (r.rejected_by_gyro)
+    fix.reason = solver::FixReason::kGyroDisagrees;
+  return std::move(r.pipeline);
+}
+
+void SolveTally::Add(const solver::HeadingFix& fix, const std::string& message) {
   ++epochs;
+  if (!first_time) first_time = fix.time;
+  last_time = fix.time;
+  if (std::isfinite(fix.free_length_m) && std::isfinite(fix.free_length_sigma_m) &&
+      free_lengths_m.size() < kMaxFreeLengths) {
+    free_lengths_m.push_back(fix.free_length_m);
+    free_length_sigmas_m.push_back(fix.free_length_sigma_m);
+  }
   if (fix.status == solver::FixStatus::kFixed) {
     ++fixed;
     sats_sum += fix.num_sats;
     sin_sum += std::sin(fix.heading_deg * io::kDegToRad);
     cos_sum += std::cos(fix.heading_deg * io::kDegToRad);
-  } else if (fix.status == solver::FixStatus::kFloat) {
-    ++floats;
+    return;
   }
+  if (fix.status == solver::FixStatus::kFloat) ++floats;
+  if (++reasons[fix.reason] == 1) example[fix.reason] = message;
+}
+
+double SolveTally::FreeLength_m() const { return Median(free_lengths_m); }
+
+double SolveTally::FreeLengthSpread_m() const {
+  if (free_lengths_m.empty()) return NAN;
+  const double median = FreeLength_m();
+  std::vector<double> deviations;
+  deviations.reserve(free_lengths_m.size());
+  for (double l : free_lengths_m) deviations.push_back(std::abs(l - median));
+  return std::max(1.4826 * Median(deviations), Median(free_length_sigmas_m));
 }
 
 void SolveTally::Print(std::FILE* out) const {
@@ -54,6 +129,50 @@ void SolveTally::Print(std::FILE* out) const {
     std::fprintf(out, "mean heading of fixed epochs %.3f deg, mean satellites %.1f\n", mean,
                  static_cast<double>(sats_sum) / fixed);
   }
+  if (reasons.empty()) return;
+  std::vector<std::pair<long, solver::FixReason>> sorted;
+  for (const auto& [reason, count] : reasons) sorted.emplace_back(count, reason);
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::string line = "not fixed:";
+  for (std::size_t i = 0; i < sorted.size(); ++i)
+    line += (i ? ", " : " ") + solver::ToString(sorted[i].second) + " " +
+            std::to_string(sorted[i].first);
+  std::fprintf(out, "%s\n", line.c_str());
+}
+
+bool LengthContradicted(const SolveTally& tally, const SolveContext& context) {
+  if (tally.free_lengths_m.empty()) return false;
+  const double tolerance =
+      std::max(0.002, 5.0 * std::hypot(tally.FreeLengthSpread_m(), context.baseline_sigma_m));
+  return std::abs(tally.FreeLength_m() - context.baseline_length_m) > tolerance;
+}
+
+std::vector<std::string> ExplainRun(const SolveTally& t, const SolveContext& c) {
+  std::vector<std::string> out;
+  if (c.pairing && c.pairing->base_epochs > 0 && c.pairing->paired == 0) {
+    out.push_back(c.pairing->first_rover_time
+                      ? "the logs do not overlap in time (base " + Span(t.first_time, t.last_time) +
+                            ", rover " +
+                            Span(c.pairing->first_rover_time, c.pairing->last_rover_time) +
+                            " as far as read)"
+                      : "the rover log has no epochs");
+  } else if (const long n = Count(t, solver::FixReason::kNoRoverEpoch); 2 * n > t.epochs) {
+    out.push_back(std::to_string(n) + " base epochs without a rover epoch of the same time tag");
+  }
+  if (const long n = Count(t, solver::FixReason::kNoEphemeris); n > 0) {
+    out.push_back(std::to_string(n) + " epochs without ephemeris: " +
+                  (c.nav_given ? "the --nav files hold no usable orbit for 4 satellites at "
+                                 "these times (another day? a broken record, e.g. sqrtA = 0?)"
+                               : "no --nav given and the logs carry none"));
+  }
+  if (LengthContradicted(t, c)) {
+    out.push_back(Printf("the data fit a baseline of %.3f +- %.3f m, not --baseline-length %g",
+                         t.FreeLength_m(), t.FreeLengthSpread_m(), c.baseline_length_m));
+  }
+  if (!t.AnySolution() && t.epochs > 0)
+    out.push_back("no epoch got a solution: " + DominantReason(t));
+  return out;
 }
 
 }  // namespace dualheading::apps

@@ -1,24 +1,72 @@
 // What `solve` writes per epoch and at the end, shared by the offline and the
-// live loop: a fix as an output record and the summary counts on stderr.
+// live loop: a fix as an output record, the summary counts on stderr and the
+// sentences that say what dominated (no ephemeris, no overlap in time, a
+// baseline length the data contradict, the count of each reason).
 #pragma once
 
 #include <cstdio>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
 
+#include "io/gnss_time.h"
 #include "io/heading_csv.h"
+#include "nav/gyro_aided_heading.h"
+#include "solver/epoch_pairer.h"
 #include "solver/heading_fix.h"
+#include "solver/heading_pipeline.h"
 
 namespace dualheading::apps {
 
 io::HeadingRecord ToRecord(const solver::HeadingFix& fix);
 
-// Counts and the circular mean heading of the epochs written.
+// The pipeline result of a --imu epoch with fix.reason saying what the gyro
+// decided (awaiting alignment, contradicted, or fixed again by a realignment).
+solver::HeadingPipeline::EpochResult WithGyroReason(nav::GyroAidedHeading::EpochResult r);
+
+// Counts, the circular mean heading of the epochs written, the epochs per
+// reason and the free-length fits (HeadingFix::free_length_m).
 struct SolveTally {
   long epochs = 0, fixed = 0, floats = 0, sats_sum = 0;
   double sin_sum = 0, cos_sum = 0;
+  std::map<solver::FixReason, long> reasons;          // non-fixed epochs
+  std::map<solver::FixReason, std::string> example;   // first message per reason
+  std::optional<io::GnssTime> first_time, last_time;  // base epochs
+  // Free-length fits of the epochs (their lengths and sigmas [m]), the first
+  // kMaxFreeLengths of them: robust statistics over a bounded sample.
+  static constexpr std::size_t kMaxFreeLengths = 100000;
+  std::vector<double> free_lengths_m, free_length_sigmas_m;
 
-  void Add(const solver::HeadingFix& fix);
-  // "epochs .. fixed .. float .. none .." and the mean heading of fixed epochs.
+  // `message`: the pipeline's words for why the epoch is not fixed.
+  void Add(const solver::HeadingFix& fix, const std::string& message = "");
+  bool AnySolution() const { return fixed + floats > 0; }
+  // Median of the free lengths [m] (NaN without any).
+  double FreeLength_m() const;
+  // Their spread: 1.4826 x the median absolute deviation, at least the
+  // median formal sigma (fixes seconds apart share their multipath) [m].
+  double FreeLengthSpread_m() const;
+  // "epochs .. fixed .. float .. none .." and the mean heading of fixed
+  // epochs, then "not fixed: reason count, ..." when there are such epochs.
   void Print(std::FILE* out) const;
 };
+
+// What the run was given, for the explanations.
+struct SolveContext {
+  bool nav_given = false;
+  double baseline_length_m = 0.0;
+  double baseline_sigma_m = 0.0;
+  std::optional<solver::EpochPairer::Counts> pairing;  // batch runs
+};
+
+// Sentences (without newline) that say what dominated the run: epochs without
+// ephemeris and why, logs that do not overlap in time, the baseline length
+// the data fit when it contradicts --baseline-length, and a sentence for the
+// dominant reason when no epoch got a solution. Empty for a clean run.
+std::vector<std::string> ExplainRun(const SolveTally& tally, const SolveContext& context);
+
+// Whether the free-length fits contradict the given length: their median is
+// farther from it than 5 x hypot(spread, baseline sigma) and 2 mm.
+bool LengthContradicted(const SolveTally& tally, const SolveContext& context);
 
 }  // namespace dualheading::apps

@@ -27,8 +27,19 @@ const char* HeadingCsv::kHeader =
     "gps_week,tow_s,status,heading_deg,pitch_deg,sigma_heading_deg,sigma_pitch_deg,"
     "baseline_e_m,baseline_n_m,baseline_u_m,length_m,num_sats,ratio";
 
+const std::vector<std::string> HeadingCsv::kDiagnosticColumns = {"reason", "chi2_ratio"};
+
 const std::vector<std::string> HeadingCsv::kOptionalColumns = {
     "latency_ms", "relposned_heading_deg", "relposned_valid", "heading_minus_relposned_deg"};
+
+namespace {
+std::vector<std::string> KnownExtraColumns() {
+  std::vector<std::string> names = HeadingCsv::kDiagnosticColumns;
+  names.insert(names.end(), HeadingCsv::kOptionalColumns.begin(),
+               HeadingCsv::kOptionalColumns.end());
+  return names;
+}
+}  // namespace
 
 std::vector<HeadingRecord> HeadingCsv::Read(const std::string& path, WarningLog* warnings) {
   CsvTable table(path);
@@ -36,9 +47,16 @@ std::vector<HeadingRecord> HeadingCsv::Read(const std::string& path, WarningLog*
       table.RequireColumns({"gps_week", "tow_s", "status", "heading_deg", "pitch_deg",
                             "sigma_heading_deg", "sigma_pitch_deg", "baseline_e_m", "baseline_n_m",
                             "baseline_u_m", "length_m", "num_sats", "ratio"},
-                           /*allow_extra_columns=*/false, kOptionalColumns);
-  const auto parse = [&col](const CsvRow& row, HeadingRecord* r) -> const char* {
+                           /*allow_extra_columns=*/false, KnownExtraColumns());
+  // Files written before these columns existed lack them.
+  const int reason_col = table.Find("reason");
+  const int chi2_col = table.Find("chi2_ratio");
+  const auto parse = [&col, reason_col, chi2_col](const CsvRow& row,
+                                                  HeadingRecord* r) -> const char* {
     const auto f = [&](std::size_t i) -> const std::string& { return row.fields[col[i]]; };
+    if (reason_col >= 0) r->reason = row.fields[reason_col];
+    if (chi2_col >= 0 && !ParseFiniteDouble(row.fields[chi2_col], &r->chi2_ratio))
+      r->chi2_ratio = std::numeric_limits<double>::quiet_NaN();
     long long week = 0;
     if (!ParseInt64(f(0), &week) || week < 0 || week > std::numeric_limits<int>::max() ||
         !ParseFiniteDouble(f(1), &r->tow_s))

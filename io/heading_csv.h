@@ -2,9 +2,16 @@
 // header line, all 13 columns required, any order):
 //   gps_week,tow_s,status,heading_deg,pitch_deg,sigma_heading_deg,
 //   sigma_pitch_deg,baseline_e_m,baseline_n_m,baseline_u_m,length_m,num_sats,ratio
-// plus, optionally, the columns `solve --live` and `--compare-relposned` add
+// plus, optionally, `reason` and `chi2_ratio` (HeadingCsv::kDiagnosticColumns,
+// written by `solve` after the 13 and read into the record when present) and
+// the columns `solve --live` and `--compare-relposned` add
 // (HeadingCsv::kOptionalColumns), which are read past; any other column is an
 // error.
+// reason: empty for fixed rows, else one word of solver::FixReason's
+// vocabulary (why the epoch is not fixed); chi2_ratio: this epoch's SSR over
+// its chi^2 limit (<= 1 passes), nan when no fit ran. `ratio` is the ratio test
+// of the search that resolved the integers in use: in continuous mode a
+// tracked epoch carries that of the search it descends from.
 // status is one of fixed, float, none. Rows with status none carry no
 // solution: their numeric fields after status may be empty or nan and are
 // read as NaN. For fixed and float rows every field must be finite (the
@@ -13,6 +20,7 @@
 // counts. Rows up to 16 lines out of time order are re-sorted.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -36,6 +44,8 @@ struct HeadingRecord {
   double length_m = 0.0;
   int num_sats = 0;
   double ratio = 0.0;  // ambiguity validation ratio
+  std::string reason;  // why not fixed (empty when fixed or not recorded)
+  double chi2_ratio = std::numeric_limits<double>::quiet_NaN();  // SSR / chi^2 limit
 };
 
 class HeadingCsv {
@@ -43,6 +53,8 @@ class HeadingCsv {
   static constexpr std::size_t kReorderWindow = 16;
   static const char* kHeader;  // the header line, without newline
   static const std::vector<std::string> kOptionalColumns;
+  // "reason", "chi2_ratio": after the 13 standard columns in what solve writes.
+  static const std::vector<std::string> kDiagnosticColumns;
   // Throws ParseError on an unreadable file, missing header, missing or
   // unknown column.
   static std::vector<HeadingRecord> Read(const std::string& path, WarningLog* warnings = nullptr);

@@ -29,6 +29,17 @@ std::string NmeaNumber(double v, int decimals) {
   return CsvNumber(v, decimals);
 }
 
+// The reason is one word of a fixed vocabulary; anything else a record may
+// carry (read from a file) is kept out of the CSV/JSON syntax.
+std::string ReasonField(const std::string& reason) {
+  std::string out = reason;
+  for (char& c : out) {
+    const bool word = (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+    if (!word) c = '_';
+  }
+  return out;
+}
+
 std::string FormatNmea(const HeadingRecord& r) {
   const bool fixed = r.status == HeadingStatus::kFixed;
   const bool none = r.status == HeadingStatus::kNone;
@@ -64,6 +75,7 @@ HeadingWriter::~HeadingWriter() {
 
 std::string HeadingWriter::CsvHeader(const std::vector<ExtraColumn>& extra_columns) {
   std::string header = HeadingCsv::kHeader;
+  for (const auto& c : HeadingCsv::kDiagnosticColumns) header += "," + c;
   for (const auto& c : extra_columns) header += "," + c.name;
   return header;
 }
@@ -95,11 +107,14 @@ std::string HeadingWriter::Format(const HeadingRecord& r, HeadingFormat format,
                                      num(r.baseline_u_m, 4),
                                      num(r.length_m, 4),
                                      std::to_string(r.num_sats),
-                                     num(r.ratio, 2)};
+                                     num(r.ratio, 2),
+                                     ReasonField(r.reason),
+                                     num(r.chi2_ratio, 3)};
   std::vector<std::string> names = {
       "gps_week",          "tow_s",           "status",       "heading_deg",  "pitch_deg",
       "sigma_heading_deg", "sigma_pitch_deg", "baseline_e_m", "baseline_n_m", "baseline_u_m",
-      "length_m",          "num_sats",        "ratio"};
+      "length_m",          "num_sats",        "ratio",        "reason",       "chi2_ratio"};
+  constexpr std::size_t kReasonField = 13;
   for (std::size_t i = 0; i < extra_columns.size(); ++i) {
     names.push_back(extra_columns[i].name);
     fields.push_back(num(i < extras.size() ? extras[i] : NAN, extra_columns[i].decimals));
@@ -113,7 +128,7 @@ std::string HeadingWriter::Format(const HeadingRecord& r, HeadingFormat format,
       out += '"';
       out += names[i];
       out += "\":";
-      const bool quoted = i == 2;  // status is the one string field
+      const bool quoted = i == 2 || i == kReasonField;  // status and reason are strings
       if (quoted) out += '"';
       out += fields[i];
       if (quoted) out += '"';

@@ -2,8 +2,9 @@
 // a time, flushed per epoch so a live consumer sees each epoch at once.
 //
 // Formats:
-//  - kCsv: the 13 columns HeadingCsv reads (header line first), then any
-//    extra columns (see below).
+//  - kCsv: the 13 columns HeadingCsv reads (header line first), then
+//    reason and chi2_ratio (HeadingCsv::kDiagnosticColumns), then any extra
+//    columns (see below).
 //  - kJsonLines: one JSON object per line with the same field names as the
 //    CSV, extra columns included; `none` epochs carry null solution fields.
 //  - kNmea: NMEA 0183 sentences, talker GN (multi-constellation), each
@@ -35,7 +36,7 @@ namespace dualheading::io {
 
 enum class HeadingFormat { kCsv, kJsonLines, kNmea };
 
-// A column after the 13 standard ones: written with `decimals` decimals, a
+// A column after the standard and diagnostic ones: written with `decimals` decimals, a
 // non-finite value as nan (CSV) or null (JSON).
 struct ExtraColumn {
   std::string name;

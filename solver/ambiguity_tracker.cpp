@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <set>
 #include <tuple>
@@ -15,6 +16,7 @@
 #include "io/constants.h"
 #include "solver/ambiguity_validation.h"
 #include "solver/cramer_rao.h"
+#include "solver/free_length_fit.h"
 #include "solver/heading_angle.h"
 
 namespace dualheading::solver {
@@ -71,6 +73,8 @@ struct Fit {
   Eigen::Vector3d b = Eigen::Vector3d::Zero();
   double ssr = 0.0;
   Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();  // H^T Q^-1 H
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();       // H^T Q^-1 y
+  double c = 0.0;                                    // y^T Q^-1 y
   Eigen::VectorXd residual;                          // y - h.b per chosen combo
   Eigen::VectorXd sigma;                             // sqrt of the combo variances
 };
@@ -139,6 +143,8 @@ Fit FitWithIntegers(const DdSystem& system, const std::vector<Combo>& combos,
     prior = std::pow((b.norm() - length_m) / length_sigma_m, 2);
   }
   fit.b = b;
+  fit.g = g;
+  fit.c = c;
   fit.ssr = std::max(0.0, c - 2.0 * g.dot(b) + b.dot(fit.normal * b)) + prior;
   fit.residual.resize(m);
   for (int j = 0; j < m; ++j) {
@@ -229,28 +235,22 @@ void AmbiguityTracker::Remember(const DdSystem& system, const HeadingFix& fix) {
   }
 }
 
-bool AmbiguityTracker::HeadingPlausible(const HeadingFix& fix, double dt_s, bool* checked) const {
+FixReason AmbiguityTracker::HeadingPlausible(const HeadingFix& fix, double dt_s) const {
   const double k = options_.temporal_sigma_factor;
   const double sigma_fix =
       std::max(options_.min_temporal_sigma_deg,
                std::isfinite(fix.sigma_heading_deg()) ? fix.sigma_heading_deg() : 0.0);
-  bool ok = true;
-  *checked = false;
   if (last_fix_time_) {
     const double sigma_last = std::max(options_.min_temporal_sigma_deg, last_sigma_heading_deg_);
     const double bound =
         k * std::hypot(sigma_fix, sigma_last) + options_.max_heading_rate_dps * dt_s;
-    if (bound < 180.0) {
-      *checked = true;
-      ok = ok && std::abs(AngleDiffDeg(fix.heading_deg, last_heading_deg_)) <= bound;
-    }
+    if (bound < 180.0 && std::abs(AngleDiffDeg(fix.heading_deg, last_heading_deg_)) > bound)
+      return FixReason::kHeadingJump;
   }
-  if (prior_) {
-    *checked = true;
-    ok = ok && std::abs(AngleDiffDeg(fix.heading_deg, prior_->first)) <=
-                   k * std::hypot(sigma_fix, prior_->second);
-  }
-  return ok;
+  if (prior_ && std::abs(AngleDiffDeg(fix.heading_deg, prior_->first)) >
+                    k * std::hypot(sigma_fix, prior_->second))
+    return FixReason::kGyroDisagrees;
+  return FixReason::kNone;
 }
 
 HeadingFix AmbiguityTracker::Process(const DdSystem& system, Summary* summary_out) {
@@ -317,11 +317,13 @@ HeadingFix AmbiguityTracker::Search(const DdSystem& system, Summary* summary) {
   summary->message = summary->search.rejection;
   if (fix.status != FixStatus::kFixed) return fix;
   const double dt = last_fix_time_ ? system.time - *last_fix_time_ : 0.0;
-  bool checked = false;
-  if (!HeadingPlausible(fix, dt, &checked)) {
+  if (const FixReason why = HeadingPlausible(fix, dt); why != FixReason::kNone) {
     summary->temporal_ok = false;
     fix.status = FixStatus::kFloat;
-    summary->message = "heading disagrees with the previous heading or the prior";
+    fix.reason = why;
+    summary->message = why == FixReason::kHeadingJump
+                           ? "heading disagrees with the previous heading"
+                           : "heading disagrees with the heading prior";
     return fix;
   }
   AdoptIntegers(system, fix.ambiguities);
@@ -536,6 +538,20 @@ HeadingFix AmbiguityTracker::Track(const DdSystem& system, Summary* summary, boo
   const int m = static_cast<int>(used.size());
   summary->chi2_threshold = AmbiguityValidation::Chi2Quantile(options_.chi2_probability, m - 2);
   summary->ssr = fit.ssr;
+  const FreeLengthFit free_length = FreeLengthFit::FromNormal(fit.normal, fit.g, fit.c, m);
+  AmbiguityValidation::Options vopt = options_.heading.validation;
+  vopt.chi2_probability = options_.chi2_probability;
+  if (!AmbiguityValidation::FreeLengthAgrees(free_length, length, length_sigma, vopt)) {
+    char buf[160];
+    std::snprintf(buf, sizeof(buf), "the data fit a length of %.4f +- %.4f m, not %.4f",
+                  free_length.length_m, free_length.sigma_m, length);
+    return lost(buf);
+  }
+  if (AmbiguityValidation::FreeLengthMeaningful(free_length, vopt)) {
+    fix.free_length_m = free_length.length_m;
+    fix.free_length_sigma_m = free_length.sigma_m;
+  }
+  if (summary->chi2_threshold > 0.0) fix.chi2_ratio = fit.ssr / summary->chi2_threshold;
   if (fit.ssr > summary->chi2_threshold)
     return lost("chi^2 " + std::to_string(fit.ssr) + " > " +
                 std::to_string(summary->chi2_threshold) + " after resolving new integers");
@@ -577,9 +593,8 @@ HeadingFix AmbiguityTracker::Track(const DdSystem& system, Summary* summary, boo
   if (!info_ok) return lost("singular geometry");
   if (fix.pitch_deg < h.pitch_min_deg || fix.pitch_deg > h.pitch_max_deg)
     return lost("pitch outside the prior band");
-  bool checked = false;
   const double dt_fix = last_fix_time_ ? system.time - *last_fix_time_ : 0.0;
-  if (!HeadingPlausible(fix, dt_fix, &checked))
+  if (HeadingPlausible(fix, dt_fix) != FixReason::kNone)
     return lost("heading jumped beyond the rate limit or the prior");
   fix.status = FixStatus::kFixed;
   return fix;

@@ -142,7 +142,9 @@ class AmbiguityTracker {
   HeadingFix Search(const DdSystem& system, Summary* summary);
   void AdoptIntegers(const DdSystem& system, const Eigen::VectorXd& integers);
   void Remember(const DdSystem& system, const HeadingFix& fix);
-  bool HeadingPlausible(const HeadingFix& fix, double dt_s, bool* checked) const;
+  // kNone, or why `fix` is not plausible: kHeadingJump (previous heading
+  // plus the rate bound), kGyroDisagrees (the heading prior).
+  FixReason HeadingPlausible(const HeadingFix& fix, double dt_s) const;
 
   Options options_;
   HeadingSolver solver_;

@@ -79,8 +79,22 @@ bool AmbiguityValidation::Options::IsValid(std::string* error) const {
     return fail("chi2_probability must be in (0, 1)");
   if (!(pitch_min_deg < pitch_max_deg)) return fail("pitch_min_deg must be < pitch_max_deg");
   if (!(length_sigma_factor > 0.0)) return fail("length_sigma_factor must be > 0");
+  if (!(free_length_sigma_factor > 0.0) || !(free_length_min_sigma_m >= 0.0))
+    return fail("free_length_sigma_factor must be > 0, free_length_min_sigma_m >= 0");
   if (min_rows < 3) return fail("min_rows must be >= 3 (two angles plus one redundancy)");
   return true;
+}
+
+bool AmbiguityValidation::FreeLengthMeaningful(const FreeLengthFit& fit, const Options& options) {
+  return fit.ok && fit.rows >= 4 && fit.ssr <= Chi2Quantile(options.chi2_probability, fit.rows - 3);
+}
+
+bool AmbiguityValidation::FreeLengthAgrees(const FreeLengthFit& fit, double nominal_m,
+                                           double length_sigma_m, const Options& options) {
+  if (!FreeLengthMeaningful(fit, options)) return true;
+  const double sigma = std::hypot(std::max(fit.sigma_m, options.free_length_min_sigma_m),
+                                  std::max(0.0, length_sigma_m));
+  return std::abs(fit.length_m - nominal_m) <= options.free_length_sigma_factor * sigma;
 }
 
 AmbiguityValidation::Result AmbiguityValidation::Validate(const Input& input,
@@ -115,7 +129,17 @@ AmbiguityValidation::Result AmbiguityValidation::Validate(const Input& input,
   r.length_ok =
       input.length_sigma_m <= 0.0 || std::abs(best.length_m - input.nominal_length_m) <=
                                          options.length_sigma_factor * input.length_sigma_m;
-  r.passed = r.rows_ok && r.chi2_ok && r.ratio_ok && r.difference_ok && r.pitch_ok && r.length_ok;
+  r.free_length_ok =
+      FreeLengthAgrees(best.free_length, input.nominal_length_m, input.length_sigma_m, options);
+  r.passed = r.rows_ok && r.chi2_ok && r.ratio_ok && r.difference_ok && r.pitch_ok && r.length_ok &&
+             r.free_length_ok;
+  r.reason = r.passed                          ? FixReason::kNone
+             : !r.rows_ok                      ? FixReason::kTooFewSatellites
+             : !r.free_length_ok               ? FixReason::kLengthMismatch
+             : !r.chi2_ok                      ? FixReason::kChi2Test
+             : !r.pitch_ok                     ? FixReason::kPitchPrior
+             : !r.ratio_ok || !r.difference_ok ? FixReason::kRatioTest
+                                               : FixReason::kLengthMismatch;
   std::ostringstream msg;
   if (r.passed) {
     msg << "passed";
@@ -138,7 +162,10 @@ AmbiguityValidation::Result AmbiguityValidation::Validate(const Input& input,
           << options.pitch_max_deg << "]",
           sep = "; ";
     if (!r.length_ok)
-      msg << sep << "length " << best.length_m << " m off " << input.nominal_length_m;
+      msg << sep << "length " << best.length_m << " m off " << input.nominal_length_m, sep = "; ";
+    if (!r.free_length_ok)
+      msg << sep << "the data fit a length of " << best.free_length.length_m << " +- "
+          << best.free_length.sigma_m << " m, not " << input.nominal_length_m;
   }
   r.message = msg.str();
   return r;

@@ -13,7 +13,13 @@
 //             SSR_2 = 1.2 gives ratio 24 for a wrong fix); the difference
 //             asks the runner-up to be ~3 sigma away in the whitened metric;
 //   - pitch:  the pitch inside the prior band;
-//   - length: with a free length, | |b| - L | <= length_sigma_factor * sigma.
+//   - length: with a free length, | |b| - L | <= length_sigma_factor * sigma;
+//   - free length (every run): the best candidate's integers fitted with the
+//             length free (FreeLengthFit, when that fit passes its own chi^2
+//             test) must give | L_free - L | <= free_length_sigma_factor *
+//             hypot(max(sigma_free, free_length_min_sigma_m), length sigma).
+//             The sphere search with a wrong L finds integers and a heading
+//             that pass every other test (0.35 m for 0.33 m: 2.2 deg off).
 // Defaults from 400 simulated L1 epochs (1 m, 8-12 satellites, 3 mm zenith
 // phase sigma / sin(el)): ratio >= 2 with difference >= 10 fixed 88 % with no
 // wrong fix; ratio 3 alone fixed 83 % with one wrong fix; there the best
@@ -24,12 +30,16 @@
 #include <string>
 #include <vector>
 
+#include "solver/free_length_fit.h"
+#include "solver/heading_fix.h"
+
 namespace dualheading::solver {
 
 struct ValidationCandidate {
   double ssr = 0.0;  // chi^2 of the whitened residuals
   double pitch_deg = 0.0;
-  double length_m = 0.0;  // |b-hat|
+  double length_m = 0.0;           // |b-hat|
+  FreeLengthFit free_length = {};  // of its integers; not ok: no length test
 };
 
 class AmbiguityValidation {
@@ -41,6 +51,10 @@ class AmbiguityValidation {
     double pitch_min_deg = -30.0;
     double pitch_max_deg = 30.0;
     double length_sigma_factor = 3.0;
+    // Free-length test (see above). The floor covers what the formal sigma
+    // of one epoch misses (multipath common to the epoch's rows).
+    double free_length_sigma_factor = 5.0;
+    double free_length_min_sigma_m = 0.002;
     // 4 rows = 5 satellites of one system; tests with 5 satellites show the
     // ratio test then rejects (no wrong fixes) rather than this gate.
     int min_rows = 4;
@@ -66,11 +80,22 @@ class AmbiguityValidation {
     int dof = 0;
     double chi2_threshold = 0.0;
     bool rows_ok = false, chi2_ok = false, ratio_ok = false, difference_ok = false,
-         pitch_ok = false, length_ok = false;
+         pitch_ok = false, length_ok = false, free_length_ok = false;
     std::string message;  // the failed tests, or "passed"
+    // The failed test that explains the others best (kNone when passed):
+    // rows, then the free length (a wrong L also fails chi^2 and ratio),
+    // chi^2, pitch, ratio/difference, the length prior.
+    FixReason reason = FixReason::kNone;
   };
 
   static Result Validate(const Input& input, const Options& options);
+  // The free-length test alone: true when `fit` is not ok or fails its own
+  // chi^2 test (no evidence about the length), or agrees with `nominal_m`.
+  // `fit` is ok and passes its own chi^2 test (dof rows - 3): its length
+  // says something about the data.
+  static bool FreeLengthMeaningful(const FreeLengthFit& fit, const Options& options);
+  static bool FreeLengthAgrees(const FreeLengthFit& fit, double nominal_m, double length_sigma_m,
+                               const Options& options);
 
   // Quantile of the chi^2 distribution with dof degrees of freedom, via
   // bisection on the regularised lower incomplete gamma P(dof/2, x/2).

@@ -18,6 +18,8 @@ bool EpochPairer::Next(io::ObsEpoch* base, std::optional<io::ObsEpoch>* rover) {
         rover_done_ = true;
         break;
       }
+      if (!counts_.first_rover_time) counts_.first_rover_time = pending_rover_->time;
+      counts_.last_rover_time = pending_rover_->time;
     }
     const double dt = pending_rover_->time - base->time;
     if (dt < -options_.max_tag_difference_s) {  // rover epoch with no base

@@ -21,6 +21,9 @@ class EpochPairer {
     long paired = 0;
     long base_only = 0;   // base epochs without a rover partner
     long rover_only = 0;  // rover epochs skipped without a base partner
+    // Time tags of the first and last rover epoch read (the rover is read
+    // only as far as the base goes), for "the logs do not overlap" messages.
+    std::optional<io::GnssTime> first_rover_time, last_rover_time;
   };
 
   EpochPairer(io::ObsSource& base, io::ObsSource& rover) : base_(base), rover_(rover) {}

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solver/free_length_fit.h"
+#include "solver/lambda_heading.h"
+
 namespace dualheading::solver {
 
 namespace {
@@ -31,6 +34,14 @@ bool AgreesWithPrior(const HeadingFix& fix, const std::pair<double, double>& pri
   const double diff = std::abs(std::remainder(fix.heading_deg - prior.first, 360.0));
   return diff <= t.temporal_sigma_factor * std::hypot(sigma_fix, prior.second);
 }
+
+// Why the differencing failed: the base SPP is the first step, and the one
+// that needs ephemerides (sat_states lists every satellite with a code and
+// an orbit). Fewer than four of those: no position can exist.
+FixReason SppFailureReason(const SppSolution& base_spp) {
+  if (!base_spp.valid && base_spp.sat_states.size() < 4) return FixReason::kNoEphemeris;
+  return FixReason::kSppFailed;
+}
 }  // namespace
 
 HeadingPipeline::HeadingPipeline(const Options& options, const EphemerisStore& ephemeris)
@@ -57,6 +68,7 @@ HeadingPipeline::EpochResult HeadingPipeline::Resolve(const io::ObsEpoch& base,
   out.fix.time = base.time;
   out.fix.status = FixStatus::kNone;
   if (rover == nullptr) {
+    out.fix.reason = FixReason::kNoRoverEpoch;
     out.message = "no rover epoch with this time tag";
     return out;
   }
@@ -65,6 +77,7 @@ HeadingPipeline::EpochResult HeadingPipeline::Resolve(const io::ObsEpoch& base,
   out.rover_spp = std::move(diff.rover_spp);
   out.dd_summary = diff.dd_summary;
   if (!diff.ok) {
+    out.fix.reason = SppFailureReason(out.base_spp);
     out.message = diff.message;
     return out;
   }
@@ -77,7 +90,10 @@ HeadingPipeline::EpochResult HeadingPipeline::Resolve(const io::ObsEpoch& base,
                          !AgreesWithPrior(out.fix, *prior, options_.tracker);
     if (out.tracker_summary.searched) out.solver_summary = out.tracker_summary.search;
     out.fix.time = base.time;
-    if (out.fix.status != FixStatus::kFixed) out.message = out.tracker_summary.message;
+    if (out.fix.status != FixStatus::kFixed) {
+      out.message = out.tracker_summary.message;
+      ProbeLength(diff.dd, &out.fix);
+    }
     return out;
   }
   out.fix = heading_solver_.Solve(diff.dd, &out.solver_summary);
@@ -85,12 +101,29 @@ HeadingPipeline::EpochResult HeadingPipeline::Resolve(const io::ObsEpoch& base,
   if (prior && out.fix.status == FixStatus::kFixed &&
       !AgreesWithPrior(out.fix, *prior, options_.tracker)) {
     out.fix.status = FixStatus::kFloat;
+    out.fix.reason = FixReason::kGyroDisagrees;
     out.prior_rejected = true;
     out.message = "heading disagrees with the heading prior";
     return out;
   }
-  if (out.fix.status != FixStatus::kFixed) out.message = out.solver_summary.rejection;
+  if (out.fix.status != FixStatus::kFixed) {
+    out.message = out.solver_summary.rejection;
+    ProbeLength(diff.dd, &out.fix);
+  }
   return out;
+}
+
+void HeadingPipeline::ProbeLength(const DdSystem& system, HeadingFix* fix) const {
+  const bool test_failed = fix->reason == FixReason::kRatioTest ||
+                           fix->reason == FixReason::kChi2Test ||
+                           fix->reason == FixReason::kLengthMismatch;
+  if (!options_.probe_length || !test_failed || std::isfinite(fix->free_length_m)) return;
+  const LambdaHeading::Result lambda = LambdaHeading::Solve(system, LambdaHeading::Options{});
+  if (!lambda.fixed) return;
+  const FreeLengthFit fit = FreeLengthFit::Compute(system, lambda.integers);
+  if (!AmbiguityValidation::FreeLengthMeaningful(fit, options_.heading.validation)) return;
+  fix->free_length_m = fit.length_m;
+  fix->free_length_sigma_m = fit.sigma_m;
 }
 
 void HeadingPipeline::SetHeadingPrior(double heading_deg, double sigma_deg) {

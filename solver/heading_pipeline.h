@@ -43,6 +43,14 @@ class HeadingPipeline {
     // itself always uses the nominal model. Persists across epochs in both
     // modes: it calibrates the noise, not the integers.
     VarianceFactorEstimator::Options variance_factor;
+    // An epoch that is not fixed for its ratio, chi^2 or length test gets a
+    // length-free look at its data: float + LAMBDA (which needs no length),
+    // and when LAMBDA's ratio test passes, the free-length fit of those
+    // integers in HeadingFix::free_length_m. Only a diagnostic (the run
+    // summary's "the data fit a baseline of ..."), never a fix; when a
+    // --baseline-length is far off the sphere search has no right integers
+    // whose free fit could show it.
+    bool probe_length = true;
   };
 
   struct EpochResult {
@@ -79,6 +87,8 @@ class HeadingPipeline {
   AmbiguityTracker tracker_;
 
   EpochResult Resolve(const io::ObsEpoch& base, const io::ObsEpoch* rover);
+  // The probe_length diagnostic on an epoch's DD system.
+  void ProbeLength(const DdSystem& system, HeadingFix* fix) const;
 
   VarianceFactorEstimator variance_factor_;
   std::optional<std::pair<double, double>> prior_;  // heading, sigma [deg]

@@ -10,6 +10,7 @@
 
 #include "io/constants.h"
 #include "solver/cramer_rao.h"
+#include "solver/free_length_fit.h"
 #include "solver/heading_angle.h"
 #include "solver/lambda_heading.h"
 #include "solver/wrapped_phase_cost.h"
@@ -77,7 +78,9 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
     fix.sats.push_back(row.sat);
     fix.refs.push_back(row.ref);
   }
-  auto finish = [&](const std::string& rejection) {
+  auto finish = [&](FixReason reason, const std::string& rejection) {
+    fix.reason = fix.status == FixStatus::kFixed ? FixReason::kNone : reason;
+    summary.reason = fix.reason;
     summary.rejection = rejection;
     summary.status = fix.status;
     summary.total_time_s = Seconds(t_start, Clock::now());
@@ -86,19 +89,21 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
   };
 
   std::string error;
-  if (!options_.IsValid(&error)) return finish("invalid options: " + error);
+  if (!options_.IsValid(&error))
+    return finish(FixReason::kSearchFailed, "invalid options: " + error);
   const double length = options_.baseline_length_m;
   AmbiguityValidation::Options vopt = options_.validation;
   vopt.ratio_threshold = options_.ratio_threshold;
   vopt.pitch_min_deg = options_.pitch_min_deg;
   vopt.pitch_max_deg = options_.pitch_max_deg;
   if (system.NumRows() < vopt.min_rows) {
-    return finish("too few DD rows (" + std::to_string(system.NumRows()) + " < " +
-                  std::to_string(vopt.min_rows) + ")");
+    return finish(FixReason::kTooFewSatellites, "too few DD rows (" +
+                                                    std::to_string(system.NumRows()) + " < " +
+                                                    std::to_string(vopt.min_rows) + ")");
   }
   if (system.covariance_cycles2.rows() != system.NumRows() ||
       system.covariance_cycles2.cols() != system.NumRows()) {
-    return finish("DD covariance size does not match the rows");
+    return finish(FixReason::kSearchFailed, "DD covariance size does not match the rows");
   }
   // Baseline pitch band searched = vehicle band + mounting pitch.
   const double band_min = std::max(-90.0, options_.pitch_min_deg + options_.mounting_pitch_deg);
@@ -174,7 +179,8 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
   }
   summary.refine_time_s = Seconds(t_refine, Clock::now());
   if (refined.empty()) {
-    return finish(error.empty() ? "no candidate refined to convergence" : error);
+    return finish(FixReason::kSearchFailed,
+                  error.empty() ? "no candidate refined to convergence" : error);
   }
   std::sort(refined.begin(), refined.end(),
             [](const auto& a, const auto& b) { return a.ssr < b.ssr; });
@@ -195,6 +201,9 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
     c.converged = r.converged;
     summary.candidates.push_back(c);
   }
+  // The length test needs the free fit of the best candidate only (the
+  // validation judges the best; refined is sorted by SSR).
+  vin.candidates.front().free_length = FreeLengthFit::Compute(system, refined.front().integers);
   summary.validation = AmbiguityValidation::Validate(vin, vopt);
 
   // 4. The winner with its covariance.
@@ -214,6 +223,13 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
           : Eigen::Matrix2d(Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN()));
   fix.ssr = win.ssr;
   fix.ratio = summary.validation.ratio;
+  if (summary.validation.chi2_threshold > 0.0)
+    fix.chi2_ratio = summary.validation.ssr_best / summary.validation.chi2_threshold;
+  if (const FreeLengthFit& fl = vin.candidates[summary.validation.best_index].free_length;
+      AmbiguityValidation::FreeLengthMeaningful(fl, vopt)) {
+    fix.free_length_m = fl.length_m;
+    fix.free_length_sigma_m = fl.sigma_m;
+  }
   fix.ambiguities = win.integers;
   const auto crb = CramerRao::Compute(system, win.b_enu_m);
   if (crb.valid) {
@@ -222,11 +238,14 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
   }
   if (summary.validation.passed && win.covariance_valid) {
     fix.status = FixStatus::kFixed;
-    return finish("");
+    return finish(FixReason::kNone, "");
   }
   fix.status = FixStatus::kFloat;
-  return finish(win.covariance_valid ? summary.validation.message
-                                     : "covariance failed; " + summary.validation.message);
+  if (!win.covariance_valid)
+    return finish(
+        summary.validation.passed ? FixReason::kCovarianceFailed : summary.validation.reason,
+        "covariance failed; " + summary.validation.message);
+  return finish(summary.validation.reason, summary.validation.message);
 }
 
 std::string HeadingSolver::Summary::BriefReport() const {

@@ -76,8 +76,9 @@ class HeadingSolver {
     double refine_time_s = 0.0;
     double total_time_s = 0.0;
     FixStatus status = FixStatus::kNone;
-    std::string rejection;              // why not fixed; empty when fixed
-    std::vector<Candidate> candidates;  // distinct, best first
+    FixReason reason = FixReason::kNone;  // why not fixed, as a word (HeadingFix::reason)
+    std::string rejection;                // why not fixed; empty when fixed
+    std::vector<Candidate> candidates;    // distinct, best first
     AmbiguityValidation::Result validation;
 
     std::string BriefReport() const;

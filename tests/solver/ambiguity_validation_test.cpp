@@ -71,5 +71,62 @@ TEST(AmbiguityValidationTest, EachTestCanFail) {
   EXPECT_FALSE(bad.IsValid(&err));
 }
 
+TEST(AmbiguityValidationTest, EachFailedTestHasItsReason) {
+  const AmbiguityValidation::Options opt;
+  EXPECT_EQ(AmbiguityValidation::Validate(Input({{40.0, 0, 1}, {8.0, 1, 1}}), opt).reason,
+            FixReason::kNone);
+  EXPECT_EQ(AmbiguityValidation::Validate(Input({{12.0, 0, 1}, {20.0, 0, 1}}), opt).reason,
+            FixReason::kRatioTest);
+  EXPECT_EQ(AmbiguityValidation::Validate(Input({{0.05, 0, 1}, {1.2, 0, 1}}), opt).reason,
+            FixReason::kRatioTest);  // the difference test
+  EXPECT_EQ(AmbiguityValidation::Validate(Input({{40.0, 0, 1}, {400.0, 0, 1}}), opt).reason,
+            FixReason::kChi2Test);
+  EXPECT_EQ(AmbiguityValidation::Validate(Input({{5.0, 35, 1}}), opt).reason,
+            FixReason::kPitchPrior);
+  EXPECT_EQ(AmbiguityValidation::Validate(Input({{1.0, 0, 1}}, 3), opt).reason,
+            FixReason::kTooFewSatellites);
+  EXPECT_EQ(ToString(FixReason::kRatioTest), "ratio_test");
+  EXPECT_EQ(ToString(FixReason::kNone), "");
+}
+
+FreeLengthFit FreeFit(double length_m, double sigma_m, double ssr = 5.0, int rows = 10) {
+  FreeLengthFit f;
+  f.ok = true;
+  f.length_m = length_m;
+  f.sigma_m = sigma_m;
+  f.ssr = ssr;
+  f.rows = rows;
+  return f;
+}
+
+TEST(AmbiguityValidationTest, FreeLengthContradictingTheGivenLengthFails) {
+  const AmbiguityValidation::Options opt;  // 5 sigma, sigma floor 2 mm
+  // A fix that passes every other test, its integers fitted with the length
+  // free: 0.3305 m against a given 0.35 m is 10 floored sigmas off.
+  auto in = Input({{5.0, 0, 0.35}, {80.0, 0, 0.35}});
+  in.nominal_length_m = 0.35;
+  in.candidates[0].free_length = FreeFit(0.3305, 0.001);
+  auto r = AmbiguityValidation::Validate(in, opt);
+  EXPECT_FALSE(r.free_length_ok);
+  EXPECT_FALSE(r.passed);
+  EXPECT_EQ(r.reason, FixReason::kLengthMismatch);
+  EXPECT_NE(r.message.find("the data fit a length of 0.3305"), std::string::npos) << r.message;
+  // It explains a failed chi^2 test as well (the sphere of the wrong radius).
+  in.candidates[0].ssr = 60.0;
+  EXPECT_EQ(AmbiguityValidation::Validate(in, opt).reason, FixReason::kLengthMismatch);
+  // Within 5 floored sigmas: passes.
+  in.candidates[0].ssr = 5.0;
+  in.candidates[0].free_length = FreeFit(0.3420, 0.001);
+  EXPECT_TRUE(AmbiguityValidation::Validate(in, opt).passed);
+  // A free fit that fails its own chi^2 test (wrong integers) says nothing.
+  in.candidates[0].free_length = FreeFit(0.3305, 0.001, /*ssr=*/500.0);
+  EXPECT_TRUE(AmbiguityValidation::Validate(in, opt).free_length_ok);
+  // A length prior widens the tolerance: 2 cm sigma covers 2 cm.
+  in.candidates[0].free_length = FreeFit(0.3305, 0.001);
+  in.length_sigma_m = 0.02;
+  in.candidates[0].length_m = 0.34;
+  EXPECT_TRUE(AmbiguityValidation::Validate(in, opt).free_length_ok);
+}
+
 }  // namespace
 }  // namespace dualheading::solver

@@ -90,6 +90,52 @@ TEST(HeadingSolverTest, WeakGeometryGivesFloatOrNoneNotAWrongFix) {
   EXPECT_EQ(fix.status, FixStatus::kNone);
   EXPECT_FALSE(summary.IsSolutionUsable());
   EXPECT_NE(summary.rejection.find("too few"), std::string::npos);
+  EXPECT_EQ(fix.reason, FixReason::kTooFewSatellites);
+}
+
+// A wrong given length (0.35 m for a true 0.3305 m, the field case): the
+// sphere search may still find integers and a heading that pass the ratio and
+// chi^2 tests; the free-length test must keep every such fix from `fixed`.
+TEST(HeadingSolverTest, WrongGivenLengthIsNeverAWrongFix) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> heading(0, 360);
+  DdSimulator::Options sim_opt;
+  sim_opt.carriers.push_back({io::Signal{'2', 'W'}, DdSimulator::GpsL2Wavelength_m()});
+  for (double given : {0.35, 0.31}) {
+    HeadingSolver::Options opt;
+    opt.baseline_length_m = given;
+    const HeadingSolver solver(opt);
+    int fixed = 0, wrong = 0, mismatch = 0;
+    for (int e = 0; e < 60; ++e) {
+      const double h = heading(rng);
+      const auto sim = DdSimulator::Simulate(DdSimulator::RandomSky(10, 10, rng),
+                                             DdSimulator::Baseline(0.3305, h, 2.0), sim_opt, rng);
+      const auto fix = solver.Solve(sim.system);
+      if (fix.status == FixStatus::kFixed) {
+        ++fixed;
+        EXPECT_EQ(fix.reason, FixReason::kNone);
+        wrong += std::abs(HeadingError(fix.heading_deg, h)) >
+                 std::max(1.0, 5.0 * fix.sigma_heading_deg());
+      } else {
+        mismatch += fix.reason == FixReason::kLengthMismatch;
+      }
+      if (std::isfinite(fix.free_length_m)) {
+        EXPECT_NEAR(fix.free_length_m, 0.3305, 5.0 * fix.free_length_sigma_m + 1e-3);
+      }
+    }
+    EXPECT_EQ(wrong, 0) << given;
+    EXPECT_GT(mismatch, 30) << given << " (" << fixed << " fixed)";
+  }
+  // The right length: fixed, the free fit agrees, chi2_ratio within (0, 1].
+  HeadingSolver::Options opt;
+  opt.baseline_length_m = 0.3305;
+  const auto sim = DdSimulator::Simulate(DdSimulator::RandomSky(10, 10, rng),
+                                         DdSimulator::Baseline(0.3305, 40.0, 2.0), sim_opt, rng);
+  const auto fix = HeadingSolver(opt).Solve(sim.system);
+  ASSERT_EQ(fix.status, FixStatus::kFixed);
+  EXPECT_NEAR(fix.free_length_m, 0.3305, 5.0 * fix.free_length_sigma_m);
+  EXPECT_GT(fix.chi2_ratio, 0.0);
+  EXPECT_LE(fix.chi2_ratio, 1.0);
 }
 
 TEST(HeadingSolverTest, MountingOffsetIsApplied) {
