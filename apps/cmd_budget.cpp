@@ -23,8 +23,9 @@ bool Valid(const nav::ErrorBudgetInput& in, std::string* why) {
     *why = std::string(name) + " must be finite and >= 0";
     return false;
   };
-  if (!std::isfinite(in.arw_mdps_rthz) || in.arw_mdps_rthz < 0) return bad("--arw-mdps-rthz");
-  if (!std::isfinite(in.bis_dph) || in.bis_dph < 0) return bad("--bis-dph");
+  if (!std::isfinite(in.gyro.arw_mdps_rthz) || in.gyro.arw_mdps_rthz < 0)
+    return bad("--arw-mdps-rthz");
+  if (!std::isfinite(in.gyro.bis_dph) || in.gyro.bis_dph < 0) return bad("--bis-dph");
   if (!std::isfinite(in.duration_s) || in.duration_s < 0) return bad("--duration-s");
   if (!std::isfinite(in.speed_mps) || in.speed_mps < 0) return bad("--speed-mps");
   if (!std::isfinite(in.distance_m) || in.distance_m < 0) return bad("--distance-m");
@@ -39,9 +40,10 @@ void RegisterBudget(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<BudgetArgs>();
   auto* cmd = app.add_subcommand("budget", "Position error budget of gyro-aided odometry");
   nav::ErrorBudgetInput& in = args->input;
-  cmd->add_option("--arw-mdps-rthz", in.arw_mdps_rthz, "Gyro angle random walk N [mdps/sqrt(Hz)]")
+  cmd->add_option("--arw-mdps-rthz", in.gyro.arw_mdps_rthz,
+                  "Gyro angle random walk N [mdps/sqrt(Hz)]")
       ->capture_default_str();
-  cmd->add_option("--bis-dph", in.bis_dph, "Gyro bias instability (Allan minimum) [deg/h]")
+  cmd->add_option("--bis-dph", in.gyro.bis_dph, "Gyro bias instability (Allan minimum) [deg/h]")
       ->capture_default_str();
   cmd->add_option("--duration-s", in.duration_s, "Run duration t [s]")->capture_default_str();
   cmd->add_option("--speed-mps", in.speed_mps, "Mean speed [m/s]")->capture_default_str();

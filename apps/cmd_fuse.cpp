@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/gyro_model_options.h"
 #include "io/constants.h"
 #include "io/diagnostics.h"
 #include "io/heading_csv.h"
@@ -32,7 +33,6 @@ struct FuseArgs {
   std::string heading_time = "tow";
   nav::GaoSmoother::Options options;
   bool batch = false;
-  bool gyro_z_down = false;
 };
 
 void PrintWarnings(const io::WarningLog& w) {
@@ -105,15 +105,29 @@ int RunFuse(FuseArgs args) {
   }
 
   args.options.batch = args.batch;
-  args.options.gyro_z_up = !args.gyro_z_down;
   std::string why;
   if (!args.options.IsValid(&why)) {
     std::cerr << "dualheading fuse: " << why << "\n";
     return kExitUsage;
   }
   const auto result = nav::GaoSmoother(args.options).Run(imu, wheels, headings);
-  std::cerr << result.summary.BriefReport() << "\n";
-  if (!result.summary.usable) return kExitRuntime;
+  const auto& sm = result.summary;
+  for (const auto& r : sm.inconsistent_fixes)
+    std::fprintf(stderr,
+                 "warning: %s: heading fix at %.3f s rejected: %.2f deg from the heading the "
+                 "gyro and the other fixes give\n",
+                 args.heading_path.c_str(), r.time_s, r.residual_deg);
+  if (sm.heading_fixes_inconsistent > static_cast<int>(sm.inconsistent_fixes.size()))
+    std::cerr << "warning: " << args.heading_path << ": "
+              << sm.heading_fixes_inconsistent - static_cast<int>(sm.inconsistent_fixes.size())
+              << " more heading fixes rejected\n";
+  std::cerr << sm.BriefReport() << "\n";
+  if (!sm.consistent) {
+    std::cerr << "dualheading fuse: inconsistent solution, no output written: " << sm.inconsistency
+              << "\n";
+    return kExitRuntime;
+  }
+  if (!sm.usable) return kExitRuntime;
 
   std::FILE* f = std::fopen(args.output_path.c_str(), "w");
   if (f == nullptr) {
@@ -157,9 +171,7 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"tow", "gps"}))
       ->capture_default_str();
   cmd->add_option("--step-s", o.step_s, "Smoother step [s]")->capture_default_str();
-  cmd->add_option("--arw-mdps-rthz", o.arw_mdps_rthz, "Gyro z ARW [mdps/sqrt(Hz)]")
-      ->capture_default_str();
-  cmd->add_option("--bis-dph", o.bis_dph, "Gyro z bias instability [deg/h]")->capture_default_str();
+  AddGyroModelOptions(cmd, &o.gyro, "");
   cmd->add_option("--wheel-circumference-m", o.wheel_circumference_m, "Rear wheel circumference")
       ->capture_default_str();
   cmd->add_option("--ticks-per-rev", o.ticks_per_revolution, "Encoder ticks per revolution")
@@ -170,7 +182,15 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
   cmd->add_option("--window-steps", o.window_steps, "Sliding window length [steps]")
       ->capture_default_str();
   cmd->add_flag("--use-float", o.use_float_fixes, "Also use float heading solutions");
-  cmd->add_flag("--gyro-z-down", args->gyro_z_down, "IMU z axis points down (default up)");
+  cmd->add_option("--fix-gate-sigma", o.fix_gate_sigma,
+                  "A heading fix further than this many sigma (and --fix-gate-min-deg) from the "
+                  "gyro-propagated heading is rejected")
+      ->check(CLI::Range(1.0, 1e3))
+      ->capture_default_str();
+  cmd->add_option("--fix-gate-min-deg", o.fix_gate_min_deg,
+                  "Smallest rejection gate [deg] (fix errors shared by consecutive fixes)")
+      ->check(CLI::Range(0.0, 180.0))
+      ->capture_default_str();
   cmd->callback([args, &exit_code] { exit_code = RunFuse(*args); });
 }
 

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "apps/commands.h"
+#include "apps/gyro_model_options.h"
 #include "apps/log_inputs.h"
 #include "apps/relposned_compare.h"
 #include "apps/solve_live.h"
@@ -34,8 +35,7 @@ struct SolveArgs {
   bool quiet = false;
   // Gyro-validated fixing (--imu): the z gyro's noise and axis direction.
   std::string imu;
-  double gyro_arw_mdps_rthz = 1.54, gyro_bis_dph = 0.46;
-  bool gyro_z_up = true;
+  nav::GyroModel gyro_model;  // the same options and defaults as `fuse`
   double gyro_alignment_turn_deg = 30.0, gyro_alignment_span_s = 300.0;
   bool compare_relposned = false;
   bool live = false;
@@ -116,9 +116,7 @@ int RunSolve(const SolveArgs& a) {
   }
   if (a.live) return RunSolveLive(a, options);
   nav::GyroAidedHeading::Options gyro_options;
-  gyro_options.gyro.arw_mdps_rthz = a.gyro_arw_mdps_rthz;
-  gyro_options.gyro.bis_dph = a.gyro_bis_dph;
-  gyro_options.gyro.gyro_z_up = a.gyro_z_up;
+  gyro_options.gyro.gyro = a.gyro_model;
   gyro_options.gyro.mounting_yaw_deg = a.mounting_yaw_deg;
   gyro_options.alignment_min_turn_deg = a.gyro_alignment_turn_deg;
   gyro_options.alignment_min_span_s = a.gyro_alignment_span_s;
@@ -308,19 +306,7 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
                               "IMU CSV (time = GPS seconds of week): gyro-validated fixing, a "
                               "fix the gyro-propagated heading contradicts is reported as float")
                   ->check(CLI::ExistingFile);
-  cmd->add_option("--gyro-arw-mdps-rthz", args->gyro_arw_mdps_rthz,
-                  "--imu: z-gyro angle random walk [mdeg/s/sqrt(Hz)]")
-      ->check(CLI::NonNegativeNumber)
-      ->needs(imu)
-      ->capture_default_str();
-  cmd->add_option("--gyro-bis-dph", args->gyro_bis_dph,
-                  "--imu: z-gyro bias instability (Allan minimum) [deg/h]")
-      ->check(CLI::NonNegativeNumber)
-      ->needs(imu)
-      ->capture_default_str();
-  cmd->add_flag("--gyro-z-up,!--gyro-z-down", args->gyro_z_up,
-                "--imu: body z axis up (default; x forward, y left) or down")
-      ->needs(imu);
+  AddGyroModelOptions(cmd, &args->gyro_model, "--imu: ", imu);
   // A wrong fix repeated while the vehicle stands still agrees with the gyro,
   // so the gyro can confirm the first fixes only through a turn or satellite
   // motion; until then fixes are float.

@@ -4,6 +4,11 @@
 // three in one unit). Columns may come in any order; every column listed is
 // required and no others are allowed. Gyro rates are angular rates in the
 // body frame (x forward, y left, z up), accelerations are specific force.
+// Time convention: time_s is the END of the sample's averaging interval, the
+// sample being the mean rate (mean specific force) over (t_{i-1}, t_i], as
+// delta-angle IMUs and most drivers stamp it. Logs stamped at the start or the
+// middle of the interval are read with nav::GyroModel::stamp (`--gyro-stamp
+// start|middle` in `fuse` and `solve --imu`).
 // Blank and '#' lines are skipped; rows up to 16 lines out of time order are
 // re-sorted; rows with a non-numeric or non-finite field, a wrong field count
 // or a time older than the window are skipped with a warning.

@@ -11,8 +11,8 @@ namespace dualheading::nav {
 ErrorBudget ErrorBudget::Compute(const ErrorBudgetInput& in) {
   using io::kDegToRad;
   ErrorBudget out;
-  out.bias_instability_dph = FlickerCoefficient(in.bis_dph);
-  const double n_rad_rts = in.arw_mdps_rthz * 1e-3 * kDegToRad;
+  out.bias_instability_dph = FlickerCoefficient(in.gyro.bis_dph);
+  const double n_rad_rts = in.gyro.arw_mdps_rthz * 1e-3 * kDegToRad;
   const double b_radps = out.bias_instability_dph / 3600.0 * kDegToRad;
   const double t = in.duration_s;
   const double arw_term = 2.0 * n_rad_rts * std::pow(t, 1.5) / 3.0;

@@ -3,11 +3,12 @@
 // error from gyro angle random walk and bias instability over a run.
 #pragma once
 
+#include "nav/gyro_model.h"
+
 namespace dualheading::nav {
 
 struct ErrorBudgetInput {
-  double arw_mdps_rthz = 1.54;     // gyro angle random walk N [mdeg/s/sqrt(Hz)]
-  double bis_dph = 0.46;           // bias instability from the Allan minimum [deg/h]
+  GyroModel gyro;                  // N and BIS are used (eq. 2)
   double duration_s = 275.0;       // run duration t [s]
   double speed_mps = 5.8;          // mean speed v [m/s]
   double distance_m = 505.41;      // distance |u| from the start [m]

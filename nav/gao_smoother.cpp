@@ -9,11 +9,12 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <memory>
 
 #include "io/constants.h"
-#include "nav/allan_deviation.h"
+#include "nav/ceres_log.h"
 #include "nav/sample_spacing.h"
 #include "nav/specific_force_tilt.h"
 
@@ -180,7 +181,21 @@ struct Chain {
   double arw_rad_rts = 0.0;
   double q_bias = 0.0;  // (rad/s)^2 / s
   bool estimate_scale = false;
+  // Per heading fix: rejected as contradicting (by screening or a residual),
+  // and the residual that rejected it [rad]. Windows share them.
+  std::vector<char>* fix_bad = nullptr;
+  std::vector<double>* fix_residual = nullptr;
 };
+
+// Heading residual of a fix at the current estimates [rad].
+double FixResidual(const Fix& f, const Estimates& est) {
+  const auto uk = static_cast<std::size_t>(f.k);
+  return WrapPi((1.0 - f.alpha) * est.psi[uk] + f.alpha * est.psi[uk + 1] - f.value);
+}
+
+double FixGate(const GaoSmootherOptions& o, double sigma_rad) {
+  return std::max(o.fix_gate_min_deg * kDegToRad, o.fix_gate_sigma * sigma_rad);
+}
 
 struct WindowOutcome {
   bool converged = false;
@@ -270,12 +285,15 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
                              est->pos[static_cast<std::size_t>(k + 1)].data(), &psi[k], &psi[k + 1],
                              &est->scale);
   }
-  for (const Fix& f : pr.headings) {
-    if (f.k < k0 || f.k + 1 > k1) continue;
+  std::vector<std::pair<std::size_t, ceres::ResidualBlockId>> fix_blocks;
+  for (std::size_t j = 0; j < pr.headings.size(); ++j) {
+    const Fix& f = pr.headings[j];
+    if (f.k < k0 || f.k + 1 > k1 || (*pr.fix_bad)[j]) continue;
     ceres::LossFunction* loss =
         o.heading_huber > 0.0 ? new ceres::HuberLoss(o.heading_huber) : nullptr;
-    problem.AddResidualBlock(new HeadingFactor(f.alpha, f.value, f.sigma), loss, &psi[f.k],
-                             &psi[f.k + 1]);
+    fix_blocks.emplace_back(
+        j, problem.AddResidualBlock(new HeadingFactor(f.alpha, f.value, f.sigma), loss, &psi[f.k],
+                                    &psi[f.k + 1]));
   }
   for (const Fix& f : pr.positions) {
     if (f.k < k0 || f.k + 1 > k1) continue;
@@ -292,9 +310,28 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
   sopt.num_threads = 1;
   ceres::Solver::Summary sum;
   ceres::Solve(sopt, &problem, &sum);
-  out.converged = sum.IsSolutionUsable();
-  out.iterations = static_cast<int>(sum.iterations.size());
   out.initial_cost = sum.initial_cost;
+  out.iterations = static_cast<int>(sum.iterations.size());
+  // Fixes the solution contradicts (the robust loss only limits their pull)
+  // leave the problem, which is solved again without them.
+  for (int round = 0; round < o.fix_rejection_rounds && sum.IsSolutionUsable(); ++round) {
+    bool removed = false;
+    for (auto& [j, id] : fix_blocks) {
+      if (id == nullptr) continue;
+      const Fix& f = pr.headings[j];
+      const double r = FixResidual(f, *est);
+      if (std::abs(r) <= FixGate(o, f.sigma)) continue;
+      (*pr.fix_bad)[j] = 1;
+      (*pr.fix_residual)[j] = r;
+      problem.RemoveResidualBlock(id);
+      id = nullptr;
+      removed = true;
+    }
+    if (!removed) break;
+    ceres::Solve(sopt, &problem, &sum);
+    out.iterations += static_cast<int>(sum.iterations.size());
+  }
+  out.converged = sum.IsSolutionUsable();
   out.final_cost = sum.final_cost;
   if (!out.converged) out.message = "ceres: " + sum.message;
 
@@ -328,7 +365,7 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
   if (!cov.Compute(blocks, &problem)) {
     out.message += (out.message.empty() ? "" : "; ") + std::string("covariance failed");
     out.marginal.sigma_psi = 10.0 * kDegToRad;
-    out.marginal.sigma_bias = pr.opt.initial_bias_sigma_dps * kDegToRad;
+    out.marginal.sigma_bias = pr.opt.gyro.turn_on_bias_sigma_dps * kDegToRad;
     out.marginal.sigma_pos = 10.0;
     return out;
   }
@@ -377,6 +414,118 @@ void Propagate(const Chain& pr, int k_from, int k_to, Estimates* est) {
   }
 }
 
+// Positions of states (k_from, k_to] from their headings and the odometry.
+void PropagatePositions(const Chain& pr, int k_from, int k_to, Estimates* est) {
+  for (int k = k_from; k < k_to; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    const double mid = 0.5 * (est->psi[uk] + est->psi[uk + 1]);
+    const double d = est->scale * pr.steps[uk].distance_m;
+    est->pos[uk + 1] = {est->pos[uk][0] + d * std::sin(mid), est->pos[uk][1] + d * std::cos(mid)};
+  }
+}
+
+// The fixes checked against each other through the gyro before any solve.
+// offset_j = fix_j - dead-reckoned heading is the same for all good fixes up
+// to their noise and the drift of the bias error, whose variance over dt is
+// drift_var(dt). The anchor is the fix the most others agree with (flipped or
+// wrong fixes agree only with their own kind); its offset is tracked forward
+// and backward with a random-walk filter and fixes outside the gate are
+// marked bad. Returns the tracked offset at every fix (bad ones: the track's).
+struct Screening {
+  std::vector<double> offset;  // [rad]
+  int anchor = -1;
+};
+Screening ScreenFixes(const GaoSmootherOptions& o, const std::vector<Fix>& fixes,
+                      const std::vector<double>& fix_t, const std::vector<double>& offset,
+                      const std::function<double(double)>& drift_var, std::vector<char>* bad,
+                      std::vector<double>* residual) {
+  Screening out;
+  const std::size_t n = fixes.size();
+  out.offset.assign(n, 0.0);
+  if (n == 0) return out;
+  const auto agree = [&](std::size_t i, std::size_t j, double var_i) {
+    const double var = var_i + fixes[j].sigma * fixes[j].sigma + drift_var(fix_t[j] - fix_t[i]);
+    return std::abs(WrapPi(offset[j] - offset[i])) <= FixGate(o, std::sqrt(var));
+  };
+  // Bounded work on long logs: up to 200 candidates against 2000 fixes.
+  const std::size_t cand_step = std::max<std::size_t>(1, n / 200);
+  const std::size_t vote_step = std::max<std::size_t>(1, n / 2000);
+  int best = -1;
+  std::size_t anchor = 0;
+  for (std::size_t i = 0; i < n; i += cand_step) {
+    int votes = 0;
+    for (std::size_t j = 0; j < n; j += vote_step)
+      votes += agree(i, j, fixes[i].sigma * fixes[i].sigma) ? 1 : 0;
+    if (votes > best) {
+      best = votes;
+      anchor = i;
+    }
+  }
+  out.anchor = static_cast<int>(anchor);
+  for (const int dir : {+1, -1}) {
+    double c = offset[anchor], var_c = fixes[anchor].sigma * fixes[anchor].sigma;
+    double t_c = fix_t[anchor];
+    for (auto j = static_cast<std::ptrdiff_t>(anchor) + dir;
+         j >= 0 && j < static_cast<std::ptrdiff_t>(n); j += dir) {
+      const auto uj = static_cast<std::size_t>(j);
+      const double p = var_c + drift_var(fix_t[uj] - t_c);
+      const double s2 = fixes[uj].sigma * fixes[uj].sigma;
+      const double r = WrapPi(offset[uj] - c);
+      out.offset[uj] = c;
+      if (std::abs(r) > FixGate(o, std::sqrt(p + s2))) {
+        (*bad)[uj] = 1;
+        (*residual)[uj] = r;
+        continue;
+      }
+      const double gain = p / (p + s2);
+      c += gain * r;
+      var_c = (1.0 - gain) * p;
+      t_c = fix_t[uj];
+      out.offset[uj] = c;
+    }
+  }
+  out.offset[anchor] = offset[anchor];
+  return out;
+}
+
+// Counts and names the rejected fixes, and decides whether the accepted ones
+// agree with the solution (Options: max_rejected_fraction, max_fix_rms_sigma).
+void CheckFixConsistency(const GaoSmootherOptions& o, const std::vector<Fix>& fixes,
+                         const std::vector<double>& fix_t, const std::vector<char>& bad,
+                         const std::vector<double>& residual, const Estimates& est,
+                         GaoSmoother::Summary* sm) {
+  double sum_z2 = 0.0;
+  int accepted = 0;
+  for (std::size_t j = 0; j < fixes.size(); ++j) {
+    if (bad[j]) {
+      ++sm->heading_fixes_inconsistent;
+      if (static_cast<int>(sm->inconsistent_fixes.size()) < GaoSmoother::Summary::kMaxNamed)
+        sm->inconsistent_fixes.push_back({fix_t[j], residual[j] * kRadToDeg});
+      continue;
+    }
+    const double z = FixResidual(fixes[j], est) / fixes[j].sigma;
+    sum_z2 += z * z;
+    ++accepted;
+  }
+  sm->heading_fixes_used = accepted;
+  sm->fix_rms_sigma = accepted > 0 ? std::sqrt(sum_z2 / accepted) : 0.0;
+  char buf[200];
+  if (!fixes.empty() && sm->heading_fixes_inconsistent >
+                            o.max_rejected_fraction * static_cast<double>(fixes.size())) {
+    std::snprintf(buf, sizeof buf,
+                  "%d of %zu heading fixes contradict the gyro and each other (more than %.0f%%)",
+                  sm->heading_fixes_inconsistent, fixes.size(), 100.0 * o.max_rejected_fraction);
+    sm->consistent = false;
+    sm->inconsistency = buf;
+  } else if (sm->fix_rms_sigma > o.max_fix_rms_sigma) {
+    std::snprintf(buf, sizeof buf,
+                  "the accepted heading fixes' RMS residual is %.1f sigma (limit %.1f)",
+                  sm->fix_rms_sigma, o.max_fix_rms_sigma);
+    sm->consistent = false;
+    sm->inconsistency = buf;
+  }
+}
+
 }  // namespace
 
 bool GaoSmootherOptions::IsValid(std::string* why) const {
@@ -384,9 +533,9 @@ bool GaoSmootherOptions::IsValid(std::string* why) const {
     *why = m;
     return false;
   };
-  if (!(arw_mdps_rthz > 0.0)) return fail("arw_mdps_rthz must be > 0");
-  if (!(bis_dph > 0.0)) return fail("bis_dph must be > 0");
-  if (!(bias_correlation_time_s > 0.0)) return fail("bias_correlation_time_s must be > 0");
+  if (!gyro.IsValid(why)) return false;
+  if (!(gyro.arw_mdps_rthz > 0.0)) return fail("gyro arw_mdps_rthz must be > 0");
+  if (!(gyro.bis_dph > 0.0)) return fail("gyro bis_dph must be > 0");
   if (!(step_s > 0.0)) return fail("step_s must be > 0");
   if (!(wheel_circumference_m > 0.0) || !(ticks_per_revolution > 0.0))
     return fail("wheel_circumference_m and ticks_per_revolution must be > 0");
@@ -395,25 +544,32 @@ bool GaoSmootherOptions::IsValid(std::string* why) const {
   if (!(odometry_scale_sigma > 0.0)) return fail("odometry_scale_sigma must be > 0");
   if (!(heading_sigma_floor_deg > 0.0)) return fail("heading_sigma_floor_deg must be > 0");
   if (!(zaru_sigma_dps > 0.0)) return fail("zaru_sigma_dps must be > 0");
-  if (!(initial_bias_sigma_dps > 0.0)) return fail("initial_bias_sigma_dps must be > 0");
   if (!batch &&
       (window_steps < 2 || window_advance_steps < 1 || window_advance_steps >= window_steps))
     return fail("window: window_steps >= 2, 1 <= window_advance_steps < window_steps");
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (!(fix_gate_sigma > 0.0) || !(fix_gate_min_deg >= 0.0) || fix_rejection_rounds < 0)
+    return fail("fix gate: sigma > 0, min_deg >= 0, rejection rounds >= 0");
+  if (!(max_rejected_fraction >= 0.0 && max_rejected_fraction <= 1.0) || !(max_fix_rms_sigma > 0.0))
+    return fail("consistency: 0 <= max_rejected_fraction <= 1, max_fix_rms_sigma > 0");
   return true;
 }
 
 std::string GaoSmoother::Summary::BriefReport() const {
   char buf[512];
   std::snprintf(buf, sizeof buf,
-                "GAO %s: %d steps, %d heading fixes (%d rejected), %d positions, %d standstills "
-                "(%.1f s)%s, %d solves, %d iterations, cost %.4g -> %.4g, scale %.4f%s%s%s",
-                usable ? "ok" : "FAILED", steps, heading_fixes_used, heading_fixes_rejected,
+                "GAO %s: %d steps, %d heading fixes (%d unusable, %d inconsistent), %d positions, "
+                "%d standstills (%.1f s)%s, %d solves, %d iterations, cost %.4g -> %.4g, scale "
+                "%.4f%s",
+                usable ? "ok" : (!consistent ? "INCONSISTENT" : "FAILED"), steps,
+                heading_fixes_used, heading_fixes_rejected, heading_fixes_inconsistent,
                 position_fixes_used, standstill_segments, standstill_duration_s,
                 aligned_at_standstill ? ", aligned at standstill" : "", solves, iterations,
-                initial_cost, final_cost, odometry_scale, covariance_ok ? "" : ", no covariance",
-                message.empty() ? "" : ": ", message.c_str());
-  return buf;
+                initial_cost, final_cost, odometry_scale, covariance_ok ? "" : ", no covariance");
+  std::string out = buf;
+  if (!consistent) out += ": " + inconsistency;
+  if (!message.empty()) out += (consistent ? ": " : "; ") + message;
+  return out;
 }
 
 GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
@@ -424,6 +580,7 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
   Summary& sm = result.summary;
   const Options& o = options_;
   if (!o.IsValid(&sm.message)) return result;
+  const CeresLogCapture ceres_log;  // Ceres' glog output goes to the summary
   if (imu.size() < 2 || wheels.size() < 2) {
     sm.message = "need at least 2 IMU and 2 wheel samples";
     return result;
@@ -438,12 +595,13 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
   std::vector<double> times(static_cast<std::size_t>(num_states));
   for (int k = 0; k < num_states; ++k) times[static_cast<std::size_t>(k)] = t0 + k * o.step_s;
 
-  // Cumulative gyro angle (zero-order hold of each sample) and ticks.
-  std::vector<double> ti(imu.size()), theta(imu.size(), 0.0);
-  for (std::size_t i = 0; i < imu.size(); ++i) ti[i] = imu[i].time_s;
-  for (std::size_t i = 1; i < imu.size(); ++i)
-    theta[i] = theta[i - 1] +
-               imu[o.gyro_rate_is_preceding_mean ? i : i - 1].gyro_radps.z() * (ti[i] - ti[i - 1]);
+  // Cumulative gyro angle (exact for the stamp convention) and ticks.
+  std::vector<double> ti(imu.size()), wz(imu.size());
+  for (std::size_t i = 0; i < imu.size(); ++i) {
+    ti[i] = imu[i].time_s;
+    wz[i] = imu[i].gyro_radps.z();
+  }
+  const std::vector<double> theta = CumulativeZAngle_rad(ti, wz, o.gyro.stamp);
   std::vector<double> tw(wheels.size()), left(wheels.size()), right(wheels.size());
   for (std::size_t i = 0; i < wheels.size(); ++i) {
     tw[i] = wheels[i].time_s;
@@ -451,12 +609,12 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
     right[i] = static_cast<double>(wheels[i].right_ticks);
   }
   const double imu_hz = 1.0 / MedianSpacing_s(ti);
-  const double arw_rad_rts = o.arw_mdps_rthz * 1e-3 * kDegToRad;
+  const double arw_rad_rts = o.gyro.ArwRadPerRootS();
   const double still_gyro_std = o.standstill_gyro_std_dps > 0.0
                                     ? o.standstill_gyro_std_dps * kDegToRad
                                     : 4.0 * arw_rad_rts * std::sqrt(imu_hz);
   const double m_per_tick = o.wheel_circumference_m / o.ticks_per_revolution;
-  const double b_flicker = FlickerCoefficient(o.bis_dph) / 3600.0 * kDegToRad;  // [rad/s]
+  const double b_flicker = o.gyro.FlickerRadps();
 
   std::vector<Step> steps(static_cast<std::size_t>(num_states - 1));
   std::size_t i_imu = 0;
@@ -538,20 +696,20 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
     f.sigma = p.sigma_m;
     pfix.push_back(f);
   }
-  sm.heading_fixes_used = static_cast<int>(hfix.size());
+  sm.heading_fixes_used = static_cast<int>(hfix.size());  // less the inconsistent ones, later
   sm.position_fixes_used = static_cast<int>(pfix.size());
 
   Chain pr{o, times, steps, hfix, pfix};
-  pr.sign = o.gyro_z_up ? -1.0 : 1.0;
+  pr.sign = o.gyro.HeadingSign();
   pr.arw_rad_rts = arw_rad_rts;
-  pr.q_bias = b_flicker * b_flicker / o.bias_correlation_time_s;
+  pr.q_bias = o.gyro.BiasRandomWalkQ();
   pr.estimate_scale = !pfix.empty();
 
   // Alignment at the opening standstill: gyro offset from the mean rate,
   // roll and pitch from the mean specific force.
   Prior prior;
   prior.bias = 0.0;
-  prior.sigma_bias = o.initial_bias_sigma_dps * kDegToRad;
+  prior.sigma_bias = o.gyro.turn_on_bias_sigma_dps * kDegToRad;
   if (first_still_end > 0) {
     const double ta = times.front(), tb = times[static_cast<std::size_t>(first_still_end)];
     double sum_w = 0.0;
@@ -571,7 +729,7 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
       // bias-instability level, which the mean cannot beat.
       prior.sigma_bias = std::hypot(arw_rad_rts / std::sqrt(tb - ta), 0.1 * b_flicker);
       sm.alignment_bias_dps = prior.bias * kRadToDeg;
-      const Tilt tilt = TiltFromSpecificForce(f, o.gyro_z_up);
+      const Tilt tilt = TiltFromSpecificForce(f, o.gyro.z_up);
       sm.alignment_roll_deg = tilt.roll_rad * kRadToDeg;
       sm.alignment_pitch_deg = tilt.pitch_rad * kRadToDeg;
     }
@@ -582,7 +740,11 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
     prior.sigma_pos = 1e3;  // the position factors anchor the track
   }
 
-  // Initial values: dead reckoning from the first heading fix.
+  // Initial values: dead reckoning plus the screened fixes' tracked offset.
+  std::vector<char> fix_bad(hfix.size(), 0);
+  std::vector<double> fix_residual(hfix.size(), 0.0);
+  pr.fix_bad = &fix_bad;
+  pr.fix_residual = &fix_residual;
   Estimates est;
   est.psi.assign(static_cast<std::size_t>(num_states), 0.0);
   est.bias.assign(static_cast<std::size_t>(num_states), prior.bias);
@@ -590,15 +752,26 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
   est.scale = o.odometry_scale;
   Propagate(pr, 0, num_states - 1, &est);
   if (!hfix.empty()) {
-    const Fix& f = hfix.front();
-    const auto uk = static_cast<std::size_t>(f.k);
-    const double at = (1.0 - f.alpha) * est.psi[uk] + f.alpha * est.psi[uk + 1];
-    est.psi[0] = f.value - at;  // psi_0 such that the first fix is met
+    std::vector<double> offset(hfix.size());
+    for (std::size_t j = 0; j < hfix.size(); ++j) offset[j] = WrapPi(-FixResidual(hfix[j], est));
+    const double sigma_b = prior.sigma_bias;
+    const auto drift_var = [&](double dt) {
+      dt = std::abs(dt);
+      return arw_rad_rts * arw_rad_rts * dt + sigma_b * sigma_b * dt * dt +
+             pr.q_bias * dt * dt * dt / 3.0;
+    };
+    const Screening sc =
+        ScreenFixes(o, hfix, hfix_time, offset, drift_var, &fix_bad, &fix_residual);
+    std::vector<double> unwrapped = sc.offset;
+    for (std::size_t j = 1; j < unwrapped.size(); ++j)
+      unwrapped[j] = unwrapped[j - 1] + WrapPi(sc.offset[j] - sc.offset[j - 1]);
+    for (std::size_t k = 0; k < est.psi.size(); ++k)
+      est.psi[k] += Interp(hfix_time, unwrapped, times[k]);
+    PropagatePositions(pr, 0, num_states - 1, &est);
   } else {
     sm.message = "no usable heading fixes: heading is relative to the start";
     prior.sigma_psi = kPi;
   }
-  Propagate(pr, 0, num_states - 1, &est);
   prior.psi = est.psi[0];
 
   result.states.resize(static_cast<std::size_t>(num_states));
@@ -669,6 +842,13 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
   sm.usable = all_converged;
   if (!all_converged && sm.message.find("ceres") == std::string::npos)
     sm.message += "; a Ceres solve did not converge";
+  CheckFixConsistency(o, hfix, hfix_time, fix_bad, fix_residual, est, &sm);
+  if (!sm.consistent) sm.usable = false;
+  sm.solver_log_messages = ceres_log.count();
+  if (sm.solver_log_messages > 0)
+    sm.message += std::string(sm.message.empty() ? "" : "; ") +
+                  std::to_string(sm.solver_log_messages) +
+                  " Ceres warnings (first: " + ceres_log.messages().front() + ")";
 
   for (int k = 0; k < num_states; ++k) {
     const auto uk = static_cast<std::size_t>(k);

@@ -11,6 +11,7 @@
 
 #include "io/imu_csv.h"
 #include "io/wheel_csv.h"
+#include "nav/gyro_model.h"
 
 namespace dualheading::nav {
 
@@ -37,21 +38,9 @@ struct PositionMeasurement {
 // Options sit outside the class so they can be a default argument (GCC
 // rejects in-class initialisers of a nested type used that way).
 struct GaoSmootherOptions {
-  // --- Gyro noise (paper Table I, z axis) ---
-  double arw_mdps_rthz = 1.54;  // angle random walk N [mdeg/s/sqrt(Hz)]
-  double bis_dph = 0.46;        // bias instability = Allan minimum [deg/h]
-  // The bias is modelled as a random walk b' = w, E[w^2] = q: a flicker bias
-  // of coefficient B = BIS / 0.664 reaches about B within a correlation time,
-  // so q = B^2 / bias_correlation_time_s.
-  double bias_correlation_time_s = 300.0;
-  // Body z axis up (x forward, y left): a positive z rate turns the vehicle
-  // left, so heading (clockwise from north) decreases. false for z down.
-  bool gyro_z_up = true;
-  // false: a gyro sample at t_i is the mean rate over [t_i, t_{i+1}); true:
-  // over (t_{i-1}, t_i], as an integrating gyro reports it (solver::SimulateImu).
-  bool gyro_rate_is_preceding_mean = false;
-  // Prior on the first bias when no standstill is found at the start [deg/s].
-  double initial_bias_sigma_dps = 0.5;
+  // The z gyro: noise, turn-on bias (the prior on the first bias when no
+  // standstill starts the run), axis and time-stamp convention.
+  GyroModel gyro;
 
   // --- Steps ---
   // Step length: states are placed every step_s from the first wheel sample;
@@ -76,6 +65,23 @@ struct GaoSmootherOptions {
   double heading_sigma_floor_deg = 0.01;  // fixes' sigma is max(given, floor)
   // Huber loss width on the whitened heading residual; <= 0 disables.
   double heading_huber = 3.0;
+
+  // --- Bad fixes (a 180 deg flip, a wrong integer set) ---
+  // Before any solve the fixes are screened against each other through the
+  // gyro: fix minus dead-reckoned heading is the same for every good fix up
+  // to noise and the bias error's drift. The fix most others agree with
+  // anchors that offset, which is tracked forward and backward in time; a
+  // fix outside the gate is rejected. After each solve, a fix whose residual
+  // is outside the gate is rejected and the solve repeated. The gate is
+  // max(fix_gate_min_deg, fix_gate_sigma x the residual's sigma).
+  double fix_gate_sigma = 6.0;
+  double fix_gate_min_deg = 1.0;
+  int fix_rejection_rounds = 3;  // re-solves after residual rejections, per window
+  // The solution is inconsistent (Summary::consistent = false, not usable)
+  // when more than this fraction of the located fixes was rejected, or the
+  // RMS whitened residual of the accepted fixes exceeds max_fix_rms_sigma.
+  double max_rejected_fraction = 0.5;
+  double max_fix_rms_sigma = 5.0;
 
   // --- Standstill ---
   double standstill_speed_mps = 0.01;  // middle-wheel speed below this
@@ -121,11 +127,27 @@ class GaoSmoother {
   };
 
   struct Summary {
-    bool usable = false;  // a solution was produced
+    bool usable = false;  // a consistent solution was produced
     std::string message;  // what failed or was approximated
     int steps = 0;
     int heading_fixes_used = 0;
     int heading_fixes_rejected = 0;  // outside the time span or wrong status
+    // Fixes rejected because they contradict the gyro or the other fixes
+    // (not in heading_fixes_used), and the first kMaxNamed of them.
+    struct RejectedFix {
+      double time_s = 0.0;
+      double residual_deg = 0.0;  // fix minus estimate (screening: minus the tracked offset)
+    };
+    static constexpr int kMaxNamed = 20;
+    int heading_fixes_inconsistent = 0;
+    std::vector<RejectedFix> inconsistent_fixes;
+    // False when the accepted solution contradicts its fixes (see Options);
+    // `inconsistency` says how. An inconsistent solution is not usable.
+    bool consistent = true;
+    std::string inconsistency;
+    double fix_rms_sigma = 0.0;  // RMS whitened residual of the accepted fixes
+    // Warnings Ceres logged (captured, never printed; the first is in message).
+    int solver_log_messages = 0;
     int position_fixes_used = 0;
     int standstill_segments = 0;
     double standstill_duration_s = 0.0;

@@ -156,7 +156,7 @@ GyroAidedHeading::EpochResult GyroAidedHeading::Process(const io::ObsEpoch& base
         aligned_ = false;
         predictor_.Reset();
         predictor_.SetBias(predictor_.bias_dps(), std::max(std::sqrt(predictor_.covariance()(1, 1)),
-                                                           options_.gyro.initial_bias_sigma_dps));
+                                                           options_.gyro.gyro.turn_on_bias_sigma_dps));
         candidates_ = std::move(rejected_);
         candidates_.push_back(c);
         rejected_.clear();

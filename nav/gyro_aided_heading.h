@@ -59,7 +59,7 @@ struct GyroAidedHeadingOptions {
   int realign_fixes = 5;
   // Solver fixes rejected in a row that drop the chain even when they do not
   // agree with each other (the gyro itself may be off, e.g. a bias change):
-  // the bias sigma is widened to at least gyro.initial_bias_sigma_dps and
+  // the bias sigma is widened to at least gyro.gyro.turn_on_bias_sigma_dps and
   // the alignment starts again.
   int max_consecutive_rejections = 10;
   // A prediction less certain than this [deg] no longer validates anything.

@@ -23,10 +23,8 @@ bool GyroHeadingPredictorOptions::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (!(arw_mdps_rthz >= 0.0) || !(bis_dph >= 0.0)) return fail("gyro noise must be >= 0");
-  if (!(bias_correlation_time_s > 0.0)) return fail("bias correlation time must be > 0");
-  if (!std::isfinite(initial_bias_dps) || !(initial_bias_sigma_dps >= 0.0))
-    return fail("initial bias must be finite with sigma >= 0");
+  if (!gyro.IsValid(why)) return false;
+  if (!std::isfinite(initial_bias_dps)) return fail("initial bias must be finite");
   if (!(max_sample_gap_s > 0.0)) return fail("max sample gap must be > 0");
   if (!(min_sigma_deg >= 0.0)) return fail("min sigma must be >= 0");
   if (!(scale_factor_sigma >= 0.0)) return fail("scale factor sigma must be >= 0");
@@ -40,9 +38,9 @@ bool GyroHeadingPredictorOptions::IsValid(std::string* why) const {
 
 GyroHeadingPredictor::GyroHeadingPredictor(const Options& options, std::vector<io::ImuSample> imu)
     : options_(options) {
-  sign_ = options_.gyro_z_up ? -1.0 : 1.0;
-  arw_deg_rts_ = options_.arw_mdps_rthz * 1e-3;
-  b_flicker_dps_ = FlickerCoefficient(options_.bis_dph) / 3600.0;
+  sign_ = options_.gyro.HeadingSign();
+  arw_deg_rts_ = options_.gyro.arw_mdps_rthz * 1e-3;
+  b_flicker_dps_ = FlickerCoefficient(options_.gyro.bis_dph) / 3600.0;
   t_.reserve(imu.size());
   gyro_z_.reserve(imu.size());
   for (const io::ImuSample& s : imu) {
@@ -55,16 +53,14 @@ GyroHeadingPredictor::GyroHeadingPredictor(const Options& options, std::vector<i
     gyro_z_.push_back(s.gyro_radps.z());
     accel_mps2_.push_back(s.accel_mps2);
   }
-  theta_.assign(t_.size(), 0.0);
+  theta_ = CumulativeZAngle_rad(t_, gyro_z_, options_.gyro.stamp);
   gaps_before_.assign(t_.size(), 0);
   for (std::size_t i = 1; i < t_.size(); ++i) {
     const double dt = t_[i] - t_[i - 1];
-    const double rate = options_.gyro_rate_is_preceding_mean ? gyro_z_[i] : gyro_z_[i - 1];
-    theta_[i] = theta_[i - 1] + rate * dt;
     gaps_before_[i] = gaps_before_[i - 1] + (dt > options_.max_sample_gap_s ? 1 : 0);
   }
   x_(1) = options_.initial_bias_dps;
-  p_(1, 1) = options_.initial_bias_sigma_dps * options_.initial_bias_sigma_dps;
+  p_(1, 1) = options_.gyro.turn_on_bias_sigma_dps * options_.gyro.turn_on_bias_sigma_dps;
 }
 
 bool GyroHeadingPredictor::Theta(double t_s, double* theta_rad) const {
@@ -202,7 +198,7 @@ void GyroHeadingPredictor::PropagateState(double dt_s, double change_deg, Eigen:
   Eigen::Matrix2d f = Eigen::Matrix2d::Identity();
   f(0, 1) = -sign_ * dt_s;
   const double q_bias =
-      b_flicker_dps_ * b_flicker_dps_ / options_.bias_correlation_time_s * std::abs(dt_s);
+      b_flicker_dps_ * b_flicker_dps_ / options_.gyro.bias_correlation_time_s * std::abs(dt_s);
   Eigen::Matrix2d q = Eigen::Matrix2d::Zero();
   q(0, 0) = GyroVariance(dt_s) + std::pow(options_.scale_factor_sigma * change_deg, 2);
   q(1, 1) = q_bias;

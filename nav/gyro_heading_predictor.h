@@ -37,28 +37,21 @@
 #include <vector>
 
 #include "io/imu_csv.h"
+#include "nav/gyro_model.h"
 
 namespace dualheading::nav {
 
 // Options sit outside the class so they can be a default argument.
 struct GyroHeadingPredictorOptions {
-  // --- Gyro noise of the z axis (paper Table I) ---
-  double arw_mdps_rthz = 1.54;  // angle random walk N [mdeg/s/sqrt(Hz)]
-  double bis_dph = 0.46;        // bias instability = Allan minimum [deg/h]
-  // Bias random walk: q = B^2 / this (B = BIS / 0.664).
-  double bias_correlation_time_s = 300.0;
-  // Body z axis up (x forward, y left): positive z rate = heading decreasing.
-  bool gyro_z_up = true;
-  // true: sample i is the mean rate over (t_{i-1}, t_i] (an integrating gyro,
-  // as solver::SimulateImu writes it); false: over [t_i, t_{i+1}).
-  bool gyro_rate_is_preceding_mean = true;
+  // The z gyro: noise, turn-on bias sigma (initial_bias_dps's 1-sigma), axis
+  // and time-stamp convention, as nav::GaoSmoother reads them.
+  GyroModel gyro;
   // Antenna axis yaw relative to the vehicle axis [deg]: baseline heading =
   // vehicle heading + this.
   double mounting_yaw_deg = 0.0;
-  // Bias used until a standstill estimate or the fixes improve it [deg/s],
-  // with its 1-sigma (a MEMS gyro's residual turn-on bias).
+  // Bias used until a standstill estimate or the fixes improve it [deg/s];
+  // its 1-sigma is gyro.turn_on_bias_sigma_dps.
   double initial_bias_dps = 0.0;
-  double initial_bias_sigma_dps = 0.05;
   // A step between IMU samples longer than this makes an interval
   // unpredictable (the gyro did not see it).
   double max_sample_gap_s = 0.1;

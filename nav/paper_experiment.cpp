@@ -42,6 +42,15 @@ double AngleDiffDeg(double a, double b) {
 
 }  // namespace
 
+GyroModel GyroModelOf(const io::ScenarioImu& imu) {
+  GyroModel g;
+  g.arw_mdps_rthz = imu.gyro_arw_mdps_rthz[2];
+  g.bis_dph = imu.gyro_bis_dph[2];
+  g.bias_correlation_time_s = imu.gyro_bias_correlation_s;
+  g.stamp = GyroModel::Stamp::kEnd;
+  return g;
+}
+
 std::vector<io::ImuSample> SimulateIntegratingImu(const solver::VehicleTrajectory& traj,
                                                   const io::ScenarioImu& imu, double duration_s,
                                                   std::uint64_t seed) {
@@ -89,8 +98,7 @@ PaperExperiment::PaperExperiment(const Options& options)
 
 ErrorBudget PaperExperiment::FarBudget() const {
   ErrorBudgetInput in;
-  in.arw_mdps_rthz = options_.imu.gyro_arw_mdps_rthz[2];
-  in.bis_dph = options_.imu.gyro_bis_dph[2];
+  in.gyro = GyroModelOf(options_.imu);
   const solver::VehicleState s = trajectory_.StateAt(far_time_s_);
   in.duration_s = far_time_s_ - options_.vehicle.start_wait_s;
   in.speed_mps = s.distance_m / in.duration_s;
@@ -101,8 +109,7 @@ ErrorBudget PaperExperiment::FarBudget() const {
 
 ErrorBudget PaperExperiment::EndBudget() const {
   ErrorBudgetInput in;
-  in.arw_mdps_rthz = options_.imu.gyro_arw_mdps_rthz[2];
-  in.bis_dph = options_.imu.gyro_bis_dph[2];
+  in.gyro = GyroModelOf(options_.imu);
   const solver::VehicleState s = trajectory_.StateAt(trajectory_.duration_s());
   in.duration_s = trajectory_.duration_s() - options_.vehicle.start_wait_s;
   in.speed_mps = s.distance_m / in.duration_s;
@@ -152,10 +159,7 @@ PaperExperimentRun PaperExperiment::Run(std::uint64_t seed, double heading_error
   const double fix_deg = trajectory_.StateAt(o.fix_time_s).heading_deg + heading_error_deg;
 
   GaoSmoother::Options go;
-  go.arw_mdps_rthz = o.imu.gyro_arw_mdps_rthz[2];
-  go.bis_dph = o.imu.gyro_bis_dph[2];
-  go.bias_correlation_time_s = o.imu.gyro_bias_correlation_s;
-  go.gyro_rate_is_preceding_mean = true;
+  go.gyro = GyroModelOf(o.imu);
   go.wheel_circumference_m = o.wheels.circumference_m;
   go.ticks_per_revolution = o.wheels.ticks_per_revolution;
   go.compute_covariance = false;

@@ -33,6 +33,11 @@ std::vector<io::ImuSample> SimulateIntegratingImu(const solver::VehicleTrajector
                                                   const io::ScenarioImu& imu, double duration_s,
                                                   std::uint64_t seed);
 
+// The z axis of a simulated IMU as a GyroModel: Table I noise, and end-of-
+// interval stamps (solver::SimulateImu's gyro is the mean rate over the
+// preceding interval).
+GyroModel GyroModelOf(const io::ScenarioImu& imu);
+
 struct PaperExperimentOptions {
   // The paper's loop with a 10 s standstill first (alignment, "cold start").
   io::ScenarioVehicle vehicle = [] {

@@ -18,8 +18,8 @@ TEST(ErrorBudget, ScalesWithInputs) {
   ErrorBudgetInput in;
   in.heading_sigma_deg = 0.0;
   EXPECT_DOUBLE_EQ(ErrorBudget::Compute(in).sigma_pos_heading_m, 0.0);
-  in.arw_mdps_rthz = 0.0;
-  in.bis_dph = 0.0;
+  in.gyro.arw_mdps_rthz = 0.0;
+  in.gyro.bis_dph = 0.0;
   EXPECT_DOUBLE_EQ(ErrorBudget::Compute(in).sigma_pos_m, 0.0);
   ErrorBudgetInput fast;
   fast.speed_mps *= 2.0;

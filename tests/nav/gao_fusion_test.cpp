@@ -98,7 +98,6 @@ struct FusionRun {
 
 GaoSmoother::Options SmootherOptions(bool batch) {
   GaoSmoother::Options o;  // Table I z gyro: N 1.54 mdps/rtHz, BIS 0.46 dph
-  o.gyro_rate_is_preceding_mean = true;
   o.batch = batch;
   return o;
 }
@@ -112,7 +111,7 @@ struct Pooled {
 void Evaluate(const FusionRun& run, const GaoSmoother::Result& r, double* rmse_deg, Pooled* pool,
               unsigned seed) {
   const ErrorBudget eb = ErrorBudget::Compute(ErrorBudgetInput{});
-  const double n_dps_rts = ErrorBudgetInput{}.arw_mdps_rthz * 1e-3;
+  const double n_dps_rts = ErrorBudgetInput{}.gyro.arw_mdps_rthz * 1e-3;
   const double b_dps = eb.bias_instability_dph / 3600.0;
   double sigma0 = 0.0;
   for (const auto& s : r.states)
@@ -235,7 +234,7 @@ TEST(GaoFusionPipeline, FusedHeadingBeatsTheSolversSingleEpochBound) {
   const auto r = GaoSmoother(SmootherOptions(true)).Run(sr.imu, sr.wheels, fixes);
   ASSERT_TRUE(r.summary.usable) << r.summary.BriefReport();
   const ErrorBudget eb = ErrorBudget::Compute(ErrorBudgetInput{});
-  const double n_dps_rts = ErrorBudgetInput{}.arw_mdps_rthz * 1e-3;
+  const double n_dps_rts = ErrorBudgetInput{}.gyro.arw_mdps_rthz * 1e-3;
   const double b_dps = eb.bias_instability_dph / 3600.0;
   double s2 = 0.0, sigma0 = 0.0, worst_gap = 0.0;
   int n = 0, within = 0, total = 0;

@@ -1,7 +1,8 @@
 // Synthetic drive for the GAO tests: 10 s standstill, a winding loop at
 // 5.8 m/s with a 10 s stop, 10 s standstill at the end; 200 Hz gyro with white
 // noise of known ARW and a constant bias, 50 Hz wheel ticks, dual-GNSS heading
-// fixes (sigma 0.2 deg, 1 Hz) with a 60 s gap.
+// fixes (sigma 0.2 deg, 1 Hz) with a 60 s gap. Gyro samples are stamped at
+// the end of their interval.
 #pragma once
 
 #include <cmath>
@@ -81,10 +82,11 @@ struct GaoSimulation {
     for (int i = 0; i * (1.0 / imu_hz) <= duration_s; ++i) {
       io::ImuSample s;
       s.time_s = i / imu_hz;
-      // The gyro sample is the mean rate over its sample period, so the
-      // zero-order hold integrates it exactly.
+      // The gyro sample is the mean rate over the sample period that ends at
+      // its stamp (the IMU CSV convention, nav::GyroModel::Stamp::kEnd), as
+      // delta-angle IMUs report it.
       const double rate =
-          -(Lookup(fine_psi, s.time_s + 1.0 / imu_hz) - Lookup(fine_psi, s.time_s)) * imu_hz;
+          -(Lookup(fine_psi, s.time_s) - Lookup(fine_psi, s.time_s - 1.0 / imu_hz)) * imu_hz;
       s.gyro_radps = Eigen::Vector3d(
           0.001 * g(rng), 0.001 * g(rng),
           rate + gyro_bias_dps * io::kDegToRad + arw_rad_rts * std::sqrt(imu_hz) * g(rng));
@@ -123,7 +125,7 @@ struct GaoSimulation {
 
   nav::GaoSmoother::Options SmootherOptions() const {
     nav::GaoSmoother::Options o;
-    o.arw_mdps_rthz = arw_mdps_rthz;
+    o.gyro.arw_mdps_rthz = arw_mdps_rthz;
     o.wheel_circumference_m = wheel_circumference_m;
     o.ticks_per_revolution = ticks_per_revolution;
     return o;

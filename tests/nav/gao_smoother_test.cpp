@@ -169,7 +169,7 @@ TEST_P(GaoConsistency, SigmaIsConsistentOverSeeds) {
     sim.seed = seed;
     sim.Generate();
     auto o = sim.SmootherOptions();
-    o.bias_correlation_time_s = 1e6;
+    o.gyro.bias_correlation_time_s = 1e6;
     o.batch = GetParam();
     const auto r = GaoSmoother(o).Run(sim.imu, sim.wheels, sim.fixes);
     ASSERT_TRUE(r.summary.usable);
@@ -241,7 +241,7 @@ TEST_F(GaoSmootherTest, AlignmentPitchAndRollSigns) {
     s.gyro_radps.z() = -s.gyro_radps.z();
   }
   auto o = sim_->SmootherOptions();
-  o.gyro_z_up = false;
+  o.gyro.z_up = false;
   const auto d = GaoSmoother(o).Run(imu, sim_->wheels, sim_->fixes);
   ASSERT_TRUE(d.summary.aligned_at_standstill);
   EXPECT_NEAR(d.summary.alignment_pitch_deg, 2.0, 1e-9);

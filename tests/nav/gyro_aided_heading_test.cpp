@@ -145,8 +145,8 @@ Outcome RunBoth(const io::NavData& nav, const solver::Scenario& s, const Config&
   HeadingPipeline alone(po, sim.ephemeris());
   HeadingPipeline aided_pipeline(po, sim.ephemeris());
   GyroAidedHeading::Options go;
-  go.gyro.arw_mdps_rthz = s.imu.gyro_arw_mdps_rthz[2];
-  go.gyro.bis_dph = s.imu.gyro_bis_dph[2];
+  go.gyro.gyro.arw_mdps_rthz = s.imu.gyro_arw_mdps_rthz[2];
+  go.gyro.gyro.bis_dph = s.imu.gyro_bis_dph[2];
   go.standstill_bias = c.standstill_bias;
   GyroAidedHeading aided(go, &aided_pipeline, imu);
   Outcome run;
@@ -187,7 +187,7 @@ TEST(GyroAidedHeadingTest, OptionsValidated) {
   o.alignment_fixes = 1;
   EXPECT_FALSE(o.IsValid(&why));
   o = GyroAidedHeading::Options();
-  o.gyro.arw_mdps_rthz = -1.0;
+  o.gyro.gyro.arw_mdps_rthz = -1.0;
   EXPECT_FALSE(o.IsValid(&why));
 }
 

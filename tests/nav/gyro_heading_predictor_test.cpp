@@ -57,7 +57,7 @@ TEST(GyroHeadingPredictorTest, OptionsValidated) {
   GyroHeadingPredictorOptions o;
   std::string why;
   EXPECT_TRUE(o.IsValid(&why)) << why;
-  o.arw_mdps_rthz = -1.0;
+  o.gyro.arw_mdps_rthz = -1.0;
   EXPECT_FALSE(o.IsValid(&why));
   o = GyroHeadingPredictorOptions();
   o.max_sample_gap_s = 0.0;
@@ -67,13 +67,13 @@ TEST(GyroHeadingPredictorTest, OptionsValidated) {
 TEST(GyroHeadingPredictorTest, NoiseFreeChangeIsTheTrueChangeForBothAxisConventions) {
   for (bool z_up : {true, false}) {
     GyroHeadingPredictorOptions o;
-    o.gyro_z_up = z_up;
+    o.gyro.z_up = z_up;
     const GyroHeadingPredictor p(o, MakeLog(60.0, 0.0, 0.0, 1, 1000.0, z_up).imu);
     double change = 0.0;
     ASSERT_TRUE(p.HeadingChange(1012.3, 1047.9, 0.0, &change));
     EXPECT_NEAR(change, TrueHeadingDeg(47.9) - TrueHeadingDeg(12.3), 1e-6) << z_up;
     // The other sample convention is off by one sample of motion.
-    o.gyro_rate_is_preceding_mean = false;
+    o.gyro.stamp = GyroModel::Stamp::kStart;
     const GyroHeadingPredictor q(o, MakeLog(60.0, 0.0, 0.0, 1, 1000.0, z_up).imu);
     ASSERT_TRUE(q.HeadingChange(1012.3, 1047.9, 0.0, &change));
     EXPECT_GT(std::abs(change - (TrueHeadingDeg(47.9) - TrueHeadingDeg(12.3))), 1e-4);
@@ -126,7 +126,7 @@ TEST(GyroHeadingPredictorTest, SigmaIsEquationTwosHeadingVariance) {
   const double t = 275.0, v = 5.8;
   for (int term = 0; term < 2; ++term) {
     GyroHeadingPredictorOptions q = o;
-    (term == 0 ? q.bis_dph : q.arw_mdps_rthz) = 0.0;
+    (term == 0 ? q.gyro.bis_dph : q.gyro.arw_mdps_rthz) = 0.0;
     const GyroHeadingPredictor pq(q, {});
     double integral_m = 0.0;
     const int steps = 20000;
@@ -135,8 +135,7 @@ TEST(GyroHeadingPredictorTest, SigmaIsEquationTwosHeadingVariance) {
       integral_m += v * std::sqrt(pq.GyroVariance(tau)) * kDegToRad * t / steps;
     }
     ErrorBudgetInput in;
-    in.arw_mdps_rthz = q.arw_mdps_rthz;
-    in.bis_dph = q.bis_dph;
+    in.gyro = q.gyro;
     in.duration_s = t;
     in.speed_mps = v;
     EXPECT_NEAR(integral_m, ErrorBudget::Compute(in).sigma_pos_gyro_m, 1e-3) << term;
@@ -146,7 +145,7 @@ TEST(GyroHeadingPredictorTest, SigmaIsEquationTwosHeadingVariance) {
 TEST(GyroHeadingPredictorTest, ScaleFactorSigmaGrowsWithTheTurnedAngle) {
   GyroHeadingPredictorOptions o;
   o.min_sigma_deg = 0.0;
-  o.arw_mdps_rthz = o.bis_dph = 0.0;
+  o.gyro.arw_mdps_rthz = o.gyro.bis_dph = 0.0;
   o.scale_factor_sigma = 0.01;
   GyroHeadingPredictor p(o, MakeLog(60.0, 0.0, 0.0, 1).imu);
   p.SetBias(0.0, 0.0);
@@ -192,7 +191,7 @@ TEST(GyroHeadingPredictorTest, GapsAndTheLogsEndMakePredictionsUnavailable) {
 // within its 2 sigma about 95 % of the time.
 TEST(GyroHeadingPredictorTest, SigmaIsConsistentOverAMonteCarlo) {
   GyroHeadingPredictorOptions o;
-  o.arw_mdps_rthz = 20.0;      // a worse gyro, so that the ARW term dominates
+  o.gyro.arw_mdps_rthz = 20.0;     // a worse gyro, so that the ARW term dominates
   o.scale_factor_sigma = 0.0;  // the simulated gyro has no scale error
   int inside = 0, runs = 200;
   double sum_z2 = 0.0;
@@ -218,7 +217,7 @@ TEST(GyroHeadingPredictorTest, SigmaIsConsistentOverAMonteCarlo) {
 TEST(GyroHeadingPredictorTest, FixesMakeTheBiasObservable) {
   const double bias = 0.2;
   GyroHeadingPredictorOptions o;
-  o.initial_bias_sigma_dps = 0.5;
+  o.gyro.turn_on_bias_sigma_dps = 0.5;
   GyroHeadingPredictor p(o, MakeLog(200.0, bias, 1.54, 5).imu);
   std::mt19937 rng(9);
   std::normal_distribution<double> g(0.0, 0.3);
