@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/gyro_model_options.h"
 #include "apps/option_checks.h"
 #include "io/constants.h"
 #include "io/diagnostics.h"
@@ -35,7 +36,6 @@ struct FuseArgs {
   std::string heading_time = "tow";
   nav::GaoSmoother::Options options;
   bool batch = false;
-  bool gyro_z_down = false;
 };
 
 // Smoother states at most: each costs memory and solve time, and a step of
@@ -140,7 +140,6 @@ int RunFuse(FuseArgs args) {
   }
 
   args.options.batch = args.batch;
-  args.options.gyro_z_up = !args.gyro_z_down;
   std::string why;
   if (!args.options.IsValid(&why)) {
     std::cerr << "dualheading fuse: " << why << "\n";
@@ -148,8 +147,23 @@ int RunFuse(FuseArgs args) {
   }
   if (!StepsWithinLimit(imu, wheels, args.options.step_s)) return kExitUsage;
   const auto result = nav::GaoSmoother(args.options).Run(imu, wheels, headings);
-  std::cerr << result.summary.BriefReport() << "\n";
-  if (!result.summary.usable) return kExitRuntime;
+  const auto& sm = result.summary;
+  for (const auto& r : sm.inconsistent_fixes)
+    std::fprintf(stderr,
+                 "warning: %s: heading fix at %.3f s rejected: %.2f deg from the heading the "
+                 "gyro and the other fixes give\n",
+                 args.heading_path.c_str(), r.time_s, r.residual_deg);
+  if (sm.heading_fixes_inconsistent > static_cast<int>(sm.inconsistent_fixes.size()))
+    std::cerr << "warning: " << args.heading_path << ": "
+              << sm.heading_fixes_inconsistent - static_cast<int>(sm.inconsistent_fixes.size())
+              << " more heading fixes rejected\n";
+  std::cerr << sm.BriefReport() << "\n";
+  if (!sm.consistent) {
+    std::cerr << "dualheading fuse: inconsistent solution, no output written: " << sm.inconsistency
+              << "\n";
+    return kExitRuntime;
+  }
+  if (!sm.usable) return kExitRuntime;
 
   // OUTPUT.partial, renamed by Commit(); a failed write throws OutputError
   // (exit 1, RunCommandLine).
@@ -197,12 +211,7 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
                   "Smoother step [s]; at most 2e6 steps over the IMU/wheel overlap")
       ->check(FiniteRange(1e-3, 60, "s"))
       ->capture_default_str();
-  cmd->add_option("--arw-mdps-rthz", o.arw_mdps_rthz, "Gyro z ARW [mdps/sqrt(Hz)]")
-      ->check(FiniteRange(0, 1e4, "mdps/sqrt(Hz)", LowerBound::kExclusive))
-      ->capture_default_str();
-  cmd->add_option("--bis-dph", o.bis_dph, "Gyro z bias instability [deg/h]")
-      ->check(FiniteRange(0, 1e4, "deg/h", LowerBound::kExclusive))
-      ->capture_default_str();
+  AddGyroModelOptions(cmd, &o.gyro, "");
   cmd->add_option("--wheel-circumference-m", o.wheel_circumference_m, "Rear wheel circumference")
       ->check(FiniteRange(0, 10, "m", LowerBound::kExclusive))
       ->capture_default_str();
@@ -217,7 +226,15 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
       ->check(IntegerRange(2, 100000))
       ->capture_default_str();
   cmd->add_flag("--use-float", o.use_float_fixes, "Also use float heading solutions");
-  cmd->add_flag("--gyro-z-down", args->gyro_z_down, "IMU z axis points down (default up)");
+  cmd->add_option("--fix-gate-sigma", o.fix_gate_sigma,
+                  "A heading fix further than this many sigma (and --fix-gate-min-deg) from the "
+                  "gyro-propagated heading is rejected")
+      ->check(FiniteRange(1, 1e3))
+      ->capture_default_str();
+  cmd->add_option("--fix-gate-min-deg", o.fix_gate_min_deg,
+                  "Smallest rejection gate [deg] (fix errors shared by consecutive fixes)")
+      ->check(FiniteRange(0, 180, "deg"))
+      ->capture_default_str();
   cmd->callback([args, &exit_code] { exit_code = RunFuse(*args); });
 }
 
