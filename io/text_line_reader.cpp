@@ -1,12 +1,18 @@
-// TextLineReader: istream::getline into a fixed buffer, so no line can grow
-// past the limit, and a scan of each line for NUL padding.
+// TextLineReader: a buffer of its own filled with ReadAvailable (so a live
+// stream is read as it arrives), lines found with memchr and copied once, and
+// a scan of each line for NUL padding.
 #include "io/text_line_reader.h"
 
 #include <cstring>
 #include <utility>
 
+#include "io/byte_stream.h"
+
 namespace dualheading::io {
 namespace {
+
+// Bytes read per refill beyond the longest line.
+constexpr std::size_t kReadChunk = 65536;
 
 // True when `p[0, n)` holds a run of kNulPaddingRunBytes NULs, or ends in NULs
 // that reach the end of a line that was cut (by the length limit or the end
@@ -32,26 +38,43 @@ TextLineReader::TextLineReader(std::istream* in, std::string name, WarningLog* w
       name_(std::move(name)),
       warnings_(warnings),
       max_line_bytes_(max_line_bytes),
-      buf_(max_line_bytes + 2) {}
+      buf_(max_line_bytes + 2 + kReadChunk) {}
+
+bool TextLineReader::Fill() {
+  if (eof_) return false;
+  if (pos_ > 0) {
+    std::memmove(buf_.data(), buf_.data() + pos_, end_ - pos_);
+    end_ -= pos_;
+    scanned_ -= pos_;
+    pos_ = 0;
+  }
+  const std::size_t got = ReadAvailable(*in_, buf_.data() + end_, buf_.size() - end_);
+  end_ += got;
+  if (got == 0) eof_ = true;
+  return got > 0;
+}
 
 bool TextLineReader::Next(std::string* line) {
-  if (ended_ || !*in_) return false;
-  // Room for the limit plus one byte (the '\r' of a full-length line) plus the
-  // terminating NUL istream::getline writes.
-  const std::streamsize room = static_cast<std::streamsize>(buf_.size());
-  in_->getline(buf_.data(), room);
-  const std::size_t got = static_cast<std::size_t>(in_->gcount());
-  const bool too_long = in_->fail() && !in_->eof() && got + 1 == buf_.size();
-  const bool at_eof = in_->eof();
-  if (got == 0 && at_eof) {
+  if (ended_) return false;
+  // A line may have the limit plus a '\r' before its '\n'.
+  const std::size_t longest = max_line_bytes_ + 1;
+  const char* nl = nullptr;
+  while (true) {
+    nl = static_cast<const char*>(std::memchr(buf_.data() + scanned_, '\n', end_ - scanned_));
+    if (nl != nullptr || end_ - pos_ > longest) break;
+    scanned_ = end_;  // never scan the same bytes twice
+    if (!Fill()) break;
+  }
+  std::size_t n = nl != nullptr ? static_cast<std::size_t>(nl - (buf_.data() + pos_)) : end_ - pos_;
+  const bool too_long = n > longest;
+  if (too_long) n = longest + 1;
+  if (nl == nullptr && n == 0) {  // the end of the stream, after a line end
     ended_ = true;
     return false;
   }
   ++line_;
-  // gcount counts the extracted '\n'; the buffer holds the line without it.
-  const bool delimited = !too_long && !at_eof;
-  const std::size_t n = delimited ? got - 1 : got;
-  if (HasNulPadding(buf_.data(), n, !delimited)) {
+  const char* p = buf_.data() + pos_;
+  if (HasNulPadding(p, n, nl == nullptr || too_long)) {
     nul_padding_ = true;
     ended_ = true;
     if (warnings_)
@@ -64,10 +87,12 @@ bool TextLineReader::Next(std::string* line) {
     throw ParseError(name_, line_,
                      "line longer than " + std::to_string(max_line_bytes_) +
                          " bytes: not a text file of this format");
-  unterminated_ = at_eof;
-  line->assign(buf_.data(), n);
+  unterminated_ = nl == nullptr;
+  line->assign(p, n);
   if (!line->empty() && line->back() == '\r') line->pop_back();
-  if (at_eof) ended_ = true;
+  pos_ += n + (nl != nullptr ? 1 : 0);
+  scanned_ = pos_;
+  if (unterminated_) ended_ = true;
   return true;
 }
 

@@ -30,8 +30,9 @@ inline constexpr long kMaxHeaderLines = 10000;
 
 class TextLineReader {
  public:
-  // Reads from `in` (not owned); `name` and the line number go into errors
-  // and into the padding warning in `warnings` (may be null).
+  // Reads from `in` (not owned), ahead of the lines returned (the stream is
+  // the reader's alone); `name` and the line number go into errors and into
+  // the padding warning in `warnings` (may be null).
   TextLineReader(std::istream* in, std::string name, WarningLog* warnings,
                  std::size_t max_line_bytes = kMaxTextLineBytes);
 
@@ -47,11 +48,19 @@ class TextLineReader {
   bool ended_at_nul_padding() const { return nul_padding_; }
 
  private:
+  // Moves the unread bytes to the front and reads what the stream has;
+  // false at its end.
+  bool Fill();
+
   std::istream* in_;
   std::string name_;
   WarningLog* warnings_;
   std::size_t max_line_bytes_;
+  // buf_[pos_, end_) is read and not yet returned; [pos_, scanned_) holds no
+  // line end.
   std::vector<char> buf_;
+  std::size_t pos_ = 0, end_ = 0, scanned_ = 0;
+  bool eof_ = false;
   long line_ = 0;
   bool unterminated_ = false;
   bool nul_padding_ = false;
