@@ -38,23 +38,28 @@ struct FuseArgs {
   bool gyro_z_down = false;
 };
 
-// Smoother states at most: each costs memory and solve time, and a step of
-// 1e-6 s over a few minutes of data once grew to 8 GB before failing.
-constexpr double kMaxSmootherSteps = 2e6;
+// Smoother states at most: each costs memory and solve time (a step of
+// 1e-6 s over a few minutes of data once grew to 8 GB before failing).
+// Measured on the simulated 285 s drive: the sliding window holds ~0.2 kB
+// per step, the batch problem ~4 kB per step and grows faster in time, so
+// batch gets the lower limit (2e5 steps ~ 0.8 GB).
+constexpr double kMaxWindowSteps = 2e6;
+constexpr double kMaxBatchSteps = 2e5;
 
 // The step count the smoother would make over the IMU/wheel overlap; false
-// (after a message naming the limit) when it is beyond kMaxSmootherSteps.
+// (after a message naming the limit) when it is beyond the limit.
 bool StepsWithinLimit(const std::vector<io::ImuSample>& imu,
-                      const std::vector<io::WheelSample>& wheels, double step_s) {
+                      const std::vector<io::WheelSample>& wheels, double step_s, bool batch) {
   if (imu.empty() || wheels.empty()) return true;  // the smoother says why
   const double span_s = std::min(imu.back().time_s, wheels.back().time_s) -
                         std::max(imu.front().time_s, wheels.front().time_s);
   const double steps = span_s / step_s;
-  if (!(steps > kMaxSmootherSteps)) return true;
+  const double limit = batch ? kMaxBatchSteps : kMaxWindowSteps;
+  if (!(steps > limit)) return true;
   std::cerr << "dualheading fuse: --step-s " << ReadableNumber(step_s) << " over "
             << ReadableNumber(span_s) << " s of IMU and wheel data makes " << ReadableNumber(steps)
-            << " smoother steps; the limit is " << ReadableNumber(kMaxSmootherSteps)
-            << " (use a longer --step-s)\n";
+            << " smoother steps; the limit is " << ReadableNumber(limit)
+            << (batch ? " with --batch" : "") << " (use a longer --step-s)\n";
   return false;
 }
 
@@ -146,7 +151,7 @@ int RunFuse(FuseArgs args) {
     std::cerr << "dualheading fuse: " << why << "\n";
     return kExitUsage;
   }
-  if (!StepsWithinLimit(imu, wheels, args.options.step_s)) return kExitUsage;
+  if (!StepsWithinLimit(imu, wheels, args.options.step_s, args.batch)) return kExitUsage;
   const auto result = nav::GaoSmoother(args.options).Run(imu, wheels, headings);
   std::cerr << result.summary.BriefReport() << "\n";
   if (!result.summary.usable) return kExitRuntime;
@@ -193,8 +198,9 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
                   "(week * 604800 + tow)")
       ->check(CLI::IsMember({"tow", "gps"}))
       ->capture_default_str();
-  cmd->add_option("--step-s", o.step_s,
-                  "Smoother step [s]; at most 2e6 steps over the IMU/wheel overlap")
+  cmd->add_option(
+         "--step-s", o.step_s,
+         "Smoother step [s]; at most 2e6 steps over the IMU/wheel overlap (2e5 with --batch)")
       ->check(FiniteRange(1e-3, 60, "s"))
       ->capture_default_str();
   cmd->add_option("--arw-mdps-rthz", o.arw_mdps_rthz, "Gyro z ARW [mdps/sqrt(Hz)]")

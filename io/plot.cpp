@@ -505,7 +505,7 @@ bool Figure::Save(const std::string& path, std::string* error) const {
     out.Commit();
     return true;
   } catch (const OutputError& e) {
-    if (error) *error = e.what();
+    if (error) *error = std::string("cannot write ") + e.what();
     return false;
   }
 }

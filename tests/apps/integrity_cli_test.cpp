@@ -221,7 +221,8 @@ std::string FuseArgs(const FuseFiles& f) {
 }
 
 TEST(IntegrityCli, FuseRefusesMoreStepsThanItsLimit) {
-  // 3000 s at --step-s 0.001 would be 3e6 smoother states.
+  // 3000 s at --step-s 0.001 would be 3e6 smoother states (2e5 allowed in
+  // batch, 2e6 in the window).
   const FuseFiles f = WriteFuseInputs("fuse_long", 3000.0, 0.1);
   const auto t0 = Clock::now();
   const auto run = Cli(FuseArgs(f) + " --step-s 0.001 --output " + test::TmpPath("long.csv"), 60);

@@ -234,6 +234,81 @@ TEST(ByteStream, BadSpecsThrow) {
   EXPECT_THROW(ByteStream::Open("tcp://127.0.0.1:1", o), ParseError);
 }
 
+// A port nobody listens on (bound, then closed).
+int FreePort() {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+  socklen_t len = sizeof addr;
+  getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  close(fd);
+  return ntohs(addr.sin_port);
+}
+
+// With reconnect: a server that is not there yet is waited for, a closed
+// connection is re-opened, and the bytes of both connections arrive in order.
+TEST(ByteStream, ReconnectWaitsForTheServerAndResumesAfterAClose) {
+  const int port = FreePort();
+  const std::string first(3000, 'a'), second(5000, 'b');
+  std::thread server([&] {
+    std::this_thread::sleep_for(400ms);  // refused until then
+    const int fd = socket(AF_INET, SOCK_STREAM, 0);
+    const int one = 1;
+    setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    addr.sin_port = htons(static_cast<std::uint16_t>(port));
+    const bool listening =
+        bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0 && listen(fd, 1) == 0;
+    for (const std::string* chunk : {&first, &second}) {
+      if (!listening) break;
+      const int c = accept(fd, nullptr, nullptr);
+      if (c < 0) break;
+      send(c, chunk->data(), chunk->size(), MSG_NOSIGNAL);
+      close(c);
+    }
+    close(fd);
+  });
+  ByteStream::Options o;
+  o.reconnect = true;
+  o.reconnect_initial_s = 0.05;
+  o.reconnect_max_s = 0.2;
+  auto s = ByteStream::Open("tcp://127.0.0.1:" + std::to_string(port), o);
+  EXPECT_EQ(s->connections(), 0);  // connected by the first read
+  Watchdog dog(s.get(), 10s);
+  std::istream in(s.get());
+  std::string got;
+  char buf[512];
+  while (got.size() < first.size() + second.size()) {
+    const std::size_t n = ReadAvailable(in, buf, sizeof buf);
+    if (n == 0) break;
+    got.append(buf, n);
+  }
+  server.join();
+  EXPECT_EQ(got, first + second);
+  EXPECT_EQ(s->connections(), 2);
+  EXPECT_FALSE(dog.fired());
+}
+
+// A reconnecting stream never ends by itself; Cancel() ends its back-off.
+TEST(ByteStream, CancelEndsAReconnectingStream) {
+  ByteStream::Options o;
+  o.reconnect = true;
+  o.reconnect_initial_s = 5.0;  // one long wait after the first refusal
+  auto s = ByteStream::Open("tcp://127.0.0.1:" + std::to_string(FreePort()), o);
+  std::thread canceller([&] {
+    std::this_thread::sleep_for(300ms);
+    s->Cancel();
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(ReadAllBytes(s.get()), "");
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 2s);
+  canceller.join();
+}
+
 TEST(ByteStream, RinexReaderOverFifoMatchesFile) {
   const std::string file = test::DataPath("real/septentrio_static_1m/base.obs");
   const std::string path = test::TmpPath("rinex.fifo");

@@ -224,5 +224,28 @@ TEST(ScenarioJson, OverflowingNumbersAreParseErrors) {
             std::string::npos);
 }
 
+// The simulator holds every epoch and sample: counts beyond the limits are
+// refused with the limit named (a duration of 1e9 s once ran without end).
+TEST(ScenarioJson, EpochAndSampleCountsAreBounded) {
+  const std::string base = R"("platform": {"lat_deg": 1, "lon_deg": 2, "height_m": 3},)";
+  const auto time = [](const std::string& duration, const std::string& rate) {
+    return R"("time": {"start": "2012-10-31 02:00:00", "duration_s": )" + duration +
+           R"(, "rate_hz": )" + rate + "}";
+  };
+  const std::string endless = ErrorOf("{" + base + time("1e9", "1") + "}");
+  EXPECT_NE(endless.find("time.duration_s"), std::string::npos) << endless;
+  EXPECT_NE(endless.find("1e+09 GNSS epochs; the limit is 100000"), std::string::npos) << endless;
+  // 10 Hz: the same limit is reached ten times sooner.
+  EXPECT_NE(ErrorOf("{" + base + time("20000", "10") + "}").find("the limit is 100000"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf("{" + base + time("99999", "1") + "}"), "");  // 100000 epochs: allowed
+  // A vehicle's 200 Hz IMU: 60000 s would be 1.2e7 samples.
+  const std::string vehicle = R"("motion": {"kind": "vehicle"},)";
+  const std::string imu = ErrorOf("{" + base + vehicle + time("60000", "1") + "}");
+  EXPECT_NE(imu.find("IMU samples; the limit is 1e+07"), std::string::npos) << imu;
+  EXPECT_EQ(
+      ErrorOf("{" + base + vehicle + R"("imu": {"rate_hz": 100},)" + time("60000", "1") + "}"), "");
+}
+
 }  // namespace
 }  // namespace dualheading::io
