@@ -45,7 +45,15 @@ std::string DominantReason(const SolveTally& t) {
   if (n == 0) return "no epochs were read";
   const auto it = t.example.find(top);
   std::string s = std::to_string(n) + " epochs " + solver::ToString(top);
-  if (it != t.example.end() && !it->second.empty()) s += " (first: " + it->second + ")";
+  // These two have a sentence of their own above.
+  const bool explained =
+      top == solver::FixReason::kNoEphemeris || top == solver::FixReason::kNoRoverEpoch;
+  if (!explained && it != t.example.end() && !it->second.empty()) {
+    constexpr std::size_t kMaxChars = 200;
+    s += " (first: " +
+         (it->second.size() > kMaxChars ? it->second.substr(0, kMaxChars) + " ..." : it->second) +
+         ")";
+  }
   return s;
 }
 
@@ -151,12 +159,16 @@ bool LengthContradicted(const SolveTally& tally, const SolveContext& context) {
 std::vector<std::string> ExplainRun(const SolveTally& t, const SolveContext& c) {
   std::vector<std::string> out;
   if (c.pairing && c.pairing->base_epochs > 0 && c.pairing->paired == 0) {
-    out.push_back(c.pairing->first_rover_time
-                      ? "the logs do not overlap in time (base " + Span(t.first_time, t.last_time) +
-                            ", rover " +
-                            Span(c.pairing->first_rover_time, c.pairing->last_rover_time) +
-                            " as far as read)"
-                      : "the rover log has no epochs");
+    const auto& first = c.pairing->first_rover_time;
+    // The rover is read only as far as the base goes: a later one was read
+    // up to its first epoch.
+    const std::string rover = !first ? ""
+                              : t.last_time && *first > *t.last_time
+                                  ? "rover starts " + first->ToString(io::TimeScale::kGps, 0)
+                                  : "rover " + Span(first, c.pairing->last_rover_time);
+    out.push_back(first ? "the logs do not overlap in time (base " +
+                              Span(t.first_time, t.last_time) + ", " + rover + ")"
+                        : "the rover log has no epochs");
   } else if (const long n = Count(t, solver::FixReason::kNoRoverEpoch); 2 * n > t.epochs) {
     out.push_back(std::to_string(n) + " base epochs without a rover epoch of the same time tag");
   }

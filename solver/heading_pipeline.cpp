@@ -124,6 +124,12 @@ void HeadingPipeline::ProbeLength(const DdSystem& system, HeadingFix* fix) const
   if (!AmbiguityValidation::FreeLengthMeaningful(fit, options_.heading.validation)) return;
   fix->free_length_m = fit.length_m;
   fix->free_length_sigma_m = fit.sigma_m;
+  // Integers found without the length that contradict it explain the failed
+  // test better than the test itself.
+  if (!AmbiguityValidation::FreeLengthAgrees(fit, options_.heading.baseline_length_m,
+                                             options_.heading.baseline_sigma_m,
+                                             options_.heading.validation))
+    fix->reason = FixReason::kLengthMismatch;
 }
 
 void HeadingPipeline::SetHeadingPrior(double heading_deg, double sigma_deg) {

@@ -103,7 +103,12 @@ TEST(SolveReasonCli, NavOfAnotherDayOrWithZeroSqrtAIsNoEphemeris) {
       << other_day.err;
   // sqrtA = 0 in every GPS/Galileo/BeiDou/QZSS record (the third line).
   int line_in_record = 99;
+  bool header = true;
   const std::string nav = CopyEdited(kDir + "base.nav", "sqrta0.nav", [&](const std::string& l) {
+    if (header) {
+      header = l.find("END OF HEADER") == std::string::npos;
+      return l;
+    }
     if (!l.empty() && std::string("GECJ").find(l[0]) != std::string::npos)
       line_in_record = 0;
     else
@@ -115,6 +120,8 @@ TEST(SolveReasonCli, NavOfAnotherDayOrWithZeroSqrtAIsNoEphemeris) {
       test::RunCliCapturingStderr(kLogs + " --nav " + nav + " --baseline-length 0.9902 --output " +
                                   test::TmpPath("reason_sqrta.csv"));
   EXPECT_EQ(broken.exit_code, 1) << broken.err;
+  EXPECT_NE(broken.err.find("301 epochs without ephemeris: the --nav files"), std::string::npos)
+      << broken.err;
   EXPECT_NE(broken.err.find("no epoch got a solution"), std::string::npos) << broken.err;
 }
 
@@ -130,7 +137,7 @@ TEST(SolveReasonCli, LogsThatDoNotOverlapInTime) {
       " --baseline-length 0.9902 --output " + test::TmpPath("reason_overlap.csv"));
   EXPECT_EQ(run.exit_code, 1) << run.err;
   EXPECT_NE(run.err.find("the logs do not overlap in time (base 2024-06-24 08:20:00 to "
-                         "2024-06-24 08:25:00, rover 2024-06-25 08:20:00"),
+                         "2024-06-24 08:25:00, rover starts 2024-06-25 08:20:00)"),
             std::string::npos)
       << run.err;
   const auto records = io::HeadingCsv::Read(test::TmpPath("reason_overlap.csv"));
