@@ -42,7 +42,7 @@ std::vector<std::string> KnownExtraColumns() {
 }  // namespace
 
 std::vector<HeadingRecord> HeadingCsv::Read(const std::string& path, WarningLog* warnings) {
-  CsvTable table(path);
+  CsvTable table(path, warnings);
   const auto col =
       table.RequireColumns({"gps_week", "tow_s", "status", "heading_deg", "pitch_deg",
                             "sigma_heading_deg", "sigma_pitch_deg", "baseline_e_m", "baseline_n_m",
