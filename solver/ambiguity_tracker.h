@@ -26,7 +26,10 @@
 //      when sigma_f < max_resolve_sigma_cycles and the nearest integer beats
 //      the second nearest by resolve_difference (in (f - n)^2 / sigma_f^2);
 //      otherwise that row waits for a later epoch;
-//   4. the final fit must pass chi^2 and the heading rate bound, else SEARCH.
+//   4. the final fit must pass chi^2, the free-length test (its integers
+//      fitted with the length free agree with the given length,
+//      AmbiguityValidation::FreeLengthAgrees) and the heading rate bound,
+//      else SEARCH.
 // A time gap of more than max_gap_factor nominal intervals, or time running
 // backwards, restarts the search. A newly searched fix is accepted only if
 // it agrees with the previous heading within temporal_sigma_factor sigma plus
