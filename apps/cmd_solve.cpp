@@ -284,7 +284,7 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
                   "when both RINEX headers name one receiver type, else left out with a warning)")
       ->capture_default_str();
   cmd->add_option("--frequencies", args->frequencies,
-                  "all (every band both logs carry) or single (L1/E1/B1I only)")
+                  "all (every band both logs carry) or single (L1/E1/B1I/G1 only)")
       ->check(CLI::IsMember({"all", "single"}))
       ->capture_default_str();
   cmd->add_option("--elevation-mask-deg", args->elevation_mask_deg, "Elevation mask [deg]")
