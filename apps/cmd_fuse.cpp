@@ -182,6 +182,11 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
   cmd->add_option("--window-steps", o.window_steps, "Sliding window length [steps]")
       ->capture_default_str();
   cmd->add_flag("--use-float", o.use_float_fixes, "Also use float heading solutions");
+  cmd->add_option("--fix-correlation-s", o.fix_error_correlation_s,
+                  "Heading-fix errors are shared over this time [s]: n fixes within it count as "
+                  "one (0 = independent fixes)")
+      ->check(CLI::Range(0.0, 86400.0))
+      ->capture_default_str();
   cmd->add_option("--fix-gate-sigma", o.fix_gate_sigma,
                   "A heading fix further than this many sigma (and --fix-gate-min-deg) from the "
                   "gyro-propagated heading is rejected")

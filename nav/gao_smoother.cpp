@@ -543,6 +543,8 @@ bool GaoSmootherOptions::IsValid(std::string* why) const {
     return fail("odometry sigmas: floor > 0, per_m >= 0");
   if (!(odometry_scale_sigma > 0.0)) return fail("odometry_scale_sigma must be > 0");
   if (!(heading_sigma_floor_deg > 0.0)) return fail("heading_sigma_floor_deg must be > 0");
+  if (!(fix_error_correlation_s >= 0.0) || !std::isfinite(fix_error_correlation_s))
+    return fail("fix_error_correlation_s must be finite and >= 0");
   if (!(zaru_sigma_dps > 0.0)) return fail("zaru_sigma_dps must be > 0");
   if (!batch &&
       (window_steps < 2 || window_advance_steps < 1 || window_advance_steps >= window_steps))
@@ -697,6 +699,18 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
     pfix.push_back(f);
   }
   sm.heading_fixes_used = static_cast<int>(hfix.size());  // less the inconsistent ones, later
+  if (o.fix_error_correlation_s > 0.0) {
+    // n fixes within +-tau/2 (hfix is in time order): each gets sigma sqrt(n).
+    std::vector<double> sigma(hfix.size());
+    std::size_t lo = 0, hi = 0;
+    for (std::size_t j = 0; j < hfix.size(); ++j) {
+      while (hfix_time[lo] < hfix_time[j] - 0.5 * o.fix_error_correlation_s) ++lo;
+      while (hi < hfix.size() && hfix_time[hi] <= hfix_time[j] + 0.5 * o.fix_error_correlation_s)
+        ++hi;
+      sigma[j] = hfix[j].sigma * std::sqrt(static_cast<double>(hi - lo));
+    }
+    for (std::size_t j = 0; j < hfix.size(); ++j) hfix[j].sigma = sigma[j];
+  }
   sm.position_fixes_used = static_cast<int>(pfix.size());
 
   Chain pr{o, times, steps, hfix, pfix};

@@ -63,6 +63,14 @@ struct GaoSmootherOptions {
   bool use_float_fixes = false;           // fixed fixes always; float if true
   double baseline_yaw_offset_deg = 0.0;   // vehicle heading = fix - offset
   double heading_sigma_floor_deg = 0.01;  // fixes' sigma is max(given, floor)
+  // Fix errors shared over this time [s] (the same antennas, multipath and
+  // geometry seconds apart; a standstill repeats one error): the n fixes
+  // within +-fix_error_correlation_s / 2 of a fix are taken as fully
+  // correlated, so each counts 1/n (its sigma times sqrt(n)) and n of them
+  // together carry one fix's information, not n. 0 = independent fixes.
+  // Without it a standstill of fixes with a 0.4 deg common error reported a
+  // ~0.1 deg sigma.
+  double fix_error_correlation_s = 0.0;
   // Huber loss width on the whitened heading residual; <= 0 disables.
   double heading_huber = 3.0;
 
