@@ -3,6 +3,7 @@
 // smoother step. Several --imu files are an IMU array: each is corrected with
 // its entry of --imu-calibration (nav::ImuPreprocessor), then they are
 // combined into one stream (nav::ImuArray) before the smoother.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -33,6 +34,8 @@ struct FuseArgs {
   std::string heading_time = "tow";
   nav::GaoSmoother::Options options;
   bool batch = false;
+  bool causal = false;
+  double lag_s = -1.0;
 };
 
 void PrintWarnings(const io::WarningLog& w) {
@@ -105,6 +108,12 @@ int RunFuse(FuseArgs args) {
   }
 
   args.options.batch = args.batch;
+  if (args.causal) {
+    args.options.output_lag_steps = 0;
+    args.options.window_advance_steps = 1;
+  } else if (args.lag_s >= 0.0) {
+    args.options.output_lag_steps = static_cast<int>(std::lround(args.lag_s / args.options.step_s));
+  }
   std::string why;
   if (!args.options.IsValid(&why)) {
     std::cerr << "dualheading fuse: " << why << "\n";
@@ -181,6 +190,18 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--window-steps", o.window_steps, "Sliding window length [steps]")
       ->capture_default_str();
+  cmd->add_option("--window-advance-steps", o.window_advance_steps,
+                  "Steps the sliding window advances per solve")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  auto* lag = cmd->add_option("--lag-s", args->lag_s,
+                              "Fixed lag [s]: each output uses data up to lag .. lag + (advance "
+                              "- 1) steps after it (default: states leave the window)")
+                  ->check(CLI::Range(0.0, 1e6));
+  cmd->add_flag("--causal", args->causal,
+                "Causal estimator: lag 0, window advancing one step (output at t uses only data "
+                "up to t; one solve per step)")
+      ->excludes(lag);
   cmd->add_flag("--use-float", o.use_float_fixes, "Also use float heading solutions");
   cmd->add_option("--fix-correlation-s", o.fix_error_correlation_s,
                   "Heading-fix errors are shared over this time [s]: n fixes within it count as "

@@ -223,10 +223,11 @@ void AddDiagonalPrior(const Prior& prior, int k0, ceres::Problem* problem, Estim
 }
 
 // Builds and solves the chain over states [k0, k1] with `prior` on k0, then
-// reads heading variances for [k0, k1] (if `psi_variances`) and the marginal
+// reads heading variances for [var_k0, var_k1] within [k0, k1] (none when
+// var_k0 > var_k1) and the marginal
 // of state `marginal_k` (if >= 0).
 WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, int marginal_k,
-                          bool psi_variances, Estimates* est) {
+                          int var_k0, int var_k1, Estimates* est) {
   WindowOutcome out;
   ceres::Problem::Options popt;
   ceres::Problem problem(popt);
@@ -338,6 +339,9 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
   const int n = k1 - k0 + 1;
   out.var_psi.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::quiet_NaN());
   const bool marginal = marginal_k >= 0;
+  var_k0 = std::max(var_k0, k0);
+  var_k1 = std::min(var_k1, k1);
+  const bool psi_variances = var_k0 <= var_k1;
   if (!psi_variances && !marginal) return out;
   if (marginal) {
     out.marginal.psi = psi[marginal_k];
@@ -351,11 +355,11 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
   copt.num_threads = 1;
   ceres::Covariance cov(copt);
   std::vector<std::pair<const double*, const double*>> blocks;
-  if (psi_variances)
-    for (int k = k0; k <= k1; ++k) blocks.emplace_back(&psi[k], &psi[k]);
+  for (int k = var_k0; k <= var_k1; ++k) blocks.emplace_back(&psi[k], &psi[k]);
   double* pm = marginal ? est->pos[static_cast<std::size_t>(marginal_k)].data() : nullptr;
   if (marginal) {
-    if (!psi_variances) blocks.emplace_back(&psi[marginal_k], &psi[marginal_k]);
+    if (marginal_k < var_k0 || marginal_k > var_k1)
+      blocks.emplace_back(&psi[marginal_k], &psi[marginal_k]);
     blocks.emplace_back(&bias[marginal_k], &bias[marginal_k]);
     blocks.emplace_back(pm, pm);
     blocks.emplace_back(&psi[marginal_k], &bias[marginal_k]);
@@ -371,11 +375,10 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
   }
   out.covariance_ok = true;
   double v = 0.0;
-  if (psi_variances)
-    for (int k = k0; k <= k1; ++k) {
-      cov.GetCovarianceBlock(&psi[k], &psi[k], &v);
-      out.var_psi[static_cast<std::size_t>(k - k0)] = v;
-    }
+  for (int k = var_k0; k <= var_k1; ++k) {
+    cov.GetCovarianceBlock(&psi[k], &psi[k], &v);
+    out.var_psi[static_cast<std::size_t>(k - k0)] = v;
+  }
   if (!marginal) return out;
   cov.GetCovarianceBlock(&psi[marginal_k], &psi[marginal_k], &v);
   out.marginal.sigma_psi = std::sqrt(v);
@@ -549,6 +552,8 @@ bool GaoSmootherOptions::IsValid(std::string* why) const {
   if (!batch &&
       (window_steps < 2 || window_advance_steps < 1 || window_advance_steps >= window_steps))
     return fail("window: window_steps >= 2, 1 <= window_advance_steps < window_steps");
+  if (!batch && output_lag_steps >= 0 && output_lag_steps + window_advance_steps > window_steps + 1)
+    return fail("window: output_lag_steps + window_advance_steps <= window_steps + 1");
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (!(fix_gate_sigma > 0.0) || !(fix_gate_min_deg >= 0.0) || fix_rejection_rounds < 0)
     return fail("fix gate: sigma > 0, min_deg >= 0, rejection rounds >= 0");
@@ -699,14 +704,20 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
     pfix.push_back(f);
   }
   sm.heading_fixes_used = static_cast<int>(hfix.size());  // less the inconsistent ones, later
+  // A lagged window must not look at later data: no screening of all fixes
+  // (the residual gate in each window remains), initial values from the
+  // first fix.
+  const bool causal = !o.batch && o.output_lag_steps >= 0;
   if (o.fix_error_correlation_s > 0.0) {
     // n fixes within +-tau/2 (hfix is in time order): each gets sigma sqrt(n).
+    // A lagged (causal) run counts only the fixes of the past tau.
+    const double before = causal ? o.fix_error_correlation_s : 0.5 * o.fix_error_correlation_s;
+    const double after = causal ? 0.0 : 0.5 * o.fix_error_correlation_s;
     std::vector<double> sigma(hfix.size());
     std::size_t lo = 0, hi = 0;
     for (std::size_t j = 0; j < hfix.size(); ++j) {
-      while (hfix_time[lo] < hfix_time[j] - 0.5 * o.fix_error_correlation_s) ++lo;
-      while (hi < hfix.size() && hfix_time[hi] <= hfix_time[j] + 0.5 * o.fix_error_correlation_s)
-        ++hi;
+      while (hfix_time[lo] < hfix_time[j] - before) ++lo;
+      while (hi < hfix.size() && hfix_time[hi] <= hfix_time[j] + after) ++hi;
       sigma[j] = hfix[j].sigma * std::sqrt(static_cast<double>(hi - lo));
     }
     for (std::size_t j = 0; j < hfix.size(); ++j) hfix[j].sigma = sigma[j];
@@ -765,7 +776,11 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
   est.pos.assign(static_cast<std::size_t>(num_states), {prior.east, prior.north});
   est.scale = o.odometry_scale;
   Propagate(pr, 0, num_states - 1, &est);
-  if (!hfix.empty()) {
+  if (!hfix.empty() && causal) {
+    const double off = WrapPi(-FixResidual(hfix.front(), est));
+    for (double& p : est.psi) p += off;
+    PropagatePositions(pr, 0, num_states - 1, &est);
+  } else if (!hfix.empty()) {
     std::vector<double> offset(hfix.size());
     for (std::size_t j = 0; j < hfix.size(); ++j) offset[j] = WrapPi(-FixResidual(hfix[j], est));
     const double sigma_b = prior.sigma_bias;
@@ -795,8 +810,8 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
   sm.covariance_ok = o.compute_covariance;
   bool all_converged = true;
   if (o.batch) {
-    const WindowOutcome w =
-        SolveWindow(pr, 0, num_states - 1, prior, -1, o.compute_covariance, &est);
+    const WindowOutcome w = SolveWindow(pr, 0, num_states - 1, prior, -1, 0,
+                                        o.compute_covariance ? num_states - 1 : -1, &est);
     sm.solves = 1;
     sm.iterations = w.iterations;
     sm.initial_cost = w.initial_cost;
@@ -813,29 +828,36 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
     // counted twice; it is a joint Gaussian in (psi, b, p), keeping their
     // correlations (a diagonal prior made sigma ~1.4x optimistic through
     // fix gaps: tests/nav/gao_fusion_test.cpp).
+    // With output_lag_steps >= 0 a state is output from the first window
+    // that reaches lag steps past it instead (0 with advance 1: causal).
     Estimates out = est;
-    int k0 = 0;
+    int k0 = 0, next_out = 0;
     Prior window_prior = prior;
+    const bool lagged = o.output_lag_steps >= 0;
     while (true) {
       const int k1 = std::min(k0 + o.window_steps, num_states - 1);
       const bool last = k1 == num_states - 1;
       const int leave_end = last ? k1 + 1 : k0 + o.window_advance_steps;
-      const WindowOutcome w = SolveWindow(pr, k0, k1, window_prior, -1, o.compute_covariance, &est);
+      const int out_end = last ? k1 + 1 : lagged ? k1 - o.output_lag_steps + 1 : leave_end;
+      const int out_begin = std::max(next_out, k0);
+      const WindowOutcome w = SolveWindow(pr, k0, k1, window_prior, -1, out_begin,
+                                          o.compute_covariance ? out_end - 1 : -1, &est);
       ++sm.solves;
       sm.iterations += w.iterations;
       if (sm.solves == 1) sm.initial_cost = w.initial_cost;
       sm.final_cost += w.final_cost;
       all_converged = all_converged && w.converged;
       sm.covariance_ok = sm.covariance_ok && w.covariance_ok;
-      for (int k = k0; k < leave_end; ++k) {
+      for (int k = out_begin; k < out_end; ++k) {
         const auto uk = static_cast<std::size_t>(k);
         var_psi[uk] = w.var_psi[static_cast<std::size_t>(k - k0)];
         out.psi[uk] = est.psi[uk];
         out.bias[uk] = est.bias[uk];
         out.pos[uk] = est.pos[uk];
       }
+      next_out = std::max(next_out, out_end);
       if (last) break;
-      const WindowOutcome m = SolveWindow(pr, k0, leave_end, window_prior, leave_end, false, &est);
+      const WindowOutcome m = SolveWindow(pr, k0, leave_end, window_prior, leave_end, 0, -1, &est);
       all_converged = all_converged && m.converged;
       sm.covariance_ok = sm.covariance_ok && m.covariance_ok;
       // New states entering the next window start from dead reckoning.

@@ -114,6 +114,13 @@ struct GaoSmootherOptions {
   // all windows (its correlations are dropped).
   int window_steps = 300;
   int window_advance_steps = 75;
+  // -1: states are output as they leave the window (data up to W - advance
+  // .. W steps after them). >= 0: a fixed lag - state k is output from the
+  // first window that reaches k + lag, so its estimate uses data up to lag ..
+  // lag + advance - 1 steps after it; 0 with window_advance_steps = 1 is a
+  // causal estimator (its output at t uses only data up to t). Needs
+  // lag + advance <= window_steps + 1.
+  int output_lag_steps = -1;
   int max_iterations = 50;
   bool compute_covariance = true;  // sigma_heading_deg per step
 
