@@ -63,6 +63,14 @@ struct GaoSmootherOptions {
   bool use_float_fixes = false;           // fixed fixes always; float if true
   double baseline_yaw_offset_deg = 0.0;   // vehicle heading = fix - offset
   double heading_sigma_floor_deg = 0.01;  // fixes' sigma is max(given, floor)
+  // Fix errors shared over this time [s] (the same antennas, multipath and
+  // geometry seconds apart; a standstill repeats one error): the n fixes
+  // within +-fix_error_correlation_s / 2 of a fix are taken as fully
+  // correlated, so each counts 1/n (its sigma times sqrt(n)) and n of them
+  // together carry one fix's information, not n. 0 = independent fixes.
+  // Without it a standstill of fixes with a 0.4 deg common error reported a
+  // ~0.1 deg sigma.
+  double fix_error_correlation_s = 0.0;
   // Huber loss width on the whitened heading residual; <= 0 disables.
   double heading_huber = 3.0;
 
@@ -106,6 +114,13 @@ struct GaoSmootherOptions {
   // all windows (its correlations are dropped).
   int window_steps = 300;
   int window_advance_steps = 75;
+  // -1: states are output as they leave the window (data up to W - advance
+  // .. W steps after them). >= 0: a fixed lag - state k is output from the
+  // first window that reaches k + lag, so its estimate uses data up to lag ..
+  // lag + advance - 1 steps after it; 0 with window_advance_steps = 1 is a
+  // causal estimator (its output at t uses only data up to t). Needs
+  // lag + advance <= window_steps + 1.
+  int output_lag_steps = -1;
   int max_iterations = 50;
   bool compute_covariance = true;  // sigma_heading_deg per step
 
