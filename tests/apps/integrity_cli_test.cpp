@@ -227,7 +227,17 @@ TEST(IntegrityCli, FuseRefusesMoreStepsThanItsLimit) {
   const auto t0 = Clock::now();
   const auto run = Cli(FuseArgs(f) + " --step-s 0.001 --output " + test::TmpPath("long.csv"), 60);
   EXPECT_EQ(run.exit_code, 2) << run.err;
-  EXPECT_NE(run.err.find("3e+06 smoother steps; the limit is 2e+06"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("3e+06 smoother steps; the limit is 200000 with --batch"),
+            std::string::npos)
+      << run.err;
+  // The window's limit is higher, still below 3e6.
+  std::string window_args = FuseArgs(f);
+  window_args.erase(window_args.find(" --batch"));
+  const auto window =
+      Cli(window_args + " --step-s 0.001 --output " + test::TmpPath("long.csv"), 60);
+  EXPECT_EQ(window.exit_code, 2) << window.err;
+  EXPECT_NE(window.err.find("the limit is 2e+06 (use a longer --step-s)"), std::string::npos)
+      << window.err;
   EXPECT_LT(Clock::now() - t0, 20s);
   EXPECT_FALSE(Exists(test::TmpPath("long.csv")));
 }
