@@ -5,7 +5,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <set>
+#include <system_error>
 
 namespace dualheading::io {
 namespace {
@@ -38,6 +40,9 @@ bool Skippable(const std::string& line) {
 
 CsvTable::CsvTable(const std::string& path, WarningLog* warnings)
     : path_(path), in_(path, std::ios::binary), lines_(&in_, path, warnings) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ParseError(path, 0, "is a directory, not a CSV file");
   if (!in_) throw ParseError(path, 0, "cannot open file");
   std::string line;
   while (lines_.Next(&line)) {

@@ -4,6 +4,7 @@
 #include "io/text_line_reader.h"
 
 #include <cstring>
+#include <exception>
 #include <utility>
 
 #include "io/byte_stream.h"
@@ -48,7 +49,13 @@ bool TextLineReader::Fill() {
     scanned_ -= pos_;
     pos_ = 0;
   }
-  const std::size_t got = ReadAvailable(*in_, buf_.data() + end_, buf_.size() - end_);
+  std::size_t got = 0;
+  try {
+    got = ReadAvailable(*in_, buf_.data() + end_, buf_.size() - end_);
+  } catch (const std::exception& e) {
+    // A filebuf throws on a read error (a directory opened as a file).
+    throw ParseError(name_, line_ + 1, std::string("cannot read: ") + e.what());
+  }
   end_ += got;
   if (got == 0) eof_ = true;
   return got > 0;
