@@ -543,7 +543,9 @@ TEST(BadInputCli, EphemerisMissingOrExpired) {
   const std::string missing_path = test::TmpPath("missing.nav");
   WriteAll(missing_path, missing.Text());
   const Solved gps = Solve(base, rover, "eph_missing_g", "--systems G", missing_path);
-  ASSERT_EQ(gps.run.exit_code, 0) << gps.run.err;
+  // No epoch gets a solution: exit 1 with the reason (issue 13; was exit 0).
+  ASSERT_EQ(gps.run.exit_code, 1) << gps.run.err;
+  EXPECT_TRUE(Contains(gps.run.err, "no epoch got a solution")) << gps.run.err;
   EXPECT_EQ(CountFixed(gps.records, 0, gps.records.size()), 0);  // 3 satellites: 2 DDs
   const Solved all = Solve(base, rover, "eph_missing_all", "", missing_path);
   ASSERT_EQ(all.run.exit_code, 0) << all.run.err;
@@ -562,7 +564,8 @@ TEST(BadInputCli, EphemerisMissingOrExpired) {
   const std::string expired_path = test::TmpPath("expired_gps.nav");
   WriteAll(expired_path, expired.Text());
   const Solved eg = Solve(base, rover, "eph_expired_g", "--systems G", expired_path);
-  ASSERT_EQ(eg.run.exit_code, 0) << eg.run.err;
+  ASSERT_EQ(eg.run.exit_code, 1) << eg.run.err;  // no solution (was 0)
+  EXPECT_TRUE(Contains(eg.run.err, "without ephemeris")) << eg.run.err;
   EXPECT_EQ(CountFixed(eg.records, 0, eg.records.size()), 0);
   const Solved ea = Solve(base, rover, "eph_expired_all", "", expired_path);
   ASSERT_EQ(ea.run.exit_code, 0) << ea.run.err;
