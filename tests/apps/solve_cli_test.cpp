@@ -105,7 +105,7 @@ TEST(SolveCli, CsvColumnsAndJsonLines) {
   std::getline(lines, first);
   EXPECT_EQ(header,
             "gps_week,tow_s,status,heading_deg,pitch_deg,sigma_heading_deg,sigma_pitch_deg,"
-            "baseline_e_m,baseline_n_m,baseline_u_m,length_m,num_sats,ratio");
+            "baseline_e_m,baseline_n_m,baseline_u_m,length_m,num_sats,ratio,reason,chi2_ratio");
   EXPECT_EQ(first.rfind("2320,116400.000,fixed,", 0), 0u) << first;
 
   const test::CliRun json = test::RunCli(kPair + " --quiet --systems G --format jsonl");
@@ -180,10 +180,13 @@ TEST(SolveCli, ExpiredEphemerisGivesNoneNotAWrongHeading) {
   const test::CliRun run = test::RunCli("solve --base " + kDir + "base.obs --rover " + kDir +
                                         "rover.obs --nav " + test::DataPath("nav/brdc3050.12n") +
                                         " --baseline-length 0.9902 --quiet --output " + outcsv);
-  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_EQ(run.exit_code, 1);  // no epoch got a solution (issue 13; was 0)
   const auto records = io::HeadingCsv::Read(outcsv);
   ASSERT_EQ(records.size(), 301u);
-  for (const auto& r : records) EXPECT_EQ(r.status, io::HeadingStatus::kNone);
+  for (const auto& r : records) {
+    EXPECT_EQ(r.status, io::HeadingStatus::kNone);
+    EXPECT_EQ(r.reason, "no_ephemeris");
+  }
 }
 
 }  // namespace
