@@ -7,11 +7,14 @@
 // mode continuous/instantaneous, length fixed/free (--baseline-sigma-m),
 // mounting offsets (the expected heading is the truth minus the yaw offset;
 // the pitch band moves with the pitch offset). Every value of every factor
-// and every pair of search x mode x length x mounting appears.
+// and every pair of search x mode x length x mounting appears. The runs read
+// the first kEpochs epochs of the pair: LAMBDA on 50+ rows costs 80-500 ms an
+// epoch in instantaneous mode, and 62 whole-log runs took 7 minutes of CPU.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -24,6 +27,23 @@ namespace {
 
 constexpr double kTruthHeadingDeg = 193.028;
 const std::string kDir = test::DataPath("real/septentrio_static_1m/");
+constexpr int kEpochs = 12;
+
+// A copy of the RINEX 3 observation file `name` of the pair with its header
+// and first `epochs` epochs, in the test tmp dir; returns its path.
+std::string FirstEpochs(const std::string& name, int epochs) {
+  const std::string path = test::TmpPath("integrity_" + name);
+  std::ifstream in(kDir + name);
+  std::ofstream out(path);
+  bool header = true;
+  int seen = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (!header && line.rfind('>', 0) == 0 && ++seen > epochs) break;
+    out << line << '\n';
+    if (line.find("END OF HEADER") != std::string::npos) header = false;
+  }
+  return path;
+}
 
 struct Mounting {
   double yaw_deg, pitch_deg;
@@ -70,13 +90,15 @@ std::vector<Config> Matrix() {
 }
 
 TEST(FixedIntegrityProperty, NoWrongFixedHeadingInAnyConfiguration) {
-  const std::string pair = "solve --base " + kDir + "base.obs --rover " + kDir +
-                           "rover.obs --nav " + kDir + "base.nav --baseline-length 0.9902 --quiet";
+  const std::string pair = "solve --base " + FirstEpochs("base.obs", kEpochs) + " --rover " +
+                           FirstEpochs("rover.obs", kEpochs) + " --nav " + kDir +
+                           "base.nav --baseline-length 0.9902 --quiet";
   const std::vector<Config> matrix = Matrix();
   ASSERT_EQ(matrix.size(), 62u);
   int runs = 0, fixed_total = 0, wrong_total = 0;
   for (const Config& c : matrix) {
     const std::string out = test::TmpPath("integrity.csv");
+    std::remove(out.c_str());  // a run that writes nothing must not be scored on the last one
     const test::CliRun run = test::RunCli(pair + " " + c.Args() + " --output " + out);
     // 0: some epoch got a solution; 1: none did (a subset without enough
     // satellites). Anything else is a crash or a usage error.
