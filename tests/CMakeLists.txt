@@ -2,6 +2,13 @@
 find_package(GTest 1.12 REQUIRED)
 include(GoogleTest)
 
+# Sanitizer builds run several times slower: give each test the time
+# scripts/sanitize.sh gives ctest.
+set(_test_timeout_s 300)
+if(DUALHEADING_SANITIZE)
+  set(_test_timeout_s 1200)
+endif()
+
 file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 list(FILTER _tests EXCLUDE REGEX "/consumer/")
 foreach(_src ${_tests})
@@ -22,7 +29,7 @@ foreach(_src ${_tests})
   if(_dir STREQUAL "apps")
     add_dependencies(${_target} dualheading)
   endif()
-  gtest_discover_tests(${_target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${_target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${_test_timeout_s})
 endforeach()
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test_tmp)
 
