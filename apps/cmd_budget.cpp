@@ -25,10 +25,12 @@ void RegisterBudget(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<BudgetArgs>();
   auto* cmd = app.add_subcommand("budget", "Position error budget of gyro-aided odometry");
   nav::ErrorBudgetInput& in = args->input;
-  cmd->add_option("--gyro-arw-mdps-rthz,--arw-mdps-rthz", in.gyro.arw_mdps_rthz, "Gyro angle random walk N [mdps/sqrt(Hz)]")
+  cmd->add_option("--gyro-arw-mdps-rthz,--arw-mdps-rthz", in.gyro.arw_mdps_rthz,
+                  "Gyro angle random walk N [mdps/sqrt(Hz)]")
       ->check(FiniteRange(0, 1e4, "mdps/sqrt(Hz)"))
       ->capture_default_str();
-  cmd->add_option("--gyro-bis-dph,--bis-dph", in.gyro.bis_dph, "Gyro bias instability (Allan minimum) [deg/h]")
+  cmd->add_option("--gyro-bis-dph,--bis-dph", in.gyro.bis_dph,
+                  "Gyro bias instability (Allan minimum) [deg/h]")
       ->check(FiniteRange(0, 1e4, "deg/h"))
       ->capture_default_str();
   cmd->add_option("--duration-s", in.duration_s, "Run duration t [s]")

@@ -155,8 +155,9 @@ GyroAidedHeading::EpochResult GyroAidedHeading::Process(const io::ObsEpoch& base
         // The gyro may be the one that is off: start over, less sure of the bias.
         aligned_ = false;
         predictor_.Reset();
-        predictor_.SetBias(predictor_.bias_dps(), std::max(std::sqrt(predictor_.covariance()(1, 1)),
-                                                           options_.gyro.gyro.turn_on_bias_sigma_dps));
+        predictor_.SetBias(predictor_.bias_dps(),
+                           std::max(std::sqrt(predictor_.covariance()(1, 1)),
+                                    options_.gyro.gyro.turn_on_bias_sigma_dps));
         candidates_ = std::move(rejected_);
         candidates_.push_back(c);
         rejected_.clear();

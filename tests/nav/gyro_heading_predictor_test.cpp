@@ -191,8 +191,8 @@ TEST(GyroHeadingPredictorTest, GapsAndTheLogsEndMakePredictionsUnavailable) {
 // within its 2 sigma about 95 % of the time.
 TEST(GyroHeadingPredictorTest, SigmaIsConsistentOverAMonteCarlo) {
   GyroHeadingPredictorOptions o;
-  o.gyro.arw_mdps_rthz = 20.0;     // a worse gyro, so that the ARW term dominates
-  o.scale_factor_sigma = 0.0;  // the simulated gyro has no scale error
+  o.gyro.arw_mdps_rthz = 20.0;  // a worse gyro, so that the ARW term dominates
+  o.scale_factor_sigma = 0.0;   // the simulated gyro has no scale error
   int inside = 0, runs = 200;
   double sum_z2 = 0.0;
   for (int k = 0; k < runs; ++k) {
