@@ -20,6 +20,7 @@
 #include "io/wheel_csv.h"
 #include "nav/gao_simulation_fixture.h"
 #include "popen_cli.h"
+#include "test_lines.h"
 #include "test_paths.h"
 
 namespace dualheading {
@@ -28,19 +29,8 @@ namespace {
 const std::string kDir = test::DataPath("real/septentrio_static_1m/");
 const std::string kBase = kDir + "base.obs", kRover = kDir + "rover.obs", kNav = kDir + "base.nav";
 
-std::vector<std::string> ReadLines(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<std::string> lines;
-  for (std::string l; std::getline(in, l);) lines.push_back(l);
-  return lines;
-}
-
-std::string WriteLines(const std::string& name, const std::vector<std::string>& lines) {
-  const std::string path = test::TmpPath(name);
-  std::ofstream out(path);
-  for (const auto& l : lines) out << l << "\n";
-  return path;
-}
+using test::ReadLines;
+using test::WriteLines;
 
 std::string ReadAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "test_lines.h"
 #include "test_paths.h"
 
 namespace dualheading::io {
@@ -23,19 +24,8 @@ const std::string kBase = test::DataPath("real/septentrio_static_1m/base.obs");
 const std::string kRover = test::DataPath("real/septentrio_static_1m/rover.obs");
 const std::string kRinex2 = test::DataPath("rinex2/07590920.05o");
 
-std::vector<std::string> ReadLines(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<std::string> lines;
-  for (std::string l; std::getline(in, l);) lines.push_back(l);
-  return lines;
-}
-
-std::string WriteLines(const std::string& name, const std::vector<std::string>& lines) {
-  const std::string path = test::TmpPath(name);
-  std::ofstream out(path);
-  for (const auto& l : lines) out << l << "\n";
-  return path;
-}
+using test::ReadLines;
+using test::WriteLines;
 
 // Index of the n-th (0-based) line starting with `prefix`.
 std::size_t FindNth(const std::vector<std::string>& lines, const std::string& prefix, int n) {

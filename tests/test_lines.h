@@ -1,0 +1,27 @@
+// Whole text files as lines, for tests that damage a real log line by line.
+#pragma once
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "test_paths.h"
+
+namespace dualheading::test {
+
+inline std::vector<std::string> ReadLines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  return lines;
+}
+
+// Writes `lines` to the scratch file `name` (TmpPath); returns its path.
+inline std::string WriteLines(const std::string& name, const std::vector<std::string>& lines) {
+  const std::string path = TmpPath(name);
+  std::ofstream out(path);
+  for (const auto& l : lines) out << l << "\n";
+  return path;
+}
+
+}  // namespace dualheading::test
