@@ -32,6 +32,7 @@
 #include "io/rinex_obs_writer.h"
 #include "io/wheel_csv.h"
 #include "popen_cli.h"
+#include "test_lines.h"
 #include "test_paths.h"
 
 namespace dualheading {
@@ -49,17 +50,8 @@ test::CliRun Cli(const std::string& args, int limit_s = 120) {
       "timeout " + std::to_string(limit_s) + " " + test::CliPath(), args);
 }
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-bool Exists(const std::string& path) {
-  struct stat st {};
-  return lstat(path.c_str(), &st) == 0;
-}
+using test::Exists;
+using test::Slurp;
 
 std::string Copy(const std::string& from, const std::string& name) {
   const std::string to = test::TmpPath(name);

@@ -11,22 +11,14 @@
 #include <fstream>
 #include <sstream>
 
+#include "test_lines.h"
 #include "test_paths.h"
 
 namespace dualheading::io {
 namespace {
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-bool Exists(const std::string& path) {
-  struct stat st {};
-  return lstat(path.c_str(), &st) == 0;
-}
+using test::Exists;
+using test::Slurp;
 
 TEST(OutputFile, WritesPartialAndRenamesOnCommit) {
   const std::string path = test::TmpPath("of_commit.csv");
