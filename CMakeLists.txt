@@ -15,6 +15,23 @@ option(DUALHEADING_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DUALHEADING_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(DUALHEADING_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(DUALHEADING_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang; scripts/fuzz.sh)" OFF)
+# The Python module (apps/python) needs pybind11 and numpy for one interpreter:
+# Debian's /usr/bin/python3 by default (its python3-numpy, pybind11-dev), not
+# whichever python3 comes first on PATH.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Interpreter the Python module is built for")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy QUIET)
+find_package(pybind11 CONFIG QUIET)
+if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
+  set(_dualheading_python_default ON)
+else()
+  set(_dualheading_python_default OFF)
+  message(STATUS "Python module off: needs pybind11 and numpy for ${Python3_EXECUTABLE} "
+    "(Debian: pybind11-dev python3-numpy python3-dev)")
+endif()
+option(DUALHEADING_BUILD_PYTHON "Build the dualheading Python module (apps/python)"
+  ${_dualheading_python_default})
 option(DUALHEADING_STATIC_DEPS
   "Link Ceres' SuiteSparse/BLAS/LAPACK/glog chain, GeographicLib and libstdc++ statically (faster start-up)"
   ON)
@@ -87,6 +104,12 @@ add_subdirectory(io)
 add_subdirectory(solver)
 add_subdirectory(nav)
 add_subdirectory(apps)
+if(DUALHEADING_BUILD_PYTHON)
+  if(NOT pybind11_FOUND OR NOT Python3_NumPy_FOUND)
+    message(FATAL_ERROR "DUALHEADING_BUILD_PYTHON needs pybind11 and numpy for ${Python3_EXECUTABLE}")
+  endif()
+  add_subdirectory(apps/python)
+endif()
 
 if(DUALHEADING_BUILD_TESTS)
   enable_testing()

@@ -28,13 +28,32 @@
 namespace dualheading::apps {
 namespace {
 
+// The option defaults are the library's (one source of truth): a program
+// calling solver::HeadingPipeline with default Options gets what `solve` does.
+const solver::HeadingPipeline::Options& LibraryDefaults() {
+  static const solver::HeadingPipeline::Options defaults;
+  return defaults;
+}
+
+std::string SystemLetters(const std::vector<io::GnssSystem>& systems) {
+  std::string letters;
+  for (const auto s : systems) letters += io::SystemLetter(s);
+  return letters;
+}
+
 struct SolveArgs {
-  std::string base, rover, output = "-", format = "csv", systems = "GECJ", frequencies = "all";
-  std::string search = "grid", mode = "continuous";
+  std::string base, rover, output = "-", format = "csv";
+  std::string systems = SystemLetters(LibraryDefaults().dd.systems), frequencies = "all";
+  std::string search = solver::ToString(LibraryDefaults().heading.search);
+  std::string mode = solver::ToString(LibraryDefaults().mode);
   std::vector<std::string> nav;
-  double baseline_length_m = 0.0, baseline_sigma_m = 0.0;
-  double elevation_mask_deg = 10.0, ratio_threshold = -1.0, pitch_range_deg = 30.0;
-  double mounting_yaw_deg = 0.0, mounting_pitch_deg = 0.0, phase_sigma_m = 0.003;
+  double baseline_length_m = 0.0, baseline_sigma_m = LibraryDefaults().heading.baseline_sigma_m;
+  double elevation_mask_deg = LibraryDefaults().dd.elevation_mask_deg;
+  double ratio_threshold = LibraryDefaults().heading.ratio_threshold;
+  double pitch_range_deg = LibraryDefaults().heading.pitch_max_deg;
+  double mounting_yaw_deg = LibraryDefaults().heading.mounting_yaw_deg;
+  double mounting_pitch_deg = LibraryDefaults().heading.mounting_pitch_deg;
+  double phase_sigma_m = LibraryDefaults().dd.phase_sigma_m;
   bool quiet = false;
   // Gyro-validated fixing (--imu): the z gyro's noise and axis direction.
   std::string imu;
@@ -82,7 +101,7 @@ bool BuildOptions(const SolveArgs& a, solver::HeadingPipeline::Options* options)
   h.baseline_sigma_m = a.baseline_sigma_m;
   h.pitch_min_deg = -a.pitch_range_deg;
   h.pitch_max_deg = a.pitch_range_deg;
-  if (a.ratio_threshold > 0) h.ratio_threshold = a.ratio_threshold;
+  h.ratio_threshold = a.ratio_threshold;
   h.mounting_yaw_deg = a.mounting_yaw_deg;
   h.mounting_pitch_deg = a.mounting_pitch_deg;
   h.search = a.search == "direct"   ? solver::SearchMethod::kDirect
@@ -343,9 +362,9 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
   cmd->add_option("--elevation-mask-deg", args->elevation_mask_deg, "Elevation mask [deg]")
       ->check(FiniteRange(0, 60, "deg"))
       ->capture_default_str();
-  cmd->add_option("--ratio-threshold", args->ratio_threshold,
-                  "Ambiguity ratio test threshold (default: the solver's)")
-      ->check(FiniteRange(1, 1000));
+  cmd->add_option("--ratio-threshold", args->ratio_threshold, "Ambiguity ratio test threshold")
+      ->check(FiniteRange(1, 1000))
+      ->capture_default_str();
   cmd->add_option("--pitch-range-deg", args->pitch_range_deg, "Pitch prior: |pitch| <= this")
       ->check(FiniteRange(0, 90, "deg"))
       ->capture_default_str();

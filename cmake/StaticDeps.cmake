@@ -41,13 +41,22 @@ function(_dualheading_compiler_archive_or out name so_name)
   set(_dualheading_static_missing "${_dualheading_static_missing} ${name}" PARENT_SCOPE)
 endfunction()
 
-# GeographicLib's archive holds position-independent code like its .so. Only
-# the interface target FindDependencies makes from Debian's Find module.
+# True while the target being linked is a shared library or module (the
+# Python module): those cannot take archives that are not position-independent
+# for that (GeographicLib's, libgfortran's TLS model), so they keep the shared
+# libraries Debian links. Used in the link interfaces below.
+set(_linking_shared "$<OR:$<STREQUAL:$<TARGET_PROPERTY:TYPE>,SHARED_LIBRARY>,\
+$<STREQUAL:$<TARGET_PROPERTY:TYPE>,MODULE_LIBRARY>>")
+
+# GeographicLib's archive, for programs. Only the interface target
+# FindDependencies makes from Debian's Find module.
 find_library(_dualheading_geographiclib NAMES libGeographicLib.a NO_CACHE)
 get_target_property(_dualheading_geographiclib_type GeographicLib::GeographicLib TYPE)
 if(_dualheading_geographiclib AND _dualheading_geographiclib_type STREQUAL "INTERFACE_LIBRARY")
+  get_target_property(_shared GeographicLib::GeographicLib INTERFACE_LINK_LIBRARIES)
+  string(JOIN ";" _shared ${_shared})
   set_property(TARGET GeographicLib::GeographicLib PROPERTY INTERFACE_LINK_LIBRARIES
-    ${_dualheading_geographiclib})
+    "$<${_linking_shared}:${_shared}>" "$<$<NOT:${_linking_shared}>:${_dualheading_geographiclib}>")
 endif()
 
 # libstdc++ and libgcc linked into `target` (a program): with GeographicLib
@@ -87,9 +96,14 @@ endif()
 list(APPEND _archives ${_gfortran} ${_quadmath})
 
 string(JOIN "," _group ${_archives})
-set_property(TARGET Ceres::ceres PROPERTY INTERFACE_LINK_LIBRARIES Threads::Threads
-  "$<LINK_GROUP:RESCAN,${_group}>" ${_dualheading_unwind} ${_dualheading_metis} ${OpenMP_gomp_LIBRARY} rt
-  Eigen3::Eigen)
+set(_static_interface Threads::Threads "$<LINK_GROUP:RESCAN,${_group}>" ${_dualheading_unwind}
+  ${_dualheading_metis} ${OpenMP_gomp_LIBRARY} rt Eigen3::Eigen)
+# Shared libraries and modules: Ceres' link interface as Debian ships it.
+get_target_property(_shared_interface Ceres::ceres INTERFACE_LINK_LIBRARIES)
+string(JOIN ";" _static_interface ${_static_interface})
+string(JOIN ";" _shared_interface ${_shared_interface})
+set_property(TARGET Ceres::ceres PROPERTY INTERFACE_LINK_LIBRARIES
+  "$<${_linking_shared}:${_shared_interface}>" "$<$<NOT:${_linking_shared}>:${_static_interface}>")
 if(_dualheading_static_missing)
   message(STATUS "Ceres dependencies linked shared (no static archive):${_dualheading_static_missing}")
 else()

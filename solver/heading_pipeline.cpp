@@ -44,6 +44,28 @@ FixReason SppFailureReason(const SppSolution& base_spp) {
 }
 }  // namespace
 
+std::string ToString(HeadingMode mode) {
+  return mode == HeadingMode::kContinuous ? "continuous" : "instantaneous";
+}
+
+bool HeadingPipeline::Options::IsValid(std::string* error) const {
+  const auto fail = [error](const std::string& part, const std::string& why) {
+    if (error) *error = part + ": " + why;
+    return false;
+  };
+  std::string why;
+  if (!spp.IsValid(&why)) return fail("spp", why);
+  if (!heading.IsValid(&why)) return fail("heading", why);
+  // The tracker searches with the pipeline's heading options (TrackerOptions).
+  if (!TrackerOptions(*this).IsValid(&why)) return fail("tracker", why);
+  if (dd.systems.empty()) return fail("dd", "systems is empty");
+  if (!(dd.elevation_mask_deg >= 0.0 && dd.elevation_mask_deg < 90.0))
+    return fail("dd", "elevation_mask_deg must lie in [0, 90)");
+  if (!(dd.phase_sigma_m > 0.0) || !(dd.code_sigma_m > 0.0))
+    return fail("dd", "phase_sigma_m and code_sigma_m must be > 0");
+  return true;
+}
+
 HeadingPipeline::HeadingPipeline(const Options& options, const EphemerisStore& ephemeris)
     : options_(options),
       differencer_(DifferencingOptions(options), ephemeris),

@@ -24,11 +24,14 @@ namespace dualheading::solver {
 // kInstantaneous: every epoch searched on its own; kContinuous: integers
 // kept across epochs by an AmbiguityTracker (DESIGN.md solver::track).
 enum class HeadingMode { kInstantaneous, kContinuous };
+std::string ToString(HeadingMode mode);  // "instantaneous", "continuous"
 
 class HeadingPipeline {
  public:
+  // The defaults are those of `dualheading solve` (apps/cmd_solve.cpp takes
+  // its option defaults from here).
   struct Options {
-    HeadingMode mode = HeadingMode::kInstantaneous;
+    HeadingMode mode = HeadingMode::kContinuous;
     SppSolver::Options spp;
     DoubleDifferencer::Options dd;
     HeadingSolver::Options heading;
@@ -51,6 +54,9 @@ class HeadingPipeline {
     // --baseline-length is far off the sphere search has no right integers
     // whose free fit could show it.
     bool probe_length = true;
+
+    // False with the first invalid field in `error` ("heading: ...").
+    bool IsValid(std::string* error) const;
   };
 
   struct EpochResult {

@@ -1,0 +1,30 @@
+// PYBIND11_MODULE of `dualheading._dualheading`: the error translation (io::
+// ParseError -> dualheading.ParseError with file and line) and the Bind* parts.
+#include <pybind11/pybind11.h>
+
+#include "apps/python/bindings.h"
+#include "io/diagnostics.h"
+
+namespace py = pybind11;
+
+PYBIND11_MODULE(_dualheading, m) {
+  m.doc() = "dualheading: absolute heading from two GNSS antennas (C++ core)";
+  m.attr("__version__") = DUALHEADING_VERSION;
+  // A ValueError (bad input data) whose message is the C++ one, "file:line: ...",
+  // with the file and line as attributes.
+  static py::exception<dualheading::io::ParseError> parse_error(m, "ParseError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const dualheading::io::ParseError& e) {
+      py::object error = py::reinterpret_borrow<py::object>(parse_error.ptr())(e.what());
+      error.attr("file") = e.file();
+      error.attr("line") = e.line();
+      PyErr_SetObject(parse_error.ptr(), error.ptr());
+    }
+  });
+  dualheading::python::BindOptions(m);
+  dualheading::python::BindLogs(m);
+  dualheading::python::BindPipeline(m);
+  dualheading::python::BindSolve(m);
+}
