@@ -40,3 +40,17 @@ add_test(NAME install_consumer
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${CMAKE_BINARY_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
+
+# The Python module's unittest files (tests/apps/python/*_test.py), one ctest
+# each, run by the interpreter the module was built for.
+if(DUALHEADING_BUILD_PYTHON)
+  file(GLOB _python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/python/*_test.py)
+  foreach(_src ${_python_tests})
+    get_filename_component(_name ${_src} NAME_WE)
+    add_test(NAME apps_python_${_name}
+      COMMAND ${Python3_EXECUTABLE} -m unittest -v ${_name}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/apps/python)
+    set_tests_properties(apps_python_${_name} PROPERTIES TIMEOUT ${_test_timeout_s}
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;DUALHEADING_DATA_DIR=${PROJECT_SOURCE_DIR}/data;DUALHEADING_CLI=$<TARGET_FILE:dualheading>;DUALHEADING_TEST_TMP=${CMAKE_BINARY_DIR}/test_tmp")
+  endforeach()
+endif()
