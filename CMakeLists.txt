@@ -93,12 +93,26 @@ function(dualheading_add_library name)
   set_target_properties(dualheading_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME dualheading_${name})
   target_include_directories(dualheading_${name} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/dualheading>)
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/dualheading>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # Consumers compile our headers as C++20 without setting a standard themselves.
+  target_compile_features(dualheading_${name} PUBLIC cxx_std_20)
   install(FILES ${_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dualheading/${_folder})
-  install(TARGETS dualheading_${name} EXPORT dualheadingTargets
+  # One export set per component: find_package(dualheading COMPONENTS io)
+  # loads io's targets alone and finds only io's dependencies.
+  install(TARGETS dualheading_${name} EXPORT dualheading_${name}Targets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT dualheading_${name}Targets NAMESPACE dualheading::
+    DESTINATION ${DUALHEADING_CONFIG_DIR})
 endfunction()
+
+# dualheading/version.h, beside the io headers (every component has io).
+set(DUALHEADING_CONFIG_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/dualheading)
+configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/include/dualheading/version.h @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/include/dualheading/version.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dualheading)
 
 add_subdirectory(io)
 add_subdirectory(solver)
@@ -123,8 +137,7 @@ if(DUALHEADING_FUZZ)
 endif()
 
 include(CMakePackageConfigHelpers)
-set(_cfgdir ${CMAKE_INSTALL_LIBDIR}/cmake/dualheading)
-install(EXPORT dualheadingTargets NAMESPACE dualheading:: DESTINATION ${_cfgdir})
+set(_cfgdir ${DUALHEADING_CONFIG_DIR})
 configure_package_config_file(cmake/dualheadingConfig.cmake.in
   ${CMAKE_BINARY_DIR}/dualheadingConfig.cmake INSTALL_DESTINATION ${_cfgdir})
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/dualheadingConfigVersion.cmake

@@ -1,9 +1,21 @@
-# Finds every third-party package dualheading builds on. Shared by the
-# top-level build and the installed package config so both see the same set.
+# Finds the third-party packages dualheading builds on. Shared by the
+# top-level build (every component) and the installed package config, which
+# sets DUALHEADING_FIND_DEPENDENCIES_OF to the components it loads, so that
+# `find_package(dualheading COMPONENTS io)` needs Eigen alone.
+#   io: Eigen; plot: cairo (linked by name); solver: Eigen, Ceres, NLopt,
+#   OpenMP, GeographicLib; nav: Eigen, Ceres (and solver's).
 include(CMakeFindDependencyMacro)
+if(NOT DEFINED DUALHEADING_FIND_DEPENDENCIES_OF)
+  set(DUALHEADING_FIND_DEPENDENCIES_OF io plot solver nav)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(Ceres 2.1 REQUIRED)
+if("solver" IN_LIST DUALHEADING_FIND_DEPENDENCIES_OF OR "nav" IN_LIST DUALHEADING_FIND_DEPENDENCIES_OF)
+  find_package(Ceres 2.1 REQUIRED)
+endif()
+if(NOT "solver" IN_LIST DUALHEADING_FIND_DEPENDENCIES_OF)
+  return()
+endif()
 find_package(NLopt 2.7 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 

@@ -33,13 +33,49 @@ foreach(_src ${_tests})
 endforeach()
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test_tmp)
 
-# The installed package works for a stranger's project: install into a scratch
-# prefix, then configure, build and run tests/consumer against it.
-add_test(NAME install_consumer
-  COMMAND ${CMAKE_COMMAND}
-    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${CMAKE_BINARY_DIR}
+# The installed package works for a stranger's project: install into a
+# scratch prefix once (fixture), then configure, build and run each consumer
+# against it: tests/consumer and every program in apps/examples (the README's
+# library example verbatim among them; the io example with Ceres, NLopt and
+# OpenMP made unfindable, as on a machine without them).
+set(_prefix ${CMAKE_BINARY_DIR}/consumer_install)
+set(_run_consumer ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${CMAKE_BINARY_DIR}
+  -DPREFIX=${_prefix})
+add_test(NAME install_package COMMAND ${_run_consumer} -DSTEP=install
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(install_package PROPERTIES FIXTURES_SETUP installed_package TIMEOUT 600)
+set(_real ${PROJECT_SOURCE_DIR}/data/real/septentrio_static_1m)
+# name, project folder, program, its arguments, configure arguments, expected
+# output regexes (;-separated), file the README must hold verbatim.
+function(dualheading_consumer_test name dir program args configure expect verbatim)
+  add_test(NAME ${name} COMMAND ${_run_consumer} -DSTEP=consumer -DPROJECT_DIR=${dir}
+    -DPROGRAM=${program} "-DARGS=${args}" "-DCONFIGURE_ARGS=${configure}" "-DEXPECT=${expect}"
+    -DREADME=${PROJECT_SOURCE_DIR}/README.md -DVERBATIM=${verbatim}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
-set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED installed_package TIMEOUT 600)
+endfunction()
+dualheading_consumer_test(install_consumer ${CMAKE_CURRENT_SOURCE_DIR}/consumer consumer ""
+  "" "consumer ok" "")
+set(_examples ${PROJECT_SOURCE_DIR}/apps/examples)
+dualheading_consumer_test(consumer_example_heading_from_logs ${_examples}/heading_from_logs
+  heading_from_logs "${_real}/base.obs ${_real}/rover.obs ${_real}/base.nav 0.9902" ""
+  "heading 193\\.0[0-9]+ deg;301 epochs, 301 fixed"
+  ${_examples}/heading_from_logs/main.cpp)
+dualheading_consumer_test(consumer_example_read_rinex ${_examples}/read_rinex read_rinex
+  "${_real}/rover.obs 2"
+  "-DCMAKE_DISABLE_FIND_PACKAGE_Ceres=ON -DCMAKE_DISABLE_FIND_PACKAGE_NLopt=ON -DCMAKE_DISABLE_FIND_PACKAGE_OpenMP=ON"
+  "RINEX 3\\.04;2024-06-24 08:20:00\\.0 +[0-9]+ satellites;301 epochs" "")
+dualheading_consumer_test(consumer_example_error_budget ${_examples}/error_budget error_budget
+  "0.4" "" "position sigma 3\\.64 m \\(heading 3\\.53 m, gyro 0\\.88 m\\)" "")
+if(DUALHEADING_BUILD_PYTHON)
+  # The Python package as installed: importable from the prefix, solves.
+  add_test(NAME install_python_package
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/apps/python/installed_package_check.py
+      ${_real} ${_prefix})
+  set_tests_properties(install_python_package PROPERTIES FIXTURES_REQUIRED installed_package
+    ENVIRONMENT "PYTHONPATH=${_prefix}/${DUALHEADING_PYTHON_INSTALL_DIR}/.."
+    PASS_REGULAR_EXPRESSION "python ok")
+endif()
 
 # The Python module's unittest files (tests/apps/python/*_test.py), one ctest
 # each, run by the interpreter the module was built for.

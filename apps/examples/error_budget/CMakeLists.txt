@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.22)
+project(error_budget LANGUAGES CXX)
+find_package(dualheading 0.1 REQUIRED COMPONENTS nav)
+add_executable(error_budget main.cpp)
+target_link_libraries(error_budget PRIVATE dualheading::nav)
