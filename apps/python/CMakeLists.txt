@@ -7,7 +7,6 @@ pybind11_add_module(dualheading_python MODULE NO_EXTRAS module.cpp options.cpp l
 set(_package_dir ${CMAKE_BINARY_DIR}/python/dualheading)
 set_target_properties(dualheading_python PROPERTIES OUTPUT_NAME _dualheading
   LIBRARY_OUTPUT_DIRECTORY ${_package_dir})
-target_compile_definitions(dualheading_python PRIVATE DUALHEADING_VERSION="${PROJECT_VERSION}")
 target_link_libraries(dualheading_python PRIVATE dualheading::nav dualheading::solver
   dualheading::io)
 # Copied at build time so an edit of __init__.py needs no reconfigure.

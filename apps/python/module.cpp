@@ -3,13 +3,14 @@
 #include <pybind11/pybind11.h>
 
 #include "apps/python/bindings.h"
+#include "dualheading/version.h"
 #include "io/diagnostics.h"
 
 namespace py = pybind11;
 
 PYBIND11_MODULE(_dualheading, m) {
   m.doc() = "dualheading: absolute heading from two GNSS antennas (C++ core)";
-  m.attr("__version__") = DUALHEADING_VERSION;
+  m.attr("__version__") = DUALHEADING_VERSION_STRING;
   // A ValueError (bad input data) whose message is the C++ one, "file:line: ...",
   // with the file and line as attributes.
   static py::exception<dualheading::io::ParseError> parse_error(m, "ParseError", PyExc_ValueError);
