@@ -23,7 +23,7 @@ import os
 
 import numpy as np
 
-from ._dualheading import (  # noqa: F401 (the public API)
+from ._dualheading import (
     DirectSearchOptions,
     DoubleDifferenceOptions,
     EpochResult,
@@ -47,6 +47,14 @@ from ._dualheading import (  # noqa: F401 (the public API)
     __version__,
     _solve,
 )
+
+__all__ = [
+    "COLUMNS", "DirectSearchOptions", "DoubleDifferenceOptions", "EpochResult", "Ephemeris",
+    "FixStatus", "GridSearchOptions", "HeadingFix", "HeadingMode", "HeadingSolverOptions",
+    "LogPair", "ObsEpoch", "ParseError", "Pipeline", "PipelineOptions", "SearchMethod",
+    "SolveResult", "SphereRefinerOptions", "SppOptions", "TrackerOptions", "ValidationOptions",
+    "VarianceFactorOptions", "__version__", "solve",
+]
 
 # The CSV columns of `dualheading solve`, in its order, with their numpy types.
 COLUMNS = [
