@@ -7,7 +7,7 @@ import os
 import unittest
 
 import dualheading
-from test_support import REAL_BASE, REAL_NAV, REAL_ROVER, scratch_file
+from test_support import DATA_DIR, REAL_BASE, REAL_NAV, REAL_ROVER, scratch_file
 
 
 class LogPairTest(unittest.TestCase):
@@ -42,6 +42,19 @@ class LogPairTest(unittest.TestCase):
         base, _ = next(pair)
         self.assertTrue(all(s.startswith("G") for s in base.sats), base.sats)
         self.assertEqual(pair.options.dd.systems, "G")
+
+    def test_ubx_log_carries_its_ephemerides(self):
+        # UBX RXM-RAWX epochs with RXM-SFRBX frames: no nav file needed, the
+        # store fills as the log is read (as `solve` drains them).
+        ubx = os.path.join(DATA_DIR, "ubx", "pygnssutils_f9p_rawx_sfrbx",
+                           "pygpsdata_testobsnavdata.log")
+        pair = dualheading.LogPair(ubx, ubx)
+        self.assertEqual(len(pair.ephemeris), 0)
+        epochs = list(pair)
+        self.assertEqual(len(epochs), 75)
+        self.assertEqual(pair.counts["paired"], 75)
+        self.assertGreater(len(pair.ephemeris), 10)
+        self.assertIn("1C", set(epochs[0][0].signals()["signal"]))
 
     def test_damaged_header_raises_parse_error_with_file_and_line(self):
         with open(REAL_ROVER) as f:
