@@ -23,9 +23,13 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 # A rebuild after a small change (or in a second build tree) reuses the objects
 # ccache already holds; without ccache nothing changes.
+# The sloppiness lets ccache cache the objects compiled with the tests'
+# precompiled header (tests/CMakeLists.txt); without it they bypass the cache.
 find_program(DUALHEADING_CCACHE ccache)
 if(DUALHEADING_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${DUALHEADING_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
+    CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+    ${DUALHEADING_CCACHE})
 endif()
 
 include(GNUInstallDirs)
@@ -51,33 +55,37 @@ if(DUALHEADING_SANITIZE)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
-# Adds one library target dualheading::<name> built from every .cpp in its
-# folder but those after EXCLUDE, or only from those after SOURCES; its headers
-# (those of its sources in the SOURCES form) install under
-# include/dualheading/<folder>/.
+# Every library header is included as "dualheading/<folder>/<file>.h", in this
+# tree and in the installed package alike: build/include/dualheading points at
+# the source root, and headers install under include/dualheading/<folder>/.
+set(DUALHEADING_INCLUDE_ROOT ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${DUALHEADING_INCLUDE_ROOT})
+file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${DUALHEADING_INCLUDE_ROOT}/dualheading SYMBOLIC)
+
+# Adds one library target dualheading::<name> built from every .cpp under its
+# folder (subfolders included) except those under the subfolders after
+# EXCLUDE_DIRS, which are targets of their own; its headers install under
+# include/dualheading/ at their path in this tree.
 function(dualheading_add_library name)
-  cmake_parse_arguments(PARSE_ARGV 1 _arg "" "" "SOURCES;EXCLUDE")
+  cmake_parse_arguments(PARSE_ARGV 1 _arg "" "" "EXCLUDE_DIRS")
   set(_dir ${CMAKE_CURRENT_SOURCE_DIR})
-  if(_arg_SOURCES)
-    list(TRANSFORM _arg_SOURCES PREPEND ${_dir}/ OUTPUT_VARIABLE _sources)
-    list(TRANSFORM _sources REPLACE "\\.cpp$" ".h" OUTPUT_VARIABLE _headers)
-  else()
-    file(GLOB _sources CONFIGURE_DEPENDS ${_dir}/*.cpp)
-    file(GLOB _headers CONFIGURE_DEPENDS ${_dir}/*.h)
-    foreach(_excluded ${_arg_EXCLUDE})
-      string(REGEX REPLACE "\\.cpp$" ".h" _excluded_header ${_excluded})
-      list(REMOVE_ITEM _sources ${_dir}/${_excluded})
-      list(REMOVE_ITEM _headers ${_dir}/${_excluded_header})
-    endforeach()
-  endif()
-  get_filename_component(_folder ${_dir} NAME)
+  file(GLOB_RECURSE _sources CONFIGURE_DEPENDS ${_dir}/*.cpp)
+  file(GLOB_RECURSE _headers CONFIGURE_DEPENDS ${_dir}/*.h)
+  foreach(_excluded ${_arg_EXCLUDE_DIRS})
+    list(FILTER _sources EXCLUDE REGEX "^${_dir}/${_excluded}/")
+    list(FILTER _headers EXCLUDE REGEX "^${_dir}/${_excluded}/")
+  endforeach()
   add_library(dualheading_${name} ${_sources} ${_headers})
   add_library(dualheading::${name} ALIAS dualheading_${name})
   set_target_properties(dualheading_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME dualheading_${name})
   target_include_directories(dualheading_${name} PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/dualheading>)
-  install(FILES ${_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dualheading/${_folder})
+    $<BUILD_INTERFACE:${DUALHEADING_INCLUDE_ROOT}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  foreach(_header ${_headers})
+    file(RELATIVE_PATH _rel ${PROJECT_SOURCE_DIR} ${_header})
+    get_filename_component(_rel_dir ${_rel} DIRECTORY)
+    install(FILES ${_header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dualheading/${_rel_dir})
+  endforeach()
   install(TARGETS dualheading_${name} EXPORT dualheadingTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -10,12 +10,14 @@ add_library(dualheading_apps_common OBJECT cli_main.cpp log_inputs.cpp option_ch
 list(REMOVE_ITEM _app_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli_main.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/log_inputs.cpp ${CMAKE_CURRENT_SOURCE_DIR}/option_checks.cpp)
 target_compile_definitions(dualheading_apps_common PRIVATE DUALHEADING_VERSION="${PROJECT_VERSION}")
+# apps/ headers are included as "apps/<file>.h" from the source root.
+target_include_directories(dualheading_apps_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dualheading_apps_common PUBLIC dualheading::solver dualheading::io
   CLI11::CLI11)
 
 add_executable(dualheading ${_app_sources})
 target_link_libraries(dualheading PRIVATE dualheading_apps_common dualheading::nav
-  dualheading::solver dualheading::io CLI11::CLI11 nlohmann_json::nlohmann_json)
+  dualheading::sim dualheading::solver dualheading::io CLI11::CLI11 nlohmann_json::nlohmann_json)
 # `dualheading plot` runs this one (plot_forward.cpp): only it links cairo.
 add_executable(dualheading-plot ${_plot_sources})
 target_link_libraries(dualheading-plot PRIVATE dualheading_apps_common dualheading::plot

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "apps/commands.h"
-#include "io/output_file.h"
+#include "dualheading/io/output/output_file.h"
 
 namespace dualheading::apps {
 namespace {

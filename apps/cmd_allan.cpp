@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "apps/commands.h"
-#include "io/constants.h"
-#include "io/diagnostics.h"
-#include "io/imu_csv.h"
-#include "nav/allan_deviation.h"
-#include "nav/sample_spacing.h"
+#include "dualheading/io/constants.h"
+#include "dualheading/io/csv/imu_csv.h"
+#include "dualheading/io/diagnostics.h"
+#include "dualheading/nav/sensors/allan_deviation.h"
+#include "dualheading/nav/sensors/sample_spacing.h"
 
 namespace dualheading::apps {
 namespace {

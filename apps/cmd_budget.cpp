@@ -9,7 +9,7 @@
 
 #include "apps/commands.h"
 #include "apps/option_checks.h"
-#include "nav/error_budget.h"
+#include "dualheading/nav/fusion/error_budget.h"
 
 namespace dualheading::apps {
 namespace {

@@ -10,11 +10,11 @@
 
 #include "apps/commands.h"
 #include "apps/option_checks.h"
-#include "io/constants.h"
-#include "io/diagnostics.h"
-#include "io/position_csv.h"
-#include "io/wheel_csv.h"
-#include "nav/wheel_calibration.h"
+#include "dualheading/io/constants.h"
+#include "dualheading/io/csv/position_csv.h"
+#include "dualheading/io/csv/wheel_csv.h"
+#include "dualheading/io/diagnostics.h"
+#include "dualheading/nav/sensors/wheel_calibration.h"
 
 namespace dualheading::apps {
 namespace {

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "apps/commands.h"
-#include "io/obs_source_factory.h"
-#include "io/obs_summary.h"
-#include "io/rinex_obs_reader.h"
+#include "dualheading/io/obs_source_factory.h"
+#include "dualheading/io/obs_summary.h"
+#include "dualheading/io/rinex/rinex_obs_reader.h"
 
 namespace dualheading::apps {
 namespace {

@@ -14,16 +14,16 @@
 #include <vector>
 
 #include "apps/commands.h"
-#include "io/diagnostics.h"
-#include "io/imu_csv.h"
-#include "io/output_file.h"
-#include "io/rinex_nav_reader.h"
-#include "io/rinex_obs_writer.h"
-#include "io/scenario_json.h"
-#include "io/ubx_writer.h"
-#include "io/wheel_csv.h"
-#include "solver/ephemeris_store.h"
-#include "solver/gnss_simulator.h"
+#include "dualheading/io/csv/imu_csv.h"
+#include "dualheading/io/csv/wheel_csv.h"
+#include "dualheading/io/diagnostics.h"
+#include "dualheading/io/json/scenario_json.h"
+#include "dualheading/io/output/output_file.h"
+#include "dualheading/io/rinex/rinex_nav_reader.h"
+#include "dualheading/io/rinex/rinex_obs_writer.h"
+#include "dualheading/io/ubx/ubx_writer.h"
+#include "dualheading/solver/gnss/ephemeris_store.h"
+#include "dualheading/solver/sim/gnss_simulator.h"
 
 namespace dualheading::apps {
 namespace {

@@ -16,14 +16,14 @@
 #include "apps/relposned_compare.h"
 #include "apps/solve_live.h"
 #include "apps/solve_output.h"
-#include "io/heading_writer.h"
-#include "io/imu_csv.h"
-#include "io/output_file.h"
-#include "io/rinex_nav_reader.h"
-#include "io/rinex_obs_reader.h"
-#include "nav/gyro_aided_heading.h"
-#include "solver/epoch_pairer.h"
-#include "solver/heading_pipeline.h"
+#include "dualheading/io/csv/imu_csv.h"
+#include "dualheading/io/output/heading_writer.h"
+#include "dualheading/io/output/output_file.h"
+#include "dualheading/io/rinex/rinex_nav_reader.h"
+#include "dualheading/io/rinex/rinex_obs_reader.h"
+#include "dualheading/nav/fusion/gyro_aided_heading.h"
+#include "dualheading/solver/gnss/epoch_pairer.h"
+#include "dualheading/solver/heading/heading_pipeline.h"
 
 namespace dualheading::apps {
 namespace {

@@ -8,9 +8,9 @@
 #include "apps/commands.h"
 #include "apps/log_inputs.h"
 #include "apps/option_checks.h"
-#include "solver/epoch_pairer.h"
-#include "solver/pair_differencer.h"
-#include "solver/zero_baseline.h"
+#include "dualheading/solver/dd/pair_differencer.h"
+#include "dualheading/solver/dd/zero_baseline.h"
+#include "dualheading/solver/gnss/epoch_pairer.h"
 
 namespace dualheading::apps {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "nav/gyro_model.h"
+#include "dualheading/nav/sensors/gyro_model.h"
 
 namespace dualheading::apps {
 

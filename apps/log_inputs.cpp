@@ -6,9 +6,9 @@
 #include <map>
 #include <utility>
 
-#include "io/obs_source_factory.h"
-#include "io/prefetch_obs_source.h"
-#include "io/rinex_nav_reader.h"
+#include "dualheading/io/obs_source_factory.h"
+#include "dualheading/io/prefetch_obs_source.h"
+#include "dualheading/io/rinex/rinex_nav_reader.h"
 
 namespace dualheading::apps {
 namespace {

@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "io/diagnostics.h"
-#include "io/obs_source.h"
-#include "io/rinex_obs_reader.h"
-#include "io/sat_id.h"
-#include "solver/double_difference.h"
-#include "solver/ephemeris_store.h"
+#include "dualheading/io/diagnostics.h"
+#include "dualheading/io/obs_source.h"
+#include "dualheading/io/rinex/rinex_obs_reader.h"
+#include "dualheading/io/sat_id.h"
+#include "dualheading/solver/dd/double_difference.h"
+#include "dualheading/solver/gnss/ephemeris_store.h"
 
 namespace dualheading::apps {
 

@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "io/obs_epoch.h"
-#include "io/obs_source_factory.h"
-#include "io/ubx_reader.h"
+#include "dualheading/io/obs_epoch.h"
+#include "dualheading/io/obs_source_factory.h"
+#include "dualheading/io/ubx/ubx_reader.h"
 
 namespace dualheading::apps {
 namespace {

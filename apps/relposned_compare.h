@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "io/diagnostics.h"
-#include "io/gnss_time.h"
-#include "io/heading_csv.h"
-#include "io/heading_writer.h"
-#include "io/ubx_messages.h"
+#include "dualheading/io/csv/heading_csv.h"
+#include "dualheading/io/diagnostics.h"
+#include "dualheading/io/gnss_time.h"
+#include "dualheading/io/output/heading_writer.h"
+#include "dualheading/io/ubx/ubx_messages.h"
 
 namespace dualheading::apps {
 

@@ -11,8 +11,8 @@
 
 #include "apps/commands.h"
 #include "apps/solve_output.h"
-#include "io/live_obs_feed.h"
-#include "solver/live_epoch_pairer.h"
+#include "dualheading/io/stream/live_obs_feed.h"
+#include "dualheading/solver/gnss/live_epoch_pairer.h"
 
 namespace dualheading::apps {
 namespace {

@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "io/heading_writer.h"
-#include "solver/ephemeris_store.h"
-#include "solver/heading_pipeline.h"
+#include "dualheading/io/output/heading_writer.h"
+#include "dualheading/solver/gnss/ephemeris_store.h"
+#include "dualheading/solver/heading/heading_pipeline.h"
 
 namespace dualheading::apps {
 

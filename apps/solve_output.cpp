@@ -5,8 +5,8 @@
 #include <cmath>
 #include <utility>
 
-#include "io/constants.h"
-#include "io/obs_epoch.h"
+#include "dualheading/io/constants.h"
+#include "dualheading/io/obs_epoch.h"
 
 namespace dualheading::apps {
 namespace {

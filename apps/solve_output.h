@@ -10,12 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "io/gnss_time.h"
-#include "io/heading_csv.h"
-#include "nav/gyro_aided_heading.h"
-#include "solver/epoch_pairer.h"
-#include "solver/heading_fix.h"
-#include "solver/heading_pipeline.h"
+#include "dualheading/io/csv/heading_csv.h"
+#include "dualheading/io/gnss_time.h"
+#include "dualheading/nav/fusion/gyro_aided_heading.h"
+#include "dualheading/solver/gnss/epoch_pairer.h"
+#include "dualheading/solver/heading/heading_fix.h"
+#include "dualheading/solver/heading/heading_pipeline.h"
 
 namespace dualheading::apps {
 

@@ -9,13 +9,13 @@
 #include <iostream>
 #include <string>
 
-#include "io/rinex_nav_reader.h"
-#include "io/rinex_obs_reader.h"
-#include "solver/double_difference.h"
-#include "solver/ephemeris_store.h"
-#include "solver/heading_pipeline.h"
-#include "solver/heading_solver.h"
-#include "solver/spp.h"
+#include "dualheading/io/rinex/rinex_nav_reader.h"
+#include "dualheading/io/rinex/rinex_obs_reader.h"
+#include "dualheading/solver/dd/double_difference.h"
+#include "dualheading/solver/gnss/ephemeris_store.h"
+#include "dualheading/solver/gnss/spp.h"
+#include "dualheading/solver/heading/heading_pipeline.h"
+#include "dualheading/solver/heading/heading_solver.h"
 
 namespace {
 

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "nav/paper_experiment.h"
+#include "dualheading/nav/experiment/paper_experiment.h"
 
 namespace {
 

@@ -4,9 +4,9 @@
 
 #include <random>
 
-#include "solver/dd_simulation.h"
-#include "solver/grid_search.h"
-#include "solver/heading_solver.h"
+#include "dualheading/solver/heading/grid_search.h"
+#include "dualheading/solver/heading/heading_solver.h"
+#include "dualheading/solver/sim/dd_simulation.h"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "io/rinex_obs_reader.h"
+#include "dualheading/io/rinex/rinex_obs_reader.h"
 
 namespace {
 

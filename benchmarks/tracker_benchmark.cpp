@@ -4,9 +4,9 @@
 
 #include <random>
 
-#include "solver/ambiguity_tracker.h"
-#include "solver/dd_simulation.h"
-#include "solver/heading_solver.h"
+#include "dualheading/solver/heading/ambiguity_tracker.h"
+#include "dualheading/solver/heading/heading_solver.h"
+#include "dualheading/solver/sim/dd_simulation.h"
 
 namespace {
 

@@ -1,11 +1,11 @@
 // GnssTime arithmetic and conversions between week/tow, calendar and scales.
-#include "io/gnss_time.h"
+#include "dualheading/io/gnss_time.h"
 
 #include <array>
 #include <cmath>
 #include <cstdio>
 
-#include "io/constants.h"
+#include "dualheading/io/constants.h"
 
 namespace dualheading::io {
 namespace {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "io/gnss_time.h"
-#include "io/sat_id.h"
+#include "dualheading/io/gnss_time.h"
+#include "dualheading/io/sat_id.h"
 
 namespace dualheading::io {
 

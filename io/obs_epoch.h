@@ -6,9 +6,9 @@
 #include <limits>
 #include <vector>
 
-#include "io/gnss_time.h"
-#include "io/sat_id.h"
-#include "io/signal.h"
+#include "dualheading/io/gnss_time.h"
+#include "dualheading/io/sat_id.h"
+#include "dualheading/io/signal.h"
 
 namespace dualheading::io {
 

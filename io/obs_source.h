@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "io/nav_data.h"
-#include "io/obs_epoch.h"
+#include "dualheading/io/nav_data.h"
+#include "dualheading/io/obs_epoch.h"
 
 namespace dualheading::io {
 

@@ -1,11 +1,11 @@
 // Format detection by content and the matching reader.
-#include "io/obs_source_factory.h"
+#include "dualheading/io/obs_source_factory.h"
 
 #include <fstream>
 
-#include "io/rinex_obs_reader.h"
-#include "io/rtcm3_reader.h"
-#include "io/ubx_reader.h"
+#include "dualheading/io/rinex/rinex_obs_reader.h"
+#include "dualheading/io/rtcm3/rtcm3_reader.h"
+#include "dualheading/io/ubx/ubx_reader.h"
 
 namespace dualheading::io {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <string_view>
 
-#include "io/diagnostics.h"
-#include "io/obs_source.h"
+#include "dualheading/io/diagnostics.h"
+#include "dualheading/io/obs_source.h"
 
 namespace dualheading::io {
 

@@ -1,5 +1,5 @@
 // ObsSummary accumulation and report formatting.
-#include "io/obs_summary.h"
+#include "dualheading/io/obs_summary.h"
 
 #include <algorithm>
 #include <cmath>

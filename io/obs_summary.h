@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "io/obs_epoch.h"
+#include "dualheading/io/obs_epoch.h"
 
 namespace dualheading::io {
 

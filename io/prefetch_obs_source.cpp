@@ -1,5 +1,5 @@
 // PrefetchObsSource: one reader thread and a bounded queue.
-#include "io/prefetch_obs_source.h"
+#include "dualheading/io/prefetch_obs_source.h"
 
 #include <utility>
 

@@ -17,9 +17,9 @@
 #include <thread>
 #include <vector>
 
-#include "io/nav_data.h"
-#include "io/obs_epoch.h"
-#include "io/obs_source.h"
+#include "dualheading/io/nav_data.h"
+#include "dualheading/io/obs_epoch.h"
+#include "dualheading/io/obs_source.h"
 
 namespace dualheading::io {
 

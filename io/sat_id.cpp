@@ -1,5 +1,5 @@
 // SatId parsing and printing.
-#include "io/sat_id.h"
+#include "dualheading/io/sat_id.h"
 
 #include <cctype>
 #include <cstdio>

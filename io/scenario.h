@@ -1,8 +1,8 @@
 // Scenario: the description of one simulated dual-antenna GNSS run (platform,
-// motion, receivers, errors, events), as read from JSON by io/scenario_json.h
+// motion, receivers, errors, events), as read from JSON by io/json/scenario_json.h
 // and turned into observations by solver::GnssSimulator. A plain value type in
 // io so that the JSON reader needs nothing from the solver layer;
-// solver/scenario.h re-exports it with the pose functions.
+// solver/sim/scenario.h re-exports it with the pose functions.
 #pragma once
 
 #include <cstdint>
@@ -10,9 +10,9 @@
 #include <optional>
 #include <vector>
 
-#include "io/gnss_time.h"
-#include "io/sat_id.h"
-#include "io/signal.h"
+#include "dualheading/io/gnss_time.h"
+#include "dualheading/io/sat_id.h"
+#include "dualheading/io/signal.h"
 
 namespace dualheading::io {
 

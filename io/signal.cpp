@@ -1,7 +1,7 @@
 // Carrier frequencies per system and RINEX 3 band digit.
-#include "io/signal.h"
+#include "dualheading/io/signal.h"
 
-#include "io/constants.h"
+#include "dualheading/io/constants.h"
 
 namespace dualheading::io {
 

@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-#include "io/sat_id.h"
+#include "dualheading/io/sat_id.h"
 
 namespace dualheading::io {
 

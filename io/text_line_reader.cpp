@@ -1,13 +1,13 @@
 // TextLineReader: a buffer of its own filled with ReadAvailable (so a live
 // stream is read as it arrives), lines found with memchr and copied once, and
 // a scan of each line for NUL padding.
-#include "io/text_line_reader.h"
+#include "dualheading/io/text_line_reader.h"
 
 #include <cstring>
 #include <exception>
 #include <utility>
 
-#include "io/byte_stream.h"
+#include "dualheading/io/stream/byte_stream.h"
 
 namespace dualheading::io {
 namespace {

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "io/diagnostics.h"
+#include "dualheading/io/diagnostics.h"
 
 namespace dualheading::io {
 

@@ -25,9 +25,7 @@ JOBS=${JOBS:-2}
 scripts/install_missing.sh clang libclang-rt-14-dev
 
 SAN="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
-launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS="$SAN" \
   -DDUALHEADING_FUZZ=ON -DDUALHEADING_FUZZ_UBX="${FUZZ_UBX:-ON}" \
   -DDUALHEADING_BUILD_TESTS=OFF -DDUALHEADING_BUILD_BENCHMARKS=OFF

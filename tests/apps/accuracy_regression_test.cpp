@@ -12,10 +12,10 @@
 #include <map>
 #include <string>
 
-#include "io/heading_csv.h"
-#include "io/imu_csv.h"
-#include "io/truth_csv.h"
-#include "io/wheel_csv.h"
+#include "dualheading/io/csv/heading_csv.h"
+#include "dualheading/io/csv/imu_csv.h"
+#include "dualheading/io/csv/truth_csv.h"
+#include "dualheading/io/csv/wheel_csv.h"
 #include "popen_cli.h"
 #include "test_paths.h"
 

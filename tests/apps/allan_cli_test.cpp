@@ -7,8 +7,8 @@
 #include <random>
 
 #include "apps/popen_cli.h"
-#include "io/constants.h"
-#include "io/imu_csv.h"
+#include "dualheading/io/constants.h"
+#include "dualheading/io/csv/imu_csv.h"
 
 namespace dualheading {
 namespace {

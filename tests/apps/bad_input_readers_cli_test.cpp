@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "io/heading_csv.h"
-#include "io/imu_csv.h"
-#include "io/wheel_csv.h"
-#include "nav/gao_simulation_fixture.h"
+#include "dualheading/io/csv/heading_csv.h"
+#include "dualheading/io/csv/imu_csv.h"
+#include "dualheading/io/csv/wheel_csv.h"
+#include "nav/fusion/gao_simulation_fixture.h"
 #include "popen_cli.h"
 #include "test_lines.h"
 #include "test_paths.h"
@@ -165,7 +165,7 @@ TEST(BadInputReadersCli, AllanDropsAnAbsurdGyroRowWithAWarning) {
   EXPECT_TRUE(Contains(r.err, imu + ":3002: gyro rate beyond")) << r.err;
 }
 
-// The synthetic drive of tests/nav/gao_simulation_fixture.h with one IMU row
+// The synthetic drive of tests/nav/fusion/gao_simulation_fixture.h with one IMU row
 // damaged to 1e308: `fuse` died with a raw Ceres/glog dump; now the row is a
 // warning naming its line and the fusion runs.
 TEST(BadInputReadersCli, FuseDropsAnAbsurdGyroRowWithAWarning) {

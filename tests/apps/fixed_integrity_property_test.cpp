@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "io/heading_csv.h"
+#include "dualheading/io/csv/heading_csv.h"
 #include "popen_cli.h"
 #include "test_paths.h"
 

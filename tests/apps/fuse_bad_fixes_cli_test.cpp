@@ -1,5 +1,5 @@
 // `dualheading fuse` with bad heading fixes (issue 15): the synthetic drive of
-// tests/nav/gao_simulation_fixture.h with its first 30 fixes flipped by 180
+// tests/nav/fusion/gao_simulation_fixture.h with its first 30 fixes flipped by 180
 // deg runs (exit 0) with every flipped fix named in a warning with the file
 // and its time, none of them in the output; with the gyro axis given the
 // wrong way every fix contradicts the gyro: exit 1 with the reason, no output
@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "apps/popen_cli.h"
-#include "io/heading_csv.h"
-#include "io/imu_csv.h"
-#include "io/wheel_csv.h"
-#include "nav/gao_simulation_fixture.h"
+#include "dualheading/io/csv/heading_csv.h"
+#include "dualheading/io/csv/imu_csv.h"
+#include "dualheading/io/csv/wheel_csv.h"
+#include "nav/fusion/gao_simulation_fixture.h"
 
 namespace dualheading {
 namespace {

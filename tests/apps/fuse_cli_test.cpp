@@ -1,5 +1,5 @@
 // `dualheading fuse` end to end: the synthetic drive of
-// tests/nav/gao_simulation_fixture.h written as IMU, wheel and heading CSVs
+// tests/nav/fusion/gao_simulation_fixture.h written as IMU, wheel and heading CSVs
 // (times as GPS seconds of week), fused in batch and window mode; and as an
 // array of three distorted IMUs with their calibration file (--imu repeated,
 // --imu-calibration).
@@ -11,11 +11,11 @@
 #include <sstream>
 
 #include "apps/popen_cli.h"
-#include "io/heading_csv.h"
-#include "io/imu_calibration_file.h"
-#include "io/imu_csv.h"
-#include "io/wheel_csv.h"
-#include "nav/gao_simulation_fixture.h"
+#include "dualheading/io/csv/heading_csv.h"
+#include "dualheading/io/csv/imu_csv.h"
+#include "dualheading/io/csv/wheel_csv.h"
+#include "dualheading/io/json/imu_calibration_file.h"
+#include "nav/fusion/gao_simulation_fixture.h"
 
 namespace dualheading {
 namespace {

@@ -15,7 +15,7 @@
 #include <string>
 #include <tuple>
 
-#include "io/heading_csv.h"
+#include "dualheading/io/csv/heading_csv.h"
 #include "popen_cli.h"
 #include "test_paths.h"
 

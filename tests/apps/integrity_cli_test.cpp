@@ -26,11 +26,11 @@
 #include <sstream>
 #include <thread>
 
-#include "io/heading_csv.h"
-#include "io/imu_csv.h"
-#include "io/rinex_obs_reader.h"
-#include "io/rinex_obs_writer.h"
-#include "io/wheel_csv.h"
+#include "dualheading/io/csv/heading_csv.h"
+#include "dualheading/io/csv/imu_csv.h"
+#include "dualheading/io/csv/wheel_csv.h"
+#include "dualheading/io/rinex/rinex_obs_reader.h"
+#include "dualheading/io/rinex/rinex_obs_writer.h"
 #include "popen_cli.h"
 #include "test_lines.h"
 #include "test_paths.h"

@@ -10,8 +10,8 @@
 #include <sstream>
 
 #include "apps/popen_cli.h"
-#include "io/heading_csv.h"
-#include "io/plot.h"
+#include "dualheading/io/csv/heading_csv.h"
+#include "dualheading/io/plot/plot.h"
 #include "test_paths.h"
 
 namespace dualheading {

@@ -10,11 +10,11 @@
 #include <map>
 #include <string>
 
-#include "io/heading_csv.h"
-#include "io/rinex_nav_reader.h"
-#include "io/rinex_obs_reader.h"
-#include "io/truth_csv.h"
-#include "io/ubx_reader.h"
+#include "dualheading/io/csv/heading_csv.h"
+#include "dualheading/io/csv/truth_csv.h"
+#include "dualheading/io/rinex/rinex_nav_reader.h"
+#include "dualheading/io/rinex/rinex_obs_reader.h"
+#include "dualheading/io/ubx/ubx_reader.h"
 #include "popen_cli.h"
 #include "test_paths.h"
 

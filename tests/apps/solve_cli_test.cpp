@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/heading_csv.h"
+#include "dualheading/io/csv/heading_csv.h"
 #include "popen_cli.h"
 #include "test_paths.h"
 

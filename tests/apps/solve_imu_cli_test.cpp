@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "io/truth_csv.h"
+#include "dualheading/io/csv/truth_csv.h"
 #include "popen_cli.h"
 #include "test_paths.h"
 

@@ -26,7 +26,7 @@
 #include <sstream>
 #include <thread>
 
-#include "io/heading_csv.h"
+#include "dualheading/io/csv/heading_csv.h"
 #include "popen_cli.h"
 #include "test_paths.h"
 

@@ -12,7 +12,7 @@
 #include <set>
 #include <sstream>
 
-#include "io/heading_csv.h"
+#include "dualheading/io/csv/heading_csv.h"
 #include "popen_cli.h"
 #include "test_paths.h"
 

@@ -11,9 +11,9 @@
 #include <map>
 #include <sstream>
 
-#include "io/truth_csv.h"
-#include "io/ubx_messages.h"
-#include "io/ubx_writer.h"
+#include "dualheading/io/csv/truth_csv.h"
+#include "dualheading/io/ubx/ubx_messages.h"
+#include "dualheading/io/ubx/ubx_writer.h"
 #include "popen_cli.h"
 #include "test_paths.h"
 

@@ -2,8 +2,8 @@
 // and on a copy with one satellite's phase shifted by half a cycle.
 #include <gtest/gtest.h>
 
-#include "io/rinex_obs_reader.h"
-#include "io/rinex_obs_writer.h"
+#include "dualheading/io/rinex/rinex_obs_reader.h"
+#include "dualheading/io/rinex/rinex_obs_writer.h"
 #include "popen_cli.h"
 #include "test_paths.h"
 

@@ -1,8 +1,8 @@
 // Links dualheading::solver from an install tree and uses its public types.
 #include <cstdio>
 
-#include "io/gnss_time.h"
-#include "io/sat_id.h"
+#include "dualheading/io/gnss_time.h"
+#include "dualheading/io/sat_id.h"
 
 int main() {
   using dualheading::io::GnssTime;

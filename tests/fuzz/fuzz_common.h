@@ -14,7 +14,7 @@
 #include <fstream>
 #include <string>
 
-#include "io/diagnostics.h"
+#include "dualheading/io/diagnostics.h"
 
 namespace dualheading::fuzz {
 

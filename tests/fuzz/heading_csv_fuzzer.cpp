@@ -1,5 +1,5 @@
 // libFuzzer harness: io::HeadingCsv::Read on arbitrary bytes.
-#include "io/heading_csv.h"
+#include "dualheading/io/csv/heading_csv.h"
 #include "tests/fuzz/fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,10 +1,9 @@
 // libFuzzer harness: io::ImuCalibrationFile::Read on arbitrary bytes.
-#include "io/imu_calibration_file.h"
+#include "dualheading/io/json/imu_calibration_file.h"
 #include "tests/fuzz/fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace dualheading;
-  return fuzz::Run(data, size, ".json", [](const std::string& path) {
-    (void)io::ImuCalibrationFile::Read(path);
-  });
+  return fuzz::Run(data, size, ".json",
+                   [](const std::string& path) { (void)io::ImuCalibrationFile::Read(path); });
 }

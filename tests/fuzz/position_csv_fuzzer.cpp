@@ -1,5 +1,5 @@
 // libFuzzer harness: io::PositionCsv::Read on arbitrary bytes.
-#include "io/position_csv.h"
+#include "dualheading/io/csv/position_csv.h"
 #include "tests/fuzz/fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

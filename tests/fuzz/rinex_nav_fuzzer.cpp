@@ -5,7 +5,7 @@
 #include <streambuf>
 #include <string>
 
-#include "io/rinex_nav_reader.h"
+#include "dualheading/io/rinex/rinex_nav_reader.h"
 #include "tests/fuzz/fuzz_common.h"
 
 namespace {

@@ -1,5 +1,5 @@
 // libFuzzer harness: io::RinexObsReader on arbitrary bytes, reading every epoch.
-#include "io/rinex_obs_reader.h"
+#include "dualheading/io/rinex/rinex_obs_reader.h"
 #include "tests/fuzz/fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -6,8 +6,8 @@
 // message decoders behind the framer then see damaged payloads too.
 #include <vector>
 
-#include "io/gnss_time.h"
-#include "io/rtcm3_reader.h"
+#include "dualheading/io/gnss_time.h"
+#include "dualheading/io/rtcm3/rtcm3_reader.h"
 #include "tests/fuzz/fuzz_common.h"
 
 namespace {

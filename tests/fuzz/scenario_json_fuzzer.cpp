@@ -1,5 +1,5 @@
 // libFuzzer harness: io::ReadScenarioJson on arbitrary bytes.
-#include "io/scenario_json.h"
+#include "dualheading/io/json/scenario_json.h"
 #include "tests/fuzz/fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

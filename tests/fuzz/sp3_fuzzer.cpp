@@ -1,6 +1,6 @@
 // libFuzzer harness: io::ReadSp3 on arbitrary bytes, then an Sp3Orbit over what
 // was read, interpolated at the first and a middle epoch of each satellite.
-#include "io/sp3_reader.h"
+#include "dualheading/io/sp3/sp3_reader.h"
 #include "tests/fuzz/fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -5,7 +5,7 @@
 // framer then see damaged payloads too.
 #include <vector>
 
-#include "io/ubx_reader.h"
+#include "dualheading/io/ubx/ubx_reader.h"
 #include "tests/fuzz/fuzz_common.h"
 
 namespace {

@@ -1,5 +1,5 @@
 // libFuzzer harness: io::WheelCsv::Read on arbitrary bytes.
-#include "io/wheel_csv.h"
+#include "dualheading/io/csv/wheel_csv.h"
 #include "tests/fuzz/fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,5 +1,5 @@
 // Tests of GnssTime: week/tow, calendar, time scales and sub-ns precision.
-#include "io/gnss_time.h"
+#include "dualheading/io/gnss_time.h"
 
 #include <gtest/gtest.h>
 

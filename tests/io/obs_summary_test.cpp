@@ -1,10 +1,10 @@
 // ObsSummary on the real Septentrio log and on synthetic epochs with gaps and
 // loss-of-lock flags.
-#include "io/obs_summary.h"
+#include "dualheading/io/obs_summary.h"
 
 #include <gtest/gtest.h>
 
-#include "io/rinex_obs_reader.h"
+#include "dualheading/io/rinex/rinex_obs_reader.h"
 #include "test_paths.h"
 
 namespace dualheading::io {

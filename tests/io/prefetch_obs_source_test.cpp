@@ -3,7 +3,7 @@
 // before, the inner ParseError after the last good epoch — through queues of
 // any size, with a slow consumer, and when it stops reading early; and the
 // real pair read through it equals the plain reader epoch for epoch.
-#include "io/prefetch_obs_source.h"
+#include "dualheading/io/prefetch_obs_source.h"
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <memory>
 #include <thread>
 
-#include "io/diagnostics.h"
-#include "io/rinex_obs_reader.h"
+#include "dualheading/io/diagnostics.h"
+#include "dualheading/io/rinex/rinex_obs_reader.h"
 #include "test_paths.h"
 
 namespace dualheading::io {

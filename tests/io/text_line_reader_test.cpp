@@ -1,5 +1,5 @@
 // Tests of TextLineReader: the line cap, NUL padding and line ends.
-#include "io/text_line_reader.h"
+#include "dualheading/io/text_line_reader.h"
 
 #include <gtest/gtest.h>
 

@@ -1,0 +1,64 @@
+// Heading solutions in CSV, as written by `dualheading solve`. Format (one
+// header line, all 13 columns required, any order):
+//   gps_week,tow_s,status,heading_deg,pitch_deg,sigma_heading_deg,
+//   sigma_pitch_deg,baseline_e_m,baseline_n_m,baseline_u_m,length_m,num_sats,ratio
+// plus, optionally, `reason` and `chi2_ratio` (HeadingCsv::kDiagnosticColumns,
+// written by `solve` after the 13 and read into the record when present) and
+// the columns `solve --live` and `--compare-relposned` add
+// (HeadingCsv::kOptionalColumns), which are read past; any other column is an
+// error.
+// reason: empty for fixed rows, else one word of solver::FixReason's
+// vocabulary (why the epoch is not fixed); chi2_ratio: this epoch's SSR over
+// its chi^2 limit (<= 1 passes), nan when no fit ran. `ratio` is the ratio test
+// of the search that resolved the integers in use: in continuous mode a
+// tracked epoch carries that of the search it descends from.
+// status is one of fixed, float, none. Rows with status none carry no
+// solution: their numeric fields after status may be empty or nan and are
+// read as NaN. For fixed and float rows every field must be finite (the
+// ratio may also be inf or nan: no second candidate / none computed); a bad row
+// is skipped with a warning, as are unknown status words and wrong field
+// counts. Rows up to 16 lines out of time order are re-sorted.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "dualheading/io/diagnostics.h"
+
+namespace dualheading::io {
+
+enum class HeadingStatus { kFixed, kFloat, kNone };
+const char* HeadingStatusName(HeadingStatus s);  // "fixed", "float", "none"
+
+struct HeadingRecord {
+  int gps_week = 0;
+  double tow_s = 0.0;
+  double time_s = 0.0;  // continuous GPS time gps_week * 604800 + tow_s [s]
+  HeadingStatus status = HeadingStatus::kNone;
+  double heading_deg = 0.0;  // from north, clockwise, [0, 360)
+  double pitch_deg = 0.0;
+  double sigma_heading_deg = 0.0;
+  double sigma_pitch_deg = 0.0;
+  double baseline_e_m = 0.0, baseline_n_m = 0.0, baseline_u_m = 0.0;
+  double length_m = 0.0;
+  int num_sats = 0;
+  double ratio = 0.0;  // ambiguity validation ratio
+  std::string reason;  // why not fixed (empty when fixed or not recorded)
+  double chi2_ratio = std::numeric_limits<double>::quiet_NaN();  // SSR / chi^2 limit
+};
+
+class HeadingCsv {
+ public:
+  static constexpr std::size_t kReorderWindow = 16;
+  static const char* kHeader;  // the header line, without newline
+  static const std::vector<std::string> kOptionalColumns;
+  // "reason", "chi2_ratio": after the 13 standard columns in what solve writes.
+  static const std::vector<std::string> kDiagnosticColumns;
+  // Throws ParseError on an unreadable file, missing header, missing or
+  // unknown column.
+  static std::vector<HeadingRecord> Read(const std::string& path, WarningLog* warnings = nullptr);
+  static bool Write(const std::string& path, const std::vector<HeadingRecord>& records);
+};
+
+}  // namespace dualheading::io

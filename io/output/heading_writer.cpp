@@ -1,0 +1,144 @@
+// HeadingWriter: fixed-precision CSV, JSON lines and NMEA 0183.
+#include "dualheading/io/output/heading_writer.h"
+
+#include <charconv>
+#include <cmath>
+
+#include "dualheading/io/diagnostics.h"
+
+namespace dualheading::io {
+namespace {
+
+// `v` with `decimals` digits after the point, as printf's %.*f writes it
+// (to_chars is specified to match it) at a fraction of its cost: formatting
+// was a twentieth of a batch `solve`. `non_finite` stands for NaN and inf.
+std::string FixedNumber(double v, int decimals, const char* non_finite) {
+  if (!std::isfinite(v)) return non_finite;
+  char buf[400];  // |v| < 1.8e308: 309 digits, the point, the sign, the decimals
+  const auto end = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::fixed, decimals);
+  return std::string(buf, end.ec == std::errc() ? end.ptr : buf);
+}
+
+// JSON has no NaN: solution fields of a `none` epoch are written as null.
+std::string JsonNumber(double v, int decimals) { return FixedNumber(v, decimals, "null"); }
+std::string CsvNumber(double v, int decimals) { return FixedNumber(v, decimals, "nan"); }
+
+// NMEA: an absent value is an empty field.
+std::string NmeaNumber(double v, int decimals) {
+  if (!std::isfinite(v)) return "";
+  return CsvNumber(v, decimals);
+}
+
+// The reason is one word of a fixed vocabulary; anything else a record may
+// carry (read from a file) is kept out of the CSV/JSON syntax.
+std::string ReasonField(const std::string& reason) {
+  std::string out = reason;
+  for (char& c : out) {
+    const bool word = (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+    if (!word) c = '_';
+  }
+  return out;
+}
+
+std::string FormatNmea(const HeadingRecord& r) {
+  const bool fixed = r.status == HeadingStatus::kFixed;
+  const bool none = r.status == HeadingStatus::kNone;
+  const std::string heading = none ? "" : NmeaNumber(r.heading_deg, 2);
+  const std::string pitch = none ? "" : NmeaNumber(r.pitch_deg, 2);
+  const char* mode = fixed ? "A" : none ? "V" : "E";
+  return HeadingWriter::NmeaSentence("GNHDT," + (fixed ? heading : std::string()) + ",T") + "\r\n" +
+         HeadingWriter::NmeaSentence("GNTHS," + heading + "," + mode) + "\r\n" +
+         HeadingWriter::NmeaSentence("GNXDR,A," + pitch + ",D,PITCH");
+}
+
+}  // namespace
+
+HeadingWriter::HeadingWriter(const std::string& path, HeadingFormat format,
+                             std::vector<ExtraColumn> extra_columns,
+                             const OutputFile::Options& output)
+    : out_(std::make_unique<OutputFile>(path, output)),
+      format_(format),
+      extra_columns_(std::move(extra_columns)) {
+  if (format_ == HeadingFormat::kCsv) {
+    out_->Write(CsvHeader(extra_columns_) + "\n");
+    out_->Flush();
+  }
+}
+
+HeadingWriter::~HeadingWriter() = default;
+
+void HeadingWriter::Close() { out_->Commit(); }
+
+std::string HeadingWriter::CsvHeader(const std::vector<ExtraColumn>& extra_columns) {
+  std::string header = HeadingCsv::kHeader;
+  for (const auto& c : HeadingCsv::kDiagnosticColumns) header += "," + c;
+  for (const auto& c : extra_columns) header += "," + c.name;
+  return header;
+}
+
+std::string HeadingWriter::NmeaSentence(const std::string& body) {
+  unsigned sum = 0;
+  for (unsigned char c : body) sum ^= c;
+  char tail[8];
+  std::snprintf(tail, sizeof(tail), "*%02X", sum & 0xFFu);
+  return "$" + body + tail;
+}
+
+std::string HeadingWriter::Format(const HeadingRecord& r, HeadingFormat format,
+                                  const std::vector<ExtraColumn>& extra_columns,
+                                  const std::vector<double>& extras) {
+  if (format == HeadingFormat::kNmea) return FormatNmea(r);
+  const bool csv = format == HeadingFormat::kCsv;
+  auto num = [csv](double v, int d) { return csv ? CsvNumber(v, d) : JsonNumber(v, d); };
+  const std::string status = HeadingStatusName(r.status);
+  std::vector<std::string> fields = {std::to_string(r.gps_week),
+                                     num(r.tow_s, 3),
+                                     status,
+                                     num(r.heading_deg, 4),
+                                     num(r.pitch_deg, 4),
+                                     num(r.sigma_heading_deg, 4),
+                                     num(r.sigma_pitch_deg, 4),
+                                     num(r.baseline_e_m, 4),
+                                     num(r.baseline_n_m, 4),
+                                     num(r.baseline_u_m, 4),
+                                     num(r.length_m, 4),
+                                     std::to_string(r.num_sats),
+                                     num(r.ratio, 2),
+                                     ReasonField(r.reason),
+                                     num(r.chi2_ratio, 3)};
+  std::vector<std::string> names = {
+      "gps_week",          "tow_s",           "status",       "heading_deg",  "pitch_deg",
+      "sigma_heading_deg", "sigma_pitch_deg", "baseline_e_m", "baseline_n_m", "baseline_u_m",
+      "length_m",          "num_sats",        "ratio",        "reason",       "chi2_ratio"};
+  constexpr std::size_t kReasonField = 13;
+  for (std::size_t i = 0; i < extra_columns.size(); ++i) {
+    names.push_back(extra_columns[i].name);
+    fields.push_back(num(i < extras.size() ? extras[i] : NAN, extra_columns[i].decimals));
+  }
+  std::string out = csv ? "" : "{";
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (i > 0) out += ",";
+    if (csv) {
+      out += fields[i];
+    } else {
+      out += '"';
+      out += names[i];
+      out += "\":";
+      const bool quoted = i == 2 || i == kReasonField;  // status and reason are strings
+      if (quoted) out += '"';
+      out += fields[i];
+      if (quoted) out += '"';
+    }
+  }
+  if (!csv) out += "}";
+  return out;
+}
+
+void HeadingWriter::Write(const HeadingRecord& record, const std::vector<double>& extras) {
+  std::string text = Format(record, format_, extra_columns_, extras);
+  text += format_ == HeadingFormat::kNmea ? "\r\n" : "\n";
+  out_->Write(text);
+  if (flush_each_line_) out_->Flush();
+}
+
+}  // namespace dualheading::io

@@ -1,0 +1,903 @@
+// GaoSmoother: step grid, standstill detection and alignment, the Ceres
+// factors and the batch / sliding-window solves.
+#include "dualheading/nav/fusion/gao_smoother.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <memory>
+
+#include "dualheading/io/constants.h"
+#include "dualheading/nav/fusion/ceres_log.h"
+#include "dualheading/nav/sensors/sample_spacing.h"
+#include "dualheading/nav/sensors/specific_force_tilt.h"
+
+namespace dualheading::nav {
+namespace {
+
+using io::kDegToRad;
+using io::kPi;
+using io::kRadToDeg;
+
+double WrapPi(double a) { return a - 2.0 * kPi * std::floor((a + kPi) / (2.0 * kPi)); }
+double Wrap360(double deg) {
+  const double w = std::fmod(deg, 360.0);
+  return w < 0.0 ? w + 360.0 : w;
+}
+
+// ---- Factors; every residual is whitened so ceres::Covariance is in units.
+
+// psi_{k+1} - psi_k - s (dtheta - b_k dt), sigma^2 = N^2 dt.
+struct GyroFactor {
+  double dtheta_rad, dt_s, sign, inv_sigma;
+  template <typename T>
+  bool operator()(const T* psi0, const T* psi1, const T* b0, T* r) const {
+    r[0] = (psi1[0] - psi0[0] - sign * (dtheta_rad - b0[0] * dt_s)) * inv_sigma;
+    return true;
+  }
+};
+
+// b_{k+1} - b_k, sigma^2 = q dt.
+struct DifferenceFactor {
+  double inv_sigma;
+  template <typename T>
+  bool operator()(const T* x0, const T* x1, T* r) const {
+    r[0] = (x1[0] - x0[0]) * inv_sigma;
+    return true;
+  }
+};
+
+template <int kDim>
+struct PriorFactor {
+  std::array<double, kDim> mean;
+  std::array<double, kDim> inv_sigma;
+  template <typename T>
+  bool operator()(const T* x, T* r) const {
+    for (int i = 0; i < kDim; ++i) r[i] = (x[i] - mean[i]) * inv_sigma[i];
+    return true;
+  }
+};
+
+// p_{k+1} - p_k - scale d [sin psi_mid, cos psi_mid] (east, north).
+struct OdometryFactor {
+  double distance_m, inv_sigma;
+  template <typename T>
+  bool operator()(const T* p0, const T* p1, const T* psi0, const T* psi1, const T* scale,
+                  T* r) const {
+    using std::cos;
+    using std::sin;
+    const T psi = 0.5 * (psi0[0] + psi1[0]);
+    const T d = scale[0] * distance_m;
+    r[0] = (p1[0] - p0[0] - d * sin(psi)) * inv_sigma;
+    r[1] = (p1[1] - p0[1] - d * cos(psi)) * inv_sigma;
+    return true;
+  }
+};
+
+// Interpolated position at a fix between steps k and k+1.
+struct PositionFactor {
+  double alpha, east_m, north_m, inv_sigma;
+  template <typename T>
+  bool operator()(const T* p0, const T* p1, T* r) const {
+    r[0] = ((1.0 - alpha) * p0[0] + alpha * p1[0] - east_m) * inv_sigma;
+    r[1] = ((1.0 - alpha) * p0[1] + alpha * p1[1] - north_m) * inv_sigma;
+    return true;
+  }
+};
+
+// Angle-wrapped heading residual at a fix between steps k and k+1; analytic
+// because the wrap has no useful autodiff.
+class HeadingFactor : public ceres::SizedCostFunction<1, 1, 1> {
+ public:
+  HeadingFactor(double alpha, double heading_rad, double sigma_rad)
+      : alpha_(alpha), z_(heading_rad), inv_sigma_(1.0 / sigma_rad) {}
+  bool Evaluate(double const* const* p, double* r, double** j) const override {
+    const double psi = (1.0 - alpha_) * p[0][0] + alpha_ * p[1][0];
+    r[0] = WrapPi(psi - z_) * inv_sigma_;
+    if (j != nullptr) {
+      if (j[0] != nullptr) j[0][0] = (1.0 - alpha_) * inv_sigma_;
+      if (j[1] != nullptr) j[1][0] = alpha_ * inv_sigma_;
+    }
+    return true;
+  }
+
+ private:
+  double alpha_, z_, inv_sigma_;
+};
+
+// ---- Preprocessed data.
+
+struct Step {               // from state k to state k+1
+  double dtheta_rad = 0.0;  // integrated z rate
+  double dt_s = 0.0;
+  double distance_m = 0.0;  // middle-wheel distance (before the scale state)
+  double gyro_std_radps = 0.0;
+  bool standstill = false;
+};
+
+struct Fix {
+  int k = 0;
+  double alpha = 0.0;
+  double value = 0.0, value2 = 0.0;  // heading [rad], or east/north [m]
+  double sigma = 0.0;
+};
+
+struct Prior {
+  double psi = 0.0, sigma_psi = 0.0;  // sigma_psi <= 0: no heading prior
+  double bias = 0.0, sigma_bias = 1.0;
+  double east = 0.0, north = 0.0, sigma_pos = 1e-3;
+  // Joint covariance of (psi, b, east, north) when known (a window's
+  // marginal); the sigmas above are then its diagonal.
+  bool has_covariance = false;
+  Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();
+};
+
+// Joint Gaussian prior on (psi, b, p): r = L^T (x - mean) with L L^T the
+// information matrix, so the correlations between heading, bias and position
+// that the chain before the window built up are kept.
+struct JointPriorFactor {
+  Eigen::Vector4d mean;
+  Eigen::Matrix4d sqrt_info;  // L^T
+  template <typename T>
+  bool operator()(const T* psi, const T* b, const T* p, T* r) const {
+    const T d[4] = {psi[0] - mean[0], b[0] - mean[1], p[0] - mean[2], p[1] - mean[3]};
+    for (int i = 0; i < 4; ++i) {
+      r[i] = T(0.0);
+      for (int j = 0; j < 4; ++j) r[i] += sqrt_info(i, j) * d[j];
+    }
+    return true;
+  }
+};
+
+// Linear interpolation of a cumulative quantity sampled at `t`.
+double Interp(const std::vector<double>& t, const std::vector<double>& v, double x) {
+  if (x <= t.front()) return v.front();
+  if (x >= t.back()) return v.back();
+  const auto it = std::upper_bound(t.begin(), t.end(), x);
+  const std::size_t i = static_cast<std::size_t>(it - t.begin());
+  const double a = (x - t[i - 1]) / (t[i] - t[i - 1]);
+  return v[i - 1] + a * (v[i] - v[i - 1]);
+}
+
+struct Estimates {
+  std::vector<double> psi, bias;
+  std::vector<std::array<double, 2>> pos;
+  double scale = 1.0;
+};
+
+struct Chain {
+  const GaoSmootherOptions& opt;
+  const std::vector<double>& times;
+  const std::vector<Step>& steps;
+  const std::vector<Fix>& headings;
+  const std::vector<Fix>& positions;
+  double sign = -1.0;
+  double arw_rad_rts = 0.0;
+  double q_bias = 0.0;  // (rad/s)^2 / s
+  bool estimate_scale = false;
+  // Per heading fix: rejected as contradicting (by screening or a residual),
+  // and the residual that rejected it [rad]. Windows share them.
+  std::vector<char>* fix_bad = nullptr;
+  std::vector<double>* fix_residual = nullptr;
+};
+
+// Heading residual of a fix at the current estimates [rad].
+double FixResidual(const Fix& f, const Estimates& est) {
+  const auto uk = static_cast<std::size_t>(f.k);
+  return WrapPi((1.0 - f.alpha) * est.psi[uk] + f.alpha * est.psi[uk + 1] - f.value);
+}
+
+double FixGate(const GaoSmootherOptions& o, double sigma_rad) {
+  return std::max(o.fix_gate_min_deg * kDegToRad, o.fix_gate_sigma * sigma_rad);
+}
+
+struct WindowOutcome {
+  bool converged = false;
+  int iterations = 0;
+  double initial_cost = 0.0, final_cost = 0.0;
+  bool covariance_ok = false;
+  std::vector<double> var_psi;  // per state in [k0, k1], NaN if not computed
+  Prior marginal;               // of state `marginal_k`
+  std::string message;
+};
+
+// Independent priors on psi (if sigma_psi > 0), b and p of state k0.
+void AddDiagonalPrior(const Prior& prior, int k0, ceres::Problem* problem, Estimates* est) {
+  if (prior.sigma_psi > 0.0)
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
+                                  new PriorFactor<1>{{prior.psi}, {1.0 / prior.sigma_psi}}),
+                              nullptr, &est->psi[static_cast<std::size_t>(k0)]);
+  problem->AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
+                                new PriorFactor<1>{{prior.bias}, {1.0 / prior.sigma_bias}}),
+                            nullptr, &est->bias[static_cast<std::size_t>(k0)]);
+  problem->AddResidualBlock(
+      new ceres::AutoDiffCostFunction<PriorFactor<2>, 2, 2>(new PriorFactor<2>{
+          {prior.east, prior.north}, {1.0 / prior.sigma_pos, 1.0 / prior.sigma_pos}}),
+      nullptr, est->pos[static_cast<std::size_t>(k0)].data());
+}
+
+// Builds and solves the chain over states [k0, k1] with `prior` on k0, then
+// reads heading variances for [var_k0, var_k1] within [k0, k1] (none when
+// var_k0 > var_k1) and the marginal
+// of state `marginal_k` (if >= 0).
+WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, int marginal_k,
+                          int var_k0, int var_k1, Estimates* est) {
+  WindowOutcome out;
+  ceres::Problem::Options popt;
+  ceres::Problem problem(popt);
+  const auto& o = pr.opt;
+  auto* psi = est->psi.data();
+  auto* bias = est->bias.data();
+  for (int k = k0; k <= k1; ++k) {
+    problem.AddParameterBlock(&psi[k], 1);
+    problem.AddParameterBlock(&bias[k], 1);
+    problem.AddParameterBlock(est->pos[static_cast<std::size_t>(k)].data(), 2);
+  }
+  problem.AddParameterBlock(&est->scale, 1);
+  if (!pr.estimate_scale) problem.SetParameterBlockConstant(&est->scale);
+
+  // Prior on the oldest state.
+  Eigen::LLT<Eigen::Matrix4d> llt;
+  if (prior.has_covariance) {
+    // Jitter keeps the inverse finite when a direction is (nearly) exact.
+    const Eigen::Matrix4d c = prior.covariance + 1e-18 * Eigen::Matrix4d::Identity();
+    llt.compute(c.inverse());
+  }
+  if (prior.has_covariance && llt.info() == Eigen::Success) {
+    auto* f = new JointPriorFactor;
+    f->mean << prior.psi, prior.bias, prior.east, prior.north;
+    f->sqrt_info = llt.matrixL().transpose();
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<JointPriorFactor, 4, 1, 1, 2>(f),
+                             nullptr, &psi[k0], &bias[k0],
+                             est->pos[static_cast<std::size_t>(k0)].data());
+  } else {
+    AddDiagonalPrior(prior, k0, &problem, est);
+  }
+  if (pr.estimate_scale)
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
+            new PriorFactor<1>{{o.odometry_scale}, {1.0 / o.odometry_scale_sigma}}),
+        nullptr, &est->scale);
+
+  for (int k = k0; k < k1; ++k) {
+    const Step& s = pr.steps[static_cast<std::size_t>(k)];
+    const double sg = pr.arw_rad_rts * std::sqrt(s.dt_s);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<GyroFactor, 1, 1, 1, 1>(
+                                 new GyroFactor{s.dtheta_rad, s.dt_s, pr.sign, 1.0 / sg}),
+                             nullptr, &psi[k], &psi[k + 1], &bias[k]);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<DifferenceFactor, 1, 1, 1>(
+                                 new DifferenceFactor{1.0 / std::sqrt(pr.q_bias * s.dt_s)}),
+                             nullptr, &bias[k], &bias[k + 1]);
+    if (s.standstill)
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<DifferenceFactor, 1, 1, 1>(
+              new DifferenceFactor{1.0 / (o.zaru_sigma_dps * kDegToRad * s.dt_s)}),
+          nullptr, &psi[k], &psi[k + 1]);
+    const double so = std::hypot(o.odometry_sigma_per_m * s.distance_m, o.odometry_sigma_floor_m);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<OdometryFactor, 2, 2, 2, 1, 1, 1>(
+                                 new OdometryFactor{s.distance_m, 1.0 / so}),
+                             nullptr, est->pos[static_cast<std::size_t>(k)].data(),
+                             est->pos[static_cast<std::size_t>(k + 1)].data(), &psi[k], &psi[k + 1],
+                             &est->scale);
+  }
+  std::vector<std::pair<std::size_t, ceres::ResidualBlockId>> fix_blocks;
+  for (std::size_t j = 0; j < pr.headings.size(); ++j) {
+    const Fix& f = pr.headings[j];
+    if (f.k < k0 || f.k + 1 > k1 || (*pr.fix_bad)[j]) continue;
+    ceres::LossFunction* loss =
+        o.heading_huber > 0.0 ? new ceres::HuberLoss(o.heading_huber) : nullptr;
+    fix_blocks.emplace_back(
+        j, problem.AddResidualBlock(new HeadingFactor(f.alpha, f.value, f.sigma), loss, &psi[f.k],
+                                    &psi[f.k + 1]));
+  }
+  for (const Fix& f : pr.positions) {
+    if (f.k < k0 || f.k + 1 > k1) continue;
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PositionFactor, 2, 2, 2>(
+                                 new PositionFactor{f.alpha, f.value, f.value2, 1.0 / f.sigma}),
+                             nullptr, est->pos[static_cast<std::size_t>(f.k)].data(),
+                             est->pos[static_cast<std::size_t>(f.k + 1)].data());
+  }
+
+  ceres::Solver::Options sopt;
+  sopt.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  sopt.logging_type = ceres::SILENT;
+  sopt.max_num_iterations = o.max_iterations;
+  sopt.num_threads = 1;
+  ceres::Solver::Summary sum;
+  ceres::Solve(sopt, &problem, &sum);
+  out.initial_cost = sum.initial_cost;
+  out.iterations = static_cast<int>(sum.iterations.size());
+  // Fixes the solution contradicts (the robust loss only limits their pull)
+  // leave the problem, which is solved again without them.
+  for (int round = 0; round < o.fix_rejection_rounds && sum.IsSolutionUsable(); ++round) {
+    bool removed = false;
+    for (auto& [j, id] : fix_blocks) {
+      if (id == nullptr) continue;
+      const Fix& f = pr.headings[j];
+      const double r = FixResidual(f, *est);
+      if (std::abs(r) <= FixGate(o, f.sigma)) continue;
+      (*pr.fix_bad)[j] = 1;
+      (*pr.fix_residual)[j] = r;
+      problem.RemoveResidualBlock(id);
+      id = nullptr;
+      removed = true;
+    }
+    if (!removed) break;
+    ceres::Solve(sopt, &problem, &sum);
+    out.iterations += static_cast<int>(sum.iterations.size());
+  }
+  out.converged = sum.IsSolutionUsable();
+  out.final_cost = sum.final_cost;
+  if (!out.converged) out.message = "ceres: " + sum.message;
+
+  const int n = k1 - k0 + 1;
+  out.var_psi.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::quiet_NaN());
+  const bool marginal = marginal_k >= 0;
+  var_k0 = std::max(var_k0, k0);
+  var_k1 = std::min(var_k1, k1);
+  const bool psi_variances = var_k0 <= var_k1;
+  if (!psi_variances && !marginal) return out;
+  if (marginal) {
+    out.marginal.psi = psi[marginal_k];
+    out.marginal.bias = bias[marginal_k];
+    out.marginal.east = est->pos[static_cast<std::size_t>(marginal_k)][0];
+    out.marginal.north = est->pos[static_cast<std::size_t>(marginal_k)][1];
+  }
+
+  ceres::Covariance::Options copt;
+  copt.algorithm_type = ceres::SPARSE_QR;
+  copt.num_threads = 1;
+  ceres::Covariance cov(copt);
+  std::vector<std::pair<const double*, const double*>> blocks;
+  for (int k = var_k0; k <= var_k1; ++k) blocks.emplace_back(&psi[k], &psi[k]);
+  double* pm = marginal ? est->pos[static_cast<std::size_t>(marginal_k)].data() : nullptr;
+  if (marginal) {
+    if (marginal_k < var_k0 || marginal_k > var_k1)
+      blocks.emplace_back(&psi[marginal_k], &psi[marginal_k]);
+    blocks.emplace_back(&bias[marginal_k], &bias[marginal_k]);
+    blocks.emplace_back(pm, pm);
+    blocks.emplace_back(&psi[marginal_k], &bias[marginal_k]);
+    blocks.emplace_back(&psi[marginal_k], pm);
+    blocks.emplace_back(&bias[marginal_k], pm);
+  }
+  if (!cov.Compute(blocks, &problem)) {
+    out.message += (out.message.empty() ? "" : "; ") + std::string("covariance failed");
+    out.marginal.sigma_psi = 10.0 * kDegToRad;
+    out.marginal.sigma_bias = pr.opt.gyro.turn_on_bias_sigma_dps * kDegToRad;
+    out.marginal.sigma_pos = 10.0;
+    return out;
+  }
+  out.covariance_ok = true;
+  double v = 0.0;
+  for (int k = var_k0; k <= var_k1; ++k) {
+    cov.GetCovarianceBlock(&psi[k], &psi[k], &v);
+    out.var_psi[static_cast<std::size_t>(k - k0)] = v;
+  }
+  if (!marginal) return out;
+  cov.GetCovarianceBlock(&psi[marginal_k], &psi[marginal_k], &v);
+  out.marginal.sigma_psi = std::sqrt(v);
+  cov.GetCovarianceBlock(&bias[marginal_k], &bias[marginal_k], &v);
+  out.marginal.sigma_bias = std::sqrt(v);
+  double p2[4];
+  cov.GetCovarianceBlock(pm, pm, p2);
+  out.marginal.sigma_pos = std::sqrt(std::max(p2[0], p2[3]));
+  double c_pb = 0.0, c_pp[2], c_bp[2];
+  cov.GetCovarianceBlock(&psi[marginal_k], &bias[marginal_k], &c_pb);
+  cov.GetCovarianceBlock(&psi[marginal_k], pm, c_pp);
+  cov.GetCovarianceBlock(&bias[marginal_k], pm, c_bp);
+  Eigen::Matrix4d& C = out.marginal.covariance;
+  C(0, 0) = out.marginal.sigma_psi * out.marginal.sigma_psi;
+  C(1, 1) = out.marginal.sigma_bias * out.marginal.sigma_bias;
+  C(0, 1) = C(1, 0) = c_pb;
+  for (int i = 0; i < 2; ++i) {
+    C(0, 2 + i) = C(2 + i, 0) = c_pp[i];
+    C(1, 2 + i) = C(2 + i, 1) = c_bp[i];
+    for (int j = 0; j < 2; ++j) C(2 + i, 2 + j) = p2[2 * i + j];
+  }
+  out.marginal.has_covariance = true;
+  return out;
+}
+
+// Dead-reckons states (k_from, k_to] from state k_from.
+void Propagate(const Chain& pr, int k_from, int k_to, Estimates* est) {
+  for (int k = k_from; k < k_to; ++k) {
+    const Step& s = pr.steps[static_cast<std::size_t>(k)];
+    const auto uk = static_cast<std::size_t>(k);
+    est->bias[uk + 1] = est->bias[uk];
+    est->psi[uk + 1] = est->psi[uk] + pr.sign * (s.dtheta_rad - est->bias[uk] * s.dt_s);
+    const double mid = 0.5 * (est->psi[uk] + est->psi[uk + 1]);
+    const double d = est->scale * s.distance_m;
+    est->pos[uk + 1] = {est->pos[uk][0] + d * std::sin(mid), est->pos[uk][1] + d * std::cos(mid)};
+  }
+}
+
+// Positions of states (k_from, k_to] from their headings and the odometry.
+void PropagatePositions(const Chain& pr, int k_from, int k_to, Estimates* est) {
+  for (int k = k_from; k < k_to; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    const double mid = 0.5 * (est->psi[uk] + est->psi[uk + 1]);
+    const double d = est->scale * pr.steps[uk].distance_m;
+    est->pos[uk + 1] = {est->pos[uk][0] + d * std::sin(mid), est->pos[uk][1] + d * std::cos(mid)};
+  }
+}
+
+// The fixes checked against each other through the gyro before any solve.
+// offset_j = fix_j - dead-reckoned heading is the same for all good fixes up
+// to their noise and the drift of the bias error, whose variance over dt is
+// drift_var(dt). The anchor is the fix the most others agree with (flipped or
+// wrong fixes agree only with their own kind); its offset is tracked forward
+// and backward with a random-walk filter and fixes outside the gate are
+// marked bad. Returns the tracked offset at every fix (bad ones: the track's).
+struct Screening {
+  std::vector<double> offset;  // [rad]
+  int anchor = -1;
+};
+Screening ScreenFixes(const GaoSmootherOptions& o, const std::vector<Fix>& fixes,
+                      const std::vector<double>& fix_t, const std::vector<double>& offset,
+                      const std::function<double(double)>& drift_var, std::vector<char>* bad,
+                      std::vector<double>* residual) {
+  Screening out;
+  const std::size_t n = fixes.size();
+  out.offset.assign(n, 0.0);
+  if (n == 0) return out;
+  const auto agree = [&](std::size_t i, std::size_t j, double var_i) {
+    const double var = var_i + fixes[j].sigma * fixes[j].sigma + drift_var(fix_t[j] - fix_t[i]);
+    return std::abs(WrapPi(offset[j] - offset[i])) <= FixGate(o, std::sqrt(var));
+  };
+  // Bounded work on long logs: up to 200 candidates against 2000 fixes.
+  const std::size_t cand_step = std::max<std::size_t>(1, n / 200);
+  const std::size_t vote_step = std::max<std::size_t>(1, n / 2000);
+  int best = -1;
+  std::size_t anchor = 0;
+  for (std::size_t i = 0; i < n; i += cand_step) {
+    int votes = 0;
+    for (std::size_t j = 0; j < n; j += vote_step)
+      votes += agree(i, j, fixes[i].sigma * fixes[i].sigma) ? 1 : 0;
+    if (votes > best) {
+      best = votes;
+      anchor = i;
+    }
+  }
+  out.anchor = static_cast<int>(anchor);
+  for (const int dir : {+1, -1}) {
+    double c = offset[anchor], var_c = fixes[anchor].sigma * fixes[anchor].sigma;
+    double t_c = fix_t[anchor];
+    for (auto j = static_cast<std::ptrdiff_t>(anchor) + dir;
+         j >= 0 && j < static_cast<std::ptrdiff_t>(n); j += dir) {
+      const auto uj = static_cast<std::size_t>(j);
+      const double p = var_c + drift_var(fix_t[uj] - t_c);
+      const double s2 = fixes[uj].sigma * fixes[uj].sigma;
+      const double r = WrapPi(offset[uj] - c);
+      out.offset[uj] = c;
+      if (std::abs(r) > FixGate(o, std::sqrt(p + s2))) {
+        (*bad)[uj] = 1;
+        (*residual)[uj] = r;
+        continue;
+      }
+      const double gain = p / (p + s2);
+      c += gain * r;
+      var_c = (1.0 - gain) * p;
+      t_c = fix_t[uj];
+      out.offset[uj] = c;
+    }
+  }
+  out.offset[anchor] = offset[anchor];
+  return out;
+}
+
+// Counts and names the rejected fixes, and decides whether the accepted ones
+// agree with the solution (Options: max_rejected_fraction, max_fix_rms_sigma).
+void CheckFixConsistency(const GaoSmootherOptions& o, const std::vector<Fix>& fixes,
+                         const std::vector<double>& fix_t, const std::vector<char>& bad,
+                         const std::vector<double>& residual, const Estimates& est,
+                         GaoSmoother::Summary* sm) {
+  double sum_z2 = 0.0;
+  int accepted = 0;
+  for (std::size_t j = 0; j < fixes.size(); ++j) {
+    if (bad[j]) {
+      ++sm->heading_fixes_inconsistent;
+      if (static_cast<int>(sm->inconsistent_fixes.size()) < GaoSmoother::Summary::kMaxNamed)
+        sm->inconsistent_fixes.push_back({fix_t[j], residual[j] * kRadToDeg});
+      continue;
+    }
+    const double z = FixResidual(fixes[j], est) / fixes[j].sigma;
+    sum_z2 += z * z;
+    ++accepted;
+  }
+  sm->heading_fixes_used = accepted;
+  sm->fix_rms_sigma = accepted > 0 ? std::sqrt(sum_z2 / accepted) : 0.0;
+  char buf[200];
+  if (!fixes.empty() && sm->heading_fixes_inconsistent >
+                            o.max_rejected_fraction * static_cast<double>(fixes.size())) {
+    std::snprintf(buf, sizeof buf,
+                  "%d of %zu heading fixes contradict the gyro and each other (more than %.0f%%)",
+                  sm->heading_fixes_inconsistent, fixes.size(), 100.0 * o.max_rejected_fraction);
+    sm->consistent = false;
+    sm->inconsistency = buf;
+  } else if (sm->fix_rms_sigma > o.max_fix_rms_sigma) {
+    std::snprintf(buf, sizeof buf,
+                  "the accepted heading fixes' RMS residual is %.1f sigma (limit %.1f)",
+                  sm->fix_rms_sigma, o.max_fix_rms_sigma);
+    sm->consistent = false;
+    sm->inconsistency = buf;
+  }
+}
+
+}  // namespace
+
+bool GaoSmootherOptions::IsValid(std::string* why) const {
+  const auto fail = [why](const char* m) {
+    *why = m;
+    return false;
+  };
+  if (!gyro.IsValid(why)) return false;
+  if (!(gyro.arw_mdps_rthz > 0.0)) return fail("gyro arw_mdps_rthz must be > 0");
+  if (!(gyro.bis_dph > 0.0)) return fail("gyro bis_dph must be > 0");
+  if (!(step_s > 0.0)) return fail("step_s must be > 0");
+  if (!(wheel_circumference_m > 0.0) || !(ticks_per_revolution > 0.0))
+    return fail("wheel_circumference_m and ticks_per_revolution must be > 0");
+  if (!(odometry_sigma_floor_m > 0.0) || odometry_sigma_per_m < 0.0)
+    return fail("odometry sigmas: floor > 0, per_m >= 0");
+  if (!(odometry_scale_sigma > 0.0)) return fail("odometry_scale_sigma must be > 0");
+  if (!(heading_sigma_floor_deg > 0.0)) return fail("heading_sigma_floor_deg must be > 0");
+  if (!(fix_error_correlation_s >= 0.0) || !std::isfinite(fix_error_correlation_s))
+    return fail("fix_error_correlation_s must be finite and >= 0");
+  if (!(zaru_sigma_dps > 0.0)) return fail("zaru_sigma_dps must be > 0");
+  if (!batch &&
+      (window_steps < 2 || window_advance_steps < 1 || window_advance_steps >= window_steps))
+    return fail("window: window_steps >= 2, 1 <= window_advance_steps < window_steps");
+  if (!batch && output_lag_steps >= 0 && output_lag_steps + window_advance_steps > window_steps + 1)
+    return fail("window: output_lag_steps + window_advance_steps <= window_steps + 1");
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (!(fix_gate_sigma > 0.0) || !(fix_gate_min_deg >= 0.0) || fix_rejection_rounds < 0)
+    return fail("fix gate: sigma > 0, min_deg >= 0, rejection rounds >= 0");
+  if (!(max_rejected_fraction >= 0.0 && max_rejected_fraction <= 1.0) || !(max_fix_rms_sigma > 0.0))
+    return fail("consistency: 0 <= max_rejected_fraction <= 1, max_fix_rms_sigma > 0");
+  return true;
+}
+
+std::string GaoSmoother::Summary::BriefReport() const {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "GAO %s: %d steps, %d heading fixes (%d unusable, %d inconsistent), %d positions, "
+                "%d standstills (%.1f s)%s, %d solves, %d iterations, cost %.4g -> %.4g, scale "
+                "%.4f%s",
+                usable ? "ok" : (!consistent ? "INCONSISTENT" : "FAILED"), steps,
+                heading_fixes_used, heading_fixes_rejected, heading_fixes_inconsistent,
+                position_fixes_used, standstill_segments, standstill_duration_s,
+                aligned_at_standstill ? ", aligned at standstill" : "", solves, iterations,
+                initial_cost, final_cost, odometry_scale, covariance_ok ? "" : ", no covariance");
+  std::string out = buf;
+  if (!consistent) out += ": " + inconsistency;
+  if (!message.empty()) out += (consistent ? ": " : "; ") + message;
+  return out;
+}
+
+GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
+                                     const std::vector<io::WheelSample>& wheels,
+                                     const std::vector<HeadingMeasurement>& headings,
+                                     const std::vector<PositionMeasurement>& positions) const {
+  Result result;
+  Summary& sm = result.summary;
+  const Options& o = options_;
+  if (!o.IsValid(&sm.message)) return result;
+  const CeresLogCapture ceres_log;  // Ceres' glog output goes to the summary
+  if (imu.size() < 2 || wheels.size() < 2) {
+    sm.message = "need at least 2 IMU and 2 wheel samples";
+    return result;
+  }
+  const double t0 = std::max(imu.front().time_s, wheels.front().time_s);
+  const double t1 = std::min(imu.back().time_s, wheels.back().time_s);
+  if (!(t1 - t0 >= o.step_s)) {
+    sm.message = "IMU and wheel data overlap less than one step";
+    return result;
+  }
+  const int num_states = static_cast<int>(std::floor((t1 - t0) / o.step_s + 1e-9)) + 1;
+  std::vector<double> times(static_cast<std::size_t>(num_states));
+  for (int k = 0; k < num_states; ++k) times[static_cast<std::size_t>(k)] = t0 + k * o.step_s;
+
+  // Cumulative gyro angle (exact for the stamp convention) and ticks.
+  std::vector<double> ti(imu.size()), wz(imu.size());
+  for (std::size_t i = 0; i < imu.size(); ++i) {
+    ti[i] = imu[i].time_s;
+    wz[i] = imu[i].gyro_radps.z();
+  }
+  const std::vector<double> theta = CumulativeZAngle_rad(ti, wz, o.gyro.stamp);
+  std::vector<double> tw(wheels.size()), left(wheels.size()), right(wheels.size());
+  for (std::size_t i = 0; i < wheels.size(); ++i) {
+    tw[i] = wheels[i].time_s;
+    left[i] = static_cast<double>(wheels[i].left_ticks);
+    right[i] = static_cast<double>(wheels[i].right_ticks);
+  }
+  const double imu_hz = 1.0 / MedianSpacing_s(ti);
+  const double arw_rad_rts = o.gyro.ArwRadPerRootS();
+  const double still_gyro_std = o.standstill_gyro_std_dps > 0.0
+                                    ? o.standstill_gyro_std_dps * kDegToRad
+                                    : 4.0 * arw_rad_rts * std::sqrt(imu_hz);
+  const double m_per_tick = o.wheel_circumference_m / o.ticks_per_revolution;
+  const double b_flicker = o.gyro.FlickerRadps();
+
+  std::vector<Step> steps(static_cast<std::size_t>(num_states - 1));
+  std::size_t i_imu = 0;
+  for (int k = 0; k + 1 < num_states; ++k) {
+    Step& s = steps[static_cast<std::size_t>(k)];
+    const double a = times[static_cast<std::size_t>(k)], b = times[static_cast<std::size_t>(k + 1)];
+    s.dt_s = b - a;
+    s.dtheta_rad = Interp(ti, theta, b) - Interp(ti, theta, a);
+    s.distance_m = 0.5 *
+                   ((Interp(tw, left, b) - Interp(tw, left, a)) +
+                    (Interp(tw, right, b) - Interp(tw, right, a))) *
+                   m_per_tick;
+    while (i_imu < imu.size() && imu[i_imu].time_s < a) ++i_imu;
+    double sum = 0.0, sum2 = 0.0;
+    int n = 0;
+    for (std::size_t i = i_imu; i < imu.size() && imu[i].time_s <= b; ++i, ++n) {
+      sum += imu[i].gyro_radps.z();
+      sum2 += imu[i].gyro_radps.z() * imu[i].gyro_radps.z();
+    }
+    s.gyro_std_radps = n > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1)))
+                             : std::numeric_limits<double>::infinity();
+    s.standstill = std::abs(s.distance_m) / s.dt_s < o.standstill_speed_mps &&
+                   s.gyro_std_radps < still_gyro_std;
+  }
+  // Keep only standstill runs long enough to trust.
+  int first_still_end = -1;  // step index one past the standstill that starts the run
+  for (std::size_t k = 0; k < steps.size();) {
+    if (!steps[k].standstill) {
+      ++k;
+      continue;
+    }
+    std::size_t e = k;
+    while (e < steps.size() && steps[e].standstill) ++e;
+    const double dur = times[e] - times[k];
+    if (dur + 1e-9 < o.standstill_min_duration_s) {
+      for (std::size_t j = k; j < e; ++j) steps[j].standstill = false;
+    } else {
+      ++sm.standstill_segments;
+      sm.standstill_duration_s += dur;
+      if (k == 0) first_still_end = static_cast<int>(e);
+    }
+    k = e;
+  }
+
+  // Fixes onto the step grid.
+  const auto locate = [&](double t, Fix* f) {
+    if (t < times.front() || t > times.back()) return false;
+    int k = static_cast<int>(std::floor((t - t0) / o.step_s));
+    k = std::clamp(k, 0, num_states - 2);
+    f->k = k;
+    f->alpha = std::clamp((t - times[static_cast<std::size_t>(k)]) / o.step_s, 0.0, 1.0);
+    return true;
+  };
+  std::vector<Fix> hfix, pfix;
+  std::vector<double> hfix_time;
+  std::vector<HeadingMeasurement> hs = headings;
+  std::sort(hs.begin(), hs.end(), [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
+  for (const auto& h : hs) {
+    const bool status_ok = h.status == HeadingMeasurement::Status::kFixed ||
+                           (o.use_float_fixes && h.status == HeadingMeasurement::Status::kFloat);
+    Fix f;
+    if (!status_ok || !std::isfinite(h.heading_deg) || !(h.sigma_deg > 0.0) ||
+        !locate(h.time_s, &f)) {
+      ++sm.heading_fixes_rejected;
+      continue;
+    }
+    f.value = WrapPi((h.heading_deg - o.baseline_yaw_offset_deg) * kDegToRad);
+    f.sigma = std::max(h.sigma_deg, o.heading_sigma_floor_deg) * kDegToRad;
+    hfix.push_back(f);
+    hfix_time.push_back(h.time_s);
+  }
+  for (const auto& p : positions) {
+    Fix f;
+    if (!std::isfinite(p.east_m) || !std::isfinite(p.north_m) || !(p.sigma_m > 0.0) ||
+        !locate(p.time_s, &f))
+      continue;
+    f.value = p.east_m;
+    f.value2 = p.north_m;
+    f.sigma = p.sigma_m;
+    pfix.push_back(f);
+  }
+  sm.heading_fixes_used = static_cast<int>(hfix.size());  // less the inconsistent ones, later
+  // A lagged window must not look at later data: no screening of all fixes
+  // (the residual gate in each window remains), initial values from the
+  // first fix.
+  const bool causal = !o.batch && o.output_lag_steps >= 0;
+  if (o.fix_error_correlation_s > 0.0) {
+    // n fixes within +-tau/2 (hfix is in time order): each gets sigma sqrt(n).
+    // A lagged (causal) run counts only the fixes of the past tau.
+    const double before = causal ? o.fix_error_correlation_s : 0.5 * o.fix_error_correlation_s;
+    const double after = causal ? 0.0 : 0.5 * o.fix_error_correlation_s;
+    std::vector<double> sigma(hfix.size());
+    std::size_t lo = 0, hi = 0;
+    for (std::size_t j = 0; j < hfix.size(); ++j) {
+      while (hfix_time[lo] < hfix_time[j] - before) ++lo;
+      while (hi < hfix.size() && hfix_time[hi] <= hfix_time[j] + after) ++hi;
+      sigma[j] = hfix[j].sigma * std::sqrt(static_cast<double>(hi - lo));
+    }
+    for (std::size_t j = 0; j < hfix.size(); ++j) hfix[j].sigma = sigma[j];
+  }
+  sm.position_fixes_used = static_cast<int>(pfix.size());
+
+  Chain pr{o, times, steps, hfix, pfix};
+  pr.sign = o.gyro.HeadingSign();
+  pr.arw_rad_rts = arw_rad_rts;
+  pr.q_bias = o.gyro.BiasRandomWalkQ();
+  pr.estimate_scale = !pfix.empty();
+
+  // Alignment at the opening standstill: gyro offset from the mean rate,
+  // roll and pitch from the mean specific force.
+  Prior prior;
+  prior.bias = 0.0;
+  prior.sigma_bias = o.gyro.turn_on_bias_sigma_dps * kDegToRad;
+  if (first_still_end > 0) {
+    const double ta = times.front(), tb = times[static_cast<std::size_t>(first_still_end)];
+    double sum_w = 0.0;
+    Eigen::Vector3d sum_f = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (const auto& s : imu) {
+      if (s.time_s < ta || s.time_s > tb) continue;
+      sum_w += s.gyro_radps.z();
+      sum_f += s.accel_mps2;
+      ++n;
+    }
+    if (n > 10) {
+      const Eigen::Vector3d f = sum_f / n;
+      sm.aligned_at_standstill = true;
+      prior.bias = sum_w / n;
+      // The mean of n white samples: sigma = N / sqrt(T); floor at the
+      // bias-instability level, which the mean cannot beat.
+      prior.sigma_bias = std::hypot(arw_rad_rts / std::sqrt(tb - ta), 0.1 * b_flicker);
+      sm.alignment_bias_dps = prior.bias * kRadToDeg;
+      const Tilt tilt = TiltFromSpecificForce(f, o.gyro.z_up);
+      sm.alignment_roll_deg = tilt.roll_rad * kRadToDeg;
+      sm.alignment_pitch_deg = tilt.pitch_rad * kRadToDeg;
+    }
+  }
+  if (!pfix.empty()) {
+    prior.east = pfix.front().value;
+    prior.north = pfix.front().value2;
+    prior.sigma_pos = 1e3;  // the position factors anchor the track
+  }
+
+  // Initial values: dead reckoning plus the screened fixes' tracked offset.
+  std::vector<char> fix_bad(hfix.size(), 0);
+  std::vector<double> fix_residual(hfix.size(), 0.0);
+  pr.fix_bad = &fix_bad;
+  pr.fix_residual = &fix_residual;
+  Estimates est;
+  est.psi.assign(static_cast<std::size_t>(num_states), 0.0);
+  est.bias.assign(static_cast<std::size_t>(num_states), prior.bias);
+  est.pos.assign(static_cast<std::size_t>(num_states), {prior.east, prior.north});
+  est.scale = o.odometry_scale;
+  Propagate(pr, 0, num_states - 1, &est);
+  if (!hfix.empty() && causal) {
+    const double off = WrapPi(-FixResidual(hfix.front(), est));
+    for (double& p : est.psi) p += off;
+    PropagatePositions(pr, 0, num_states - 1, &est);
+  } else if (!hfix.empty()) {
+    std::vector<double> offset(hfix.size());
+    for (std::size_t j = 0; j < hfix.size(); ++j) offset[j] = WrapPi(-FixResidual(hfix[j], est));
+    const double sigma_b = prior.sigma_bias;
+    const auto drift_var = [&](double dt) {
+      dt = std::abs(dt);
+      return arw_rad_rts * arw_rad_rts * dt + sigma_b * sigma_b * dt * dt +
+             pr.q_bias * dt * dt * dt / 3.0;
+    };
+    const Screening sc =
+        ScreenFixes(o, hfix, hfix_time, offset, drift_var, &fix_bad, &fix_residual);
+    std::vector<double> unwrapped = sc.offset;
+    for (std::size_t j = 1; j < unwrapped.size(); ++j)
+      unwrapped[j] = unwrapped[j - 1] + WrapPi(sc.offset[j] - sc.offset[j - 1]);
+    for (std::size_t k = 0; k < est.psi.size(); ++k)
+      est.psi[k] += Interp(hfix_time, unwrapped, times[k]);
+    PropagatePositions(pr, 0, num_states - 1, &est);
+  } else {
+    sm.message = "no usable heading fixes: heading is relative to the start";
+    prior.sigma_psi = kPi;
+  }
+  prior.psi = est.psi[0];
+
+  result.states.resize(static_cast<std::size_t>(num_states));
+  std::vector<double> var_psi(static_cast<std::size_t>(num_states),
+                              std::numeric_limits<double>::quiet_NaN());
+  sm.steps = num_states;
+  sm.covariance_ok = o.compute_covariance;
+  bool all_converged = true;
+  if (o.batch) {
+    const WindowOutcome w = SolveWindow(pr, 0, num_states - 1, prior, -1, 0,
+                                        o.compute_covariance ? num_states - 1 : -1, &est);
+    sm.solves = 1;
+    sm.iterations = w.iterations;
+    sm.initial_cost = w.initial_cost;
+    sm.final_cost = w.final_cost;
+    sm.covariance_ok = w.covariance_ok;
+    all_converged = w.converged;
+    var_psi = w.var_psi;
+    if (!w.message.empty()) sm.message += (sm.message.empty() ? "" : "; ") + w.message;
+  } else {
+    // Fixed-lag window: states leave the window with their estimate and
+    // sigma from the last window that held them. The prior on the next
+    // window's first state is its marginal given only the factors before it
+    // (a second, short solve over the leaving steps), so no measurement is
+    // counted twice; it is a joint Gaussian in (psi, b, p), keeping their
+    // correlations (a diagonal prior made sigma ~1.4x optimistic through
+    // fix gaps: tests/nav/fusion/gao_fusion_test.cpp).
+    // With output_lag_steps >= 0 a state is output from the first window
+    // that reaches lag steps past it instead (0 with advance 1: causal).
+    Estimates out = est;
+    int k0 = 0, next_out = 0;
+    Prior window_prior = prior;
+    const bool lagged = o.output_lag_steps >= 0;
+    while (true) {
+      const int k1 = std::min(k0 + o.window_steps, num_states - 1);
+      const bool last = k1 == num_states - 1;
+      const int leave_end = last ? k1 + 1 : k0 + o.window_advance_steps;
+      const int out_end = last ? k1 + 1 : lagged ? k1 - o.output_lag_steps + 1 : leave_end;
+      const int out_begin = std::max(next_out, k0);
+      const WindowOutcome w = SolveWindow(pr, k0, k1, window_prior, -1, out_begin,
+                                          o.compute_covariance ? out_end - 1 : -1, &est);
+      ++sm.solves;
+      sm.iterations += w.iterations;
+      if (sm.solves == 1) sm.initial_cost = w.initial_cost;
+      sm.final_cost += w.final_cost;
+      all_converged = all_converged && w.converged;
+      sm.covariance_ok = sm.covariance_ok && w.covariance_ok;
+      for (int k = out_begin; k < out_end; ++k) {
+        const auto uk = static_cast<std::size_t>(k);
+        var_psi[uk] = w.var_psi[static_cast<std::size_t>(k - k0)];
+        out.psi[uk] = est.psi[uk];
+        out.bias[uk] = est.bias[uk];
+        out.pos[uk] = est.pos[uk];
+      }
+      next_out = std::max(next_out, out_end);
+      if (last) break;
+      const WindowOutcome m = SolveWindow(pr, k0, leave_end, window_prior, leave_end, 0, -1, &est);
+      all_converged = all_converged && m.converged;
+      sm.covariance_ok = sm.covariance_ok && m.covariance_ok;
+      // New states entering the next window start from dead reckoning.
+      Propagate(pr, k1, std::min(k1 + o.window_advance_steps, num_states - 1), &est);
+      window_prior = m.marginal;
+      window_prior.sigma_psi = std::max(window_prior.sigma_psi, 1e-9);
+      window_prior.sigma_bias = std::max(window_prior.sigma_bias, 1e-12);
+      window_prior.sigma_pos = std::max(window_prior.sigma_pos, 1e-6);
+      k0 = leave_end;
+    }
+    out.scale = est.scale;
+    est = out;
+    sm.message += std::string(sm.message.empty() ? "" : "; ") +
+                  "sliding window: marginals as joint Gaussian priors on (heading, bias, "
+                  "position)";
+  }
+  sm.odometry_scale = est.scale;
+  sm.usable = all_converged;
+  if (!all_converged && sm.message.find("ceres") == std::string::npos)
+    sm.message += "; a Ceres solve did not converge";
+  CheckFixConsistency(o, hfix, hfix_time, fix_bad, fix_residual, est, &sm);
+  if (!sm.consistent) sm.usable = false;
+  sm.solver_log_messages = ceres_log.count();
+  if (sm.solver_log_messages > 0)
+    sm.message += std::string(sm.message.empty() ? "" : "; ") +
+                  std::to_string(sm.solver_log_messages) +
+                  " Ceres warnings (first: " + ceres_log.messages().front() + ")";
+
+  for (int k = 0; k < num_states; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    State& s = result.states[uk];
+    s.time_s = times[uk];
+    s.heading_deg = Wrap360(est.psi[uk] * kRadToDeg);
+    s.sigma_heading_deg = std::sqrt(var_psi[uk]) * kRadToDeg;
+    s.east_m = est.pos[uk][0];
+    s.north_m = est.pos[uk][1];
+    s.gyro_bias_dps = est.bias[uk] * kRadToDeg;
+    s.standstill = k < num_states - 1 ? steps[uk].standstill : steps[uk - 1].standstill;
+  }
+  return result;
+}
+
+}  // namespace dualheading::nav

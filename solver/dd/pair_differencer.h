@@ -1,0 +1,66 @@
+// PairDifferencer: SPP of each receiver (its clock bias is its sampling
+// instant), then the double differences of the pair at those instants. The
+// first half of every heading epoch, and all of a zero-baseline check.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "dualheading/io/obs_epoch.h"
+#include "dualheading/io/rinex/rinex_obs_reader.h"
+#include "dualheading/solver/dd/dd_system.h"
+#include "dualheading/solver/dd/double_difference.h"
+#include "dualheading/solver/gnss/ephemeris_store.h"
+#include "dualheading/solver/gnss/spp.h"
+
+namespace dualheading::solver {
+
+class PairDifferencer {
+ public:
+  struct Options {
+    SppSolver::Options spp;
+    DoubleDifferencer::Options dd;
+    // A surveyed base position [ECEF m] to difference around instead of the
+    // per-epoch SPP (an SPP error of metres changes nothing at short baselines).
+    std::optional<Eigen::Vector3d> base_position_ecef_m;
+    // true: the rover gets a clock-only fit (SppSolver::SolveClock) at the
+    // base's position instead of its own SPP. Its clock (its sampling instant)
+    // is all the differencing needs from it, and the antennas' separation L
+    // moves that clock by at most L / c: 3.3 ns at 1 m, whose effect on a
+    // double difference, (rho_dot^j - rho_dot^k) * 3.3 ns, is below 6 um.
+    // Meant for antennas up to ~100 m apart (0.5 mm there); false: full SPP.
+    bool rover_clock_only = true;
+  };
+
+  struct Result {
+    bool ok = false;  // false: SPP of a receiver failed (see message)
+    DdSystem dd;
+    DoubleDifferencer::Summary dd_summary;
+    SppSolution base_spp, rover_spp;
+    std::string message;
+  };
+
+  PairDifferencer(const Options& options, const EphemerisStore& ephemeris);
+
+  // The observations Difference reads with these SPP and DD options: the systems of the
+  // SPP and the differences, and per system the SPP's code band plus the
+  // differenced bands (every band when the differences take all). A RINEX
+  // reader given this skips the rest (io::RinexObsReader::SetFilter).
+  static io::RinexObsReader::Filter ObservationsUsed(const SppSolver::Options& spp,
+                                                     const DoubleDifferencer::Options& dd);
+
+  // SPP of the base, clock of the rover (see rover_clock_only), then the DDs.
+  Result Difference(const io::ObsEpoch& base, const io::ObsEpoch& rover);
+  const Options& options() const { return options_; }
+
+ private:
+  Options options_;
+  const EphemerisStore& ephemeris_;
+  SppSolver spp_;
+  DoubleDifferencer differencer_;
+  SdAmbiguitySmoother sd_ambiguities_;  // GLONASS reference SD ambiguities
+  // Last good SPP positions: only a starting point for the next iteration.
+  std::optional<Eigen::Vector3d> last_base_ecef_m_, last_rover_ecef_m_;
+};
+
+}  // namespace dualheading::solver

@@ -1,0 +1,370 @@
+// GridSearch: Fibonacci lattice evaluation, local minima, polish, selection.
+#include "dualheading/solver/heading/grid_search.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "dualheading/io/constants.h"
+#include "dualheading/solver/dd/wrapped_phase_cost.h"
+
+namespace dualheading::solver {
+namespace {
+
+constexpr double kGoldenAngle_rad = 2.399963229728653;  // pi (3 - sqrt 5)
+const double kSinGolden = std::sin(kGoldenAngle_rad);
+const double kCosGolden = std::cos(kGoldenAngle_rad);
+// Adding and subtracting 1.5 * 2^52 rounds a double to the nearest integer
+// with plain SSE2 arithmetic, which the compiler vectorises (std::round does
+// not without SSE4.1). Exact for |x| < 2^51, ample for DD cycles.
+constexpr double kRoundMagic = 6755399441055744.0;
+
+// Lattice index range [first, last] whose z lies in [z_min, z_max].
+void BandIndices(double z_min, double z_max, long long total, long long* first, long long* last) {
+  *first = std::max(0LL, static_cast<long long>(std::ceil((1.0 - z_max) * total / 2.0 - 0.5)));
+  *last =
+      std::min(total - 1, static_cast<long long>(std::floor((1.0 - z_min) * total / 2.0 - 0.5)));
+}
+
+// The DD covariance that DoubleDifferencer and DdSimulator form is, per group
+// of rows sharing a reference satellite, D + c v v^T (D diagonal, c the
+// reference's SD variance in its own cycles, v_i = lambda_ref / lambda_i:
+// 1 but for GLONASS FDMA) and zero between groups. Sherman-Morrison then
+// gives r^T Q^-1 r = sum_g [sum_i r_i^2 / d_i - k_g (sum_i v_i r_i / d_i)^2]
+// with k_g = 1 / (1 / c_g + sum_i v_i^2 / d_i): O(n) per lattice point
+// instead of the O(n^2) triangular whitening, the same value up to rounding.
+// `valid` is false for any other covariance, which then takes the whitening.
+struct GroupedCovariance {
+  bool valid = false;
+  Eigen::VectorXd inv_d, v;
+  std::vector<int> begin, end;  // rows [begin, end) of each group
+  std::vector<double> k;
+
+  explicit GroupedCovariance(const DdSystem& system) {
+    const Eigen::MatrixXd& q = system.covariance_cycles2;
+    const int n = system.NumRows();
+    if (n == 0 || q.rows() != n || q.cols() != n) return;
+    for (int i = 0; i < n; ++i) {
+      if (i == 0 || system.rows[i].group != system.rows[i - 1].group) {
+        for (int g = 0; g < static_cast<int>(begin.size()); ++g)
+          if (system.rows[begin[g]].group == system.rows[i].group) return;  // not contiguous
+        if (i > 0) end.push_back(i);
+        begin.push_back(i);
+      }
+    }
+    end.push_back(n);
+    inv_d.resize(n);
+    v.resize(n);
+    for (int i = 0; i < n; ++i) v(i) = system.RefScale(i);
+    for (std::size_t g = 0; g < begin.size(); ++g) {
+      const int b = begin[g], e = end[g];
+      const double c = e - b > 1 ? q(b + 1, b) / (v(b + 1) * v(b)) : 0.0;
+      if (!(c >= 0.0)) return;
+      const double tol = 1e-12 * c;
+      double sum_inv_d = 0.0;
+      for (int i = b; i < e; ++i) {
+        for (int j = 0; j < n; ++j) {
+          if (j == i) continue;
+          const double expected = (j >= b && j < e) ? c * v(i) * v(j) : 0.0;
+          if (!(std::abs(q(i, j) - expected) <= tol)) return;
+        }
+        const double d = q(i, i) - c * v(i) * v(i);
+        if (!(d > 0.0)) return;
+        inv_d(i) = 1.0 / d;
+        sum_inv_d += v(i) * v(i) * inv_d(i);
+      }
+      k.push_back(c > 0.0 ? 1.0 / (1.0 / c + sum_inv_d) : 0.0);
+    }
+    valid = true;
+  }
+
+  // r^T Q^-1 r of one residual vector.
+  double Cost(const double* r) const {
+    double total = 0.0;
+    for (std::size_t g = 0; g < begin.size(); ++g) {
+      double s1 = 0.0, s2 = 0.0;
+      for (int i = begin[g]; i < end[g]; ++i) {
+        const double t = r[i] * inv_d(i);
+        s1 += t * r[i];
+        s2 += v(i) * t;
+      }
+      total += s1 - k[g] * s2 * s2;
+    }
+    return total;
+  }
+};
+
+// Min ||y - A b||^2 over |b| = L by Gauss-Newton in the tangent plane, with
+// the integers rounded at the start point and re-rounded after convergence.
+struct Polisher {
+  const WrappedPhaseCost& cost;
+  Eigen::Matrix<double, Eigen::Dynamic, 3> a;  // W H
+  Eigen::Matrix3d ata;
+  double length_m;
+
+  Polisher(const WrappedPhaseCost& c, double length)
+      : cost(c), a(c.whitening().triangularView<Eigen::Lower>() * c.h()), length_m(length) {
+    ata = a.transpose() * a;
+  }
+
+  Eigen::Vector3d Run(const Eigen::Vector3d& u_start) const {
+    Eigen::Vector3d u = u_start.normalized();
+    Eigen::VectorXd n = cost.NearestIntegers(length_m * u);
+    for (int round = 0; round < 3; ++round) {
+      const Eigen::VectorXd y = cost.whitening().triangularView<Eigen::Lower>() * (cost.dd() - n);
+      const Eigen::Vector3d aty = a.transpose() * y;
+      for (int it = 0; it < 8; ++it) {
+        // Tangent basis at u.
+        const Eigen::Vector3d any =
+            std::abs(u.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+        const Eigen::Vector3d t1 = u.cross(any).normalized();
+        const Eigen::Vector3d t2 = u.cross(t1);
+        Eigen::Matrix<double, 3, 2> t;
+        t << t1, t2;
+        const Eigen::Vector3d g = aty - ata * (length_m * u);  // A^T r
+        const Eigen::Matrix2d jtj = length_m * length_m * t.transpose() * ata * t;
+        const Eigen::Vector2d step = jtj.ldlt().solve(length_m * t.transpose() * g);
+        u = (u + t * step).normalized();
+        if (step.norm() < 1e-12) break;
+      }
+      const Eigen::VectorXd n_new = cost.NearestIntegers(length_m * u);
+      if (n_new == n) break;
+      n = n_new;
+    }
+    return length_m * u;
+  }
+};
+
+}  // namespace
+
+bool GridSearch::Options::IsValid(std::string* error) const {
+  auto fail = [&](const char* msg) {
+    if (error) *error = msg;
+    return false;
+  };
+  if (max_seeds < 1) return fail("max_seeds must be >= 1");
+  if (!(pitch_min_deg >= -90.0 && pitch_max_deg <= 90.0 && pitch_min_deg < pitch_max_deg))
+    return fail("need -90 <= pitch_min_deg < pitch_max_deg <= 90");
+  if (!(spacing_factor > 0.0 && spacing_factor <= 1.0)) return fail("spacing_factor in (0, 1]");
+  if (max_points < 16) return fail("max_points must be >= 16");
+  if (!(min_separation_spacings >= 0.0)) return fail("min_separation_spacings must be >= 0");
+  if (polish_candidates < 0) return fail("polish_candidates must be >= 0");
+  return true;
+}
+
+double GridSearch::CostPeriod_rad(const DdSystem& system, double length_m) {
+  double h_max = 0.0;
+  for (const auto& r : system.rows) h_max = std::max(h_max, r.h_enu_cpm.norm());
+  if (h_max <= 0.0 || length_m <= 0.0) return 0.0;
+  return 1.0 / (h_max * length_m);
+}
+
+void GridSearch::LatticePoint(long long i, long long total_points, double* azimuth_rad,
+                              double* elevation_rad) {
+  const double z = 1.0 - (2.0 * static_cast<double>(i) + 1.0) / static_cast<double>(total_points);
+  *elevation_rad = std::asin(std::clamp(z, -1.0, 1.0));
+  // i * golden angle mod 2 pi, reduced in integer steps to keep precision.
+  double az = std::fmod(static_cast<double>(i) * kGoldenAngle_rad, 2.0 * io::kPi);
+  if (az < 0) az += 2.0 * io::kPi;
+  *azimuth_rad = az;
+}
+
+GridSearch::Result GridSearch::Run(const DdSystem& system, double length_m,
+                                   const Options& options) {
+  Result result;
+  std::string error;
+  if (!options.IsValid(&error)) {
+    result.message = "invalid options: " + error;
+    return result;
+  }
+  if (system.NumRows() < 1 || !(length_m > 0.0)) {
+    result.message = "no DD rows or baseline length <= 0";
+    return result;
+  }
+  const WrappedPhaseCost cost(system);
+  const int n = cost.NumRows();
+  result.period_rad = CostPeriod_rad(system, length_m);
+
+  // Lattice size: area per point = spacing^2, whole sphere 4 pi.
+  const double z_min = std::sin(options.pitch_min_deg * io::kDegToRad);
+  const double z_max = std::sin(options.pitch_max_deg * io::kDegToRad);
+  double spacing = options.spacing_factor * result.period_rad;
+  long long total = static_cast<long long>(std::ceil(4.0 * io::kPi / (spacing * spacing)));
+  const double band_fraction = (z_max - z_min) / 2.0;
+  if (band_fraction * total > options.max_points) {
+    total = static_cast<long long>(options.max_points / band_fraction);
+  }
+  total = std::max(total, 16LL);
+  spacing = std::sqrt(4.0 * io::kPi / total);
+  result.spacing_rad = spacing;
+  long long first = 0, last = -1;
+  BandIndices(z_min, z_max, total, &first, &last);
+  const long long count = last - first + 1;
+  if (count <= 0) {
+    result.message = "pitch band holds no lattice point";
+    return result;
+  }
+  result.num_points = static_cast<int>(count);
+
+  // Cost of every lattice point, in blocks so that H B and W R are matrix
+  // products (the dominant cost is the n x n triangular whitening).
+  // Unit vectors of the band's points, kept for the neighbour tests.
+  // Lattices up to kReusedPoints reuse this thread's buffers: allocating and
+  // first touching fresh pages cost about a third of a 2 m search.
+  constexpr long long kReusedPoints = 1 << 17;
+  thread_local std::vector<double> reused_costs;
+  thread_local Eigen::Matrix<double, 3, Eigen::Dynamic> reused_dirs;
+  std::vector<double> local_costs;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> local_dirs;
+  const bool reuse = count <= kReusedPoints;
+  std::vector<double>& costs = reuse ? reused_costs : local_costs;
+  Eigen::Matrix<double, 3, Eigen::Dynamic>& dirs = reuse ? reused_dirs : local_dirs;
+  if (static_cast<long long>(costs.size()) < count) costs.resize(count);
+  if (dirs.cols() < count) dirs.resize(3, count);
+  const Eigen::MatrixXd w = cost.whitening();
+  const GroupedCovariance grouped(system);
+  const Eigen::Matrix<double, Eigen::Dynamic, 3> h_l = cost.h() * length_m;
+  const Eigen::VectorXd dd = cost.dd();
+  constexpr long long kBlock = 256;
+  // Threads only pay off on big lattices: below this a thread team's start-up
+  // and, on a loaded machine, its spin-waiting cost more than the work.
+  constexpr long long kMinParallelPoints = 16384;
+  const bool parallel = options.parallel && count >= kMinParallelPoints;
+  const long long num_blocks = (count + kBlock - 1) / kBlock;
+#pragma omp parallel if (parallel)
+  {
+    Eigen::MatrixXd r(n, kBlock);
+    Eigen::MatrixXd wr(grouped.valid ? 0 : n, kBlock);
+#pragma omp for schedule(static)
+    for (long long blk = 0; blk < num_blocks; ++blk) {
+      const long long i0 = first + blk * kBlock;
+      const int m = static_cast<int>(std::min(kBlock, last + 1 - i0));
+      // Azimuth i * golden angle: exact at the block's start, then turned by
+      // the golden angle per point (a rotation recurrence; 256 steps add
+      // ~1e-14 rad, against sin/cos/fmod per point).
+      const double az0 = std::fmod(static_cast<double>(i0) * kGoldenAngle_rad, 2.0 * io::kPi);
+      double sin_az = std::sin(az0), cos_az = std::cos(az0);
+      for (int j = 0; j < m; ++j) {
+        const long long i = i0 + j;
+        const double z = 1.0 - (2.0 * static_cast<double>(i) + 1.0) / static_cast<double>(total);
+        const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+        double* d = dirs.col(i - first).data();
+        d[0] = rho * sin_az;
+        d[1] = rho * cos_az;
+        d[2] = z;
+        const double s = sin_az * kCosGolden + cos_az * kSinGolden;
+        cos_az = cos_az * kCosGolden - sin_az * kSinGolden;
+        sin_az = s;
+      }
+      auto rb = r.leftCols(m);
+      rb.noalias() = -h_l * dirs.middleCols(i0 - first, m);
+      rb.colwise() += dd;
+      rb.array() -= (rb.array() + kRoundMagic) - kRoundMagic;
+      if (grouped.valid) {
+        for (int j = 0; j < m; ++j) costs[i0 - first + j] = grouped.Cost(rb.col(j).data());
+      } else {
+        auto wrb = wr.leftCols(m);
+        wrb.noalias() = w.triangularView<Eigen::Lower>() * rb;
+        for (int j = 0; j < m; ++j) costs[i0 - first + j] = wrb.col(j).squaredNorm();
+      }
+    }
+  }
+
+  // Local minima. Neighbours in a Fibonacci lattice sit at Fibonacci index
+  // offsets (its parastichies), so only those offsets need checking; a
+  // neighbour is one within 1.5 spacings.
+  // Offset f moves z by 2 f / total and the azimuth by f * golden angle, so
+  // the chord^2 between points f apart is at least dz^2 + 2 rho_min^2
+  // (1 - cos daz) with rho_min the band's smallest cos(pitch): offsets whose
+  // bound exceeds the neighbour distance are never neighbours and are not
+  // tried (most of them: typically 3-4 of ~13 remain).
+  const double neighbour_chord2 = std::pow(1.5 * spacing, 2);
+  const double max_dz = 1.5 * spacing;
+  const double rho_min = std::sqrt(std::max(0.0, 1.0 - std::max(z_min * z_min, z_max * z_max)));
+  std::vector<long long> fib;
+  for (long long a = 1, b = 2; a < total; std::swap(a, b), b += a) {
+    const double dz = 2.0 * static_cast<double>(a) / static_cast<double>(total);
+    if (dz > max_dz) break;
+    const double daz = std::fmod(static_cast<double>(a) * kGoldenAngle_rad, 2.0 * io::kPi);
+    const double bound = dz * dz + 2.0 * rho_min * rho_min * (1.0 - std::cos(daz));
+    // The margin covers rounding in the lattice's directions (~1e-14).
+    if (bound * (1.0 - 1e-9) - 1e-12 > neighbour_chord2) continue;
+    fib.push_back(a);
+  }
+  thread_local std::vector<char> reused_is_min;
+  std::vector<char> local_is_min;
+  std::vector<char>& is_min = reuse ? reused_is_min : local_is_min;
+  if (static_cast<long long>(is_min.size()) < count) is_min.resize(count);
+#pragma omp parallel for schedule(static) if (parallel)
+  for (long long k = 0; k < count; ++k) {
+    bool minimum = true;
+    for (long long f : fib) {
+      for (long long j : {k - f, k + f}) {
+        if (j < 0 || j >= count) continue;
+        if (costs[j] >= costs[k]) continue;
+        if ((dirs.col(j) - dirs.col(k)).squaredNorm() <= neighbour_chord2) {
+          minimum = false;
+          break;
+        }
+      }
+      if (!minimum) break;
+    }
+    is_min[k] = minimum;
+  }
+  std::vector<long long> minima;
+  for (long long k = 0; k < count; ++k)
+    if (is_min[k]) minima.push_back(k);
+  result.num_local_minima = static_cast<int>(minima.size());
+  std::sort(minima.begin(), minima.end(),
+            [&](long long a, long long b) { return costs[a] < costs[b]; });
+
+  // Polish the best minima, then pick distinct ones by polished cost.
+  struct Candidate {
+    Eigen::Vector3d u;
+    double cost;
+  };
+  std::vector<Candidate> candidates;
+  const Polisher polisher(cost, length_m);
+  const std::size_t num_polish =
+      std::min<std::size_t>(minima.size(), static_cast<std::size_t>(options.polish_candidates));
+  for (std::size_t c = 0; c < minima.size(); ++c) {
+    Eigen::Vector3d u = dirs.col(minima[c]);
+    double c_cost = costs[minima[c]];
+    if (c < num_polish) {
+      const Eigen::Vector3d b = polisher.Run(u);
+      const double polished = cost(b);
+      if (polished <= c_cost) {
+        u = b.normalized();
+        c_cost = polished;
+      }
+    } else if (candidates.size() >= static_cast<std::size_t>(options.max_seeds) &&
+               c >= num_polish) {
+      break;
+    }
+    candidates.push_back({u, c_cost});
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+  const double min_sep = options.min_separation_spacings * spacing;
+  std::vector<Eigen::Vector3d> kept;
+  for (const Candidate& c : candidates) {
+    bool distinct = true;
+    for (const auto& k : kept)
+      if ((k - c.u).norm() <= min_sep) distinct = false;
+    if (!distinct) continue;
+    kept.push_back(c.u);
+    SearchSeed seed;
+    seed.azimuth_rad = std::atan2(c.u.x(), c.u.y());
+    if (seed.azimuth_rad < 0) seed.azimuth_rad += 2.0 * io::kPi;
+    seed.elevation_rad = std::asin(std::clamp(c.u.z(), -1.0, 1.0));
+    seed.cost = c.cost;
+    result.seeds.push_back(seed);
+    if (static_cast<int>(result.seeds.size()) >= options.max_seeds) break;
+  }
+  if (result.seeds.empty()) result.message = "no local minimum in the pitch band";
+  return result;
+}
+
+}  // namespace dualheading::solver

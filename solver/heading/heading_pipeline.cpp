@@ -1,0 +1,139 @@
+// HeadingPipeline::Process.
+#include "dualheading/solver/heading/heading_pipeline.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dualheading/solver/heading/free_length_fit.h"
+#include "dualheading/solver/heading/lambda_heading.h"
+
+namespace dualheading::solver {
+
+namespace {
+PairDifferencer::Options DifferencingOptions(const HeadingPipeline::Options& o) {
+  PairDifferencer::Options d;
+  d.spp = o.spp;
+  d.dd = o.dd;
+  // The tracker needs to see slip-flagged phases (marked, not dropped).
+  if (o.mode == HeadingMode::kContinuous) d.dd.exclude_slip_flagged = false;
+  d.base_position_ecef_m = o.base_position_ecef_m;
+  return d;
+}
+
+AmbiguityTracker::Options TrackerOptions(const HeadingPipeline::Options& o) {
+  AmbiguityTracker::Options t = o.tracker;
+  t.heading = o.heading;
+  return t;
+}
+
+// The tracker's prior test (AmbiguityTracker::HeadingPlausible), for both modes.
+bool AgreesWithPrior(const HeadingFix& fix, const std::pair<double, double>& prior,
+                     const AmbiguityTracker::Options& t) {
+  const double sigma_h = std::isfinite(fix.sigma_heading_deg()) ? fix.sigma_heading_deg() : 0.0;
+  const double sigma_fix = std::max(t.min_temporal_sigma_deg, sigma_h);
+  const double diff = std::abs(std::remainder(fix.heading_deg - prior.first, 360.0));
+  return diff <= t.temporal_sigma_factor * std::hypot(sigma_fix, prior.second);
+}
+
+// Why the differencing failed: the base SPP is the first step, and the one
+// that needs ephemerides (sat_states lists every satellite with a code and
+// an orbit). Fewer than four of those: no position can exist.
+FixReason SppFailureReason(const SppSolution& base_spp) {
+  if (!base_spp.valid && base_spp.sat_states.size() < 4) return FixReason::kNoEphemeris;
+  return FixReason::kSppFailed;
+}
+}  // namespace
+
+HeadingPipeline::HeadingPipeline(const Options& options, const EphemerisStore& ephemeris)
+    : options_(options),
+      differencer_(DifferencingOptions(options), ephemeris),
+      heading_solver_(options.heading),
+      tracker_(TrackerOptions(options)),
+      variance_factor_(options.variance_factor) {}
+
+HeadingPipeline::EpochResult HeadingPipeline::Process(const io::ObsEpoch& base,
+                                                      const io::ObsEpoch* rover) {
+  EpochResult out = Resolve(base, rover);
+  // Sphere: heading and pitch; free length: the length too.
+  const int parameters = options_.heading.baseline_sigma_m > 0.0 ? 3 : 2;
+  variance_factor_.AddAndScale(&out.fix, parameters);
+  out.variance_factor = variance_factor_.factor();
+  return out;
+}
+
+HeadingPipeline::EpochResult HeadingPipeline::Resolve(const io::ObsEpoch& base,
+                                                      const io::ObsEpoch* rover) {
+  const auto prior = std::exchange(prior_, std::nullopt);
+  EpochResult out;
+  out.fix.time = base.time;
+  out.fix.status = FixStatus::kNone;
+  if (rover == nullptr) {
+    out.fix.reason = FixReason::kNoRoverEpoch;
+    out.message = "no rover epoch with this time tag";
+    return out;
+  }
+  PairDifferencer::Result diff = differencer_.Difference(base, *rover);
+  out.base_spp = std::move(diff.base_spp);
+  out.rover_spp = std::move(diff.rover_spp);
+  out.dd_summary = diff.dd_summary;
+  if (!diff.ok) {
+    out.fix.reason = SppFailureReason(out.base_spp);
+    out.message = diff.message;
+    return out;
+  }
+  if (options_.mode == HeadingMode::kContinuous) {
+    if (prior) tracker_.SetHeadingPrior(prior->first, prior->second);
+    out.fix = tracker_.Process(diff.dd, &out.tracker_summary);
+    out.prior_rejected = prior && out.tracker_summary.searched &&
+                         out.tracker_summary.search.status == FixStatus::kFixed &&
+                         out.fix.status != FixStatus::kFixed &&
+                         !AgreesWithPrior(out.fix, *prior, options_.tracker);
+    if (out.tracker_summary.searched) out.solver_summary = out.tracker_summary.search;
+    out.fix.time = base.time;
+    if (out.fix.status != FixStatus::kFixed) {
+      out.message = out.tracker_summary.message;
+      ProbeLength(diff.dd, &out.fix);
+    }
+    return out;
+  }
+  out.fix = heading_solver_.Solve(diff.dd, &out.solver_summary);
+  out.fix.time = base.time;
+  if (prior && out.fix.status == FixStatus::kFixed &&
+      !AgreesWithPrior(out.fix, *prior, options_.tracker)) {
+    out.fix.status = FixStatus::kFloat;
+    out.fix.reason = FixReason::kGyroDisagrees;
+    out.prior_rejected = true;
+    out.message = "heading disagrees with the heading prior";
+    return out;
+  }
+  if (out.fix.status != FixStatus::kFixed) {
+    out.message = out.solver_summary.rejection;
+    ProbeLength(diff.dd, &out.fix);
+  }
+  return out;
+}
+
+void HeadingPipeline::ProbeLength(const DdSystem& system, HeadingFix* fix) const {
+  const bool test_failed = fix->reason == FixReason::kRatioTest ||
+                           fix->reason == FixReason::kChi2Test ||
+                           fix->reason == FixReason::kLengthMismatch;
+  if (!options_.probe_length || !test_failed || std::isfinite(fix->free_length_m)) return;
+  const LambdaHeading::Result lambda = LambdaHeading::Solve(system, LambdaHeading::Options{});
+  if (!lambda.fixed) return;
+  const FreeLengthFit fit = FreeLengthFit::Compute(system, lambda.integers);
+  if (!AmbiguityValidation::FreeLengthMeaningful(fit, options_.heading.validation)) return;
+  fix->free_length_m = fit.length_m;
+  fix->free_length_sigma_m = fit.sigma_m;
+  // Integers found without the length that contradict it explain the failed
+  // test better than the test itself.
+  if (!AmbiguityValidation::FreeLengthAgrees(fit, options_.heading.baseline_length_m,
+                                             options_.heading.baseline_sigma_m,
+                                             options_.heading.validation))
+    fix->reason = FixReason::kLengthMismatch;
+}
+
+void HeadingPipeline::SetHeadingPrior(double heading_deg, double sigma_deg) {
+  if (std::isfinite(heading_deg) && sigma_deg > 0.0) prior_ = {heading_deg, sigma_deg};
+}
+
+}  // namespace dualheading::solver

@@ -1,0 +1,97 @@
+// HeadingPipeline: one epoch pair from observations to a HeadingFix:
+// SPP of each receiver (clock bias = its sampling instant), double
+// differences at those instants, then HeadingSolver. Usable from a
+// navigation program with epochs from any ObsSource.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "dualheading/io/obs_epoch.h"
+#include "dualheading/solver/dd/dd_system.h"
+#include "dualheading/solver/dd/double_difference.h"
+#include "dualheading/solver/dd/pair_differencer.h"
+#include "dualheading/solver/dd/variance_factor.h"
+#include "dualheading/solver/gnss/ephemeris_store.h"
+#include "dualheading/solver/gnss/spp.h"
+#include "dualheading/solver/heading/ambiguity_tracker.h"
+#include "dualheading/solver/heading/heading_fix.h"
+#include "dualheading/solver/heading/heading_solver.h"
+
+namespace dualheading::solver {
+
+// kInstantaneous: every epoch searched on its own; kContinuous: integers
+// kept across epochs by an AmbiguityTracker (DESIGN.md solver::track).
+enum class HeadingMode { kInstantaneous, kContinuous };
+
+class HeadingPipeline {
+ public:
+  struct Options {
+    HeadingMode mode = HeadingMode::kInstantaneous;
+    SppSolver::Options spp;
+    DoubleDifferencer::Options dd;
+    HeadingSolver::Options heading;
+    // Tracking thresholds for kContinuous; its `heading` is taken from the
+    // field above, and slip-flagged phases are kept (marked) for it.
+    AmbiguityTracker::Options tracker;
+    // A surveyed base position [ECEF m] to difference around instead of the
+    // per-epoch SPP (an SPP error of metres changes nothing at short baselines).
+    std::optional<Eigen::Vector3d> base_position_ecef_m;
+    // Reported covariances are scaled by the running a-posteriori variance
+    // factor of validated fixes (VarianceFactorEstimator); the validation
+    // itself always uses the nominal model. Persists across epochs in both
+    // modes: it calibrates the noise, not the integers.
+    VarianceFactorEstimator::Options variance_factor;
+    // An epoch that is not fixed for its ratio, chi^2 or length test gets a
+    // length-free look at its data: float + LAMBDA (which needs no length),
+    // and when LAMBDA's ratio test passes, the free-length fit of those
+    // integers in HeadingFix::free_length_m. Only a diagnostic (the run
+    // summary's "the data fit a baseline of ..."), never a fix; when a
+    // --baseline-length is far off the sphere search has no right integers
+    // whose free fit could show it.
+    bool probe_length = true;
+  };
+
+  struct EpochResult {
+    HeadingFix fix;
+    HeadingSolver::Summary solver_summary;      // when a search ran
+    AmbiguityTracker::Summary tracker_summary;  // kContinuous only
+    DoubleDifferencer::Summary dd_summary;
+    SppSolution base_spp, rover_spp;
+    std::string message;  // why there is no solution, if there is none
+    // A validated fix that the heading prior (SetHeadingPrior) contradicted:
+    // reported as float.
+    bool prior_rejected = false;
+    double variance_factor = 1.0;  // applied to fix.covariance_deg2
+  };
+
+  HeadingPipeline(const Options& options, const EphemerisStore& ephemeris);
+
+  // `rover` null: the base epoch has no partner (status none).
+  EpochResult Process(const io::ObsEpoch& base, const io::ObsEpoch* rover);
+  // Vehicle heading prior [deg] with its sigma (e.g. gyro-propagated,
+  // nav::GyroAidedHeading) for the next Process call only. kContinuous: the
+  // tracker's prior (a searched fix must agree, a tracked one is re-searched);
+  // kInstantaneous: a fixed heading farther from it than
+  // tracker.temporal_sigma_factor * hypot(max(sigma_fix,
+  // tracker.min_temporal_sigma_deg), sigma_deg) is downgraded to float. The
+  // prior never turns a float into a fix.
+  void SetHeadingPrior(double heading_deg, double sigma_deg);
+  const Options& options() const { return options_; }
+
+ private:
+  Options options_;
+  PairDifferencer differencer_;
+  HeadingSolver heading_solver_;
+  AmbiguityTracker tracker_;
+
+  EpochResult Resolve(const io::ObsEpoch& base, const io::ObsEpoch* rover);
+  // The probe_length diagnostic on an epoch's DD system.
+  void ProbeLength(const DdSystem& system, HeadingFix* fix) const;
+
+  VarianceFactorEstimator variance_factor_;
+  std::optional<std::pair<double, double>> prior_;  // heading, sigma [deg]
+};
+
+}  // namespace dualheading::solver

@@ -1,0 +1,278 @@
+// HeadingSolver: search -> refine -> validate for one epoch.
+#include "dualheading/solver/heading/heading_solver.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "dualheading/io/constants.h"
+#include "dualheading/solver/dd/cramer_rao.h"
+#include "dualheading/solver/dd/wrapped_phase_cost.h"
+#include "dualheading/solver/heading/free_length_fit.h"
+#include "dualheading/solver/heading/heading_angle.h"
+#include "dualheading/solver/heading/lambda_heading.h"
+
+namespace dualheading::solver {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+}  // namespace
+
+std::string ToString(SearchMethod method) {
+  switch (method) {
+    case SearchMethod::kGrid:
+      return "grid";
+    case SearchMethod::kDirect:
+      return "direct";
+    case SearchMethod::kLambda:
+      return "lambda";
+  }
+  return "grid";
+}
+
+bool HeadingSolver::Options::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& msg) {
+    if (error) *error = msg;
+    return false;
+  };
+  if (!(baseline_length_m > 0.0)) return fail("baseline_length_m must be > 0");
+  if (!(baseline_sigma_m >= 0.0)) return fail("baseline_sigma_m must be >= 0");
+  if (!(pitch_min_deg >= -90.0 && pitch_max_deg <= 90.0 && pitch_min_deg < pitch_max_deg))
+    return fail("need -90 <= pitch_min_deg < pitch_max_deg <= 90");
+  if (!(ratio_threshold >= 1.0)) return fail("ratio_threshold must be >= 1");
+  if (!std::isfinite(mounting_yaw_deg) || !(std::abs(mounting_pitch_deg) < 90.0))
+    return fail("mounting offsets must be finite, |pitch| < 90");
+  if (num_refine < 1) return fail("num_refine must be >= 1");
+  std::string sub;
+  if (!grid.IsValid(&sub)) return fail("grid: " + sub);
+  if (!direct.IsValid(&sub)) return fail("direct: " + sub);
+  if (!refine.IsValid(&sub)) return fail("refine: " + sub);
+  AmbiguityValidation::Options v = validation;
+  v.ratio_threshold = ratio_threshold;
+  v.pitch_min_deg = pitch_min_deg;
+  v.pitch_max_deg = pitch_max_deg;
+  if (!v.IsValid(&sub)) return fail("validation: " + sub);
+  return true;
+}
+
+HeadingSolver::HeadingSolver(const Options& options) : options_(options) {}
+
+HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) const {
+  const auto t_start = Clock::now();
+  Summary summary;
+  summary.search = options_.search;
+  summary.num_rows = system.NumRows();
+  summary.num_sats = system.NumSatellites();
+  HeadingFix fix;
+  fix.time = system.time;
+  fix.num_rows = summary.num_rows;
+  fix.num_sats = summary.num_sats;
+  for (const auto& row : system.rows) {
+    fix.sats.push_back(row.sat);
+    fix.refs.push_back(row.ref);
+  }
+  auto finish = [&](FixReason reason, const std::string& rejection) {
+    fix.reason = fix.status == FixStatus::kFixed ? FixReason::kNone : reason;
+    summary.reason = fix.reason;
+    summary.rejection = rejection;
+    summary.status = fix.status;
+    summary.total_time_s = Seconds(t_start, Clock::now());
+    if (summary_out) *summary_out = summary;
+    return fix;
+  };
+
+  std::string error;
+  if (!options_.IsValid(&error))
+    return finish(FixReason::kSearchFailed, "invalid options: " + error);
+  const double length = options_.baseline_length_m;
+  AmbiguityValidation::Options vopt = options_.validation;
+  vopt.ratio_threshold = options_.ratio_threshold;
+  vopt.pitch_min_deg = options_.pitch_min_deg;
+  vopt.pitch_max_deg = options_.pitch_max_deg;
+  if (system.NumRows() < vopt.min_rows) {
+    return finish(FixReason::kTooFewSatellites, "too few DD rows (" +
+                                                    std::to_string(system.NumRows()) + " < " +
+                                                    std::to_string(vopt.min_rows) + ")");
+  }
+  if (system.covariance_cycles2.rows() != system.NumRows() ||
+      system.covariance_cycles2.cols() != system.NumRows()) {
+    return finish(FixReason::kSearchFailed, "DD covariance size does not match the rows");
+  }
+  // Baseline pitch band searched = vehicle band + mounting pitch.
+  const double band_min = std::max(-90.0, options_.pitch_min_deg + options_.mounting_pitch_deg);
+  const double band_max = std::min(90.0, options_.pitch_max_deg + options_.mounting_pitch_deg);
+
+  SphereRefiner::Options ropt = options_.refine;
+  ropt.length_sigma_m = options_.baseline_sigma_m;
+  ropt.compute_covariance = false;  // only for the winner, below
+
+  // 1. Global search -> seeds (or, for LAMBDA, integer vectors).
+  std::vector<SearchSeed> seeds;
+  std::vector<SphereRefiner::Result> refined;
+  const auto t_search = Clock::now();
+  if (options_.search == SearchMethod::kGrid) {
+    GridSearch::Options gopt = options_.grid;
+    gopt.pitch_min_deg = band_min;
+    gopt.pitch_max_deg = band_max;
+    const auto g = GridSearch::Run(system, length, gopt);
+    seeds = g.seeds;
+    summary.num_grid_points = g.num_points;
+    if (seeds.empty()) error = "grid search: " + g.message;
+  } else if (options_.search == SearchMethod::kDirect) {
+    DirectSearch::Options dopt = options_.direct;
+    dopt.pitch_min_deg = band_min;
+    dopt.pitch_max_deg = band_max;
+    const auto d = DirectSearch::Run(system, length, dopt);
+    seeds = d.seeds;
+    summary.num_grid_points = d.evaluations;
+    if (seeds.empty()) error = "DIRECT search: " + d.message;
+  }
+  summary.grid_time_s = Seconds(t_search, Clock::now());
+  summary.num_seeds = static_cast<int>(seeds.size());
+
+  // 2. Refinement -> distinct candidates.
+  const auto t_refine = Clock::now();
+  double fallback_second = std::numeric_limits<double>::infinity();
+  auto add_candidate = [&](SphereRefiner::Result r) {
+    ++summary.num_refined;
+    if (!r.converged) return false;
+    for (auto& c : refined) {
+      if (c.integers == r.integers) {
+        if (r.ssr < c.ssr) c = std::move(r);
+        return false;
+      }
+    }
+    refined.push_back(std::move(r));
+    return true;
+  };
+  if (options_.search == SearchMethod::kLambda) {
+    LambdaHeading::Options lopt;
+    lopt.ratio_threshold = options_.ratio_threshold;
+    const auto lam = LambdaHeading::Solve(system, lopt);
+    summary.num_seeds = lam.float_ok ? 2 : 0;
+    if (!lam.float_ok) {
+      error = "LAMBDA float solution failed: " + lam.message;
+    } else {
+      Eigen::Vector3d start = lam.fixed_baseline_enu_m;
+      if (!(start.norm() > 0.0)) start = lam.float_baseline_enu_m;
+      if (!(start.norm() > 0.0)) start = Eigen::Vector3d::UnitY();
+      add_candidate(SphereRefiner::RefineWithIntegers(system, length, start, lam.integers, ropt));
+      if (lam.second_integers.size() == system.NumRows())
+        add_candidate(
+            SphereRefiner::RefineWithIntegers(system, length, start, lam.second_integers, ropt));
+    }
+  } else {
+    for (std::size_t k = 0; k < seeds.size(); ++k) {
+      if (static_cast<int>(k) >= options_.num_refine && refined.size() >= 2) break;
+      SphereRefiner::Result r = SphereRefiner::Refine(system, length, seeds[k], ropt);
+      // A seed that does not refine still bounds a separate minimum's cost.
+      if (!r.converged) fallback_second = std::min(fallback_second, seeds[k].cost);
+      add_candidate(std::move(r));
+    }
+  }
+  summary.refine_time_s = Seconds(t_refine, Clock::now());
+  if (refined.empty()) {
+    return finish(FixReason::kSearchFailed,
+                  error.empty() ? "no candidate refined to convergence" : error);
+  }
+  std::sort(refined.begin(), refined.end(),
+            [](const auto& a, const auto& b) { return a.ssr < b.ssr; });
+
+  // 3. Validation.
+  AmbiguityValidation::Input vin;
+  vin.num_rows = system.NumRows();
+  vin.nominal_length_m = length;
+  vin.length_sigma_m = options_.baseline_sigma_m;
+  vin.fallback_second_ssr =
+      refined.size() > 1 ? std::numeric_limits<double>::infinity() : fallback_second;
+  for (const auto& r : refined) {
+    vin.candidates.push_back({r.ssr, r.pitch_deg - options_.mounting_pitch_deg, r.b_enu_m.norm()});
+    Candidate c;
+    c.heading_deg = Wrap360_deg(r.heading_deg - options_.mounting_yaw_deg);
+    c.pitch_deg = r.pitch_deg - options_.mounting_pitch_deg;
+    c.ssr = r.ssr;
+    c.converged = r.converged;
+    summary.candidates.push_back(c);
+  }
+  // The length test needs the free fit of the best candidate only (the
+  // validation judges the best; refined is sorted by SSR).
+  vin.candidates.front().free_length = FreeLengthFit::Compute(system, refined.front().integers);
+  summary.validation = AmbiguityValidation::Validate(vin, vopt);
+
+  // 4. The winner with its covariance.
+  const SphereRefiner::Result& best0 = refined[summary.validation.best_index];
+  SphereRefiner::Options copt = ropt;
+  copt.compute_covariance = true;
+  const SphereRefiner::Result best =
+      SphereRefiner::RefineWithIntegers(system, length, best0.b_enu_m, best0.integers, copt);
+  const SphereRefiner::Result& win = best.converged && best.covariance_valid ? best : best0;
+  fix.baseline_enu_m = win.b_enu_m;
+  fix.length_m = win.b_enu_m.norm();
+  fix.heading_deg = Wrap360_deg(win.heading_deg - options_.mounting_yaw_deg);
+  fix.pitch_deg = win.pitch_deg - options_.mounting_pitch_deg;
+  fix.covariance_deg2 =
+      win.covariance_valid
+          ? win.covariance_deg2
+          : Eigen::Matrix2d(Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  fix.ssr = win.ssr;
+  fix.ratio = summary.validation.ratio;
+  if (summary.validation.chi2_threshold > 0.0)
+    fix.chi2_ratio = summary.validation.ssr_best / summary.validation.chi2_threshold;
+  if (const FreeLengthFit& fl = vin.candidates[summary.validation.best_index].free_length;
+      AmbiguityValidation::FreeLengthMeaningful(fl, vopt)) {
+    fix.free_length_m = fl.length_m;
+    fix.free_length_sigma_m = fl.sigma_m;
+  }
+  fix.ambiguities = win.integers;
+  const auto crb = CramerRao::Compute(system, win.b_enu_m);
+  if (crb.valid) {
+    fix.crb_heading_deg = crb.sigma_heading_deg;
+    fix.crb_pitch_deg = crb.sigma_pitch_deg;
+  }
+  if (summary.validation.passed && win.covariance_valid) {
+    fix.status = FixStatus::kFixed;
+    return finish(FixReason::kNone, "");
+  }
+  fix.status = FixStatus::kFloat;
+  if (!win.covariance_valid)
+    return finish(
+        summary.validation.passed ? FixReason::kCovarianceFailed : summary.validation.reason,
+        "covariance failed; " + summary.validation.message);
+  return finish(summary.validation.reason, summary.validation.message);
+}
+
+std::string HeadingSolver::Summary::BriefReport() const {
+  std::ostringstream s;
+  s << "HeadingSolver: " << ToString(status) << ", " << num_rows << " rows, " << num_sats
+    << " sats, " << ToString(search) << " " << num_grid_points << " points, " << num_seeds
+    << " seeds, " << num_refined << " refined, ratio " << std::setprecision(4) << validation.ratio
+    << ", " << std::setprecision(3) << total_time_s * 1e3 << " ms";
+  if (!rejection.empty()) s << " (" << rejection << ")";
+  return s.str();
+}
+
+std::string HeadingSolver::Summary::FullReport() const {
+  std::ostringstream s;
+  s << BriefReport() << "\n";
+  s << std::fixed << std::setprecision(6);
+  s << "  search time " << grid_time_s * 1e3 << " ms, refine time " << refine_time_s * 1e3
+    << " ms\n";
+  s << "  validation: " << validation.message << " (SSR1 " << validation.ssr_best << ", SSR2 "
+    << validation.ssr_second << ", chi2(" << validation.dof << ") limit "
+    << validation.chi2_threshold << ")\n";
+  s << std::setprecision(3);
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    s << "  candidate " << i << ": heading " << candidates[i].heading_deg << " deg, pitch "
+      << candidates[i].pitch_deg << " deg, SSR " << candidates[i].ssr << "\n";
+  }
+  return s.str();
+}
+
+}  // namespace dualheading::solver

@@ -1,0 +1,99 @@
+// HeadingSolver: one epoch's DD system -> validated heading, the facade over
+// the constrained search (DESIGN.md "solver::search/refine/validate"):
+//   1. global search on the sphere |b| = L in the pitch band (grid, or the
+//      NLopt DIRECT comparator) -> seeds;
+//   2. SphereRefiner on the best num_refine seeds (more if they collapse onto
+//      fewer than two distinct integer vectors) -> candidates;
+//   3. AmbiguityValidation of the best against the second -> fixed / float;
+//   4. covariance (Ceres) and Cramer-Rao bound of the winner; mounting offset.
+// With SearchMethod::kLambda the integers come from float + LAMBDA instead
+// and are then refined and validated the same way. No global state; Solve is
+// const and may run on several threads at once.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "dualheading/solver/dd/dd_system.h"
+#include "dualheading/solver/heading/ambiguity_validation.h"
+#include "dualheading/solver/heading/direct_search.h"
+#include "dualheading/solver/heading/grid_search.h"
+#include "dualheading/solver/heading/heading_fix.h"
+#include "dualheading/solver/heading/sphere_refiner.h"
+
+namespace dualheading::solver {
+
+enum class SearchMethod { kGrid, kDirect, kLambda };
+std::string ToString(SearchMethod method);
+
+class HeadingSolver {
+ public:
+  struct Options {
+    // Antenna separation [m], required (> 0).
+    double baseline_length_m = 0.0;
+    // 0: the length is exact (search and refine on the sphere); > 0: its
+    // sigma [m], the refinement lets |b| float with this prior.
+    double baseline_sigma_m = 0.0;
+    // Vehicle pitch prior [deg]; the searched baseline band is this plus
+    // mounting_pitch_deg.
+    double pitch_min_deg = -30.0;
+    double pitch_max_deg = 30.0;
+    // SSR_2 / SSR_1 needed for a fix (copied into validation; see
+    // ambiguity_validation.h for why 2 plus the difference test).
+    double ratio_threshold = 2.0;
+    // Antenna axis -> vehicle axis: heading_vehicle = heading_baseline -
+    // mounting_yaw_deg, pitch_vehicle = pitch_baseline - mounting_pitch_deg
+    // (small-angle mount model; roll is not observable from one baseline).
+    double mounting_yaw_deg = 0.0;
+    double mounting_pitch_deg = 0.0;
+    SearchMethod search = SearchMethod::kGrid;
+    // Pitch bands inside these are overwritten from the fields above.
+    GridSearch::Options grid;
+    DirectSearch::Options direct;
+    SphereRefiner::Options refine;            // length_sigma_m from baseline_sigma_m
+    AmbiguityValidation::Options validation;  // ratio/pitch from the fields above
+    // Seeds refined (at least; more when they give < 2 distinct candidates).
+    int num_refine = 4;
+
+    bool IsValid(std::string* error) const;
+  };
+
+  struct Candidate {
+    double heading_deg = 0.0;  // of the vehicle
+    double pitch_deg = 0.0;
+    double ssr = 0.0;
+    bool converged = false;
+  };
+
+  struct Summary {
+    SearchMethod search = SearchMethod::kGrid;
+    int num_rows = 0;
+    int num_sats = 0;
+    int num_grid_points = 0;  // lattice points (grid) or evaluations (DIRECT)
+    int num_seeds = 0;
+    int num_refined = 0;
+    double grid_time_s = 0.0;  // global search (any method)
+    double refine_time_s = 0.0;
+    double total_time_s = 0.0;
+    FixStatus status = FixStatus::kNone;
+    FixReason reason = FixReason::kNone;  // why not fixed, as a word (HeadingFix::reason)
+    std::string rejection;                // why not fixed; empty when fixed
+    std::vector<Candidate> candidates;    // distinct, best first
+    AmbiguityValidation::Result validation;
+
+    std::string BriefReport() const;
+    std::string FullReport() const;
+    bool IsSolutionUsable() const { return status != FixStatus::kNone; }
+  };
+
+  explicit HeadingSolver(const Options& options);
+
+  HeadingFix Solve(const DdSystem& system, Summary* summary = nullptr) const;
+
+  const Options& options() const { return options_; }
+
+ private:
+  Options options_;
+};
+
+}  // namespace dualheading::solver

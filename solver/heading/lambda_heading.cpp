@@ -1,0 +1,219 @@
+// LambdaHeading: float solution, LAMBDA, ratio test, fixed baseline.
+#include "dualheading/solver/heading/lambda_heading.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+#include "dualheading/io/constants.h"
+#include "dualheading/solver/dd/wrapped_phase_cost.h"
+#include "dualheading/solver/heading/integer_least_squares.h"
+
+namespace dualheading::solver {
+namespace {
+
+// Inverse of a symmetric positive definite matrix, or false if it is not
+// (numerically) positive definite.
+bool InvertSpd(const Eigen::MatrixXd& m, Eigen::MatrixXd* inverse) {
+  if (m.rows() == 0 || !m.allFinite()) return false;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(m);
+  if (eig.info() != Eigen::Success) return false;
+  const double max_ev = eig.eigenvalues().maxCoeff();
+  if (!(eig.eigenvalues().minCoeff() > 1e-12 * max_ev)) return false;
+  *inverse = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() *
+             eig.eigenvectors().transpose();
+  return true;
+}
+
+// Heading/pitch of b and their sigmas from covariance c by the Jacobian of
+// psi = atan2(E, N), theta = atan2(U, sqrt(E^2 + N^2)).
+void Attitude(const Eigen::Vector3d& b, const Eigen::Matrix3d& c, LambdaHeading::Result* r) {
+  const double e = b.x(), n = b.y(), u = b.z();
+  const double h2 = e * e + n * n, h = std::sqrt(h2), r2 = h2 + u * u;
+  double psi = std::atan2(e, n);
+  if (psi < 0.0) psi += 2.0 * io::kPi;
+  r->heading_deg = psi * io::kRadToDeg;
+  if (r->heading_deg >= 360.0) r->heading_deg -= 360.0;
+  r->pitch_deg = std::atan2(u, h) * io::kRadToDeg;
+  if (h2 <= 0.0) {
+    r->sigma_heading_deg = r->sigma_pitch_deg = std::numeric_limits<double>::infinity();
+    return;
+  }
+  const Eigen::RowVector3d j_psi(n / h2, -e / h2, 0.0);
+  const Eigen::RowVector3d j_theta(-u * e / (h * r2), -u * n / (h * r2), h / r2);
+  r->sigma_heading_deg =
+      std::sqrt(std::max(0.0, (j_psi * c * j_psi.transpose())(0))) * io::kRadToDeg;
+  r->sigma_pitch_deg =
+      std::sqrt(std::max(0.0, (j_theta * c * j_theta.transpose())(0))) * io::kRadToDeg;
+}
+
+// min over |b| = L of (b - c)^T W (b - c) by Gauss-Newton in (azimuth,
+// elevation) from the direction of c; returns the angles' covariance
+// (J^T W J)^-1 and the ambient covariance J cov J^T.
+void ConstrainLength(const Eigen::Vector3d& c, const Eigen::Matrix3d& w, double length_m,
+                     Eigen::Vector3d* b_out, Eigen::Matrix3d* cov_out) {
+  double az = std::atan2(c.x(), c.y());
+  double el = std::atan2(c.z(), std::hypot(c.x(), c.y()));
+  Eigen::Matrix<double, 3, 2> j;
+  Eigen::Matrix2d normal;
+  for (int it = 0; it < 20; ++it) {
+    const double sa = std::sin(az), ca = std::cos(az), se = std::sin(el), ce = std::cos(el);
+    const Eigen::Vector3d b = length_m * Eigen::Vector3d(ce * sa, ce * ca, se);
+    j.col(0) = length_m * Eigen::Vector3d(ce * ca, -ce * sa, 0.0);
+    j.col(1) = length_m * Eigen::Vector3d(-se * sa, -se * ca, ce);
+    normal = j.transpose() * w * j;
+    const Eigen::Vector2d step = -(normal.inverse() * (j.transpose() * w * (b - c)));
+    az += step(0);
+    el += step(1);
+    if (step.norm() < 1e-12) break;
+  }
+  const double sa = std::sin(az), ca = std::cos(az), se = std::sin(el), ce = std::cos(el);
+  *b_out = length_m * Eigen::Vector3d(ce * sa, ce * ca, se);
+  j.col(0) = length_m * Eigen::Vector3d(ce * ca, -ce * sa, 0.0);
+  j.col(1) = length_m * Eigen::Vector3d(-se * sa, -se * ca, ce);
+  normal = j.transpose() * w * j;
+  *cov_out = j * normal.inverse() * j.transpose();
+}
+
+}  // namespace
+
+bool LambdaHeading::Options::IsValid(std::string* error) const {
+  auto fail = [&](const char* why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (!(ratio_threshold >= 1.0)) return fail("ratio_threshold must be >= 1");
+  if (constrain_length && !(length_m > 0.0)) return fail("constrain_length needs length_m > 0");
+  if (!(length_tolerance_m >= 0.0)) return fail("length_tolerance_m must be >= 0");
+  return true;
+}
+
+LambdaHeading::Result LambdaHeading::Solve(const DdSystem& system, const Options& options) {
+  Result r;
+  std::string error;
+  if (!options.IsValid(&error)) {
+    r.message = "invalid options: " + error;
+    return r;
+  }
+  const int n = system.NumRows();
+  if (n < 4) {
+    r.message = "need at least 4 DD rows, have " + std::to_string(n);
+    return r;
+  }
+  const Eigen::MatrixXd& q = system.covariance_cycles2;
+  Eigen::MatrixXd q_inv;
+  if (q.rows() != n || q.cols() != n || !InvertSpd(q, &q_inv)) {
+    r.message = "phase DD covariance missing or not positive definite";
+    return r;
+  }
+  Eigen::VectorXd dd(n);
+  Eigen::MatrixXd h(n, 3);
+  for (int i = 0; i < n; ++i) {
+    dd(i) = system.rows[i].dd_cycles;
+    h.row(i) = system.rows[i].h_enu_cpm.transpose();
+  }
+  if (!dd.allFinite() || !h.allFinite()) {
+    r.message = "DD phase rows are not finite";
+    return r;
+  }
+
+  // Code rows: the model is rho_i = lambda_i h_i . b (no ambiguity).
+  std::vector<int> code_rows;
+  const Eigen::MatrixXd& qc = system.code_covariance_m2;
+  if (qc.rows() == n && qc.cols() == n) {
+    for (int i = 0; i < n; ++i) {
+      if (std::isfinite(system.rows[i].dd_code_m)) code_rows.push_back(i);
+    }
+  }
+  const int m = static_cast<int>(code_rows.size());
+  if (m < 3) {
+    r.message = "the float solution needs DD code rows (have " + std::to_string(m) + ", need 3)";
+    return r;
+  }
+  Eigen::MatrixXd g(m, 3), qc_sub(m, m);
+  Eigen::VectorXd rho(m);
+  for (int a = 0; a < m; ++a) {
+    const DdRow& row = system.rows[code_rows[a]];
+    g.row(a) = row.wavelength_m * row.h_enu_cpm.transpose();
+    rho(a) = row.dd_code_m;
+    for (int b = 0; b < m; ++b) qc_sub(a, b) = qc(code_rows[a], code_rows[b]);
+  }
+  Eigen::MatrixXd qc_inv;
+  if (!InvertSpd(qc_sub, &qc_inv)) {
+    r.message = "code DD covariance not positive definite";
+    return r;
+  }
+
+  // Float solution. With every N free, each phase row carries its own
+  // ambiguity and so says nothing about b: b comes from the code alone, and
+  // N = dd - H b with Q_N = Q + H Q_b H^T. (This is exactly the joint least
+  // squares over [b, N], eliminated in closed form.)
+  const Eigen::Matrix3d code_normal = g.transpose() * qc_inv * g;
+  Eigen::MatrixXd q_b;
+  if (!InvertSpd(code_normal, &q_b)) {
+    r.message = "code rows do not determine the baseline (geometry rank < 3)";
+    return r;
+  }
+  r.float_covariance_m2 = q_b;
+  r.float_baseline_enu_m = q_b * g.transpose() * qc_inv * rho;
+  r.float_ambiguities = dd - h * r.float_baseline_enu_m;
+  r.float_ambiguity_covariance_cycles2 = q + h * r.float_covariance_m2 * h.transpose();
+  r.float_ambiguity_covariance_cycles2 =
+      0.5 * (r.float_ambiguity_covariance_cycles2 +
+             r.float_ambiguity_covariance_cycles2.transpose().eval());
+  r.float_ok = true;
+
+  const IntegerCandidates cand =
+      SearchIntegers(r.float_ambiguities, r.float_ambiguity_covariance_cycles2, 2);
+  if (!cand.ok || cand.candidates.size() < 2) {
+    r.message = "integer search failed: " + cand.message;
+    return r;
+  }
+  r.integers = cand.candidates[0];
+  r.second_integers = cand.candidates[1];
+  r.ssr_best = cand.squared_norms[0];
+  r.ssr_second = cand.squared_norms[1];
+  r.ratio = r.ssr_best > 0.0 ? r.ssr_second / r.ssr_best : std::numeric_limits<double>::infinity();
+
+  // Fixed baseline: phase rows with N held, plus the code rows.
+  const Eigen::Matrix3d fixed_normal = h.transpose() * q_inv * h + code_normal;
+  Eigen::MatrixXd q_fixed;
+  if (!InvertSpd(fixed_normal, &q_fixed)) {
+    r.message = "fixed normal equations singular";
+    return r;
+  }
+  const Eigen::Vector3d b_fixed =
+      q_fixed * (h.transpose() * q_inv * (dd - r.integers) + g.transpose() * qc_inv * rho);
+  r.fixed_length_m = b_fixed.norm();
+  r.fixed_baseline_enu_m = b_fixed;
+  r.fixed_covariance_m2 = q_fixed;
+
+  std::ostringstream msg;
+  msg.precision(3);
+  msg << "ratio " << r.ratio << " (threshold " << options.ratio_threshold << ")";
+  bool accept = r.ratio >= options.ratio_threshold;
+  if (!accept) msg << ": ratio test failed";
+  if (options.constrain_length && r.fixed_length_m > 0.0) {
+    const Eigen::Vector3d u = b_fixed / r.fixed_length_m;
+    const double sigma_len = std::sqrt(u.dot(r.fixed_covariance_m2 * u));
+    const double off = std::abs(r.fixed_length_m - options.length_m);
+    msg << ", length " << r.fixed_length_m << " m vs " << options.length_m << " m";
+    if (off > options.length_tolerance_m + 3.0 * sigma_len) {
+      accept = false;
+      msg << ": length check failed";
+    }
+    Eigen::Matrix3d w = q_fixed.inverse();
+    ConstrainLength(b_fixed, w, options.length_m, &r.fixed_baseline_enu_m, &r.fixed_covariance_m2);
+  }
+  r.fixed = accept;
+  Attitude(r.fixed_baseline_enu_m, r.fixed_covariance_m2, &r);
+  if (accept) msg << ": fixed";
+  r.message = msg.str();
+  return r;
+}
+
+}  // namespace dualheading::solver

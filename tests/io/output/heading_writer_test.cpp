@@ -1,0 +1,138 @@
+// HeadingWriter: NMEA checksums against hand-computed sentences (and a
+// well-known GGA), the HDT/THS/XDR fields per status, JSON lines with the CSV's
+// fields, extra columns in CSV and JSON, the CSV round trip through HeadingCsv.
+#include "dualheading/io/output/heading_writer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "dualheading/io/obs_epoch.h"
+#include "test_paths.h"
+
+namespace dualheading::io {
+namespace {
+
+HeadingRecord Fixed() {
+  HeadingRecord r;
+  r.gps_week = 2320;
+  r.tow_s = 116400.0;
+  r.status = HeadingStatus::kFixed;
+  r.heading_deg = 193.0281;
+  r.pitch_deg = 0.5549;
+  r.sigma_heading_deg = 0.12;
+  r.sigma_pitch_deg = 0.25;
+  r.baseline_e_m = -0.2232;
+  r.baseline_n_m = -0.9647;
+  r.baseline_u_m = 0.0096;
+  r.length_m = 0.9902;
+  r.num_sats = 21;
+  r.ratio = 7.5;
+  return r;
+}
+
+HeadingRecord None() {
+  HeadingRecord r;
+  r.gps_week = 2320;
+  r.tow_s = 116401.0;
+  r.status = HeadingStatus::kNone;
+  r.heading_deg = r.pitch_deg = r.sigma_heading_deg = r.sigma_pitch_deg = kMissing;
+  r.baseline_e_m = r.baseline_n_m = r.baseline_u_m = r.length_m = r.ratio = kMissing;
+  return r;
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(HeadingWriterNmea, ChecksumOfKnownSentences) {
+  // A widely published GGA sentence with its receiver's checksum.
+  EXPECT_EQ(HeadingWriter::NmeaSentence(
+                "GPGGA,092750.000,5321.6802,N,00630.3372,W,1,8,1.03,61.7,M,55.2,M,,"),
+            "$GPGGA,092750.000,5321.6802,N,00630.3372,W,1,8,1.03,61.7,M,55.2,M,,*76");
+  // By hand: G^N^H^D^T = 0x51, ^',' = 0x7D, ^',' = 0x51, ^'T' = 0x05.
+  EXPECT_EQ(HeadingWriter::NmeaSentence("GNHDT,,T"), "$GNHDT,,T*05");
+  EXPECT_EQ(HeadingWriter::NmeaSentence("GPHDT,123.456,T"), "$GPHDT,123.456,T*32");
+}
+
+TEST(HeadingWriterNmea, FixedEpochHasHeadingModeAAndPitch) {
+  EXPECT_EQ(HeadingWriter::Format(Fixed(), HeadingFormat::kNmea),
+            "$GNHDT,193.03,T*13\r\n$GNTHS,193.03,A*11\r\n$GNXDR,A,0.55,D,PITCH*1A");
+}
+
+TEST(HeadingWriterNmea, FloatEpochOnlyInThsWithModeE) {
+  HeadingRecord r = Fixed();
+  r.status = HeadingStatus::kFloat;
+  r.heading_deg = 47.1;
+  r.pitch_deg = -3.25;
+  EXPECT_EQ(HeadingWriter::Format(r, HeadingFormat::kNmea),
+            "$GNHDT,,T*05\r\n$GNTHS,47.10,E*2F\r\n$GNXDR,A,-3.25,D,PITCH*33");
+}
+
+TEST(HeadingWriterNmea, NoneEpochHasEmptyFieldsAndModeV) {
+  EXPECT_EQ(HeadingWriter::Format(None(), HeadingFormat::kNmea),
+            "$GNHDT,,T*05\r\n$GNTHS,,V*10\r\n$GNXDR,A,,D,PITCH*04");
+}
+
+TEST(HeadingWriterNmea, FileHasCrLfLinesAndNoHeader) {
+  const std::string path = test::TmpPath("heading.nmea");
+  {
+    HeadingWriter w(path, HeadingFormat::kNmea);
+    w.Write(Fixed());
+    w.Write(None());
+  }
+  const std::string text = ReadAll(path);
+  EXPECT_EQ(text.substr(0, 20), "$GNHDT,193.03,T*13\r\n");
+  std::size_t lines = 0;
+  for (std::size_t p = 0; (p = text.find("\r\n", p)) != std::string::npos; p += 2) ++lines;
+  EXPECT_EQ(lines, 6u);
+}
+
+TEST(HeadingWriter, JsonLinesHaveTheCsvFieldsInOrder) {
+  const std::string json = HeadingWriter::Format(Fixed(), HeadingFormat::kJsonLines);
+  std::string names = HeadingCsv::kHeader;
+  std::size_t pos = 0;
+  std::stringstream header(names);
+  for (std::string name; std::getline(header, name, ',');) {
+    const auto at = json.find("\"" + name + "\":", pos);
+    ASSERT_NE(at, std::string::npos) << name;
+    pos = at;
+  }
+  EXPECT_NE(json.find("\"status\":\"fixed\""), std::string::npos);
+  EXPECT_NE(json.find("\"heading_deg\":193.0281"), std::string::npos);
+  const std::string none = HeadingWriter::Format(None(), HeadingFormat::kJsonLines);
+  EXPECT_NE(none.find("\"heading_deg\":null"), std::string::npos);
+  EXPECT_NE(none.find("\"ratio\":null,"), std::string::npos);
+}
+
+TEST(HeadingWriter, ExtraColumnsInCsvAndJson) {
+  const std::vector<ExtraColumn> extra = {{"latency_ms", 2}, {"relposned_valid", 0}};
+  EXPECT_EQ(HeadingWriter::CsvHeader(extra),
+            std::string(HeadingCsv::kHeader) + ",reason,chi2_ratio,latency_ms,relposned_valid");
+  const std::string csv = HeadingWriter::Format(Fixed(), HeadingFormat::kCsv, extra, {1.234, 1.0});
+  EXPECT_NE(csv.find(",7.50,,nan,1.23,1"), std::string::npos) << csv;
+  const std::string json = HeadingWriter::Format(None(), HeadingFormat::kJsonLines, extra, {0.5});
+  EXPECT_NE(json.find("\"latency_ms\":0.50,\"relposned_valid\":null}"), std::string::npos) << json;
+}
+
+TEST(HeadingWriter, CsvRoundTripsThroughHeadingCsv) {
+  const std::string path = test::TmpPath("writer_roundtrip.csv");
+  {
+    HeadingWriter w(path, HeadingFormat::kCsv);
+    w.Write(Fixed());
+    w.Write(None());
+  }
+  const auto r = HeadingCsv::Read(path);
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_NEAR(r[0].heading_deg, 193.0281, 1e-9);
+  EXPECT_EQ(r[1].status, HeadingStatus::kNone);
+  EXPECT_TRUE(std::isnan(r[1].heading_deg));
+}
+
+}  // namespace
+}  // namespace dualheading::io

@@ -1,0 +1,64 @@
+// GaoSmoother with heading fixes that share one error (issue 15, "honest
+// sigma"): the standstill fixes at the start of the drive all carry the same
+// 0.4 deg error (same antennas, same multipath, seconds apart), then the car
+// dead-reckons. Averaged as independent, 9 fixes of sigma 0.4 report 0.13 deg
+// and the true 0.4 deg error is outside 2 sigma; with
+// fix_error_correlation_s covering the standstill they count as one fix and
+// 2 sigma covers the error through the dead reckoning.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "dualheading/nav/fusion/gao_smoother.h"
+#include "nav/fusion/gao_simulation_fixture.h"
+
+namespace dualheading::nav {
+namespace {
+
+using test::AngleDiffDeg;
+
+TEST(GaoCorrelatedFixes, SharedStandstillErrorIsCoveredBySigma) {
+  test::GaoSimulation sim;
+  sim.fix_sigma_deg = 0.02;  // small white part; the shared error dominates
+  sim.Generate();
+  const double shared_deg = 0.4, fix_sigma_deg = 0.4;
+  std::vector<HeadingMeasurement> fixes;
+  for (auto h : sim.fixes) {
+    if (h.time_s >= 10.0) continue;  // fixes only while standing at the start
+    h.heading_deg = std::fmod(h.heading_deg + shared_deg, 360.0);
+    h.sigma_deg = fix_sigma_deg;
+    fixes.push_back(h);
+  }
+  ASSERT_EQ(fixes.size(), 9u);
+  for (const double tau_s : {0.0, 20.0}) {
+    auto o = sim.SmootherOptions();
+    o.fix_error_correlation_s = tau_s;
+    const auto r = GaoSmoother(o).Run(sim.imu, sim.wheels, fixes);
+    ASSERT_TRUE(r.summary.usable) << r.summary.BriefReport();
+    int covered = 0, n = 0;
+    double sigma_at_12 = 0.0;
+    for (const auto& s : r.states) {
+      if (s.time_s < 10.0 || s.time_s > 200.0) continue;
+      const double err = AngleDiffDeg(s.heading_deg, sim.TrueHeadingDeg(s.time_s));
+      covered += std::abs(err) <= 2.0 * s.sigma_heading_deg ? 1 : 0;
+      ++n;
+      if (std::abs(s.time_s - 12.0) < 1e-6) sigma_at_12 = s.sigma_heading_deg;
+    }
+    const double coverage = static_cast<double>(covered) / n;
+    std::printf("fix_error_correlation_s %.0f: sigma at 12 s %.3f deg, 2-sigma coverage %.3f\n",
+                tau_s, sigma_at_12, coverage);
+    if (tau_s == 0.0) {
+      EXPECT_NEAR(sigma_at_12, fix_sigma_deg / 3.0, 0.02);  // 9 "independent" fixes
+      EXPECT_LT(coverage, 0.5) << coverage;
+    } else {
+      EXPECT_NEAR(sigma_at_12, fix_sigma_deg, 0.04);  // one fix's worth
+      EXPECT_GT(coverage, 0.99) << coverage;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace dualheading::nav
