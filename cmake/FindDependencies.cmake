@@ -3,19 +3,17 @@
 # sets DUALHEADING_FIND_DEPENDENCIES_OF to the components it loads, so that
 # `find_package(dualheading COMPONENTS io)` needs Eigen alone.
 #   io: Eigen; plot: cairo (linked by name); solver: Eigen, Ceres, NLopt,
-#   OpenMP, GeographicLib; nav: Eigen, Ceres (and solver's).
+#   OpenMP, GeographicLib; sim, nav, nav_experiment: solver's (they load it).
 include(CMakeFindDependencyMacro)
 if(NOT DEFINED DUALHEADING_FIND_DEPENDENCIES_OF)
-  set(DUALHEADING_FIND_DEPENDENCIES_OF io plot solver nav)
+  set(DUALHEADING_FIND_DEPENDENCIES_OF io plot solver sim nav nav_experiment)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-if("solver" IN_LIST DUALHEADING_FIND_DEPENDENCIES_OF OR "nav" IN_LIST DUALHEADING_FIND_DEPENDENCIES_OF)
-  find_package(Ceres 2.1 REQUIRED)
-endif()
 if(NOT "solver" IN_LIST DUALHEADING_FIND_DEPENDENCIES_OF)
   return()
 endif()
+find_package(Ceres 2.1 REQUIRED)
 find_package(NLopt 2.7 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 

@@ -7,6 +7,8 @@ pybind11_add_module(dualheading_python MODULE NO_EXTRAS module.cpp options.cpp l
 set(_package_dir ${CMAKE_BINARY_DIR}/python/dualheading)
 set_target_properties(dualheading_python PROPERTIES OUTPUT_NAME _dualheading
   LIBRARY_OUTPUT_DIRECTORY ${_package_dir})
+# apps/ headers are included as "apps/<file>.h" from the source root.
+target_include_directories(dualheading_python PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(dualheading_python PRIVATE dualheading::nav dualheading::solver
   dualheading::io)
 # Copied at build time so an edit of __init__.py needs no reconfigure.

@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "apps/log_inputs.h"
-#include "io/diagnostics.h"
-#include "io/obs_epoch.h"
-#include "solver/epoch_pairer.h"
-#include "solver/heading_pipeline.h"
+#include "dualheading/io/diagnostics.h"
+#include "dualheading/io/obs_epoch.h"
+#include "dualheading/solver/gnss/epoch_pairer.h"
+#include "dualheading/solver/heading/heading_pipeline.h"
 
 namespace dualheading::python {
 

@@ -4,8 +4,8 @@
 #include <pybind11/stl.h>
 
 #include "apps/python/bindings.h"
-#include "io/rinex_nav_reader.h"
-#include "solver/pair_differencer.h"
+#include "dualheading/io/rinex/rinex_nav_reader.h"
+#include "dualheading/solver/dd/pair_differencer.h"
 
 namespace py = pybind11;
 

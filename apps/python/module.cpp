@@ -3,8 +3,8 @@
 #include <pybind11/pybind11.h>
 
 #include "apps/python/bindings.h"
+#include "dualheading/io/diagnostics.h"
 #include "dualheading/version.h"
-#include "io/diagnostics.h"
 
 namespace py = pybind11;
 

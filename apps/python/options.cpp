@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "apps/python/bindings.h"
-#include "io/sat_id.h"
+#include "dualheading/io/sat_id.h"
 
 namespace py = pybind11;
 

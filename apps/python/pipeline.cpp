@@ -4,7 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "apps/python/bindings.h"
-#include "solver/heading_fix.h"
+#include "dualheading/solver/heading/heading_fix.h"
 
 namespace py = pybind11;
 

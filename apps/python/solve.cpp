@@ -8,7 +8,7 @@
 
 #include "apps/python/bindings.h"
 #include "apps/solve_output.h"
-#include "io/heading_csv.h"
+#include "dualheading/io/csv/heading_csv.h"
 
 namespace py = pybind11;
 
