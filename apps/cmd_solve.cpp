@@ -31,6 +31,7 @@ namespace {
 struct SolveArgs {
   std::string base, rover, output = "-", format = "csv", systems = "GECJ", frequencies = "all";
   std::string search = "grid", mode = "continuous";
+  io::NmeaWriter::Options nmea;  // --nmea-talker
   std::vector<std::string> nav;
   double baseline_length_m = 0.0, baseline_sigma_m = 0.0;
   double elevation_mask_deg = 10.0, ratio_threshold = -1.0, pitch_range_deg = 30.0;
@@ -120,6 +121,7 @@ int RunSolveLive(const SolveArgs& a, solver::HeadingPipeline::Options options) {
   }
   LiveSolveOptions live = a.live_options;
   live.quiet = a.quiet;
+  live.nmea = a.nmea;
   live.inputs = InputsOf(a);
   if (live.reconnect_max_s < live.reconnect_initial_s) {
     std::cerr << "solve: --live-reconnect-max-s must be >= --live-reconnect-initial-s\n";
@@ -203,6 +205,8 @@ int RunSolve(const SolveArgs& a) {
     return kExitRuntime;
   }
   writer->set_flush_each_line(false);
+  writer->set_nmea_options(a.nmea);
+  const bool nmea = FormatOf(a.format) == io::HeadingFormat::kNmea;
 
   const auto start = std::chrono::steady_clock::now();
   solver::HeadingPipeline pipeline(options, in->ephemeris);
@@ -221,8 +225,9 @@ int RunSolve(const SolveArgs& a) {
       const auto result = gyro ? WithGyroReason(gyro->Process(base_epoch, rover))
                                : pipeline.Process(base_epoch, rover);
       const io::HeadingRecord record = ToRecord(result.fix);
-      writer->Write(
-          record, relposned ? relposned->Compare(base_epoch.time, record) : std::vector<double>{});
+      writer->Write(record,
+                    relposned ? relposned->Compare(base_epoch.time, record) : std::vector<double>{},
+                    nmea ? NmeaPositionOf(result.base_spp) : std::nullopt);
       tally.Add(result.fix, result.message);
       if (progress && tally.epochs % 100 == 0)
         std::fprintf(stderr, "\r%ld epochs, %ld fixed", tally.epochs, tally.fixed);
@@ -322,8 +327,20 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
                   "(with --live: written in place); never one of the inputs")
       ->capture_default_str();
   cmd->add_option("--format", args->format,
-                  "csv, jsonl (same fields) or nmea ($GNHDT, $GNTHS, $GNXDR pitch)")
+                  "csv, jsonl (same fields) or nmea (ZDA, GGA, RMC from the base's single-point "
+                  "position, PASHR pitch, HDT, THS)")
       ->check(CLI::IsMember({"csv", "jsonl", "nmea"}))
+      ->capture_default_str();
+  cmd->add_option("--nmea-talker", args->nmea.talker,
+                  "--format nmea: talker ID of the standard sentences (two upper-case letters)")
+      ->check(CLI::Validator(
+          [](std::string& value) {
+            io::NmeaWriter::Options o;
+            o.talker = value;
+            std::string error;
+            return o.IsValid(&error) ? std::string() : error;
+          },
+          "XX"))
       ->capture_default_str();
   cmd->add_flag("--compare-relposned", args->compare_relposned,
                 "Add the u-blox NAV-RELPOSNED heading of a UBX log (the rover's, else the "

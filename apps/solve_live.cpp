@@ -42,6 +42,8 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
     std::fprintf(stderr, "solve: %s\n", e.what());
     return kExitRuntime;
   }
+  writer->set_nmea_options(live.nmea);
+  const bool nmea = format == io::HeadingFormat::kNmea;
   const auto t0 = Clock::now();
   auto seconds = [t0](Clock::time_point t) {
     return std::chrono::duration<double>(t - t0).count();
@@ -69,7 +71,8 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
     while (pairer.Pop(seconds(Clock::now()), &d)) {
       const auto result = pipeline.Process(d.base, d.rover ? &*d.rover : nullptr);
       const double latency_ms = 1e3 * (seconds(Clock::now()) - d.ready_s);
-      writer->Write(ToRecord(result.fix), {latency_ms});
+      writer->Write(ToRecord(result.fix), {latency_ms},
+                    nmea ? NmeaPositionOf(result.base_spp) : std::nullopt);
       latencies_ms.push_back(latency_ms);
       tally.Add(result.fix, result.message);
     }

@@ -43,6 +43,8 @@ struct LiveSolveOptions {
   // Regular files: how often to look for growth [s].
   double poll_interval_s = 0.01;
   bool quiet = false;
+  // --format nmea: talker and the like.
+  io::NmeaWriter::Options nmea;
 };
 
 // Runs until the base stream ends (or idles out) and returns the exit code.

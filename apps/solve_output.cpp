@@ -7,6 +7,7 @@
 
 #include "io/constants.h"
 #include "io/obs_epoch.h"
+#include "solver/geodesy.h"
 
 namespace dualheading::apps {
 namespace {
@@ -84,6 +85,25 @@ io::HeadingRecord ToRecord(const solver::HeadingFix& fix) {
   r.length_m = fix.length_m;
   r.ratio = fix.ratio;
   return r;
+}
+
+std::optional<io::NmeaPosition> NmeaPositionOf(const solver::SppSolution& spp) {
+  if (!spp.valid) return std::nullopt;
+  const solver::Geodetic g = solver::GeodeticFromEcef(spp.position_ecef_m);
+  io::NmeaPosition p;
+  p.lat_deg = g.lat_deg;
+  p.lon_deg = g.lon_deg;
+  p.height_m = g.h_m;
+  p.num_sats = spp.num_sats;
+  p.hdop = spp.hdop;
+  if (spp.velocity_valid) {
+    const Eigen::Vector3d v_enu =
+        solver::RotationEnuFromEcef(g.lat_deg * io::kDegToRad, g.lon_deg * io::kDegToRad) *
+        spp.velocity_ecef_mps;
+    p.speed_mps = std::hypot(v_enu.x(), v_enu.y());
+    p.course_deg = std::atan2(v_enu.x(), v_enu.y()) * io::kRadToDeg;
+  }
+  return p;
 }
 
 solver::HeadingPipeline::EpochResult WithGyroReason(nav::GyroAidedHeading::EpochResult r) {

@@ -12,6 +12,7 @@
 
 #include "io/gnss_time.h"
 #include "io/heading_csv.h"
+#include "io/nmea_writer.h"
 #include "nav/gyro_aided_heading.h"
 #include "solver/epoch_pairer.h"
 #include "solver/heading_fix.h"
@@ -20,6 +21,11 @@
 namespace dualheading::apps {
 
 io::HeadingRecord ToRecord(const solver::HeadingFix& fix);
+
+// The base receiver's single-point solution of an epoch as NMEA GGA/RMC
+// position (geodetic, speed and course over ground from Doppler); nullopt
+// when the SPP failed.
+std::optional<io::NmeaPosition> NmeaPositionOf(const solver::SppSolution& spp);
 
 // The pipeline result of a --imu epoch with fix.reason saying what the gyro
 // decided (awaiting alignment, contradicted, or fixed again by a realignment).

@@ -23,12 +23,6 @@ std::string FixedNumber(double v, int decimals, const char* non_finite) {
 std::string JsonNumber(double v, int decimals) { return FixedNumber(v, decimals, "null"); }
 std::string CsvNumber(double v, int decimals) { return FixedNumber(v, decimals, "nan"); }
 
-// NMEA: an absent value is an empty field.
-std::string NmeaNumber(double v, int decimals) {
-  if (!std::isfinite(v)) return "";
-  return CsvNumber(v, decimals);
-}
-
 // The reason is one word of a fixed vocabulary; anything else a record may
 // carry (read from a file) is kept out of the CSV/JSON syntax.
 std::string ReasonField(const std::string& reason) {
@@ -38,17 +32,6 @@ std::string ReasonField(const std::string& reason) {
     if (!word) c = '_';
   }
   return out;
-}
-
-std::string FormatNmea(const HeadingRecord& r) {
-  const bool fixed = r.status == HeadingStatus::kFixed;
-  const bool none = r.status == HeadingStatus::kNone;
-  const std::string heading = none ? "" : NmeaNumber(r.heading_deg, 2);
-  const std::string pitch = none ? "" : NmeaNumber(r.pitch_deg, 2);
-  const char* mode = fixed ? "A" : none ? "V" : "E";
-  return HeadingWriter::NmeaSentence("GNHDT," + (fixed ? heading : std::string()) + ",T") + "\r\n" +
-         HeadingWriter::NmeaSentence("GNTHS," + heading + "," + mode) + "\r\n" +
-         HeadingWriter::NmeaSentence("GNXDR,A," + pitch + ",D,PITCH");
 }
 
 }  // namespace
@@ -77,17 +60,17 @@ std::string HeadingWriter::CsvHeader(const std::vector<ExtraColumn>& extra_colum
 }
 
 std::string HeadingWriter::NmeaSentence(const std::string& body) {
-  unsigned sum = 0;
-  for (unsigned char c : body) sum ^= c;
-  char tail[8];
-  std::snprintf(tail, sizeof(tail), "*%02X", sum & 0xFFu);
-  return "$" + body + tail;
+  return NmeaWriter::Sentence(body);
 }
 
 std::string HeadingWriter::Format(const HeadingRecord& r, HeadingFormat format,
                                   const std::vector<ExtraColumn>& extra_columns,
                                   const std::vector<double>& extras) {
-  if (format == HeadingFormat::kNmea) return FormatNmea(r);
+  if (format == HeadingFormat::kNmea) {
+    std::string text = NmeaWriter().FormatEpoch(r, std::nullopt);
+    text.resize(text.size() - 2);  // the last "\r\n"
+    return text;
+  }
   const bool csv = format == HeadingFormat::kCsv;
   auto num = [csv](double v, int d) { return csv ? CsvNumber(v, d) : JsonNumber(v, d); };
   const std::string status = HeadingStatusName(r.status);
@@ -134,9 +117,11 @@ std::string HeadingWriter::Format(const HeadingRecord& r, HeadingFormat format,
   return out;
 }
 
-void HeadingWriter::Write(const HeadingRecord& record, const std::vector<double>& extras) {
-  std::string text = Format(record, format_, extra_columns_, extras);
-  text += format_ == HeadingFormat::kNmea ? "\r\n" : "\n";
+void HeadingWriter::Write(const HeadingRecord& record, const std::vector<double>& extras,
+                          const std::optional<NmeaPosition>& position) {
+  std::string text = format_ == HeadingFormat::kNmea
+                         ? nmea_.FormatEpoch(record, position)
+                         : Format(record, format_, extra_columns_, extras) + "\n";
   out_->Write(text);
   if (flush_each_line_) out_->Flush();
 }

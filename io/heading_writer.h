@@ -7,31 +7,20 @@
 //    columns (see below).
 //  - kJsonLines: one JSON object per line with the same field names as the
 //    CSV, extra columns included; `none` epochs carry null solution fields.
-//  - kNmea: NMEA 0183 sentences, talker GN (multi-constellation), each
-//    "$...*hh\r\n" with hh the XOR of the bytes between '$' and '*' in two
-//    upper-case hex digits. Per epoch, in this order:
-//      $GNHDT,h.hh,T*hh        true heading [deg]; the field is empty unless
-//                              the epoch is fixed (HDT has no quality flag,
-//                              so a consumer reading only HDT never gets a
-//                              float heading).
-//      $GNTHS,h.hh,M*hh        true heading with mode indicator M: A
-//                              (autonomous) for fixed, E (estimated) for
-//                              float, V (not valid, heading field empty) for
-//                              none.
-//      $GNXDR,A,p.pp,D,PITCH*hh  transducer measurement: type A (angular
-//                              displacement), pitch [deg] (positive up from
-//                              antenna 1 to antenna 2), unit D (degrees),
-//                              name PITCH; the value is empty for none.
-//    Heading and pitch have two decimals. NMEA carries neither time nor the
-//    extra columns; consumers time-tag by arrival.
+//  - kNmea: NMEA 0183 (io::NmeaWriter): per epoch ZDA, GGA, RMC (time and
+//    the base receiver's single-point position passed to Write), PASHR
+//    (pitch), HDT and THS; heading and pitch only for fixed epochs, the
+//    extra columns not at all.
 #pragma once
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "io/heading_csv.h"
+#include "io/nmea_writer.h"
 #include "io/output_file.h"
 
 namespace dualheading::io {
@@ -60,9 +49,13 @@ class HeadingWriter {
   HeadingWriter& operator=(const HeadingWriter&) = delete;
 
   // `extras` holds one value per extra column (missing ones are written as
-  // non-finite); NMEA ignores them.
+  // non-finite); NMEA ignores them and writes `position` (the epoch's
+  // single-point solution, if any) into GGA and RMC.
   // Throws OutputError naming the file when the write fails.
-  void Write(const HeadingRecord& record, const std::vector<double>& extras = {});
+  void Write(const HeadingRecord& record, const std::vector<double>& extras = {},
+             const std::optional<NmeaPosition>& position = std::nullopt);
+  // NMEA talker and the like (Options::IsValid is the caller's to check).
+  void set_nmea_options(const NmeaWriter::Options& options) { nmea_ = NmeaWriter(options); }
   // Flushes and closes, checking every write and the close, and commits
   // (renames) a partial file; throws OutputError naming the file on failure.
   void Close();
@@ -77,7 +70,8 @@ class HeadingWriter {
   // writes in whole buffers.
   void set_flush_each_line(bool flush) { flush_each_line_ = flush; }
   // Formats one record without the trailing newline (NMEA: the sentences
-  // joined by "\r\n", without the last one).
+  // of NmeaWriter's defaults, without a position, joined by "\r\n", without
+  // the last one).
   static std::string Format(const HeadingRecord& record, HeadingFormat format,
                             const std::vector<ExtraColumn>& extra_columns = {},
                             const std::vector<double>& extras = {});
@@ -91,6 +85,7 @@ class HeadingWriter {
   bool flush_each_line_ = true;
   HeadingFormat format_;
   std::vector<ExtraColumn> extra_columns_;
+  NmeaWriter nmea_;
 };
 
 }  // namespace dualheading::io

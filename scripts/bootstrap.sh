@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake pkg-config libeigen3-dev libceres-dev libnlopt-cxx-dev
   libgeographiclib-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
-  nlohmann-json3-dev libcairo2-dev rtklib)
+  nlohmann-json3-dev libcairo2-dev rtklib gpsd gpsd-clients)
 scripts/install_missing.sh "${packages[@]}"
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${DUALHEADING_CMAKE_ARGS:-} >/dev/null

@@ -466,7 +466,14 @@ SppSolution SppSolver::Solve(const io::ObsEpoch& epoch, const SatStateFunction& 
   }
   // Pseudorange equations also have a far-away mirror solution; a vehicle
   // receiver is near the surface.
-  const double height_m = GeodeticFromEcef(pos).h_m;
+  const Geodetic geodetic = GeodeticFromEcef(pos);
+  const double height_m = geodetic.h_m;
+  {
+    const Eigen::Matrix3d r =
+        RotationEnuFromEcef(geodetic.lat_deg * io::kDegToRad, geodetic.lon_deg * io::kDegToRad);
+    const Eigen::Matrix3d q_enu = r * q.topLeftCorner<3, 3>() * r.transpose();
+    sol.hdop = std::sqrt(q_enu(0, 0) + q_enu(1, 1));
+  }
   if (!(height_m > kMinHeight_m && height_m < kMaxHeight_m)) {
     sol.message = "implausible height " + Fmt("%.0f", height_m) + " m";
     AppendMessage(&sol.message, notes);

@@ -41,6 +41,7 @@ struct SppSolution {
   int iterations = 0;  // Gauss-Newton iterations, all passes
   double gdop = 0.0;
   double pdop = 0.0;
+  double hdop = 0.0;  // horizontal (east, north) part of pdop
   std::vector<io::SatId> used;
   std::vector<io::SatId> rejected;  // no ephemeris, below mask, outliers
   // Orbit of every satellite with a code observation and an ephemeris, at

@@ -1,5 +1,5 @@
 // HeadingWriter: NMEA checksums against hand-computed sentences (and a
-// well-known GGA), the HDT/THS/XDR fields per status, JSON lines with the CSV's
+// well-known GGA), NMEA lines through NmeaWriter, JSON lines with the CSV's
 // fields, extra columns in CSV and JSON, the CSV round trip through HeadingCsv.
 #include "io/heading_writer.h"
 
@@ -60,37 +60,40 @@ TEST(HeadingWriterNmea, ChecksumOfKnownSentences) {
   EXPECT_EQ(HeadingWriter::NmeaSentence("GPHDT,123.456,T"), "$GPHDT,123.456,T*32");
 }
 
-TEST(HeadingWriterNmea, FixedEpochHasHeadingModeAAndPitch) {
-  EXPECT_EQ(HeadingWriter::Format(Fixed(), HeadingFormat::kNmea),
-            "$GNHDT,193.03,T*13\r\n$GNTHS,193.03,A*11\r\n$GNXDR,A,0.55,D,PITCH*1A");
+// The sentences themselves are NmeaWriter's (nmea_writer_test.cpp); here
+// only that HeadingWriter passes the position through and ends each line.
+TEST(HeadingWriterNmea, FormatIsNmeaWriterWithoutPositionOrLastCrLf) {
+  const std::string text = HeadingWriter::Format(Fixed(), HeadingFormat::kNmea);
+  EXPECT_EQ(text + "\r\n", NmeaWriter().FormatEpoch(Fixed(), std::nullopt));
+  EXPECT_NE(text.find("$GNHDT,193.03,T*13\r\n$GNTHS,193.03,A*11"), std::string::npos) << text;
 }
 
-TEST(HeadingWriterNmea, FloatEpochOnlyInThsWithModeE) {
-  HeadingRecord r = Fixed();
-  r.status = HeadingStatus::kFloat;
-  r.heading_deg = 47.1;
-  r.pitch_deg = -3.25;
-  EXPECT_EQ(HeadingWriter::Format(r, HeadingFormat::kNmea),
-            "$GNHDT,,T*05\r\n$GNTHS,47.10,E*2F\r\n$GNXDR,A,-3.25,D,PITCH*33");
-}
-
-TEST(HeadingWriterNmea, NoneEpochHasEmptyFieldsAndModeV) {
-  EXPECT_EQ(HeadingWriter::Format(None(), HeadingFormat::kNmea),
-            "$GNHDT,,T*05\r\n$GNTHS,,V*10\r\n$GNXDR,A,,D,PITCH*04");
-}
-
-TEST(HeadingWriterNmea, FileHasCrLfLinesAndNoHeader) {
+TEST(HeadingWriterNmea, FileHasCrLfLinesNoHeaderAndThePositionAndTalkerGiven) {
   const std::string path = test::TmpPath("heading.nmea");
   {
     HeadingWriter w(path, HeadingFormat::kNmea);
-    w.Write(Fixed());
+    NmeaWriter::Options o;
+    o.talker = "GP";
+    w.set_nmea_options(o);
+    NmeaPosition p;
+    p.lat_deg = 35.1347;
+    p.lon_deg = 136.9776;
+    p.height_m = 103.6;
+    p.num_sats = 12;
+    p.hdop = 0.8;
+    w.Write(Fixed(), {}, p);
     w.Write(None());
   }
   const std::string text = ReadAll(path);
-  EXPECT_EQ(text.substr(0, 20), "$GNHDT,193.03,T*13\r\n");
+  EXPECT_EQ(text.substr(0, 6), "$GPZDA");
+  EXPECT_NE(text.find("$GPGGA,081942.00,3508.08200,N,13658.65600,E,1,12,0.8,103.600,M,"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("$GPGGA,081943.00,,,,,0,00,"), std::string::npos) << text;
   std::size_t lines = 0;
   for (std::size_t p = 0; (p = text.find("\r\n", p)) != std::string::npos; p += 2) ++lines;
-  EXPECT_EQ(lines, 6u);
+  EXPECT_EQ(lines, 12u);
+  EXPECT_EQ(text.find('\n'), text.find("\r\n") + 1);  // no bare LF
 }
 
 TEST(HeadingWriter, JsonLinesHaveTheCsvFieldsInOrder) {
