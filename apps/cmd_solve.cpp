@@ -205,6 +205,8 @@ int RunSolve(const SolveArgs& a) {
     return kExitRuntime;
   }
   writer->set_flush_each_line(false);
+  if (writer->server() && !a.quiet)
+    std::fprintf(stderr, "solve: serving the output on %s\n", writer->server()->address().c_str());
   writer->set_nmea_options(a.nmea);
   const bool nmea = FormatOf(a.format) == io::HeadingFormat::kNmea;
 
@@ -244,6 +246,8 @@ int RunSolve(const SolveArgs& a) {
     tally.Print(stderr);
     if (gyro) std::fprintf(stderr, "%s\n", gyro->summary().BriefReport().c_str());
     if (relposned) relposned->PrintSummary(stderr);
+    if (writer->server())
+      std::fprintf(stderr, "tcp output: %s\n", writer->server()->summary().BriefReport().c_str());
     const auto& c = pairer.counts();
     std::fprintf(stderr, "paired %ld, base only %ld, rover only %ld; warnings %zu\n", c.paired,
                  c.base_only, c.rover_only, warnings.count());
@@ -323,8 +327,9 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
       ->required()
       ->check(FiniteRange(0, 100, "m", LowerBound::kExclusive));
   cmd->add_option("--output", args->output,
-                  "Output file, - for stdout; written as OUTPUT.partial and renamed at the end "
-                  "(with --live: written in place); never one of the inputs")
+                  "Output file, - for stdout, or tcp://:PORT (tcp://HOST:PORT) to serve it to "
+                  "any number of TCP clients; a file is written as OUTPUT.partial and renamed at "
+                  "the end (with --live: written in place); never one of the inputs")
       ->capture_default_str();
   cmd->add_option("--format", args->format,
                   "csv, jsonl (same fields) or nmea (ZDA, GGA, RMC from the base's single-point "

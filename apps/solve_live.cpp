@@ -43,6 +43,8 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
     return kExitRuntime;
   }
   writer->set_nmea_options(live.nmea);
+  if (writer->server() && !live.quiet)
+    std::fprintf(stderr, "solve: serving the output on %s\n", writer->server()->address().c_str());
   const bool nmea = format == io::HeadingFormat::kNmea;
   const auto t0 = Clock::now();
   auto seconds = [t0](Clock::time_point t) {
@@ -163,6 +165,8 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
     }
   }
   writer->Close();
+  if (writer->server() && !live.quiet)
+    std::fprintf(stderr, "tcp output: %s\n", writer->server()->summary().BriefReport().c_str());
   const std::string specs[2] = {base, rover};
   for (int k = 0; k < 2; ++k) {
     if (failed[k]) return epochs_from[k] == 0 ? kExitUsage : kExitRuntime;

@@ -39,18 +39,32 @@ std::string ReasonField(const std::string& reason) {
 HeadingWriter::HeadingWriter(const std::string& path, HeadingFormat format,
                              std::vector<ExtraColumn> extra_columns,
                              const OutputFile::Options& output)
-    : out_(std::make_unique<OutputFile>(path, output)),
-      format_(format),
-      extra_columns_(std::move(extra_columns)) {
-  if (format_ == HeadingFormat::kCsv) {
-    out_->Write(CsvHeader(extra_columns_) + "\n");
+    : format_(format), extra_columns_(std::move(extra_columns)) {
+  const std::string header =
+      format_ == HeadingFormat::kCsv ? CsvHeader(extra_columns_) + "\n" : std::string();
+  if (TcpOutputServer::IsSpec(path)) {
+    TcpOutputServer::Options o;
+    if (std::string why; !TcpOutputServer::ParseSpec(path, &o, &why)) throw OutputError(path, why);
+    o.greeting = header;
+    server_ = std::make_unique<TcpOutputServer>(path, o);
+    return;
+  }
+  out_ = std::make_unique<OutputFile>(path, output);
+  if (!header.empty()) {
+    out_->Write(header);
     out_->Flush();
   }
 }
 
 HeadingWriter::~HeadingWriter() = default;
 
-void HeadingWriter::Close() { out_->Commit(); }
+void HeadingWriter::Close() {
+  if (server_) {
+    server_->Close();
+    return;
+  }
+  out_->Commit();
+}
 
 std::string HeadingWriter::CsvHeader(const std::vector<ExtraColumn>& extra_columns) {
   std::string header = HeadingCsv::kHeader;
@@ -122,6 +136,10 @@ void HeadingWriter::Write(const HeadingRecord& record, const std::vector<double>
   std::string text = format_ == HeadingFormat::kNmea
                          ? nmea_.FormatEpoch(record, position)
                          : Format(record, format_, extra_columns_, extras) + "\n";
+  if (server_) {
+    server_->Write(text);
+    return;
+  }
   out_->Write(text);
   if (flush_each_line_) out_->Flush();
 }

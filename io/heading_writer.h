@@ -22,6 +22,7 @@
 #include "io/heading_csv.h"
 #include "io/nmea_writer.h"
 #include "io/output_file.h"
+#include "io/tcp_output_server.h"
 
 namespace dualheading::io {
 
@@ -39,7 +40,10 @@ class HeadingWriter {
   // `path` "-" writes to stdout. `output` says how (io::OutputFile); the
   // default writes `path` directly, as a live consumer following it needs;
   // a batch run passes atomic output (PATH.partial, renamed by Close()).
-  // Throws OutputError if it cannot open or `path` is one of output.inputs.
+  // `path` "tcp://:PORT" or "tcp://HOST:PORT" serves the stream to TCP
+  // clients instead (io::TcpOutputServer; CSV clients get the header first).
+  // Throws OutputError if it cannot open or listen, or `path` is one of
+  // output.inputs.
   HeadingWriter(const std::string& path, HeadingFormat format,
                 std::vector<ExtraColumn> extra_columns = {},
                 const OutputFile::Options& output = DirectOutput());
@@ -54,6 +58,8 @@ class HeadingWriter {
   // Throws OutputError naming the file when the write fails.
   void Write(const HeadingRecord& record, const std::vector<double>& extras = {},
              const std::optional<NmeaPosition>& position = std::nullopt);
+  // The TCP server when `path` was tcp://, else nullptr.
+  const TcpOutputServer* server() const { return server_.get(); }
   // NMEA talker and the like (Options::IsValid is the caller's to check).
   void set_nmea_options(const NmeaWriter::Options& options) { nmea_ = NmeaWriter(options); }
   // Flushes and closes, checking every write and the close, and commits
@@ -81,7 +87,8 @@ class HeadingWriter {
   static std::string NmeaSentence(const std::string& body);
 
  private:
-  std::unique_ptr<OutputFile> out_;
+  std::unique_ptr<OutputFile> out_;          // a file or stdout, or
+  std::unique_ptr<TcpOutputServer> server_;  // tcp:// clients
   bool flush_each_line_ = true;
   HeadingFormat format_;
   std::vector<ExtraColumn> extra_columns_;
