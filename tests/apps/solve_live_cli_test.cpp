@@ -365,6 +365,121 @@ TEST(SolveLiveCli, GrowingFilesAreFollowedUntilIdle) {
               offline.at(std::lround(lines[150].record.tow_s * 1000)).heading_deg, 1e-3);
 }
 
+// A TCP client that collects what a server sends until the server closes.
+struct TcpReader {
+  int fd = -1;
+  std::string text;           // read only after Join()
+  std::atomic<int> lines{0};  // newlines received so far
+  std::thread thread;
+
+  bool Connect(int port) {
+    fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    if (connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) return false;
+    thread = std::thread([this] {
+      const auto deadline = Clock::now() + 60s;
+      char buf[4096];
+      while (Clock::now() < deadline) {
+        pollfd p{fd, POLLIN, 0};
+        if (poll(&p, 1, 50) <= 0) continue;
+        const ssize_t n = recv(fd, buf, sizeof buf, 0);
+        if (n <= 0) break;
+        text.append(buf, static_cast<std::size_t>(n));
+        lines += static_cast<int>(std::count(buf, buf + n, '\n'));
+      }
+    });
+    return true;
+  }
+  bool WaitForLines(int n, std::chrono::seconds timeout) const {
+    const auto deadline = Clock::now() + timeout;
+    while (lines < n && Clock::now() < deadline) std::this_thread::sleep_for(5ms);
+    return lines >= n;
+  }
+  std::vector<std::string> Join() {
+    if (thread.joinable()) thread.join();
+    if (fd >= 0) close(fd);
+    std::vector<std::string> out;
+    std::stringstream s(text);
+    for (std::string line; std::getline(s, line);) out.push_back(line);
+    return out;
+  }
+};
+
+// --output tcp://127.0.0.1:0 of a live run over two FIFOs: the first client
+// gets the header and every row; the second, joining after 100 rows, gets
+// the header and then exactly the rows the first got from then on.
+TEST(SolveLiveCli, TcpOutputServesTwoClientsOneJoiningLate) {
+  std::signal(SIGPIPE, SIG_IGN);
+  const std::string base_fifo = test::TmpPath("tcpout_base.fifo");
+  const std::string rover_fifo = test::TmpPath("tcpout_rover.fifo");
+  for (const auto& f : {base_fifo, rover_fifo}) {
+    unlink(f.c_str());
+    ASSERT_EQ(mkfifo(f.c_str(), 0600), 0);
+  }
+  const std::string err_path = test::TmpPath("tcpout_stderr.txt");
+  unlink(err_path.c_str());
+  int exit_code = -1;
+  std::thread cli([&] {
+    const int status = std::system(("timeout -s KILL 60 " + test::CliPath() +
+                                    " solve --live --live-idle-exit-s 5 --base " + base_fifo +
+                                    " --rover " + rover_fifo + " " + kSolveArgs +
+                                    " --output tcp://127.0.0.1:0 >/dev/null 2>" + err_path)
+                                       .c_str());
+    exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  });
+  // The CLI says where it listens (port 0: the system picked one).
+  const std::string kServing = "serving the output on tcp://127.0.0.1:";
+  int port = 0;
+  for (const auto deadline = Clock::now() + 20s; port == 0 && Clock::now() < deadline;) {
+    const std::string err = FileText(err_path);
+    if (const auto at = err.find(kServing);
+        at != std::string::npos && err.find('\n', at) != std::string::npos)
+      port = std::stoi(err.substr(at + kServing.size()));
+    else
+      std::this_thread::sleep_for(20ms);
+  }
+  TcpReader first, second;
+  const bool connected = port > 0 && first.Connect(port) && first.WaitForLines(1, 10s);
+  // The feed starts once the first client has its header, so it sees every row.
+  const auto dt = std::chrono::duration<double>(0.015);
+  Feeder base{base_fifo, Split(kDir + "base.obs")};
+  Feeder rover{rover_fifo, Split(kDir + "rover.obs")};
+  const auto start = Clock::now() + 500ms;
+  const auto deadline = Clock::now() + 60s;
+  std::thread tb([&] { base.Run(start, dt, deadline); });
+  std::thread tr([&] { rover.Run(start, dt, deadline); });
+  const bool joined = connected && first.WaitForLines(101, 30s) && second.Connect(port) &&
+                      second.WaitForLines(1, 10s);
+  tb.join();
+  tr.join();
+  cli.join();
+  const auto a = first.Join(), b = second.Join();
+  const std::string err = FileText(err_path);
+  ASSERT_TRUE(connected) << err;
+  ASSERT_TRUE(joined) << err;
+  EXPECT_EQ(exit_code, 0) << err;
+  ASSERT_EQ(a.size(), 302u) << err;  // header + one row per base epoch
+  EXPECT_EQ(a[0].rfind("gps_week,tow_s,status,", 0), 0u) << a[0];
+  Line parsed;
+  int fixed = 0;
+  for (std::size_t k = 1; k < a.size(); ++k) {
+    ASSERT_TRUE(ParseLine(a[k], &parsed)) << a[k];
+    fixed += parsed.record.status == io::HeadingStatus::kFixed;
+  }
+  EXPECT_GE(fixed, 290);
+  ASSERT_GE(b.size(), 2u);
+  EXPECT_EQ(b[0], a[0]);  // the late client gets the header first
+  const std::size_t late_rows = b.size() - 1;
+  EXPECT_LT(late_rows, 301u - 99u);  // joined after at least 100 rows
+  EXPECT_TRUE(std::equal(b.begin() + 1, b.end(), a.end() - static_cast<std::ptrdiff_t>(late_rows)))
+      << "the late client's rows are not the first client's last " << late_rows;
+  EXPECT_NE(err.find("tcp output: served 2 clients (0 disconnected, 0 dropped"), std::string::npos)
+      << err;
+}
+
 TEST(SolveLiveCli, UnreachableStreamIsAUsageError) {
   const auto run = test::RunCliCapturingStderr(
       "solve --live --base tcp://127.0.0.1:1 --rover tcp://127.0.0.1:1 " + kSolveArgs);
