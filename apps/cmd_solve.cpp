@@ -16,6 +16,7 @@
 #include "apps/relposned_compare.h"
 #include "apps/solve_live.h"
 #include "apps/solve_output.h"
+#include "io/byte_stream.h"
 #include "io/heading_writer.h"
 #include "io/imu_csv.h"
 #include "io/output_file.h"
@@ -155,8 +156,9 @@ int RunSolve(const SolveArgs& a) {
   }
   for (const auto* path : {&a.base, &a.rover}) {
     std::error_code ec;
-    if (path->rfind("tcp://", 0) == 0 || std::filesystem::is_fifo(*path, ec)) {
-      std::cerr << "solve: " << *path << ": TCP streams and FIFOs need --live\n";
+    if (path->rfind("tcp://", 0) == 0 || path->rfind("serial://", 0) == 0 ||
+        std::filesystem::is_fifo(*path, ec) || std::filesystem::is_character_file(*path, ec)) {
+      std::cerr << "solve: " << *path << ": TCP streams, serial ports and FIFOs need --live\n";
       return kExitUsage;
     }
   }
@@ -302,21 +304,29 @@ void AddLiveOptions(CLI::App* cmd, LiveSolveOptions* o) {
 void RegisterSolve(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<SolveArgs>();
   auto* cmd = app.add_subcommand("solve", "Heading and pitch of every base epoch");
-  // A file or FIFO, or with --live also tcp://host:port.
+  // A file or FIFO, or with --live also tcp://host:port or a serial port.
   const CLI::Validator log_or_stream(
       [](std::string& value) {
         if (value.rfind("tcp://", 0) == 0) return std::string();
+        if (io::ByteStream::IsSerialSpec(value)) {
+          std::string path, error;
+          int baud = 0;
+          return io::ByteStream::ParseSerialSpec(value, &path, &baud, &error) ? std::string()
+                                                                              : error;
+        }
         return CLI::ExistingFile(value);
       },
-      "FILE|tcp://HOST:PORT");
-  cmd->add_option("--base", args->base,
-                  "Base (antenna 1) observation log: RINEX 2/3, UBX or RTCM 3 (with --live: "
-                  "also a FIFO or tcp://host:port)")
+      "FILE|tcp://HOST:PORT|serial://DEV[?baud=N]");
+  cmd->add_option(
+         "--base", args->base,
+         "Base (antenna 1) observation log: RINEX 2/3, UBX or RTCM 3 (with --live: "
+         "also a FIFO, tcp://host:port or a serial port serial:///dev/ttyUSB0?baud=115200)")
       ->required()
       ->check(log_or_stream);
-  cmd->add_option("--rover", args->rover,
-                  "Rover (antenna 2) observation log: RINEX 2/3, UBX or RTCM 3 (with --live: "
-                  "also a FIFO or tcp://host:port)")
+  cmd->add_option(
+         "--rover", args->rover,
+         "Rover (antenna 2) observation log: RINEX 2/3, UBX or RTCM 3 (with --live: "
+         "also a FIFO, tcp://host:port or a serial port serial:///dev/ttyUSB0?baud=115200)")
       ->required()
       ->check(log_or_stream);
   cmd->add_option("--nav", args->nav,
@@ -350,9 +360,10 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
   cmd->add_flag("--compare-relposned", args->compare_relposned,
                 "Add the u-blox NAV-RELPOSNED heading of a UBX log (the rover's, else the "
                 "base's) and our heading minus it; summary on stderr");
-  cmd->add_flag("--live", args->live,
-                "Read growing files, FIFOs or tcp://host:port streams; one flushed line per "
-                "base epoch as soon as both epochs are in, with a latency_ms column");
+  cmd->add_flag(
+      "--live", args->live,
+      "Read growing files, FIFOs, tcp://host:port streams or serial ports; one flushed line per "
+      "base epoch as soon as both epochs are in, with a latency_ms column");
   AddLiveOptions(cmd, &args->live_options);
   cmd->add_option("--systems", args->systems,
                   "Systems to difference: letters of G E C J R (R: GLONASS G1/G2, FDMA; used "

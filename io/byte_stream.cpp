@@ -7,6 +7,7 @@
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -103,7 +104,70 @@ int ConnectTcp(const std::string& spec, double timeout_s) {
   }
 }
 
+// The termios constant of a baud rate; false for a rate it has none for.
+bool BaudConstant(int baud, speed_t* out) {
+  static const std::pair<int, speed_t> kRates[] = {
+      {1200, B1200},       {2400, B2400},       {4800, B4800},       {9600, B9600},
+      {19200, B19200},     {38400, B38400},     {57600, B57600},     {115200, B115200},
+      {230400, B230400},   {460800, B460800},   {500000, B500000},   {576000, B576000},
+      {921600, B921600},   {1000000, B1000000}, {1152000, B1152000}, {1500000, B1500000},
+      {2000000, B2000000}, {3000000, B3000000}, {4000000, B4000000}};
+  for (const auto& [rate, constant] : kRates)
+    if (rate == baud) {
+      *out = constant;
+      return true;
+    }
+  return false;
+}
+
+// Raw 8N1 reception at `baud` (0: the current rate) on a terminal `fd`.
+void MakeRaw(int fd, int baud, const std::string& spec) {
+  termios t{};
+  if (tcgetattr(fd, &t) != 0)
+    throw ParseError(spec, 0,
+                     std::string("cannot read the port settings: ") + std::strerror(errno));
+  cfmakeraw(&t);
+  t.c_cflag |= CLOCAL | CREAD;  // no modem control; receiver on
+  t.c_cflag &= ~static_cast<tcflag_t>(CSTOPB | PARENB);
+  t.c_cc[VMIN] = 1;
+  t.c_cc[VTIME] = 0;
+  if (baud > 0) {
+    speed_t speed{};
+    BaudConstant(baud, &speed);
+    cfsetispeed(&t, speed);
+    cfsetospeed(&t, speed);
+  }
+  if (tcsetattr(fd, TCSANOW, &t) != 0)
+    throw ParseError(spec, 0, std::string("cannot set raw mode: ") + std::strerror(errno));
+}
+
 }  // namespace
+
+bool ByteStream::ParseSerialSpec(const std::string& spec, std::string* path, int* baud,
+                                 std::string* error) {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why + " (expected serial://PATH or serial://PATH?baud=N)";
+    return false;
+  };
+  if (!IsSerialSpec(spec)) return fail("not a serial:// spec");
+  const std::string rest = spec.substr(9);
+  const auto query = rest.find('?');
+  *path = rest.substr(0, query);
+  *baud = 0;
+  if (path->empty()) return fail("no device path");
+  if (query == std::string::npos) return true;
+  const std::string q = rest.substr(query + 1);
+  if (q.rfind("baud=", 0) != 0) return fail("unknown parameter '" + q + "'");
+  const std::string n = q.substr(5);
+  speed_t unused{};
+  if (n.empty() || n.size() > 7 || n.find_first_not_of("0123456789") != std::string::npos ||
+      !BaudConstant(std::stoi(n), &unused))
+    return fail("baud rate '" + n +
+                "' is none of 1200 2400 4800 9600 19200 38400 57600 115200 230400 460800 "
+                "500000 576000 921600 1000000 1152000 1500000 2000000 3000000 4000000");
+  *baud = std::stoi(n);
+  return true;
+}
 
 std::unique_ptr<ByteStream> ByteStream::Open(const std::string& spec, const Options& options) {
   if (spec.rfind("tcp://", 0) == 0 && options.reconnect) {
@@ -117,8 +181,28 @@ std::unique_ptr<ByteStream> ByteStream::Open(const std::string& spec, const Opti
     const int fd = ConnectTcp(spec, options.connect_timeout_s);
     return std::unique_ptr<ByteStream>(new ByteStream(fd, Kind::kTcp, spec, options));
   }
+  std::string path = spec;
+  int baud = 0;
+  if (IsSerialSpec(spec)) {
+    std::string error;
+    if (!ParseSerialSpec(spec, &path, &baud, &error)) throw ParseError(spec, 0, error);
+  }
   struct stat st {};
-  if (stat(spec.c_str(), &st) != 0) throw ParseError(spec, 0, "cannot open file");
+  if (stat(path.c_str(), &st) != 0)
+    throw ParseError(spec, 0, IsSerialSpec(spec) ? "no such device" : "cannot open file");
+  if (IsSerialSpec(spec) || S_ISCHR(st.st_mode)) {
+    if (!S_ISCHR(st.st_mode)) throw ParseError(spec, 0, "is not a character device");
+    // O_NOCTTY: the port must not become our controlling terminal.
+    const int fd = open(path.c_str(), O_RDONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) throw ParseError(spec, 0, std::string("cannot open: ") + std::strerror(errno));
+    try {
+      if (isatty(fd)) MakeRaw(fd, baud, spec);
+    } catch (...) {
+      close(fd);
+      throw;
+    }
+    return std::unique_ptr<ByteStream>(new ByteStream(fd, Kind::kSerial, spec, options));
+  }
   if (S_ISDIR(st.st_mode)) throw ParseError(spec, 0, "is a directory");
   const bool fifo = S_ISFIFO(st.st_mode);
   // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer.

@@ -1,11 +1,11 @@
 // ByteStream: a std::streambuf over a byte source that may still be growing
 // or arriving: a regular file (optionally followed like `tail -f`), a FIFO,
-// or a TCP client connection ("tcp://host:port"). Reads block until at least
-// one byte is there, the source ends, or Cancel() is called from another
-// thread, so the observation readers' std::istream code works unchanged on
-// live sources when each runs in its own thread. ReadAvailable() is the read
-// the binary readers use: it returns what a read delivers instead of waiting
-// for a full chunk.
+// a TCP client connection ("tcp://host:port"), or a serial port
+// ("serial:///dev/ttyUSB0?baud=115200", or the path of any character device). Reads block until at
+// least one byte is there, the source ends, or Cancel() is called from another thread, so the
+// observation readers' std::istream code works unchanged on live sources when each runs in its own
+// thread. ReadAvailable() is the read the binary readers use: it returns what a read delivers
+// instead of waiting for a full chunk.
 //
 // TCP with Options::reconnect: a refused connection and a connection the
 // server closes (or that fails) are retried with exponential back-off
@@ -14,6 +14,12 @@
 // condition (`solve --live`: the idle and overall timeouts). Bytes resume
 // from the new connection; the binary readers resynchronise on the next
 // frame header.
+//
+// Serial ports are set to raw mode (termios: no echo, no line editing, no
+// translation of CR/LF, 8N1, receiver on, modem lines ignored) at the baud
+// rate of the spec; a plain device path keeps the port's current rate. The
+// stream ends when the device hangs up (a pty whose other side closed); a
+// port that stays silent ends by its reader's idle timeout.
 #pragma once
 
 #include <atomic>
@@ -29,7 +35,7 @@ namespace dualheading::io {
 
 class ByteStream : public std::streambuf {
  public:
-  enum class Kind { kFile, kFifo, kTcp };
+  enum class Kind { kFile, kFifo, kTcp, kSerial };
   struct Options {
     // Regular files: at the end wait for the file to grow instead of
     // ending (the writer may still be appending). FIFOs end when the last
@@ -50,11 +56,17 @@ class ByteStream : public std::streambuf {
     std::size_t buffer_bytes = 65536;
   };
 
-  // `spec` is "tcp://host:port" or a path (FIFO or regular file). A FIFO is
-  // opened without waiting for its writer. Throws ParseError (line 0) when
-  // the source cannot be opened or connected.
+  // `spec` is "tcp://host:port", "serial://PATH[?baud=N]" or a path (FIFO,
+  // regular file, character device). A FIFO is opened without waiting for
+  // its writer. Throws ParseError (line 0) when the source cannot be opened
+  // or connected, or the baud rate is not one termios knows.
   static std::unique_ptr<ByteStream> Open(const std::string& spec, const Options& options);
   static std::unique_ptr<ByteStream> Open(const std::string& spec) { return Open(spec, Options()); }
+  // Whether `spec` is a "serial://" spec, and its device path and baud rate
+  // (0: keep the port's); false with the reason in `error` for a bad one.
+  static bool IsSerialSpec(const std::string& spec) { return spec.rfind("serial://", 0) == 0; }
+  static bool ParseSerialSpec(const std::string& spec, std::string* path, int* baud,
+                              std::string* error);
   ~ByteStream() override;
   ByteStream(const ByteStream&) = delete;
   ByteStream& operator=(const ByteStream&) = delete;

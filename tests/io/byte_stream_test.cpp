@@ -2,7 +2,9 @@
 // without its writer and ends when the writer closes, a TCP client reads a
 // loopback server's bytes, Cancel() ends a blocked read, Peek leaves the bytes
 // to read, and the RINEX and UBX readers give the same epochs from a stream
-// as from the file. Every blocking step has a watchdog so nothing can hang.
+// (TCP, and a serial port: one side of a pty pair) as from the file; a serial
+// port is put in raw mode so binary bytes pass unchanged. Every blocking step has a watchdog so
+// nothing can hang.
 #include "io/byte_stream.h"
 
 #include <arpa/inet.h>
@@ -11,6 +13,7 @@
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -362,6 +365,120 @@ TEST(ByteStream, UbxReaderOverTcpMatchesFile) {
   EXPECT_FALSE(from_stream.Next(&b));
   EXPECT_EQ(epochs, 75);
   EXPECT_EQ(from_stream.frames().summary().frames, from_file.frames().summary().frames);
+  EXPECT_EQ(from_stream.frames().summary().checksum_failures, 0u);
+  EXPECT_FALSE(dog.fired());
+}
+
+// A pty pair: what is written to `master` arrives at the terminal `slave`,
+// as from a serial port's wire.
+struct Pty {
+  int master = -1;
+  std::string slave;
+  Pty() {
+    master = posix_openpt(O_RDWR | O_NOCTTY);
+    if (master >= 0 && grantpt(master) == 0 && unlockpt(master) == 0) slave = ptsname(master);
+  }
+  ~Pty() { Close(); }
+  void Close() {
+    if (master >= 0) close(master);
+    master = -1;
+  }
+  bool Write(const std::string& bytes, std::size_t chunk) {
+    for (std::size_t done = 0; done < bytes.size();) {
+      const ssize_t n = write(master, bytes.data() + done, std::min(chunk, bytes.size() - done));
+      if (n <= 0) return false;
+      done += static_cast<std::size_t>(n);
+    }
+    return true;
+  }
+};
+
+TEST(ByteStream, SerialPortIsRawAndEndsWhenTheDeviceHangsUp) {
+  Pty pty;
+  ASSERT_FALSE(pty.slave.empty());
+  auto s = ByteStream::Open("serial://" + pty.slave + "?baud=115200");
+  EXPECT_EQ(s->kind(), ByteStream::Kind::kSerial);
+  Watchdog dog(s.get(), 10s);
+  {
+    // The port's settings as the reader left them: raw 8N1 at 115200 baud.
+    const int fd = open(pty.slave.c_str(), O_RDONLY | O_NOCTTY | O_NONBLOCK);
+    termios t{};
+    ASSERT_EQ(tcgetattr(fd, &t), 0);
+    close(fd);
+    EXPECT_EQ(t.c_lflag & (ICANON | ECHO | ISIG), 0u);
+    EXPECT_EQ(t.c_iflag & (ICRNL | IXON), 0u);
+    EXPECT_EQ(cfgetispeed(&t), static_cast<speed_t>(B115200));
+  }
+  // CR, Ctrl-C, DEL and NUL: a cooked terminal would translate, signal,
+  // erase or buffer them until a newline.
+  const std::string bytes("\xb5\x62\r\x03\x7f\x00 no newline", 18);
+  ASSERT_TRUE(pty.Write(bytes, bytes.size()));
+  ByteIstream in(std::move(s));
+  std::string got;
+  char buf[64];
+  while (got.size() < bytes.size()) {
+    const std::size_t n = ReadAvailable(in, buf, sizeof buf);
+    if (n == 0) break;
+    got.append(buf, n);
+  }
+  EXPECT_EQ(got, bytes);
+  pty.Close();  // the device hangs up: the stream ends
+  EXPECT_EQ(ReadAvailable(in, buf, sizeof buf), 0u);
+  EXPECT_FALSE(dog.fired());
+}
+
+TEST(ByteStream, SerialSpecs) {
+  std::string path, error;
+  int baud = -1;
+  ASSERT_TRUE(ByteStream::ParseSerialSpec("serial:///dev/ttyUSB0", &path, &baud, &error));
+  EXPECT_EQ(path, "/dev/ttyUSB0");
+  EXPECT_EQ(baud, 0);  // keep the port's rate
+  ASSERT_TRUE(
+      ByteStream::ParseSerialSpec("serial:///dev/ttyACM1?baud=921600", &path, &baud, &error));
+  EXPECT_EQ(baud, 921600);
+  for (const char* bad : {"serial://", "serial:///dev/x?baud=123", "serial:///dev/x?baud=",
+                          "serial:///dev/x?speed=9600", "serial:///dev/x?baud=96OO"}) {
+    EXPECT_FALSE(ByteStream::ParseSerialSpec(bad, &path, &baud, &error)) << bad;
+    EXPECT_NE(error.find("expected serial://PATH"), std::string::npos) << error;
+  }
+  EXPECT_THROW(ByteStream::Open("serial:///no/such/tty"), ParseError);
+  const std::string file = test::DataPath("real/septentrio_static_1m/base.obs");
+  try {
+    ByteStream::Open("serial://" + file);
+    FAIL() << "opened a regular file as a serial port";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a character device"), std::string::npos) << e.what();
+  }
+}
+
+// The u-blox sample through a serial port (a pty) in 100-byte writes, as a
+// receiver's UART delivers it: the same epochs as from the file.
+TEST(ByteStream, UbxReaderOverSerialPortMatchesFile) {
+  const std::string file =
+      test::DataPath("ubx/pygnssutils_f9p_rawx_sfrbx/") + "pygpsdata_testobsnavdata.log";
+  Pty pty;
+  ASSERT_FALSE(pty.slave.empty());
+  auto s = ByteStream::Open(pty.slave);  // a character device path works as well
+  ASSERT_EQ(s->kind(), ByteStream::Kind::kSerial);
+  Watchdog dog(s.get(), 30s);
+  bool written = false;
+  std::thread writer([&] { written = pty.Write(FileBytes(file), 100); });
+  UbxReader from_stream(std::make_unique<ByteIstream>(std::move(s)), pty.slave, nullptr,
+                        UbxReader::Options());
+  UbxReader from_file(file);
+  ObsEpoch a, b;
+  int epochs = 0;
+  while (from_file.Next(&a)) {
+    ASSERT_TRUE(from_stream.Next(&b)) << "epoch " << epochs;
+    ASSERT_EQ(a.time, b.time);
+    ASSERT_EQ(a.sats.size(), b.sats.size());
+    ++epochs;
+  }
+  writer.join();
+  EXPECT_TRUE(written);
+  pty.Close();
+  EXPECT_FALSE(from_stream.Next(&b));
+  EXPECT_EQ(epochs, 75);
   EXPECT_EQ(from_stream.frames().summary().checksum_failures, 0u);
   EXPECT_FALSE(dog.fired());
 }
