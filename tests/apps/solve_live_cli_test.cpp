@@ -13,6 +13,7 @@
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -478,6 +479,55 @@ TEST(SolveLiveCli, TcpOutputServesTwoClientsOneJoiningLate) {
       << "the late client's rows are not the first client's last " << late_rows;
   EXPECT_NE(err.find("tcp output: served 2 clients (0 disconnected, 0 dropped"), std::string::npos)
       << err;
+}
+
+// Both receivers on serial ports (two pty pairs, the real pair's logs written
+// into the other sides in 64-byte pieces): every epoch solved, the run ends
+// by the idle timeout (a serial port does not end by itself).
+TEST(SolveLiveCli, SerialPortsFromPtyPairs) {
+  int masters[2] = {-1, -1};
+  std::string slaves[2];
+  for (int k = 0; k < 2; ++k) {
+    masters[k] = posix_openpt(O_RDWR | O_NOCTTY);
+    ASSERT_GE(masters[k], 0);
+    ASSERT_EQ(grantpt(masters[k]), 0);
+    ASSERT_EQ(unlockpt(masters[k]), 0);
+    slaves[k] = ptsname(masters[k]);
+    // Raw before any byte is written, whenever the CLI opens it (the CLI
+    // sets raw mode too; io::ByteStream's test checks that).
+    const int slave = open(slaves[k].c_str(), O_RDWR | O_NOCTTY);
+    termios t{};
+    ASSERT_EQ(tcgetattr(slave, &t), 0);
+    cfmakeraw(&t);
+    ASSERT_EQ(tcsetattr(slave, TCSANOW, &t), 0);
+    close(slave);
+  }
+  bool ok[2] = {false, false};
+  std::thread writers[2];
+  const std::string logs[2] = {FileText(kDir + "base.obs"), FileText(kDir + "rover.obs")};
+  for (int k = 0; k < 2; ++k) {
+    writers[k] = std::thread([&, k] {
+      const auto deadline = Clock::now() + 60s;
+      bool good = true;
+      for (std::size_t done = 0; good && done < logs[k].size(); done += 64)
+        good = WriteAll(masters[k], logs[k].substr(done, 64), deadline);
+      ok[k] = good;
+    });
+  }
+  std::string err;
+  const auto lines = RunLive("solve --live --live-idle-exit-s 1.5 --base serial://" + slaves[0] +
+                                 "?baud=115200 --rover " + slaves[1] + " " + kSolveArgs,
+                             &err);
+  for (int k = 0; k < 2; ++k) {
+    writers[k].join();
+    close(masters[k]);
+  }
+  EXPECT_TRUE(ok[0] && ok[1]);
+  ASSERT_EQ(lines.size(), 301u) << err;
+  int fixed = 0;
+  for (const auto& l : lines) fixed += l.record.status == io::HeadingStatus::kFixed;
+  EXPECT_EQ(fixed, 301) << err;
+  EXPECT_NE(err.find("ended after the idle timeout"), std::string::npos) << err;
 }
 
 TEST(SolveLiveCli, UnreachableStreamIsAUsageError) {
