@@ -530,6 +530,72 @@ TEST(SolveLiveCli, SerialPortsFromPtyPairs) {
   EXPECT_NE(err.find("ended after the idle timeout"), std::string::npos) << err;
 }
 
+// --live-reconnect when the base's server goes away mid-stream (connection
+// and listening socket closed: connections are refused for a second) and
+// comes back on the same port with the rest of the log: the run goes on and
+// every base epoch is written.
+TEST(SolveLiveCli, ReconnectsWhenTheServerGoesAwayAndComesBack) {
+  std::signal(SIGPIPE, SIG_IGN);
+  const std::string log = FileText(kDir + "base.obs");
+  std::size_t half = 0;
+  for (int k = 0; k <= 150; ++k) half = log.find("\n> ", half + 1);
+  ASSERT_NE(half, std::string::npos);
+  const std::string parts[2] = {log.substr(0, half + 1), log.substr(half + 1)};
+  auto listen_on = [](int port) {
+    // CLOEXEC: the CLI (a child of this process) must not inherit the
+    // listener, or the port would stay open while the server is "gone".
+    const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    const int one = 1;
+    setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    socklen_t len = sizeof a;
+    if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || listen(fd, 1) != 0 ||
+        getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
+      close(fd);
+      return std::pair<int, int>{-1, 0};
+    }
+    return std::pair<int, int>{fd, ntohs(a.sin_port)};
+  };
+  auto [listener, port] = listen_on(0);
+  ASSERT_GE(listener, 0);
+  int served = 0;
+  std::thread server([&, listener = listener, port = port] {
+    int fd = listener;
+    for (int k = 0; k < 2 && fd >= 0; ++k) {
+      pollfd p{fd, POLLIN, 0};
+      if (poll(&p, 1, 20000) <= 0) break;
+      const int c = accept(fd, nullptr, nullptr);
+      if (c < 0) break;
+      if (WriteAll(c, parts[k], Clock::now() + 20s)) ++served;
+      close(c);
+      close(fd);  // the server is gone: connections are refused
+      fd = -1;
+      if (k == 0) {
+        std::this_thread::sleep_for(1s);
+        fd = listen_on(port).first;  // and back
+      }
+    }
+    if (fd >= 0) close(fd);
+  });
+  std::string err;
+  const auto lines = RunLive(
+      "solve --live --live-reconnect --live-reconnect-initial-s 0.1 --live-reconnect-max-s 0.4 "
+      "--live-idle-exit-s 3 --base tcp://127.0.0.1:" +
+          std::to_string(port) + " --rover " + kDir + "rover.obs " + kSolveArgs,
+      &err);
+  server.join();
+  EXPECT_EQ(served, 2) << err;
+  ASSERT_EQ(lines.size(), 301u) << err;
+  int fixed = 0;
+  for (const auto& l : lines) fixed += l.record.status == io::HeadingStatus::kFixed;
+  EXPECT_GE(fixed, 290) << err;
+  // The epochs after the outage are there and solved.
+  EXPECT_EQ(lines.back().record.status, io::HeadingStatus::kFixed) << err;
+}
+
 TEST(SolveLiveCli, UnreachableStreamIsAUsageError) {
   const auto run = test::RunCliCapturingStderr(
       "solve --live --base tcp://127.0.0.1:1 --rover tcp://127.0.0.1:1 " + kSolveArgs);
