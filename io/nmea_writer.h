@@ -1,5 +1,5 @@
-// NmeaWriter: one heading epoch as NMEA 0183 sentences that gpsd, ArduPilot
-// and PX4 take: time, the receiver's single-point position, heading, pitch.
+// NmeaWriter: one heading epoch as NMEA 0183 sentences that gpsd and
+// ArduPilot take: time, the receiver's single-point position, heading, pitch.
 //
 // Every sentence is "$" + body + "*hh\r\n", hh the XOR of the bytes between
 // '$' and '*' in two upper-case hex digits. Per epoch, in this order (the
@@ -42,8 +42,8 @@
 // "unknown", XDR has no decoder); its PASHR decoder stores heading and pitch
 // without reporting them, so a PASHR just before HDT in the same cycle puts
 // the pitch into HDT's ATT report. TPV needs GGA/RMC time and position.
-// ArduPilot's and PX4's NMEA drivers need GGA and RMC and take the yaw from
-// HDT or THS (mode A).
+// ArduPilot's NMEA driver takes position and time from GGA and RMC and the
+// yaw from HDT or THS, skipping them when the heading field is empty.
 #pragma once
 
 #include <limits>
