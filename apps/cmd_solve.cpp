@@ -1,5 +1,6 @@
 // `dualheading solve`: heading of every base epoch from two receivers' logs, offline
 // here or live from streams (--live, apps/solve_live.cpp).
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -58,6 +59,18 @@ io::HeadingFormat FormatOf(const std::string& name) {
   return name == "jsonl"  ? io::HeadingFormat::kJsonLines
          : name == "nmea" ? io::HeadingFormat::kNmea
                           : io::HeadingFormat::kCsv;
+}
+
+// A terminal device (a serial port): it never ends, so only --live reads it.
+// Other character devices (/dev/zero) go to the readers, whose limits refuse them.
+bool IsSerialPort(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_character_file(path, ec)) return false;
+  const int fd = open(path.c_str(), O_RDONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool tty = isatty(fd) != 0;
+  close(fd);
+  return tty;
 }
 
 // The pipeline options from the arguments; false (after a message) when they
@@ -157,7 +170,7 @@ int RunSolve(const SolveArgs& a) {
   for (const auto* path : {&a.base, &a.rover}) {
     std::error_code ec;
     if (path->rfind("tcp://", 0) == 0 || path->rfind("serial://", 0) == 0 ||
-        std::filesystem::is_fifo(*path, ec) || std::filesystem::is_character_file(*path, ec)) {
+        std::filesystem::is_fifo(*path, ec) || IsSerialPort(*path)) {
       std::cerr << "solve: " << *path << ": TCP streams, serial ports and FIFOs need --live\n";
       return kExitUsage;
     }
