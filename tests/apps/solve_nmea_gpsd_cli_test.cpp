@@ -3,7 +3,9 @@
 // reaches a TPV report, and every fixed epoch's heading and pitch reach an ATT
 // report equal to the CSV solution within the NMEA rounding. Skipped only
 // when gpsfake/gpspipe are not installed (scripts/bootstrap.sh installs
-// them). Every process runs under `timeout`, gpsd on a free port.
+// them). Every process runs under `timeout`, gpsd on a free port. Also,
+// without gpsd: --nmea-talker, and a wrong --baseline-length (every epoch
+// float) writes time and position but no heading or pitch anywhere.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -163,6 +165,39 @@ TEST(SolveNmeaGpsdCli, GpsdReportsHeadingPitchAndTime) {
     ++matched;
   }
   EXPECT_EQ(matched, 301);
+}
+
+TEST(SolveNmeaCli, FloatEpochsGiveTimeAndPositionButNoHeadingOrPitch) {
+  // 0.95 m instead of 0.9902 m: no epoch passes validation (all float).
+  const std::string args = "--base " + kDir + "base.obs --rover " + kDir + "rover.obs --nav " +
+                           kDir + "base.nav --baseline-length 0.95 --quiet";
+  const std::string path = test::TmpPath("float.nmea");
+  ASSERT_EQ(
+      test::RunCli("solve " + args + " --format nmea --nmea-talker GP --output " + path).exit_code,
+      0);
+  std::map<std::string, int> count;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    ASSERT_EQ(line.back(), '\r') << line;
+    const std::string type = line.substr(1, 5);
+    ++count[type];
+    if (type == "GPHDT") EXPECT_EQ(line.substr(0, 10), "$GPHDT,,T*") << line;
+    if (type == "GPTHS") EXPECT_EQ(line.substr(0, 10), "$GPTHS,,V*") << line;
+    if (type == "PASHR") EXPECT_EQ(line.substr(0, 22), "$PASHR,,,T,,,,,,,0,*10") << line;
+    if (type == "GPGGA") EXPECT_NE(line.find(",N,13658."), std::string::npos) << line;
+  }
+  for (const char* type : {"GPZDA", "GPGGA", "GPRMC", "PASHR", "GPHDT", "GPTHS"})
+    EXPECT_EQ(count[type], 301) << type;
+  EXPECT_EQ(count.size(), 6u);
+  // The talker is two upper-case letters.
+  for (const char* bad : {"gn", "G", "GNS", "G1"}) {
+    const auto run = test::RunCliCapturingStderr("solve " + args + " --format nmea --nmea-talker " +
+                                                 bad + " --output " + path);
+    EXPECT_EQ(run.exit_code, 2) << bad;
+    EXPECT_NE(run.err.find("--nmea-talker: talker must be two upper-case letters"),
+              std::string::npos)
+        << run.err;
+  }
 }
 
 }  // namespace
