@@ -198,7 +198,12 @@ void TcpOutputServer::Run() {
       for (const auto& c : clients_)
         fds.push_back({c->fd, static_cast<short>(POLLIN | (c->Unsent() > 0 ? POLLOUT : 0)), 0});
     }
-    if (poll(fds.data(), fds.size(), kPollMs) < 0 && errno != EINTR) return;
+    if (poll(fds.data(), fds.size(), kPollMs) < 0 && errno != EINTR) {
+      std::lock_guard<std::mutex> lock(mutex_);  // cannot wait: serve nobody
+      for (const auto& c : clients_) close(c->fd);
+      clients_.clear();
+      return;
+    }
     if (fds[0].revents & POLLIN) {
       char drain[64];
       while (read(wake_fd_[0], drain, sizeof drain) > 0) {
