@@ -20,6 +20,13 @@ bool IsFileSpec(const std::string& spec) {
   return !spec.empty() && spec != "-" && spec.rfind("tcp://", 0) != 0;
 }
 
+// The file a spec reads: serial://PATH?baud=N reads PATH.
+std::string FileOfSpec(const std::string& spec) {
+  if (spec.rfind("serial://", 0) != 0) return spec;
+  return spec.substr(9,
+                     spec.find('?') == std::string::npos ? std::string::npos : spec.find('?') - 9);
+}
+
 }  // namespace
 
 bool OutputFile::SameFile(const std::string& a, const std::string& b) {
@@ -33,7 +40,7 @@ std::string OutputFile::CheckNotAnInput(const std::string& path,
                                         const std::vector<std::string>& inputs) {
   if (!IsFileSpec(path)) return {};
   for (const auto& input : inputs)
-    if (IsFileSpec(input) && SameFile(path, input))
+    if (IsFileSpec(input) && SameFile(path, FileOfSpec(input)))
       return path + " is the same file as the input " + input +
              "; refusing to overwrite an input (choose another output name)";
   return {};

@@ -114,6 +114,9 @@ TEST(OutputFile, RefusesAnInputByInodeNotByName) {
   EXPECT_EQ(Slurp(input), "precious rover log\n");
   EXPECT_TRUE(OutputFile::CheckNotAnInput(test::TmpPath("of_other.csv"), {input}).empty());
   EXPECT_TRUE(OutputFile::CheckNotAnInput("-", {input}).empty());
+  // A serial:// input is its device path.
+  EXPECT_FALSE(OutputFile::CheckNotAnInput(input, {"serial://" + input + "?baud=9600"}).empty());
+  EXPECT_FALSE(OutputFile::CheckNotAnInput(input, {"serial://" + input}).empty());
 }
 
 TEST(OutputFile, SymlinkedOutputReplacesItsTarget) {
