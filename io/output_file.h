@@ -47,8 +47,8 @@ class OutputFile {
     // (RinexObsWriter, UbxWriter, cairo) writes write_path() itself and
     // Commit() only renames it.
     bool open_stream = true;
-    // The run's inputs ("-" and tcp:// specs are skipped): the constructor
-    // refuses PATH when it is one of them.
+    // The run's inputs ("-" and tcp:// specs are skipped, serial://DEV is
+    // DEV): the constructor refuses PATH when it is one of them.
     std::vector<std::string> inputs;
   };
 
