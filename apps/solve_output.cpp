@@ -5,9 +5,9 @@
 #include <cmath>
 #include <utility>
 
-#include "io/constants.h"
-#include "io/obs_epoch.h"
-#include "solver/geodesy.h"
+#include "dualheading/io/constants.h"
+#include "dualheading/io/obs_epoch.h"
+#include "dualheading/solver/gnss/geodesy.h"
 
 namespace dualheading::apps {
 namespace {

@@ -23,8 +23,8 @@
 #include <string>
 #include <thread>
 
-#include "io/gnss_time.h"
-#include "io/heading_csv.h"
+#include "dualheading/io/csv/heading_csv.h"
+#include "dualheading/io/gnss_time.h"
 #include "popen_cli.h"
 #include "test_paths.h"
 
