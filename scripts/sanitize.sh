@@ -2,7 +2,8 @@
 # Builds the whole project with AddressSanitizer + UBSan (g++, -DDUALHEADING_SANITIZE=ON) in
 # build-asan and runs the whole test suite (io, solver, nav, apps) through ctest. Part of CI
 # (.ci/run). -O1 keeps the build and the instrumented run short while ASan still sees every
-# access; NDEBUG as in Release so the tests check the shipped behaviour.
+# access; -g1 (line tables) is all a report's file:line needs and halves the debug info to
+# compile and link; NDEBUG as in Release so the tests check the shipped behaviour.
 # Usage: scripts/sanitize.sh [extra ctest args...]
 # Env:   BUILD_DIR (build-asan), JOBS (2), SANITIZE_BUILD_ONLY=1 (build, do not test)
 set -euo pipefail
@@ -11,7 +12,7 @@ BUILD_DIR=${BUILD_DIR:-build-asan}
 JOBS=${JOBS:-2}
 
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=g++ \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DDUALHEADING_SANITIZE=ON -DDUALHEADING_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build "$BUILD_DIR" -j"$JOBS"
 [ "${SANITIZE_BUILD_ONLY:-0}" = 1 ] && exit 0
@@ -27,6 +28,14 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:exitcode=23
 export LSAN_OPTIONS=suppressions=$PWD/scripts/lsan_suppressions.txt
 # install_consumer builds a stranger's project against the installed static libraries without
 # the sanitizer runtime: a packaging check, run by the Release suite (scripts/test.sh).
+# Left out here, run by the Release suite: tests that repeat code paths the other tests
+# already take, hundreds of times, for statistics or for coverage of every option
+# (62 solver configurations, every numeric option of every subcommand with five bad values,
+# Monte-Carlo seeds of the smoother): 270 of the 734 test-seconds of the Release suite
+# (2026-12-20), and several times that instrumented, for no path the single runs miss.
+repeated='^(install_consumer|FixedIntegrityProperty\..*|IntegrityCli\.EveryNumericOption.*'
+repeated+='|.*GaoConsistency\.SigmaIsConsistentOverSeeds.*|GaoMonteCarlo\..*'
+repeated+='|.*GaoFusion\.BelowCrbBoundedThroughOutageAndConsistent.*)$'
 start=$SECONDS
-ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$JOBS" --timeout 1200 -E '^install_consumer$' "$@"
+ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$JOBS" --timeout 1200 -E "$repeated" "$@"
 echo "sanitize: ctest took $((SECONDS - start)) s"
