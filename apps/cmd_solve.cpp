@@ -1,5 +1,6 @@
 // `dualheading solve`: heading of every base epoch from two receivers' logs, offline
 // here or live from streams (--live, apps/solve_live.cpp).
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,6 +22,7 @@
 #include "dualheading/io/output/output_file.h"
 #include "dualheading/io/rinex/rinex_nav_reader.h"
 #include "dualheading/io/rinex/rinex_obs_reader.h"
+#include "dualheading/io/stream/byte_stream.h"
 #include "dualheading/nav/fusion/gyro_aided_heading.h"
 #include "dualheading/solver/gnss/epoch_pairer.h"
 #include "dualheading/solver/heading/heading_pipeline.h"
@@ -46,6 +48,7 @@ struct SolveArgs {
   std::string systems = SystemLetters(LibraryDefaults().dd.systems), frequencies = "all";
   std::string search = solver::ToString(LibraryDefaults().heading.search);
   std::string mode = solver::ToString(LibraryDefaults().mode);
+  io::NmeaWriter::Options nmea;  // --nmea-talker
   std::vector<std::string> nav;
   double baseline_length_m = 0.0, baseline_sigma_m = LibraryDefaults().heading.baseline_sigma_m;
   double elevation_mask_deg = LibraryDefaults().dd.elevation_mask_deg;
@@ -75,6 +78,18 @@ io::HeadingFormat FormatOf(const std::string& name) {
   return name == "jsonl"  ? io::HeadingFormat::kJsonLines
          : name == "nmea" ? io::HeadingFormat::kNmea
                           : io::HeadingFormat::kCsv;
+}
+
+// A terminal device (a serial port): it never ends, so only --live reads it.
+// Other character devices (/dev/zero) go to the readers, whose limits refuse them.
+bool IsSerialPort(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_character_file(path, ec)) return false;
+  const int fd = open(path.c_str(), O_RDONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool tty = isatty(fd) != 0;
+  close(fd);
+  return tty;
 }
 
 // The pipeline options from the arguments; false (after a message) when they
@@ -139,6 +154,7 @@ int RunSolveLive(const SolveArgs& a, solver::HeadingPipeline::Options options) {
   }
   LiveSolveOptions live = a.live_options;
   live.quiet = a.quiet;
+  live.nmea = a.nmea;
   live.inputs = InputsOf(a);
   if (live.reconnect_max_s < live.reconnect_initial_s) {
     std::cerr << "solve: --live-reconnect-max-s must be >= --live-reconnect-initial-s\n";
@@ -172,8 +188,9 @@ int RunSolve(const SolveArgs& a) {
   }
   for (const auto* path : {&a.base, &a.rover}) {
     std::error_code ec;
-    if (path->rfind("tcp://", 0) == 0 || std::filesystem::is_fifo(*path, ec)) {
-      std::cerr << "solve: " << *path << ": TCP streams and FIFOs need --live\n";
+    if (path->rfind("tcp://", 0) == 0 || path->rfind("serial://", 0) == 0 ||
+        std::filesystem::is_fifo(*path, ec) || IsSerialPort(*path)) {
+      std::cerr << "solve: " << *path << ": TCP streams, serial ports and FIFOs need --live\n";
       return kExitUsage;
     }
   }
@@ -222,6 +239,10 @@ int RunSolve(const SolveArgs& a) {
     return kExitRuntime;
   }
   writer->set_flush_each_line(false);
+  if (writer->server() && !a.quiet)
+    std::fprintf(stderr, "solve: serving the output on %s\n", writer->server()->address().c_str());
+  writer->set_nmea_options(a.nmea);
+  const bool nmea = FormatOf(a.format) == io::HeadingFormat::kNmea;
 
   const auto start = std::chrono::steady_clock::now();
   solver::HeadingPipeline pipeline(options, in->ephemeris);
@@ -240,8 +261,9 @@ int RunSolve(const SolveArgs& a) {
       const auto result = gyro ? WithGyroReason(gyro->Process(base_epoch, rover))
                                : pipeline.Process(base_epoch, rover);
       const io::HeadingRecord record = ToRecord(result.fix);
-      writer->Write(
-          record, relposned ? relposned->Compare(base_epoch.time, record) : std::vector<double>{});
+      writer->Write(record,
+                    relposned ? relposned->Compare(base_epoch.time, record) : std::vector<double>{},
+                    nmea ? NmeaPositionOf(result.base_spp) : std::nullopt);
       tally.Add(result.fix, result.message);
       if (progress && tally.epochs % 100 == 0)
         std::fprintf(stderr, "\r%ld epochs, %ld fixed", tally.epochs, tally.fixed);
@@ -258,6 +280,8 @@ int RunSolve(const SolveArgs& a) {
     tally.Print(stderr);
     if (gyro) std::fprintf(stderr, "%s\n", gyro->summary().BriefReport().c_str());
     if (relposned) relposned->PrintSummary(stderr);
+    if (writer->server())
+      std::fprintf(stderr, "tcp output: %s\n", writer->server()->summary().BriefReport().c_str());
     const auto& c = pairer.counts();
     std::fprintf(stderr, "paired %ld, base only %ld, rover only %ld; warnings %zu\n", c.paired,
                  c.base_only, c.rover_only, warnings.count());
@@ -312,21 +336,29 @@ void AddLiveOptions(CLI::App* cmd, LiveSolveOptions* o) {
 void RegisterSolve(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<SolveArgs>();
   auto* cmd = app.add_subcommand("solve", "Heading and pitch of every base epoch");
-  // A file or FIFO, or with --live also tcp://host:port.
+  // A file or FIFO, or with --live also tcp://host:port or a serial port.
   const CLI::Validator log_or_stream(
       [](std::string& value) {
         if (value.rfind("tcp://", 0) == 0) return std::string();
+        if (io::ByteStream::IsSerialSpec(value)) {
+          std::string path, error;
+          int baud = 0;
+          return io::ByteStream::ParseSerialSpec(value, &path, &baud, &error) ? std::string()
+                                                                              : error;
+        }
         return CLI::ExistingFile(value);
       },
-      "FILE|tcp://HOST:PORT");
-  cmd->add_option("--base", args->base,
-                  "Base (antenna 1) observation log: RINEX 2/3, UBX or RTCM 3 (with --live: "
-                  "also a FIFO or tcp://host:port)")
+      "FILE|tcp://HOST:PORT|serial://DEV[?baud=N]");
+  cmd->add_option(
+         "--base", args->base,
+         "Base (antenna 1) observation log: RINEX 2/3, UBX or RTCM 3 (with --live: "
+         "also a FIFO, tcp://host:port or a serial port serial:///dev/ttyUSB0?baud=115200)")
       ->required()
       ->check(log_or_stream);
-  cmd->add_option("--rover", args->rover,
-                  "Rover (antenna 2) observation log: RINEX 2/3, UBX or RTCM 3 (with --live: "
-                  "also a FIFO or tcp://host:port)")
+  cmd->add_option(
+         "--rover", args->rover,
+         "Rover (antenna 2) observation log: RINEX 2/3, UBX or RTCM 3 (with --live: "
+         "also a FIFO, tcp://host:port or a serial port serial:///dev/ttyUSB0?baud=115200)")
       ->required()
       ->check(log_or_stream);
   cmd->add_option("--nav", args->nav,
@@ -337,19 +369,33 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
       ->required()
       ->check(FiniteRange(0, 100, "m", LowerBound::kExclusive));
   cmd->add_option("--output", args->output,
-                  "Output file, - for stdout; written as OUTPUT.partial and renamed at the end "
-                  "(with --live: written in place); never one of the inputs")
+                  "Output file, - for stdout, or tcp://:PORT (tcp://HOST:PORT) to serve it to "
+                  "any number of TCP clients; a file is written as OUTPUT.partial and renamed at "
+                  "the end (with --live: written in place); never one of the inputs")
       ->capture_default_str();
   cmd->add_option("--format", args->format,
-                  "csv, jsonl (same fields) or nmea ($GNHDT, $GNTHS, $GNXDR pitch)")
+                  "csv, jsonl (same fields) or nmea (ZDA, GGA, RMC from the base's single-point "
+                  "position, PASHR pitch, HDT, THS)")
       ->check(CLI::IsMember({"csv", "jsonl", "nmea"}))
+      ->capture_default_str();
+  cmd->add_option("--nmea-talker", args->nmea.talker,
+                  "--format nmea: talker ID of the standard sentences (two upper-case letters)")
+      ->check(CLI::Validator(
+          [](std::string& value) {
+            io::NmeaWriter::Options o;
+            o.talker = value;
+            std::string error;
+            return o.IsValid(&error) ? std::string() : error;
+          },
+          "XX"))
       ->capture_default_str();
   cmd->add_flag("--compare-relposned", args->compare_relposned,
                 "Add the u-blox NAV-RELPOSNED heading of a UBX log (the rover's, else the "
                 "base's) and our heading minus it; summary on stderr");
-  cmd->add_flag("--live", args->live,
-                "Read growing files, FIFOs or tcp://host:port streams; one flushed line per "
-                "base epoch as soon as both epochs are in, with a latency_ms column");
+  cmd->add_flag(
+      "--live", args->live,
+      "Read growing files, FIFOs, tcp://host:port streams or serial ports; one flushed line per "
+      "base epoch as soon as both epochs are in, with a latency_ms column");
   AddLiveOptions(cmd, &args->live_options);
   cmd->add_option("--systems", args->systems,
                   "Systems to difference: letters of G E C J R (R: GLONASS G1/G2, FDMA; used "

@@ -13,6 +13,7 @@
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -363,6 +364,236 @@ TEST(SolveLiveCli, GrowingFilesAreFollowedUntilIdle) {
   EXPECT_NE(err.find("ended after the idle timeout"), std::string::npos) << err;
   EXPECT_NEAR(lines[150].record.heading_deg,
               offline.at(std::lround(lines[150].record.tow_s * 1000)).heading_deg, 1e-3);
+}
+
+// A TCP client that collects what a server sends until the server closes.
+struct TcpReader {
+  int fd = -1;
+  std::string text;           // read only after Join()
+  std::atomic<int> lines{0};  // newlines received so far
+  std::thread thread;
+
+  bool Connect(int port) {
+    fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    if (connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) return false;
+    thread = std::thread([this] {
+      const auto deadline = Clock::now() + 60s;
+      char buf[4096];
+      while (Clock::now() < deadline) {
+        pollfd p{fd, POLLIN, 0};
+        if (poll(&p, 1, 50) <= 0) continue;
+        const ssize_t n = recv(fd, buf, sizeof buf, 0);
+        if (n <= 0) break;
+        text.append(buf, static_cast<std::size_t>(n));
+        lines += static_cast<int>(std::count(buf, buf + n, '\n'));
+      }
+    });
+    return true;
+  }
+  bool WaitForLines(int n, std::chrono::seconds timeout) const {
+    const auto deadline = Clock::now() + timeout;
+    while (lines < n && Clock::now() < deadline) std::this_thread::sleep_for(5ms);
+    return lines >= n;
+  }
+  std::vector<std::string> Join() {
+    if (thread.joinable()) thread.join();
+    if (fd >= 0) close(fd);
+    std::vector<std::string> out;
+    std::stringstream s(text);
+    for (std::string line; std::getline(s, line);) out.push_back(line);
+    return out;
+  }
+};
+
+// --output tcp://127.0.0.1:0 of a live run over two FIFOs: the first client
+// gets the header and every row; the second, joining after 100 rows, gets
+// the header and then exactly the rows the first got from then on.
+TEST(SolveLiveCli, TcpOutputServesTwoClientsOneJoiningLate) {
+  std::signal(SIGPIPE, SIG_IGN);
+  const std::string base_fifo = test::TmpPath("tcpout_base.fifo");
+  const std::string rover_fifo = test::TmpPath("tcpout_rover.fifo");
+  for (const auto& f : {base_fifo, rover_fifo}) {
+    unlink(f.c_str());
+    ASSERT_EQ(mkfifo(f.c_str(), 0600), 0);
+  }
+  const std::string err_path = test::TmpPath("tcpout_stderr.txt");
+  unlink(err_path.c_str());
+  int exit_code = -1;
+  std::thread cli([&] {
+    const int status = std::system(("timeout -s KILL 60 " + test::CliPath() +
+                                    " solve --live --live-idle-exit-s 5 --base " + base_fifo +
+                                    " --rover " + rover_fifo + " " + kSolveArgs +
+                                    " --output tcp://127.0.0.1:0 >/dev/null 2>" + err_path)
+                                       .c_str());
+    exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  });
+  // The CLI says where it listens (port 0: the system picked one).
+  const std::string kServing = "serving the output on tcp://127.0.0.1:";
+  int port = 0;
+  for (const auto deadline = Clock::now() + 20s; port == 0 && Clock::now() < deadline;) {
+    const std::string err = FileText(err_path);
+    if (const auto at = err.find(kServing);
+        at != std::string::npos && err.find('\n', at) != std::string::npos)
+      port = std::stoi(err.substr(at + kServing.size()));
+    else
+      std::this_thread::sleep_for(20ms);
+  }
+  TcpReader first, second;
+  const bool connected = port > 0 && first.Connect(port) && first.WaitForLines(1, 10s);
+  // The feed starts once the first client has its header, so it sees every row.
+  const auto dt = std::chrono::duration<double>(0.015);
+  Feeder base{base_fifo, Split(kDir + "base.obs")};
+  Feeder rover{rover_fifo, Split(kDir + "rover.obs")};
+  const auto start = Clock::now() + 500ms;
+  const auto deadline = Clock::now() + 60s;
+  std::thread tb([&] { base.Run(start, dt, deadline); });
+  std::thread tr([&] { rover.Run(start, dt, deadline); });
+  const bool joined = connected && first.WaitForLines(101, 30s) && second.Connect(port) &&
+                      second.WaitForLines(1, 10s);
+  tb.join();
+  tr.join();
+  cli.join();
+  const auto a = first.Join(), b = second.Join();
+  const std::string err = FileText(err_path);
+  ASSERT_TRUE(connected) << err;
+  ASSERT_TRUE(joined) << err;
+  EXPECT_EQ(exit_code, 0) << err;
+  ASSERT_EQ(a.size(), 302u) << err;  // header + one row per base epoch
+  EXPECT_EQ(a[0].rfind("gps_week,tow_s,status,", 0), 0u) << a[0];
+  Line parsed;
+  int fixed = 0;
+  for (std::size_t k = 1; k < a.size(); ++k) {
+    ASSERT_TRUE(ParseLine(a[k], &parsed)) << a[k];
+    fixed += parsed.record.status == io::HeadingStatus::kFixed;
+  }
+  EXPECT_GE(fixed, 290);
+  ASSERT_GE(b.size(), 2u);
+  EXPECT_EQ(b[0], a[0]);  // the late client gets the header first
+  const std::size_t late_rows = b.size() - 1;
+  EXPECT_LT(late_rows, 301u - 99u);  // joined after at least 100 rows
+  EXPECT_TRUE(std::equal(b.begin() + 1, b.end(), a.end() - static_cast<std::ptrdiff_t>(late_rows)))
+      << "the late client's rows are not the first client's last " << late_rows;
+  EXPECT_NE(err.find("tcp output: served 2 clients (0 disconnected, 0 dropped"), std::string::npos)
+      << err;
+}
+
+// Both receivers on serial ports (two pty pairs, the real pair's logs written
+// into the other sides in 64-byte pieces): every epoch solved, the run ends
+// by the idle timeout (a serial port does not end by itself).
+TEST(SolveLiveCli, SerialPortsFromPtyPairs) {
+  int masters[2] = {-1, -1};
+  std::string slaves[2];
+  for (int k = 0; k < 2; ++k) {
+    masters[k] = posix_openpt(O_RDWR | O_NOCTTY);
+    ASSERT_GE(masters[k], 0);
+    ASSERT_EQ(grantpt(masters[k]), 0);
+    ASSERT_EQ(unlockpt(masters[k]), 0);
+    slaves[k] = ptsname(masters[k]);
+    // Raw before any byte is written, whenever the CLI opens it (the CLI
+    // sets raw mode too; io::ByteStream's test checks that).
+    const int slave = open(slaves[k].c_str(), O_RDWR | O_NOCTTY);
+    termios t{};
+    ASSERT_EQ(tcgetattr(slave, &t), 0);
+    cfmakeraw(&t);
+    ASSERT_EQ(tcsetattr(slave, TCSANOW, &t), 0);
+    close(slave);
+  }
+  bool ok[2] = {false, false};
+  std::thread writers[2];
+  const std::string logs[2] = {FileText(kDir + "base.obs"), FileText(kDir + "rover.obs")};
+  for (int k = 0; k < 2; ++k) {
+    writers[k] = std::thread([&, k] {
+      const auto deadline = Clock::now() + 60s;
+      bool good = true;
+      for (std::size_t done = 0; good && done < logs[k].size(); done += 64)
+        good = WriteAll(masters[k], logs[k].substr(done, 64), deadline);
+      ok[k] = good;
+    });
+  }
+  std::string err;
+  const auto lines = RunLive("solve --live --live-idle-exit-s 1.5 --base serial://" + slaves[0] +
+                                 "?baud=115200 --rover " + slaves[1] + " " + kSolveArgs,
+                             &err);
+  for (int k = 0; k < 2; ++k) {
+    writers[k].join();
+    close(masters[k]);
+  }
+  EXPECT_TRUE(ok[0] && ok[1]);
+  ASSERT_EQ(lines.size(), 301u) << err;
+  int fixed = 0;
+  for (const auto& l : lines) fixed += l.record.status == io::HeadingStatus::kFixed;
+  EXPECT_EQ(fixed, 301) << err;
+  EXPECT_NE(err.find("ended after the idle timeout"), std::string::npos) << err;
+}
+
+// --live-reconnect when the base's server goes away mid-stream (connection
+// and listening socket closed: connections are refused for a second) and
+// comes back on the same port with the rest of the log: the run goes on and
+// every base epoch is written.
+TEST(SolveLiveCli, ReconnectsWhenTheServerGoesAwayAndComesBack) {
+  std::signal(SIGPIPE, SIG_IGN);
+  const std::string log = FileText(kDir + "base.obs");
+  std::size_t half = 0;
+  for (int k = 0; k <= 150; ++k) half = log.find("\n> ", half + 1);
+  ASSERT_NE(half, std::string::npos);
+  const std::string parts[2] = {log.substr(0, half + 1), log.substr(half + 1)};
+  auto listen_on = [](int port) {
+    // CLOEXEC: the CLI (a child of this process) must not inherit the
+    // listener, or the port would stay open while the server is "gone".
+    const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    const int one = 1;
+    setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    socklen_t len = sizeof a;
+    if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || listen(fd, 1) != 0 ||
+        getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
+      close(fd);
+      return std::pair<int, int>{-1, 0};
+    }
+    return std::pair<int, int>{fd, ntohs(a.sin_port)};
+  };
+  auto [listener, port] = listen_on(0);
+  ASSERT_GE(listener, 0);
+  int served = 0;
+  std::thread server([&, listener = listener, port = port] {
+    int fd = listener;
+    for (int k = 0; k < 2 && fd >= 0; ++k) {
+      pollfd p{fd, POLLIN, 0};
+      if (poll(&p, 1, 20000) <= 0) break;
+      const int c = accept(fd, nullptr, nullptr);
+      if (c < 0) break;
+      if (WriteAll(c, parts[k], Clock::now() + 20s)) ++served;
+      close(c);
+      close(fd);  // the server is gone: connections are refused
+      fd = -1;
+      if (k == 0) {
+        std::this_thread::sleep_for(1s);
+        fd = listen_on(port).first;  // and back
+      }
+    }
+    if (fd >= 0) close(fd);
+  });
+  std::string err;
+  const auto lines = RunLive(
+      "solve --live --live-reconnect --live-reconnect-initial-s 0.1 --live-reconnect-max-s 0.4 "
+      "--live-idle-exit-s 3 --base tcp://127.0.0.1:" +
+          std::to_string(port) + " --rover " + kDir + "rover.obs " + kSolveArgs,
+      &err);
+  server.join();
+  EXPECT_EQ(served, 2) << err;
+  ASSERT_EQ(lines.size(), 301u) << err;
+  int fixed = 0;
+  for (const auto& l : lines) fixed += l.record.status == io::HeadingStatus::kFixed;
+  EXPECT_GE(fixed, 290) << err;
+  // The epochs after the outage are there and solved.
+  EXPECT_EQ(lines.back().record.status, io::HeadingStatus::kFixed) << err;
 }
 
 TEST(SolveLiveCli, UnreachableStreamIsAUsageError) {
