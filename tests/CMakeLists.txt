@@ -57,7 +57,9 @@ file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test_tmp)
 # scratch prefix once (fixture), then configure, build and run each consumer
 # against it: tests/consumer and every program in apps/examples (the README's
 # library example verbatim among them; the io example with Ceres, NLopt and
-# OpenMP made unfindable, as on a machine without them).
+# OpenMP made unfindable, as on a machine without them). Not in sanitizer
+# builds: the consumers link the instrumented archives without the runtime.
+if(NOT DUALHEADING_SANITIZE)
 set(_prefix ${CMAKE_BINARY_DIR}/consumer_install)
 set(_run_consumer ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${CMAKE_BINARY_DIR}
   -DPREFIX=${_prefix})
@@ -96,6 +98,7 @@ if(DUALHEADING_BUILD_PYTHON)
     ENVIRONMENT "PYTHONPATH=${_prefix}/${DUALHEADING_PYTHON_INSTALL_DIR}/.."
     PASS_REGULAR_EXPRESSION "python ok")
 endif()
+endif()  # NOT DUALHEADING_SANITIZE
 
 # The Python module's unittest files (tests/apps/python/*_test.py), one ctest
 # each, run by the interpreter the module was built for.
