@@ -8,8 +8,10 @@
 
 #include <stdexcept>
 
+#include "apps/log_inputs.h"
 #include "apps/python/bindings.h"
 #include "dualheading/io/sat_id.h"
+#include "dualheading/solver/heading/heading_pipeline.h"
 
 namespace py = pybind11;
 

@@ -5,6 +5,7 @@
 
 #include "apps/python/bindings.h"
 #include "dualheading/solver/heading/heading_fix.h"
+#include "dualheading/solver/heading/heading_pipeline.h"
 
 namespace py = pybind11;
 

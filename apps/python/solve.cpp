@@ -7,6 +7,7 @@
 #include <chrono>
 
 #include "apps/python/bindings.h"
+#include "apps/python/log_pair.h"
 #include "apps/solve_output.h"
 #include "dualheading/io/csv/heading_csv.h"
 
