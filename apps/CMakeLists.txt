@@ -6,12 +6,24 @@ set(_plot_sources ${CMAKE_CURRENT_SOURCE_DIR}/cmd_plot.cpp ${CMAKE_CURRENT_SOURC
 list(REMOVE_ITEM _app_sources ${_plot_sources})
 
 # What both programs share, compiled once.
-add_library(dualheading_apps_common OBJECT cli_main.cpp log_inputs.cpp option_checks.cpp)
-list(REMOVE_ITEM _app_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli_main.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/log_inputs.cpp ${CMAKE_CURRENT_SOURCE_DIR}/option_checks.cpp)
+set(_common_sources cli_main.cpp command_config.cpp log_inputs.cpp option_checks.cpp
+  provenance.cpp)
+add_library(dualheading_apps_common OBJECT ${_common_sources})
+list(TRANSFORM _common_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+list(REMOVE_ITEM _app_sources ${_common_sources})
 target_compile_definitions(dualheading_apps_common PRIVATE DUALHEADING_VERSION="${PROJECT_VERSION}")
+# The --provenance sidecar names the source state (at configure time) when
+# this is a git checkout.
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --tags
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE _git_describe
+    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  set_source_files_properties(provenance.cpp PROPERTIES
+    COMPILE_DEFINITIONS "DUALHEADING_GIT_DESCRIBE=\"${_git_describe}\"")
+endif()
 target_link_libraries(dualheading_apps_common PUBLIC dualheading::solver dualheading::io
-  CLI11::CLI11)
+  CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(dualheading ${_app_sources})
 target_link_libraries(dualheading PRIVATE dualheading_apps_common dualheading::nav

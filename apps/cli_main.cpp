@@ -1,13 +1,17 @@
 // RunCommandLine: the argument parsing and error reporting that every
 // dualheading program shares.
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <iostream>
 #include <string>
+#include <vector>
 
+#include "apps/command_config.h"
 #include "apps/commands.h"
+#include "apps/provenance.h"
 #include "io/output_file.h"
 
 namespace dualheading::apps {
@@ -40,6 +44,14 @@ int RunCommandLine(int argc, char** argv, std::initializer_list<RegisterFunction
   app.require_subcommand(1);
   int exit_code = kExitOk;
   for (const RegisterFunction add : commands) add(app, exit_code);
+  AddConfigOptions(app);
+  AddProvenanceOption(app);
+  const RunStart run{std::vector<std::string>(argv, argv + argc), std::chrono::system_clock::now()};
+  // After the command line and any --config file, before the command runs.
+  app.parse_complete_callback([&app] {
+    CheckProvenance(*RunningCommand(app));
+    WriteConfigIfAsked(*RunningCommand(app));
+  });
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -61,6 +73,12 @@ int RunCommandLine(int argc, char** argv, std::initializer_list<RegisterFunction
     return kExitRuntime;
   }
   if (!StdoutWritten(CommandName(app))) return kExitRuntime;
+  try {
+    WriteProvenanceIfAsked(*RunningCommand(app), run, exit_code);
+  } catch (const io::OutputError& e) {
+    std::cerr << CommandName(app) << ": " << e.what() << "\n";
+    return kExitRuntime;
+  }
   return exit_code;
 }
 

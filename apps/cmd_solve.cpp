@@ -13,6 +13,7 @@
 #include "apps/gyro_model_options.h"
 #include "apps/log_inputs.h"
 #include "apps/option_checks.h"
+#include "apps/progress_line.h"
 #include "apps/relposned_compare.h"
 #include "apps/solve_live.h"
 #include "apps/solve_output.h"
@@ -21,6 +22,7 @@
 #include "io/output_file.h"
 #include "io/rinex_nav_reader.h"
 #include "io/rinex_obs_reader.h"
+#include "io/time_window.h"
 #include "nav/gyro_aided_heading.h"
 #include "solver/epoch_pairer.h"
 #include "solver/heading_pipeline.h"
@@ -41,6 +43,9 @@ struct SolveArgs {
   nav::GyroModel gyro_model;  // the same options and defaults as `fuse`
   double gyro_alignment_turn_deg = 30.0, gyro_alignment_span_s = 300.0;
   bool compare_relposned = false;
+  // --start/--end/--interval-s (empty, 0: every epoch) and --time-column.
+  std::string start, end, time_column = "none";
+  double interval_s = 0.0;
   bool live = false;
   LiveSolveOptions live_options;  // the --live-* options
 };
@@ -50,6 +55,26 @@ std::vector<std::string> InputsOf(const SolveArgs& a) {
   std::vector<std::string> inputs = {a.base, a.rover, a.imu};
   inputs.insert(inputs.end(), a.nav.begin(), a.nav.end());
   return inputs;
+}
+
+// The --time-column, as the last column of csv and jsonl (none: nothing).
+std::vector<io::ExtraColumn> TimeColumns(const std::string& name) {
+  if (name == "gpst") return {{"time_gpst", 3, io::ExtraColumn::Kind::kIsoGpst}};
+  if (name == "utc") return {{"time_utc", 3, io::ExtraColumn::Kind::kIsoUtc}};
+  return {};
+}
+
+// The epochs --start, --end and --interval-s keep; false (after a message)
+// when they contradict each other.
+bool BuildWindow(const SolveArgs& a, io::TimeWindow::Options* window) {
+  if (!a.start.empty()) window->start = io::ParseGpstTime(a.start);
+  if (!a.end.empty()) window->end = io::ParseGpstTime(a.end);
+  window->interval_s = a.interval_s;
+  if (const std::string why = window->Check(); !why.empty()) {
+    std::cerr << "solve: --start/--end/--interval-s: " << why << "\n";
+    return false;
+  }
+  return true;
 }
 
 io::HeadingFormat FormatOf(const std::string& name) {
@@ -120,6 +145,7 @@ int RunSolveLive(const SolveArgs& a, solver::HeadingPipeline::Options options) {
   }
   LiveSolveOptions live = a.live_options;
   live.quiet = a.quiet;
+  live.extra_columns = TimeColumns(a.time_column);
   live.inputs = InputsOf(a);
   if (live.reconnect_max_s < live.reconnect_initial_s) {
     std::cerr << "solve: --live-reconnect-max-s must be >= --live-reconnect-initial-s\n";
@@ -139,6 +165,14 @@ int RunSolve(const SolveArgs& a) {
   }
   if (a.live && !a.imu.empty()) {
     std::cerr << "solve: --imu validates fixes of recorded logs and cannot be used with --live\n";
+    return kExitUsage;
+  }
+  io::TimeWindow::Options window_options;
+  if (!BuildWindow(a, &window_options)) return kExitUsage;
+  const io::TimeWindow window(window_options);
+  if (a.live && !window.All()) {
+    std::cerr << "solve: --start, --end and --interval-s select epochs of recorded logs and cannot "
+                 "be used with --live\n";
     return kExitUsage;
   }
   if (a.live) return RunSolveLive(a, options);
@@ -195,9 +229,10 @@ int RunSolve(const SolveArgs& a) {
     // Batch: OUT.partial, renamed when the last epoch is written.
     io::OutputFile::Options output;
     output.inputs = InputsOf(a);
-    writer = std::make_unique<io::HeadingWriter>(
-        a.output, FormatOf(a.format),
-        relposned ? RelPosNedComparison::Columns() : std::vector<io::ExtraColumn>{}, output);
+    std::vector<io::ExtraColumn> columns =
+        relposned ? RelPosNedComparison::Columns() : std::vector<io::ExtraColumn>{};
+    for (const auto& c : TimeColumns(a.time_column)) columns.push_back(c);
+    writer = std::make_unique<io::HeadingWriter>(a.output, FormatOf(a.format), columns, output);
   } catch (const io::OutputError& e) {
     std::cerr << "solve: " << e.what() << "\n";
     return kExitRuntime;
@@ -213,10 +248,18 @@ int RunSolve(const SolveArgs& a) {
   io::ObsEpoch base_epoch;
   std::optional<io::ObsEpoch> rover_epoch;
   SolveTally tally;
-  const bool progress = !a.quiet && isatty(STDERR_FILENO);
+  long outside_window = 0;
+  ProgressLine progress(stderr, !a.quiet && ProgressLine::Wanted());
   try {
     while (pairer.Next(&base_epoch, &rover_epoch)) {
       in->DrainStreamedNav();
+      // Outside the window: skipped before any solving; past the end the
+      // logs (in time order) need not be read any further.
+      if (!window.Contains(base_epoch.time)) {
+        if (window.Past(base_epoch.time)) break;
+        ++outside_window;
+        continue;
+      }
       const io::ObsEpoch* rover = rover_epoch ? &*rover_epoch : nullptr;
       const auto result = gyro ? WithGyroReason(gyro->Process(base_epoch, rover))
                                : pipeline.Process(base_epoch, rover);
@@ -224,17 +267,17 @@ int RunSolve(const SolveArgs& a) {
       writer->Write(
           record, relposned ? relposned->Compare(base_epoch.time, record) : std::vector<double>{});
       tally.Add(result.fix, result.message);
-      if (progress && tally.epochs % 100 == 0)
-        std::fprintf(stderr, "\r%ld epochs, %ld fixed", tally.epochs, tally.fixed);
+      progress.Update(tally.epochs, tally.fixed, base_epoch.time);
     }
   } catch (const io::ParseError& e) {
-    std::cerr << "\nsolve: " << e.what() << "\n";
+    progress.Finish();
+    std::cerr << "solve: " << e.what() << "\n";
     return kExitRuntime;
   }
   writer->Close();  // throws OutputError (exit 1) when a write failed
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (progress) std::fprintf(stderr, "\n");
+  progress.Finish();
   if (!a.quiet) {
     tally.Print(stderr);
     if (gyro) std::fprintf(stderr, "%s\n", gyro->summary().BriefReport().c_str());
@@ -242,6 +285,10 @@ int RunSolve(const SolveArgs& a) {
     const auto& c = pairer.counts();
     std::fprintf(stderr, "paired %ld, base only %ld, rover only %ld; warnings %zu\n", c.paired,
                  c.base_only, c.rover_only, warnings.count());
+    if (!window.All())
+      std::fprintf(stderr,
+                   "time window: %ld epochs solved, %ld before --start or off --interval-s\n",
+                   tally.epochs, outside_window);
     for (std::size_t i = 0; i < warnings.messages().size() && i < 5; ++i)
       std::fprintf(stderr, "  warning: %s\n", warnings.messages()[i].c_str());
     std::fprintf(stderr, "time %.3f s (%.3f ms per epoch)\n", seconds,
@@ -249,6 +296,10 @@ int RunSolve(const SolveArgs& a) {
   }
   const SolveContext context{!a.nav.empty(), a.baseline_length_m, a.baseline_sigma_m,
                              pairer.counts()};
+  if (tally.epochs == 0 && !window.All()) {
+    std::fprintf(stderr, "solve: no base epoch inside --start/--end/--interval-s\n");
+    return kExitRuntime;
+  }
   // What dominated; with --quiet only when the run failed.
   if (!a.quiet || !tally.AnySolution())
     for (const auto& line : ExplainRun(tally, context))
@@ -324,6 +375,25 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
   cmd->add_option("--format", args->format,
                   "csv, jsonl (same fields) or nmea ($GNHDT, $GNTHS, $GNXDR pitch)")
       ->check(CLI::IsMember({"csv", "jsonl", "nmea"}))
+      ->capture_default_str();
+  cmd->add_option(
+         "--start", args->start,
+         std::string("Solve epochs from this time on (like rnx2rtkp -ts): ") + io::kGpstTimeForms)
+      ->check(GpstTime());
+  cmd->add_option("--end", args->end,
+                  std::string("Solve epochs up to this time (included; like rnx2rtkp -te): ") +
+                      io::kGpstTimeForms)
+      ->check(GpstTime());
+  cmd->add_option("--interval-s,--interval", args->interval_s,
+                  "Solve only epochs whose GPS time of week is a multiple of this, within 5 ms "
+                  "(like rnx2rtkp -ti; 0: every epoch) [s]")
+      ->check(FiniteRange(0, 86400, "s"))
+      ->capture_default_str();
+  cmd->add_option("--time-column", args->time_column,
+                  "Add the epoch time as ISO 8601 text, last column (csv) or field (jsonl): "
+                  "time_gpst (gpst) or time_utc (utc, GPS-UTC leap seconds applied); none: "
+                  "only gps_week, tow_s")
+      ->check(CLI::IsMember({"none", "gpst", "utc"}))
       ->capture_default_str();
   cmd->add_flag("--compare-relposned", args->compare_relposned,
                 "Add the u-blox NAV-RELPOSNED heading of a UBX log (the rover's, else the "

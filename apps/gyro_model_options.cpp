@@ -29,15 +29,20 @@ CLI::Option* AddGyroModelOptions(CLI::App* cmd, nav::GyroModel* model, const cha
            ->check(FiniteRange(1e-9, 100, "deg/s"))
            ->capture_default_str());
   need(cmd->add_flag("--gyro-z-up,!--gyro-z-down", model->z_up,
-                     p + "body z axis up (default; x forward, y left) or down"));
+                     p + "body z axis up (default; x forward, y left) or down")
+           ->default_str("true"));
   static const std::map<std::string, nav::GyroModel::Stamp> kStamps = {
       {"end", nav::GyroModel::Stamp::kEnd},
       {"start", nav::GyroModel::Stamp::kStart},
       {"middle", nav::GyroModel::Stamp::kMiddle}};
-  return need(cmd->add_option("--gyro-stamp", model->stamp,
-                              p + "which instant of its averaging interval an IMU time_s is: end "
-                                  "(default, the IMU CSV convention), start or middle")
-                  ->transform(CLI::CheckedTransformer(kStamps))
+  // Checked as a word and kept as one (not transformed into the enum's
+  // number), so that --write-config and --provenance show "start".
+  const std::string stamp_help = p +
+                                 "which instant of its averaging interval an IMU time_s is: end "
+                                 "(default, the IMU CSV convention), start or middle";
+  return need(cmd->add_option(std::string("--gyro-stamp"), stamp_help)
+                  ->check(CLI::IsMember({"end", "start", "middle"}))
+                  ->each([model](const std::string& word) { model->stamp = kStamps.at(word); })
                   ->default_str("end"));
 }
 

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "io/time_window.h"
+
 namespace dualheading::apps {
 
 std::string ReadableNumber(double value) {
@@ -60,6 +62,15 @@ CLI::Validator IntegerRange(long min, long max, const std::string& unit) {
         return CheckNumber(text, lo, hi, true, LowerBound::kInclusive, unit);
       },
       "in " + Limits(lo, hi, LowerBound::kInclusive, unit));
+}
+
+CLI::Validator GpstTime() {
+  return CLI::Validator(
+      [](std::string& text) {
+        if (io::ParseGpstTime(text)) return std::string();
+        return Quoted(text) + " is not a time; expected " + io::kGpstTimeForms;
+      },
+      "TIME");
 }
 
 }  // namespace dualheading::apps

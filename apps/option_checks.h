@@ -22,6 +22,8 @@ CLI::Validator FiniteRange(double min, double max, const std::string& unit = "",
                            LowerBound lower = LowerBound::kInclusive);
 // A whole number in [min, max] (counts, pixels, indices).
 CLI::Validator IntegerRange(long min, long max, const std::string& unit = "");
+// A GPST time that io::ParseGpstTime reads (--start, --end).
+CLI::Validator GpstTime();
 
 // The check behind both: empty when `text` is acceptable, else the reason.
 // Exposed for the tests and for values that do not come from CLI11.

@@ -36,8 +36,9 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
   io::OutputFile::Options output_options = io::HeadingWriter::DirectOutput();
   output_options.inputs = live.inputs;
   try {
-    writer = std::make_unique<io::HeadingWriter>(
-        output, format, std::vector<io::ExtraColumn>{{"latency_ms", 2}}, output_options);
+    std::vector<io::ExtraColumn> columns = {{"latency_ms", 2}};
+    columns.insert(columns.end(), live.extra_columns.begin(), live.extra_columns.end());
+    writer = std::make_unique<io::HeadingWriter>(output, format, columns, output_options);
   } catch (const io::OutputError& e) {
     std::fprintf(stderr, "solve: %s\n", e.what());
     return kExitRuntime;

@@ -43,6 +43,8 @@ struct LiveSolveOptions {
   // Regular files: how often to look for growth [s].
   double poll_interval_s = 0.01;
   bool quiet = false;
+  // Columns after latency_ms (--time-column).
+  std::vector<io::ExtraColumn> extra_columns;
 };
 
 // Runs until the base stream ends (or idles out) and returns the exit code.

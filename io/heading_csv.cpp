@@ -30,7 +30,9 @@ const char* HeadingCsv::kHeader =
 const std::vector<std::string> HeadingCsv::kDiagnosticColumns = {"reason", "chi2_ratio"};
 
 const std::vector<std::string> HeadingCsv::kOptionalColumns = {
-    "latency_ms", "relposned_heading_deg", "relposned_valid", "heading_minus_relposned_deg"};
+    "latency_ms",      "relposned_heading_deg",
+    "relposned_valid", "heading_minus_relposned_deg",
+    "time_gpst",       "time_utc"};
 
 namespace {
 std::vector<std::string> KnownExtraColumns() {

@@ -4,7 +4,7 @@
 //   sigma_pitch_deg,baseline_e_m,baseline_n_m,baseline_u_m,length_m,num_sats,ratio
 // plus, optionally, `reason` and `chi2_ratio` (HeadingCsv::kDiagnosticColumns,
 // written by `solve` after the 13 and read into the record when present) and
-// the columns `solve --live` and `--compare-relposned` add
+// the columns `solve --live`, `--compare-relposned` and `--time-column` add
 // (HeadingCsv::kOptionalColumns), which are read past; any other column is an
 // error.
 // reason: empty for fixed rows, else one word of solver::FixReason's

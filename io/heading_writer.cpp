@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "io/diagnostics.h"
+#include "io/gnss_time.h"
 
 namespace dualheading::io {
 namespace {
@@ -38,6 +39,15 @@ std::string ReasonField(const std::string& reason) {
     if (!word) c = '_';
   }
   return out;
+}
+
+// "2024-06-24T08:20:00.000" (GPST) or "2024-06-24T08:19:42.000Z" (UTC).
+std::string IsoTime(const HeadingRecord& r, bool utc) {
+  const GnssTime t = GnssTime::FromWeekTow(r.gps_week, r.tow_s);
+  std::string text = t.ToString(utc ? TimeScale::kUtc : TimeScale::kGps, 3);
+  if (const auto space = text.find(' '); space != std::string::npos) text[space] = 'T';
+  if (utc) text += 'Z';
+  return text;
 }
 
 std::string FormatNmea(const HeadingRecord& r) {
@@ -111,9 +121,18 @@ std::string HeadingWriter::Format(const HeadingRecord& r, HeadingFormat format,
       "sigma_heading_deg", "sigma_pitch_deg", "baseline_e_m", "baseline_n_m", "baseline_u_m",
       "length_m",          "num_sats",        "ratio",        "reason",       "chi2_ratio"};
   constexpr std::size_t kReasonField = 13;
+  std::vector<bool> quoted(fields.size(), false);
+  quoted[2] = quoted[kReasonField] = true;  // status and reason are strings
   for (std::size_t i = 0; i < extra_columns.size(); ++i) {
-    names.push_back(extra_columns[i].name);
-    fields.push_back(num(i < extras.size() ? extras[i] : NAN, extra_columns[i].decimals));
+    const ExtraColumn& c = extra_columns[i];
+    names.push_back(c.name);
+    if (c.kind == ExtraColumn::Kind::kNumber) {
+      fields.push_back(num(i < extras.size() ? extras[i] : NAN, c.decimals));
+      quoted.push_back(false);
+    } else {
+      fields.push_back(IsoTime(r, c.kind == ExtraColumn::Kind::kIsoUtc));
+      quoted.push_back(true);
+    }
   }
   std::string out = csv ? "" : "{";
   for (std::size_t i = 0; i < fields.size(); ++i) {
@@ -124,10 +143,9 @@ std::string HeadingWriter::Format(const HeadingRecord& r, HeadingFormat format,
       out += '"';
       out += names[i];
       out += "\":";
-      const bool quoted = i == 2 || i == kReasonField;  // status and reason are strings
-      if (quoted) out += '"';
+      if (quoted[i]) out += '"';
       out += fields[i];
-      if (quoted) out += '"';
+      if (quoted[i]) out += '"';
     }
   }
   if (!csv) out += "}";

@@ -41,8 +41,14 @@ enum class HeadingFormat { kCsv, kJsonLines, kNmea };
 // A column after the standard and diagnostic ones: written with `decimals` decimals, a
 // non-finite value as nan (CSV) or null (JSON).
 struct ExtraColumn {
+  // kNumber: the value given to Write(). kIsoGpst, kIsoUtc: the epoch's own
+  // time (gps_week, tow_s) as ISO 8601 text with milliseconds, GPST
+  // "2024-06-24T08:20:00.000" or UTC "2024-06-24T08:19:42.000Z" (GnssTime's
+  // leap-second table); a string in JSON.
+  enum class Kind { kNumber, kIsoGpst, kIsoUtc };
   std::string name;
   int decimals = 3;
+  Kind kind = Kind::kNumber;
 };
 
 class HeadingWriter {

@@ -1,0 +1,47 @@
+// ProgressLine: one line on standard error, rewritten in place with '\r',
+// for long batch runs: epochs done, how many fixed, epochs per second and
+// the GPST time reached. Drawn only when standard error is a terminal, at
+// most every Options::min_interval_s, so a redirected stderr (a log file,
+// the tests) never gets carriage returns.
+#pragma once
+
+#include <chrono>
+#include <cstdio>
+
+#include "io/gnss_time.h"
+
+namespace dualheading::apps {
+
+class ProgressLine {
+ public:
+  struct Options {
+    // Shortest time between two redraws [s]: ~2 per second.
+    double min_interval_s = 0.5;
+  };
+
+  // Whether a run should draw one: standard error is a terminal, or the
+  // environment variable DUALHEADING_PROGRESS is "1" (tests; "0" turns the
+  // line off on a terminal too).
+  static bool Wanted();
+
+  // `enabled` false: every call does nothing.
+  ProgressLine(std::FILE* out, bool enabled, const Options& options);
+  ProgressLine(std::FILE* out, bool enabled) : ProgressLine(out, enabled, Options()) {}
+  ~ProgressLine() { Finish(); }
+
+  // After each epoch: redraws when min_interval_s has passed since the last.
+  void Update(long epochs, long fixed, const io::GnssTime& time);
+  // Ends the line (newline) if one was drawn; later calls do nothing.
+  void Finish();
+  long redraws() const { return redraws_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::FILE* out_;
+  bool enabled_;
+  Options options_;
+  Clock::time_point start_, last_draw_;
+  long redraws_ = 0;
+};
+
+}  // namespace dualheading::apps
