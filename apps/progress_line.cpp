@@ -20,7 +20,10 @@ ProgressLine::ProgressLine(std::FILE* out, bool enabled, const Options& options)
 void ProgressLine::Update(long epochs, long fixed, const io::GnssTime& time) {
   if (!enabled_) return;
   const auto now = Clock::now();
-  if (std::chrono::duration<double>(now - last_draw_).count() < options_.min_interval_s) return;
+  // The first epoch is drawn at once: the run has started.
+  if (redraws_ > 0 &&
+      std::chrono::duration<double>(now - last_draw_).count() < options_.min_interval_s)
+    return;
   last_draw_ = now;
   const double elapsed_s = std::chrono::duration<double>(now - start_).count();
   // The trailing blanks clear what a longer previous line left.

@@ -29,7 +29,8 @@ class ProgressLine {
   ProgressLine(std::FILE* out, bool enabled) : ProgressLine(out, enabled, Options()) {}
   ~ProgressLine() { Finish(); }
 
-  // After each epoch: redraws when min_interval_s has passed since the last.
+  // After each epoch: draws the first, then redraws when min_interval_s has
+  // passed since the last.
   void Update(long epochs, long fixed, const io::GnssTime& time);
   // Ends the line (newline) if one was drawn; later calls do nothing.
   void Finish();
