@@ -31,7 +31,7 @@ target_link_libraries(dualheading PRIVATE dualheading_apps_common dualheading::n
 # `dualheading plot` runs this one (plot_forward.cpp): only it links cairo.
 add_executable(dualheading-plot ${_plot_sources})
 target_link_libraries(dualheading-plot PRIVATE dualheading_apps_common dualheading::plot
-  dualheading::solver dualheading::io CLI11::CLI11)
+  dualheading::solver dualheading::io CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(dualheading dualheading-plot)
 dualheading_static_runtime(dualheading)
 dualheading_static_runtime(dualheading-plot)

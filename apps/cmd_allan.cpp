@@ -54,10 +54,16 @@ int RunAllan(const AllanArgs& args) {
   j["samples"] = imu.size();
   j["tau0_s"] = tau0_s;
   j["warnings"] = warnings.count();
+  const bool table = !args.json && !args.curve;
+  // --curve without --json: one CSV (tau_s, then a column per axis) that
+  // `plot allan` reads; the noise terms go to stderr.
+  std::FILE* text = table ? stdout : stderr;
+  std::vector<std::vector<double>> curves_dph;
+  std::vector<double> curve_tau_s;
   if (!args.json)
-    std::printf("%zu samples, tau0 %.6f s, %zu warnings\n%-5s %14s %10s %10s %10s  %s\n",
-                imu.size(), tau0_s, warnings.count(), "axis", "arw_mdps_rthz", "bis_dph", "B_dph",
-                "tau_min_s", "notes");
+    std::fprintf(text, "%zu samples, tau0 %.6f s, %zu warnings\n%-5s %14s %10s %10s %10s  %s\n",
+                 imu.size(), tau0_s, warnings.count(), "axis", "arw_mdps_rthz", "bis_dph", "B_dph",
+                 "tau_min_s", "notes");
   const char* axes[3] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
     std::vector<double> rates_dps(imu.size());
@@ -85,11 +91,25 @@ int RunAllan(const AllanArgs& args) {
       }
       j[axes[a]] = ax;
     } else {
-      std::printf("%-5s %14.4f %10.4f %10.4f %10.1f  %s\n", axes[a], arw_mdps_rthz, bis_dph, b_dph,
-                  fit.tau_at_minimum_s, fit.message.c_str());
+      std::fprintf(text, "%-5s %14.4f %10.4f %10.4f %10.1f  %s\n", axes[a], arw_mdps_rthz, bis_dph,
+                   b_dph, fit.tau_at_minimum_s, fit.message.c_str());
+      if (args.curve) {
+        // Every axis has the same sample count and tau0, hence the same taus.
+        curve_tau_s = curve.tau_s;
+        curves_dph.emplace_back();
+        for (double adev : curve.adev) curves_dph.back().push_back(adev * 3600.0);
+      }
     }
   }
   if (args.json) std::cout << j.dump(2) << "\n";
+  if (!args.json && args.curve) {
+    std::printf("tau_s,x_adev_dph,y_adev_dph,z_adev_dph\n");
+    for (std::size_t i = 0; i < curve_tau_s.size(); ++i) {
+      std::printf("%.6g", curve_tau_s[i]);
+      for (const auto& c : curves_dph) std::printf(",%.6g", i < c.size() ? c[i] : NAN);
+      std::printf("\n");
+    }
+  }
   return kExitOk;
 }
 
@@ -101,7 +121,10 @@ void RegisterAllan(CLI::App& app, int& exit_code) {
   cmd->add_option("--imu", args->imu_path, "IMU CSV (time_s,gyro_*_dps|radps,accel_*_mps2)")
       ->required();
   cmd->add_flag("--json", args->json, "Print JSON instead of text");
-  cmd->add_flag("--curve", args->curve, "With --json: include the curve (tau_s, adev_dph)");
+  cmd->add_flag("--curve", args->curve,
+                "Print the curves: with --json in each axis (tau_s, adev_dph), else as CSV "
+                "(tau_s,x_adev_dph,y_adev_dph,z_adev_dph; the noise terms then go to stderr); "
+                "`plot allan` reads both");
   cmd->callback([args, &exit_code] { exit_code = RunAllan(*args); });
 }
 

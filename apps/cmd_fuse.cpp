@@ -18,6 +18,7 @@
 #include "io/constants.h"
 #include "io/diagnostics.h"
 #include "io/heading_csv.h"
+#include "io/heading_jsonl.h"
 #include "io/imu_calibration_file.h"
 #include "io/imu_csv.h"
 #include "io/output_file.h"
@@ -95,7 +96,7 @@ int RunFuse(FuseArgs args) {
     if (!args.imu_calibration_path.empty())
       calibrations = io::ImuCalibrationFile::Read(args.imu_calibration_path);
     wheels = io::WheelCsv::Read(args.wheels_path, &warnings);
-    records = io::HeadingCsv::Read(args.heading_path, &warnings);
+    records = io::ReadHeadingFile(args.heading_path, &warnings);
   } catch (const io::ParseError& e) {
     std::cerr << "dualheading fuse: " << e.what() << "\n";
     return kExitUsage;
@@ -210,7 +211,9 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
       ->check(FiniteRange(0, 1e4, "Hz"))
       ->capture_default_str();
   cmd->add_option("--wheels", args->wheels_path, "Wheel tick CSV")->required();
-  cmd->add_option("--heading", args->heading_path, "Heading CSV from `solve`")->required();
+  cmd->add_option("--heading", args->heading_path,
+                  "Heading file from `solve`: CSV or JSON lines (--format jsonl)")
+      ->required();
   cmd->add_option("--output", args->output_path,
                   "Output CSV, - for stdout; written as OUTPUT.partial and renamed at the end; "
                   "never one of the inputs")

@@ -2,11 +2,15 @@
 // solutions, their errors against truth, one epoch's solution space, a fused
 // trajectory and Allan deviation curves.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "apps/commands.h"
@@ -15,6 +19,8 @@
 #include "io/constants.h"
 #include "io/csv_table.h"
 #include "io/heading_csv.h"
+#include "io/heading_jsonl.h"
+#include "io/heading_unwrap.h"
 #include "io/plot.h"
 #include "io/truth_csv.h"
 #include "solver/epoch_pairer.h"
@@ -42,26 +48,34 @@ struct PlotArgs {
 // Angle difference folded to [-180, 180).
 double Wrap180(double deg) { return deg - 360.0 * std::floor((deg + 180.0) / 360.0); }
 
-// Heading series made continuous (no 0/360 jumps), its median in [0, 360);
-// NaN entries stay NaN and do not break the unwrapping.
-std::vector<double> Unwrap(const std::vector<double>& heading_deg) {
-  std::vector<double> out(heading_deg.size(), kNaN);
-  double prev = kNaN;
-  for (std::size_t i = 0; i < heading_deg.size(); ++i) {
-    const double h = heading_deg[i];
-    if (!std::isfinite(h)) continue;
-    out[i] = std::isfinite(prev) ? prev + Wrap180(h - prev) : h;
-    prev = out[i];
+// A row of gray crosses below the data at the epochs without a solution
+// (status none), so that gaps in the curves are told apart from missing
+// epochs; sets the y limits to make room for it. Nothing without such epochs.
+void MarkNoneEpochs(io::Axes* ax, const std::vector<double>& t, const std::vector<double>& y,
+                    const std::vector<double>& sigma, const std::vector<io::HeadingRecord>& r) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    if (!std::isfinite(y[i])) continue;
+    const double s = std::isfinite(sigma[i]) ? 2 * sigma[i] : 0.0;
+    lo = std::min(lo, y[i] - s);
+    hi = std::max(hi, y[i] + s);
   }
-  // Whole turns chosen so the median lies in [0, 360).
-  std::vector<double> finite;
-  for (double v : out)
-    if (std::isfinite(v)) finite.push_back(v);
-  if (finite.empty()) return out;
-  std::nth_element(finite.begin(), finite.begin() + finite.size() / 2, finite.end());
-  const double shift = 360.0 * std::floor(finite[finite.size() / 2] / 360.0);
-  for (double& v : out) v -= shift;
-  return out;
+  if (!std::isfinite(lo)) lo = 0.0, hi = 1.0;
+  if (hi - lo < 1e-6) lo -= 0.5, hi += 0.5;
+  io::MarkerSeries none;
+  none.color = io::plot_colors::kGray;
+  none.shape = io::MarkerShape::kCross;
+  none.size_px = 4.0;
+  none.label = "none";
+  const double span = hi - lo;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    if (r[i].status != io::HeadingStatus::kNone) continue;
+    none.x.push_back(t[i]);
+    none.y.push_back(lo - 0.06 * span);
+  }
+  if (none.x.empty()) return;
+  ax->SetYLimits(lo - 0.1 * span, hi + 0.05 * span);
+  ax->AddMarkers(none);
 }
 
 io::Figure::Options FigureOptions(const PlotArgs& a, const std::string& default_title) {
@@ -109,7 +123,7 @@ std::vector<io::HeadingRecord> ReadHeadings(const std::string& path, const char*
   io::WarningLog warnings;
   std::vector<io::HeadingRecord> records;
   try {
-    records = io::HeadingCsv::Read(path, &warnings);
+    records = io::ReadHeadingFile(path, &warnings);
   } catch (const io::ParseError& e) {
     std::cerr << "plot " << kind << ": " << e.what() << "\n";
     *rc = kExitUsage;
@@ -197,7 +211,7 @@ int RunHeading(const PlotArgs& a) {
     sh[i] = ok ? r[i].sigma_heading_deg : kNaN;
     sp[i] = ok ? r[i].sigma_pitch_deg : kNaN;
   }
-  heading = Unwrap(heading);
+  heading = io::UnwrapHeadingSeries(r);
   const Counts c = CountStatus(r);
   char title[256];
   std::snprintf(title, sizeof title, "%s: %zu epochs, fixed %ld, float %ld, none %ld",
@@ -206,10 +220,12 @@ int RunHeading(const PlotArgs& a) {
   auto& ah = fig.AddAxes();
   ah.SetYLabel("heading [deg]");
   StatusPanel(&ah, t, heading, sh, r, "heading +-2 sigma");
+  MarkNoneEpochs(&ah, t, heading, sh, r);
   auto& ap = fig.AddAxes();
   ap.SetYLabel("pitch [deg]");
   ap.SetXLabel(TimeLabel(r.front()));
   StatusPanel(&ap, t, pitch, sp, r, "pitch +-2 sigma");
+  MarkNoneEpochs(&ap, t, pitch, sp, r);
   return SaveFigure(fig, a, "heading");
 }
 
@@ -557,7 +573,7 @@ int RunTrajectory(const PlotArgs& a) {
   const auto& t = g["time_s"];
   std::vector<double> tt(t.size());
   for (std::size_t i = 0; i < t.size(); ++i) tt[i] = t[i] - t.front();
-  const auto heading = Unwrap(g["heading_deg"]);
+  const auto heading = io::UnwrapAngles(g["heading_deg"]);
   io::BandSeries band;
   band.x = tt;
   for (std::size_t i = 0; i < t.size(); ++i) {
@@ -574,7 +590,7 @@ int RunTrajectory(const PlotArgs& a) {
   if (!a.reference.empty() && !ref["time_s"].empty() && !ref["heading_deg"].empty()) {
     io::LineSeries rh;
     for (double v : ref["time_s"]) rh.x.push_back(v - t.front());
-    rh.y = Unwrap(ref["heading_deg"]);
+    rh.y = io::UnwrapAngles(ref["heading_deg"]);
     // Same turn count as the fused heading at the start, so the curves overlay.
     if (!rh.y.empty()) {
       const double shift = 360.0 * std::round((heading.front() - rh.y.front()) / 360.0);
@@ -590,33 +606,94 @@ int RunTrajectory(const PlotArgs& a) {
   return SaveFigure(fig, a, "trajectory");
 }
 
+// The curves of `allan --json --curve`: axes x, y, z each with tau_s and
+// adev_dph. False (after a message) when the file is no such JSON.
+bool ReadAllanJson(const std::string& path, std::vector<std::string>* names,
+                   std::map<std::string, std::vector<double>>* taus,
+                   std::map<std::string, std::vector<double>>* cols) {
+  constexpr std::uintmax_t kMaxBytes = 64u << 20;  // a curve is a few kB
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size > kMaxBytes) {
+    std::cerr << "plot allan: " << path << ": not a regular file of at most 64 MB\n";
+    return false;
+  }
+  std::ifstream in(path);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !j.is_object()) {
+    std::cerr << "plot allan: " << path << ": not valid JSON\n";
+    return false;
+  }
+  for (const char* axis : {"x", "y", "z"}) {
+    if (!j.contains(axis)) continue;
+    const auto& ax = j[axis];
+    if (!ax.is_object() || !ax.contains("tau_s") || !ax.contains("adev_dph")) {
+      std::cerr << "plot allan: " << path << ": axis " << axis
+                << " has no curve (write it with `allan --json --curve`)\n";
+      return false;
+    }
+    std::vector<double> tau, adev;
+    for (const auto& v : ax["tau_s"]) tau.push_back(v.is_number() ? v.get<double>() : kNaN);
+    for (const auto& v : ax["adev_dph"]) adev.push_back(v.is_number() ? v.get<double>() : kNaN);
+    if (tau.size() != adev.size() || tau.empty()) {
+      std::cerr << "plot allan: " << path << ": axis " << axis
+                << ": tau_s and adev_dph differ in length or are empty\n";
+      return false;
+    }
+    const std::string name = std::string(axis) + "_adev_dph";
+    names->push_back(name);
+    (*taus)[name] = tau;
+    (*cols)[name] = adev;
+  }
+  if (names->empty()) {
+    std::cerr << "plot allan: " << path
+              << ": no x, y or z axis (the output of `allan --json "
+                 "--curve`)\n";
+    return false;
+  }
+  return true;
+}
+
+// First non-blank byte of the file is '{'.
+bool LooksLikeJson(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  for (int i = 0, c; i < 4096 && (c = in.get()) != EOF; ++i)
+    if (!std::isspace(c)) return c == '{';
+  return false;
+}
+
 int RunAllan(const PlotArgs& a) {
   std::vector<std::string> names;
   std::string tau_name;
-  try {
-    io::CsvTable table(a.input);
-    for (const auto& c : table.columns()) {
-      if (tau_name.empty() && (c == "tau_s" || c == "tau"))
-        tau_name = c;
-      else
-        names.push_back(c);
+  std::map<std::string, std::vector<double>> cols, json_taus;
+  if (LooksLikeJson(a.input)) {
+    if (!ReadAllanJson(a.input, &names, &json_taus, &cols)) return kExitUsage;
+  } else {
+    try {
+      io::CsvTable table(a.input);
+      for (const auto& c : table.columns()) {
+        if (tau_name.empty() && (c == "tau_s" || c == "tau"))
+          tau_name = c;
+        else
+          names.push_back(c);
+      }
+    } catch (const io::ParseError& e) {
+      std::cerr << "plot allan: " << e.what() << "\n";
+      return kExitUsage;
     }
-  } catch (const io::ParseError& e) {
-    std::cerr << "plot allan: " << e.what() << "\n";
-    return kExitUsage;
-  }
-  if (tau_name.empty() || names.empty()) {
-    std::cerr << "plot allan: " << a.input
-              << " needs a tau_s (or tau) column and at least one deviation column\n";
-    return kExitUsage;
-  }
-  std::map<std::string, std::vector<double>> cols;
-  std::vector<std::string> required = names;
-  required.push_back(tau_name);
-  std::string error;
-  if (!ReadColumns(a.input, required, {}, &cols, &error)) {
-    std::cerr << "plot allan: " << error << "\n";
-    return kExitUsage;
+    if (tau_name.empty() || names.empty()) {
+      std::cerr << "plot allan: " << a.input
+                << " needs a tau_s (or tau) column and at least one deviation column, or the "
+                   "JSON of `allan --json --curve`\n";
+      return kExitUsage;
+    }
+    std::vector<std::string> required = names;
+    required.push_back(tau_name);
+    std::string error;
+    if (!ReadColumns(a.input, required, {}, &cols, &error)) {
+      std::cerr << "plot allan: " << error << "\n";
+      return kExitUsage;
+    }
   }
   io::Figure fig(FigureOptions(a, "Allan deviation: " + BaseName(a.input)));
   auto& ax = fig.AddAxes();
@@ -628,7 +705,7 @@ int RunAllan(const PlotArgs& a) {
                              io::plot_colors::kPurple, io::plot_colors::kFloat};
   for (std::size_t k = 0; k < names.size(); ++k) {
     io::LineSeries s;
-    s.x = cols[tau_name];
+    s.x = json_taus.empty() ? cols[tau_name] : json_taus[names[k]];
     s.y = cols[names[k]];
     s.color = palette[k % 5];
     s.width_px = 2.0;
@@ -657,7 +734,9 @@ void RegisterPlot(CLI::App& app, int& exit_code) {
 
   auto ha = std::make_shared<PlotArgs>();
   auto* heading = plot->add_subcommand("heading", "Heading and pitch over time, +-2 sigma bands");
-  heading->add_option("--input", ha->input, "Heading CSV from `solve`")
+  heading
+      ->add_option("--input", ha->input,
+                   "Heading file from `solve`: CSV or JSON lines (--format jsonl)")
       ->required()
       ->check(CLI::ExistingFile);
   CommonOptions(heading, ha.get());
@@ -665,7 +744,8 @@ void RegisterPlot(CLI::App& app, int& exit_code) {
 
   auto ea = std::make_shared<PlotArgs>();
   auto* err = plot->add_subcommand("error", "Heading (and pitch) error against truth");
-  err->add_option("--input", ea->input, "Heading CSV from `solve`")
+  err->add_option("--input", ea->input,
+                  "Heading file from `solve`: CSV or JSON lines (--format jsonl)")
       ->required()
       ->check(CLI::ExistingFile);
   err->add_option("--truth", ea->truth, "Truth CSV from `simulate`")->check(CLI::ExistingFile);
@@ -721,7 +801,10 @@ void RegisterPlot(CLI::App& app, int& exit_code) {
 
   auto aa = std::make_shared<PlotArgs>();
   auto* allan = plot->add_subcommand("allan", "Allan deviation curves, log-log");
-  allan->add_option("--input", aa->input, "CSV with tau_s and one deviation column per axis")
+  allan
+      ->add_option("--input", aa->input,
+                   "`allan --curve` CSV (tau_s and one deviation column per axis) or `allan "
+                   "--json --curve` JSON")
       ->required()
       ->check(CLI::ExistingFile);
   CommonOptions(allan, aa.get());
