@@ -236,8 +236,11 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
   cmd->add_option("--ticks-per-rev", o.ticks_per_revolution, "Encoder ticks per revolution")
       ->check(IntegerRange(1, 1000000))
       ->capture_default_str();
-  cmd->add_option("--baseline-yaw-offset-deg", o.baseline_yaw_offset_deg,
-                  "Antenna baseline yaw in the vehicle frame")
+  // The name `solve` gives the same angle; the old name stays an alias.
+  cmd->add_option("--mounting-yaw-deg,--baseline-yaw-offset-deg", o.baseline_yaw_offset_deg,
+                  "Antenna axis yaw relative to the vehicle axis, as in `solve`: vehicle heading "
+                  "= heading fix - this (0 when `solve --mounting-yaw-deg` already removed it) "
+                  "[deg]")
       ->check(FiniteRange(-180, 180, "deg"))
       ->capture_default_str();
   cmd->add_option("--window-steps", o.window_steps, "Sliding window length [steps]")

@@ -109,8 +109,11 @@ int RunInfo(const InfoArgs& args) {
 
 void RegisterInfo(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<InfoArgs>();
-  auto* cmd = app.add_subcommand("info", "Describe observation logs (RINEX 2.10-3.05, UBX)");
-  cmd->add_option("files", args->files, "Observation files")->required();
+  auto* cmd = app.add_subcommand(
+      "info", "Describe observation logs (RINEX 2.10-3.05, u-blox UBX, RTCM 3 MSM)");
+  cmd->add_option("files", args->files,
+                  "Observation files: RINEX, UBX or RTCM 3 (the format is detected)")
+      ->required();
   cmd->add_flag("--json", args->json, "Print a JSON array, one object per readable file");
   cmd->callback([args, &exit_code] { exit_code = RunInfo(*args); });
 }
