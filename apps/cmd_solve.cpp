@@ -414,7 +414,7 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
       ->check(FiniteRange(0, 60, "deg"))
       ->capture_default_str();
   cmd->add_option("--ratio-threshold", args->ratio_threshold,
-                  "Ambiguity ratio test threshold (default: the solver's)")
+                  "Ambiguity ratio test threshold (default: 2, the solver's)")
       ->check(FiniteRange(1, 1000));
   cmd->add_option("--pitch-range-deg", args->pitch_range_deg, "Pitch prior: |pitch| <= this")
       ->check(FiniteRange(0, 90, "deg"))

@@ -154,7 +154,7 @@ void AddConfigOptions(CLI::App& app) {
            },
            "Read options from this TOML (or *.ini INI) file: key = value per long option "
            "without the dashes; the command line overrides it")
-        ->check(CLI::ExistingFile)
+        ->check(CLI::Validator(CLI::ExistingFile).description(""))
         ->type_name("FILE")
         ->configurable(false)
         ->trigger_on_parse();

@@ -41,6 +41,7 @@ CLI::Option* AddGyroModelOptions(CLI::App* cmd, nav::GyroModel* model, const cha
                                  "which instant of its averaging interval an IMU time_s is: end "
                                  "(default, the IMU CSV convention), start or middle";
   return need(cmd->add_option(std::string("--gyro-stamp"), stamp_help)
+                  ->type_name("TEXT")
                   ->check(CLI::IsMember({"end", "start", "middle"}))
                   ->each([model](const std::string& word) { model->stamp = kStamps.at(word); })
                   ->default_str("end"));
