@@ -230,7 +230,8 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
       ->check(FiniteRange(1e-3, 60, "s"))
       ->capture_default_str();
   AddGyroModelOptions(cmd, &o.gyro, "");
-  cmd->add_option("--wheel-circumference-m", o.wheel_circumference_m, "Rear wheel circumference [m]")
+  cmd->add_option("--wheel-circumference-m", o.wheel_circumference_m,
+                  "Rear wheel circumference [m]")
       ->check(FiniteRange(0, 10, "m", LowerBound::kExclusive))
       ->capture_default_str();
   cmd->add_option("--ticks-per-rev", o.ticks_per_revolution, "Encoder ticks per revolution")

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/time_window_options.h"
 #include "io/obs_source_factory.h"
 #include "io/obs_summary.h"
 #include "io/rinex_obs_reader.h"
@@ -17,7 +18,15 @@ namespace {
 struct InfoArgs {
   std::vector<std::string> files;
   bool json = false;
+  TimeWindowArgs window;  // describe only these epochs
 };
+
+// Adds `epoch` to `summary` when the window keeps it; false once past its end.
+bool AddInWindow(const io::TimeWindow& window, const io::ObsEpoch& epoch, io::ObsSummary* summary) {
+  if (window.Past(epoch.time)) return false;
+  if (window.Contains(epoch.time)) summary->Add(epoch);
+  return true;
+}
 
 nlohmann::json ToJson(const io::ObsSummary& s, const io::WarningLog& log) {
   nlohmann::json j;
@@ -58,6 +67,9 @@ nlohmann::json ToJson(const io::ObsSummary& s, const io::WarningLog& log) {
 }
 
 int RunInfo(const InfoArgs& args) {
+  io::TimeWindow::Options window_options;
+  if (!BuildTimeWindow(args.window, "dualheading info", &window_options)) return kExitUsage;
+  const io::TimeWindow window(window_options);
   int code = kExitOk;
   nlohmann::json all = nlohmann::json::array();
   for (const auto& path : args.files) {
@@ -70,7 +82,8 @@ int RunInfo(const InfoArgs& args) {
         summary.SetSource({path, std::string(io::ObsFormatName(io::DetectObsFormat(path))) + " log",
                            "", "", 0.0});
         io::ObsEpoch epoch;
-        while (source->Next(&epoch)) summary.Add(epoch);
+        while (source->Next(&epoch) && AddInWindow(window, epoch, &summary)) {
+        }
         summary.SetWarnings(log.count());
       } else {
         io::RinexObsReader reader(path, &log);
@@ -83,7 +96,8 @@ int RunInfo(const InfoArgs& args) {
             {path, std::string("RINEX ") + version + " observation (" + h.satellite_system + ")",
              receiver, h.marker_name, h.interval_s});
         io::ObsEpoch epoch;
-        while (reader.Next(&epoch)) summary.Add(epoch);
+        while (reader.Next(&epoch) && AddInWindow(window, epoch, &summary)) {
+        }
         summary.SetEvents(reader.events_seen());
         summary.SetWarnings(log.count());
       }
@@ -115,6 +129,7 @@ void RegisterInfo(CLI::App& app, int& exit_code) {
                   "Observation files: RINEX, UBX or RTCM 3 (the format is detected)")
       ->required();
   cmd->add_flag("--json", args->json, "Print a JSON array, one object per readable file");
+  AddTimeWindowOptions(cmd, &args->window, "Describe");
   cmd->callback([args, &exit_code] { exit_code = RunInfo(*args); });
 }
 

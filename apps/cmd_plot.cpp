@@ -733,7 +733,9 @@ void RegisterPlot(CLI::App& app, int& exit_code) {
   plot->require_subcommand(1);
 
   auto ha = std::make_shared<PlotArgs>();
-  auto* heading = plot->add_subcommand("heading", "Heading and pitch over time, +-2 sigma bands, epochs without a solution as crosses");
+  auto* heading = plot->add_subcommand(
+      "heading",
+      "Heading and pitch over time, +-2 sigma bands, epochs without a solution as crosses");
   heading
       ->add_option("--input", ha->input,
                    "Heading file from `solve`: CSV or JSON lines (--format jsonl)")

@@ -17,6 +17,7 @@
 #include "apps/relposned_compare.h"
 #include "apps/solve_live.h"
 #include "apps/solve_output.h"
+#include "apps/time_window_options.h"
 #include "io/heading_writer.h"
 #include "io/imu_csv.h"
 #include "io/output_file.h"
@@ -43,9 +44,8 @@ struct SolveArgs {
   nav::GyroModel gyro_model;  // the same options and defaults as `fuse`
   double gyro_alignment_turn_deg = 30.0, gyro_alignment_span_s = 300.0;
   bool compare_relposned = false;
-  // --start/--end/--interval-s (empty, 0: every epoch) and --time-column.
-  std::string start, end, time_column = "none";
-  double interval_s = 0.0;
+  TimeWindowArgs window;  // --start/--end/--interval-s
+  std::string time_column = "none";
   bool live = false;
   LiveSolveOptions live_options;  // the --live-* options
 };
@@ -62,19 +62,6 @@ std::vector<io::ExtraColumn> TimeColumns(const std::string& name) {
   if (name == "gpst") return {{"time_gpst", 3, io::ExtraColumn::Kind::kIsoGpst}};
   if (name == "utc") return {{"time_utc", 3, io::ExtraColumn::Kind::kIsoUtc}};
   return {};
-}
-
-// The epochs --start, --end and --interval-s keep; false (after a message)
-// when they contradict each other.
-bool BuildWindow(const SolveArgs& a, io::TimeWindow::Options* window) {
-  if (!a.start.empty()) window->start = io::ParseGpstTime(a.start);
-  if (!a.end.empty()) window->end = io::ParseGpstTime(a.end);
-  window->interval_s = a.interval_s;
-  if (const std::string why = window->Check(); !why.empty()) {
-    std::cerr << "solve: --start/--end/--interval-s: " << why << "\n";
-    return false;
-  }
-  return true;
 }
 
 io::HeadingFormat FormatOf(const std::string& name) {
@@ -168,7 +155,7 @@ int RunSolve(const SolveArgs& a) {
     return kExitUsage;
   }
   io::TimeWindow::Options window_options;
-  if (!BuildWindow(a, &window_options)) return kExitUsage;
+  if (!BuildTimeWindow(a.window, "solve", &window_options)) return kExitUsage;
   const io::TimeWindow window(window_options);
   if (a.live && !window.All()) {
     std::cerr << "solve: --start, --end and --interval-s select epochs of recorded logs and cannot "
@@ -376,19 +363,7 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
                   "csv, jsonl (same fields) or nmea ($GNHDT, $GNTHS, $GNXDR pitch)")
       ->check(CLI::IsMember({"csv", "jsonl", "nmea"}))
       ->capture_default_str();
-  cmd->add_option(
-         "--start", args->start,
-         std::string("Solve epochs from this time on (like rnx2rtkp -ts): ") + io::kGpstTimeForms)
-      ->check(GpstTime());
-  cmd->add_option("--end", args->end,
-                  std::string("Solve epochs up to this time (included; like rnx2rtkp -te): ") +
-                      io::kGpstTimeForms)
-      ->check(GpstTime());
-  cmd->add_option("--interval-s,--interval", args->interval_s,
-                  "Solve only epochs whose GPS time of week is a multiple of this, within 5 ms "
-                  "(like rnx2rtkp -ti; 0: every epoch) [s]")
-      ->check(FiniteRange(0, 86400, "s"))
-      ->capture_default_str();
+  AddTimeWindowOptions(cmd, &args->window, "Solve");
   cmd->add_option("--time-column", args->time_column,
                   "Add the epoch time as ISO 8601 text, last column (csv) or field (jsonl): "
                   "time_gpst (gpst) or time_utc (utc, GPS-UTC leap seconds applied); none: "

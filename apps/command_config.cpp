@@ -25,6 +25,9 @@ bool EndsWith(const std::string& s, const std::string& tail) {
 // and the key.
 class CommandConfig : public CLI::ConfigBase {
  public:
+  // Largest configuration file read [bytes]; a few kB in practice.
+  static constexpr std::size_t kMaxConfigBytes = 1u << 20;
+
   explicit CommandConfig(CLI::App* app) : app_(app) {}
 
   std::vector<CLI::ConfigItem> from_config(std::istream& input) const override {
@@ -34,7 +37,16 @@ class CommandConfig : public CLI::ConfigBase {
       parser = std::make_unique<CLI::ConfigINI>();
     else
       parser = std::make_unique<CLI::ConfigTOML>();
-    const std::vector<CLI::ConfigItem> items = parser->from_config(input);
+    // Bounded: --config /dev/zero or an endless FIFO must not fill memory.
+    std::string text(kMaxConfigBytes + 1, '\0');
+    input.read(text.data(), static_cast<std::streamsize>(text.size()));
+    text.resize(static_cast<std::size_t>(input.gcount()));
+    if (text.size() > kMaxConfigBytes)
+      throw CLI::ConfigError(path + ": larger than 1 MiB, not a configuration file");
+    if (text.find('\0') != std::string::npos)
+      throw CLI::ConfigError(path + ": holds NUL bytes, not a configuration file");
+    std::istringstream bounded(text);
+    const std::vector<CLI::ConfigItem> items = parser->from_config(bounded);
     CLI::App* command = RunningCommand(*app_);
     if (command == app_) throw CLI::ConfigError(path + ": --config needs a subcommand");
     const std::vector<std::string> own_section = CommandPath(*command);

@@ -104,6 +104,10 @@ TEST(ConfigCli, BadFilesNameTheFileAndTheKey) {
         << c.name << ": " << run.err;
     EXPECT_TRUE(run.out.empty()) << c.name;
   }
+  // Bounded: an endless "file" is refused after 1 MiB.
+  const auto zero = test::RunCliCapturingStderr(kPair + " --output - --config /dev/zero");
+  EXPECT_EQ(zero.exit_code, 2);
+  EXPECT_NE(zero.err.find("/dev/zero: larger than 1 MiB"), std::string::npos) << zero.err;
   const auto missing = test::RunCliCapturingStderr(kPair + " --config /nonexistent/x.toml");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("--config"), std::string::npos) << missing.err;

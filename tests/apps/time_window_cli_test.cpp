@@ -1,4 +1,4 @@
-// `solve --start/--end/--interval-s`, `--time-column` and the progress line
+// `solve --start/--end/--interval-s` (and `info`'s), `--time-column` and the progress line
 // on the real Septentrio pair (301 epochs at 1 Hz from 2320:116400 =
 // 2024-06-24 08:20:00 GPST): the window keeps exactly the epochs it names,
 // in every time form, and the same headings as the full run; bad windows
@@ -98,6 +98,20 @@ TEST(SolveWindowCli, TimeColumnIsLastAndOffByTheLeapSeconds) {
   EXPECT_TRUE(lines(plain.out)[0].ends_with(",reason,chi2_ratio")) << plain.out;
   const auto bad = test::RunCliCapturingStderr(kPair + " --output - --time-column tai");
   EXPECT_EQ(bad.exit_code, 2);
+}
+
+TEST(SolveWindowCli, InfoDescribesTheWindowOnly) {
+  const auto all = test::RunCli("info --json " + kDir + "base.obs");
+  const auto part = test::RunCli("info --json " + kDir +
+                                 "base.obs --start 2320:116500 --end '2024-06-24 08:23:00' "
+                                 "--interval-s 10");
+  ASSERT_EQ(all.exit_code, 0);
+  ASSERT_EQ(part.exit_code, 0);
+  EXPECT_NE(all.out.find("\"epochs\": 301"), std::string::npos) << all.out.substr(0, 400);
+  EXPECT_NE(part.out.find("\"epochs\": 9"), std::string::npos) << part.out.substr(0, 400);
+  EXPECT_NE(part.out.find("\"first_epoch_gpst\": \"2024-06-24 08:21:40.000\""), std::string::npos);
+  EXPECT_NE(part.out.find("\"median_interval_s\": 10.0"), std::string::npos);
+  EXPECT_EQ(test::RunCli("info " + kDir + "base.obs --end yesterday").exit_code, 2);
 }
 
 TEST(SolveWindowCli, ProgressOnlyWhereATerminalWouldBe) {
