@@ -12,6 +12,8 @@ add_library(dualheading_apps_common OBJECT ${_common_sources})
 list(TRANSFORM _common_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 list(REMOVE_ITEM _app_sources ${_common_sources})
 target_compile_definitions(dualheading_apps_common PRIVATE DUALHEADING_VERSION="${PROJECT_VERSION}")
+# apps/ headers are included as "apps/<file>.h" from the source root.
+target_include_directories(dualheading_apps_common PUBLIC ${PROJECT_SOURCE_DIR})
 # The --provenance sidecar names the source state (at configure time) when
 # this is a git checkout.
 find_package(Git QUIET)
@@ -27,7 +29,7 @@ target_link_libraries(dualheading_apps_common PUBLIC dualheading::solver dualhea
 
 add_executable(dualheading ${_app_sources})
 target_link_libraries(dualheading PRIVATE dualheading_apps_common dualheading::nav
-  dualheading::solver dualheading::io CLI11::CLI11 nlohmann_json::nlohmann_json)
+  dualheading::sim dualheading::solver dualheading::io CLI11::CLI11 nlohmann_json::nlohmann_json)
 # `dualheading plot` runs this one (plot_forward.cpp): only it links cairo.
 add_executable(dualheading-plot ${_plot_sources})
 target_link_libraries(dualheading-plot PRIVATE dualheading_apps_common dualheading::plot

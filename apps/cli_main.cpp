@@ -12,7 +12,7 @@
 #include "apps/command_config.h"
 #include "apps/commands.h"
 #include "apps/provenance.h"
-#include "io/output_file.h"
+#include "dualheading/io/output/output_file.h"
 
 namespace dualheading::apps {
 namespace {

@@ -8,9 +8,9 @@
 
 #include "apps/commands.h"
 #include "apps/time_window_options.h"
-#include "io/obs_source_factory.h"
-#include "io/obs_summary.h"
-#include "io/rinex_obs_reader.h"
+#include "dualheading/io/obs_source_factory.h"
+#include "dualheading/io/obs_summary.h"
+#include "dualheading/io/rinex/rinex_obs_reader.h"
 
 namespace dualheading::apps {
 namespace {

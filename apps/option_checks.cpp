@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "io/time_window.h"
+#include "dualheading/io/time_window.h"
 
 namespace dualheading::apps {
 

@@ -8,7 +8,7 @@
 #include <chrono>
 #include <cstdio>
 
-#include "io/gnss_time.h"
+#include "dualheading/io/gnss_time.h"
 
 namespace dualheading::apps {
 

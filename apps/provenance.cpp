@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/command_config.h"
-#include "io/output_file.h"
+#include "dualheading/io/output/output_file.h"
 
 #ifndef DUALHEADING_GIT_DESCRIBE
 #define DUALHEADING_GIT_DESCRIBE ""

@@ -6,7 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "io/time_window.h"
+#include "dualheading/io/time_window.h"
 
 namespace dualheading::apps {
 

@@ -1,11 +1,11 @@
 // UnwrapHeadingSeries and UnwrapAngles.
-#include "io/heading_unwrap.h"
+#include "dualheading/io/heading_unwrap.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "io/constants.h"
+#include "dualheading/io/constants.h"
 
 namespace dualheading::io {
 namespace {

@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "io/heading_csv.h"
+#include "dualheading/io/csv/heading_csv.h"
 
 namespace dualheading::io {
 

@@ -1,5 +1,5 @@
 // ParseGpstTime and TimeWindow::Contains.
-#include "io/time_window.h"
+#include "dualheading/io/time_window.h"
 
 #include <cmath>
 #include <cstdio>

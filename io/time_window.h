@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "io/gnss_time.h"
+#include "dualheading/io/gnss_time.h"
 
 namespace dualheading::io {
 

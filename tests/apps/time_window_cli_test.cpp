@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <map>
 
-#include "io/heading_csv.h"
+#include "dualheading/io/csv/heading_csv.h"
 #include "popen_cli.h"
 #include "test_lines.h"
 #include "test_paths.h"

@@ -19,11 +19,11 @@
 #include <vector>
 
 #include "apps/popen_cli.h"
-#include "io/heading_csv.h"
-#include "io/heading_writer.h"
-#include "io/imu_csv.h"
-#include "io/wheel_csv.h"
-#include "nav/gao_simulation_fixture.h"
+#include "dualheading/io/csv/heading_csv.h"
+#include "dualheading/io/csv/imu_csv.h"
+#include "dualheading/io/csv/wheel_csv.h"
+#include "dualheading/io/output/heading_writer.h"
+#include "nav/fusion/gao_simulation_fixture.h"
 #include "test_lines.h"
 
 namespace dualheading {

@@ -3,7 +3,7 @@
 // series wanders over several turns), a turning vehicle's fixed headings
 // are unwrapped continuously, none epochs are NaN, and without any fix the
 // floats gather around their circular mean.
-#include "io/heading_unwrap.h"
+#include "dualheading/io/heading_unwrap.h"
 
 #include <gtest/gtest.h>
 

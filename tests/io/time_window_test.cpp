@@ -1,7 +1,7 @@
 // ParseGpstTime: the accepted forms agree with each other and with
 // GnssTime; malformed, impossible and out-of-range times are refused.
 // TimeWindow: bounds included, interval multiples within RTKLIB's 5 ms.
-#include "io/time_window.h"
+#include "dualheading/io/time_window.h"
 
 #include <gtest/gtest.h>
 
