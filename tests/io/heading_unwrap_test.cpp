@@ -47,7 +47,9 @@ TEST(UnwrapHeadingSeries, FloatNoiseAddsNoTurns) {
   EXPECT_LE(Span(out), 340.0 + 1e-9);
   for (std::size_t i = 0; i + 1 < r.size(); ++i) {
     EXPECT_NEAR(std::remainder(out[i] - r[i].heading_deg, 360.0), 0.0, 1e-9);  // same angle
-    if (r[i].status == HeadingStatus::kFixed) EXPECT_NEAR(out[i], 350.0, 1e-9);
+    if (r[i].status == HeadingStatus::kFixed) {
+      EXPECT_NEAR(out[i], 350.0, 1e-9);
+    }
   }
   // What the plot drew before: continuity over the float noise wanders.
   EXPECT_GT(Span(UnwrapAngles(raw)), 720.0);
