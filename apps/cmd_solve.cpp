@@ -236,7 +236,9 @@ int RunSolve(const SolveArgs& a) {
   std::optional<io::ObsEpoch> rover_epoch;
   SolveTally tally;
   long outside_window = 0;
-  ProgressLine progress(stderr, !a.quiet && ProgressLine::Wanted());
+  ProgressLine::Options progress_options;
+  progress_options.inputs = {a.base, a.rover};
+  ProgressLine progress(stderr, !a.quiet && ProgressLine::Wanted(), progress_options);
   try {
     while (pairer.Next(&base_epoch, &rover_epoch)) {
       in->DrainStreamedNav();

@@ -1,12 +1,15 @@
 // ProgressLine: one line on standard error, rewritten in place with '\r',
-// for long batch runs: epochs done, how many fixed, epochs per second and
-// the GPST time reached. Drawn only when standard error is a terminal, at
+// for long batch runs: epochs done, how many fixed, epochs per second, the
+// GPST time reached and, when the system tells (Linux /proc/self/fdinfo),
+// the share of the input files read so far. Drawn only when standard error is a terminal, at
 // most every Options::min_interval_s, so a redirected stderr (a log file,
 // the tests) never gets carriage returns.
 #pragma once
 
 #include <chrono>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "dualheading/io/gnss_time.h"
 
@@ -17,6 +20,9 @@ class ProgressLine {
   struct Options {
     // Shortest time between two redraws [s]: ~2 per second.
     double min_interval_s = 0.5;
+    // Regular files whose read position gives the share done ("% read");
+    // read ahead by the readers' threads, so it leads the epochs a little.
+    std::vector<std::string> inputs;
   };
 
   // Whether a run should draw one: standard error is a terminal, or the
@@ -42,6 +48,7 @@ class ProgressLine {
   bool enabled_;
   Options options_;
   Clock::time_point start_, last_draw_;
+  long long total_bytes_ = 0;  // of Options::inputs
   long redraws_ = 0;
 };
 

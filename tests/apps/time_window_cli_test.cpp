@@ -125,6 +125,7 @@ TEST(SolveWindowCli, ProgressOnlyWhereATerminalWouldBe) {
   const auto cr = shown.err.find('\r');
   ASSERT_NE(cr, std::string::npos) << shown.err;
   EXPECT_NE(shown.err.find("epochs/s", cr), std::string::npos) << shown.err;
+  EXPECT_NE(shown.err.find("% read", cr), std::string::npos) << shown.err;
   // The line is ended before the summary starts.
   EXPECT_NE(shown.err.find("\nepochs 51", cr), std::string::npos) << shown.err;
   const auto off = test::RunProgramCapturingStderr("DUALHEADING_PROGRESS=0 " + test::CliPath(),
