@@ -263,6 +263,12 @@ int RunSolve(const SolveArgs& a) {
     std::cerr << "solve: " << e.what() << "\n";
     return kExitRuntime;
   }
+  if (tally.epochs == 0 && !window.All()) {
+    // Nothing to write: the partial output is removed, an earlier one kept.
+    progress.Finish();
+    std::fprintf(stderr, "solve: no base epoch inside --start/--end/--interval-s\n");
+    return kExitRuntime;
+  }
   writer->Close();  // throws OutputError (exit 1) when a write failed
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -285,10 +291,6 @@ int RunSolve(const SolveArgs& a) {
   }
   const SolveContext context{!a.nav.empty(), a.baseline_length_m, a.baseline_sigma_m,
                              pairer.counts()};
-  if (tally.epochs == 0 && !window.All()) {
-    std::fprintf(stderr, "solve: no base epoch inside --start/--end/--interval-s\n");
-    return kExitRuntime;
-  }
   // What dominated; with --quiet only when the run failed.
   if (!a.quiet || !tally.AnySolution())
     for (const auto& line : ExplainRun(tally, context))

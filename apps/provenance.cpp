@@ -30,6 +30,12 @@ std::string IsoUtc(std::chrono::system_clock::time_point t) {
   return buf;
 }
 
+std::chrono::system_clock::time_point ModifiedAt(const struct stat& st) {
+  return std::chrono::system_clock::time_point(
+      std::chrono::duration_cast<std::chrono::system_clock::duration>(
+          std::chrono::seconds(st.st_mtim.tv_sec) + std::chrono::nanoseconds(st.st_mtim.tv_nsec)));
+}
+
 const CLI::Option* GivenOutput(const CLI::App& command) {
   const CLI::Option* output = command.get_option_no_throw("--output");
   return output != nullptr && output->count() > 0 ? output : nullptr;
@@ -85,13 +91,9 @@ std::string ProvenanceJson(const CLI::App& command, const RunStart& run, int exi
   for (const std::string& path : InputFilesOf(command, {"--output"})) {
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0) continue;
-    const auto mtime = std::chrono::system_clock::time_point(
-        std::chrono::seconds(st.st_mtim.tv_sec) +
-        std::chrono::duration_cast<std::chrono::system_clock::duration>(
-            std::chrono::nanoseconds(st.st_mtim.tv_nsec)));
     j["inputs"].push_back({{"path", path},
                            {"size_bytes", static_cast<long long>(st.st_size)},
-                           {"modified_utc", IsoUtc(mtime)}});
+                           {"modified_utc", IsoUtc(ModifiedAt(st))}});
   }
   if (const CLI::Option* output = GivenOutput(command)) j["output"] = output->as<std::string>();
   const auto finished = std::chrono::system_clock::now();
@@ -109,6 +111,10 @@ void WriteProvenanceIfAsked(const CLI::App& command, const RunStart& run, int ex
   const std::string path = output->as<std::string>();
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return;  // nothing was written
+  // A failed run leaves an earlier output as it was: that one is not this
+  // run's to describe. (One second of slack for file systems that store
+  // whole seconds.)
+  if (ModifiedAt(st) < run.started - std::chrono::seconds(1)) return;
   io::OutputFile::Options options;
   options.inputs = InputFilesOf(command, {"--output"});
   io::OutputFile out(ProvenancePath(path), options);

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <chrono>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "popen_cli.h"
@@ -45,6 +47,20 @@ TEST(ProvenanceCli, SidecarRecordsVersionOptionsAndInputs) {
   EXPECT_GE(j["duration_s"].get<double>(), 0.0);
   // The output itself is what a run without --provenance writes, but for the systems.
   EXPECT_EQ(test::Slurp(out).substr(0, 200).find("gps_week,tow_s"), 0u);
+}
+
+TEST(ProvenanceCli, AFailedRunDoesNotDescribeAnEarlierOutput) {
+  const std::string out = test::TmpPath("prov_old.csv");
+  ASSERT_EQ(test::RunCli(kPair + " --output " + out).exit_code, 0);
+  const std::string before = test::Slurp(out);
+  std::filesystem::last_write_time(
+      out, std::filesystem::file_time_type::clock::now() - std::chrono::hours(1));
+  // No epoch in this window: exit 1, the earlier output stays as it was, no sidecar.
+  const auto failed = test::RunCli(kPair + " --start 2320:116410.5 --interval-s 1000 --output " +
+                                   out + " --provenance");
+  EXPECT_EQ(failed.exit_code, 1);
+  EXPECT_EQ(test::Slurp(out), before);
+  EXPECT_FALSE(test::Exists(out + ".json"));
 }
 
 TEST(ProvenanceCli, NeedsAnOutputFile) {
