@@ -45,6 +45,8 @@ struct LiveSolveOptions {
   bool quiet = false;
   // Columns after latency_ms (--time-column).
   std::vector<io::ExtraColumn> extra_columns;
+  // --format nmea: talker and the like.
+  io::NmeaWriter::Options nmea;
 };
 
 // Runs until the base stream ends (or idles out) and returns the exit code.

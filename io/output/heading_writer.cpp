@@ -24,12 +24,6 @@ std::string FixedNumber(double v, int decimals, const char* non_finite) {
 std::string JsonNumber(double v, int decimals) { return FixedNumber(v, decimals, "null"); }
 std::string CsvNumber(double v, int decimals) { return FixedNumber(v, decimals, "nan"); }
 
-// NMEA: an absent value is an empty field.
-std::string NmeaNumber(double v, int decimals) {
-  if (!std::isfinite(v)) return "";
-  return CsvNumber(v, decimals);
-}
-
 // The reason is one word of a fixed vocabulary; anything else a record may
 // carry (read from a file) is kept out of the CSV/JSON syntax.
 std::string ReasonField(const std::string& reason) {
@@ -50,34 +44,37 @@ std::string IsoTime(const HeadingRecord& r, bool utc) {
   return text;
 }
 
-std::string FormatNmea(const HeadingRecord& r) {
-  const bool fixed = r.status == HeadingStatus::kFixed;
-  const bool none = r.status == HeadingStatus::kNone;
-  const std::string heading = none ? "" : NmeaNumber(r.heading_deg, 2);
-  const std::string pitch = none ? "" : NmeaNumber(r.pitch_deg, 2);
-  const char* mode = fixed ? "A" : none ? "V" : "E";
-  return HeadingWriter::NmeaSentence("GNHDT," + (fixed ? heading : std::string()) + ",T") + "\r\n" +
-         HeadingWriter::NmeaSentence("GNTHS," + heading + "," + mode) + "\r\n" +
-         HeadingWriter::NmeaSentence("GNXDR,A," + pitch + ",D,PITCH");
-}
-
 }  // namespace
 
 HeadingWriter::HeadingWriter(const std::string& path, HeadingFormat format,
                              std::vector<ExtraColumn> extra_columns,
                              const OutputFile::Options& output)
-    : out_(std::make_unique<OutputFile>(path, output)),
-      format_(format),
-      extra_columns_(std::move(extra_columns)) {
-  if (format_ == HeadingFormat::kCsv) {
-    out_->Write(CsvHeader(extra_columns_) + "\n");
+    : format_(format), extra_columns_(std::move(extra_columns)) {
+  const std::string header =
+      format_ == HeadingFormat::kCsv ? CsvHeader(extra_columns_) + "\n" : std::string();
+  if (TcpOutputServer::IsSpec(path)) {
+    TcpOutputServer::Options o;
+    if (std::string why; !TcpOutputServer::ParseSpec(path, &o, &why)) throw OutputError(path, why);
+    o.greeting = header;
+    server_ = std::make_unique<TcpOutputServer>(path, o);
+    return;
+  }
+  out_ = std::make_unique<OutputFile>(path, output);
+  if (!header.empty()) {
+    out_->Write(header);
     out_->Flush();
   }
 }
 
 HeadingWriter::~HeadingWriter() = default;
 
-void HeadingWriter::Close() { out_->Commit(); }
+void HeadingWriter::Close() {
+  if (server_) {
+    server_->Close();
+    return;
+  }
+  out_->Commit();
+}
 
 std::string HeadingWriter::CsvHeader(const std::vector<ExtraColumn>& extra_columns) {
   std::string header = HeadingCsv::kHeader;
@@ -87,17 +84,17 @@ std::string HeadingWriter::CsvHeader(const std::vector<ExtraColumn>& extra_colum
 }
 
 std::string HeadingWriter::NmeaSentence(const std::string& body) {
-  unsigned sum = 0;
-  for (unsigned char c : body) sum ^= c;
-  char tail[8];
-  std::snprintf(tail, sizeof(tail), "*%02X", sum & 0xFFu);
-  return "$" + body + tail;
+  return NmeaWriter::Sentence(body);
 }
 
 std::string HeadingWriter::Format(const HeadingRecord& r, HeadingFormat format,
                                   const std::vector<ExtraColumn>& extra_columns,
                                   const std::vector<double>& extras) {
-  if (format == HeadingFormat::kNmea) return FormatNmea(r);
+  if (format == HeadingFormat::kNmea) {
+    std::string text = NmeaWriter().FormatEpoch(r, std::nullopt);
+    text.resize(text.size() - 2);  // the last "\r\n"
+    return text;
+  }
   const bool csv = format == HeadingFormat::kCsv;
   auto num = [csv](double v, int d) { return csv ? CsvNumber(v, d) : JsonNumber(v, d); };
   const std::string status = HeadingStatusName(r.status);
@@ -152,9 +149,15 @@ std::string HeadingWriter::Format(const HeadingRecord& r, HeadingFormat format,
   return out;
 }
 
-void HeadingWriter::Write(const HeadingRecord& record, const std::vector<double>& extras) {
-  std::string text = Format(record, format_, extra_columns_, extras);
-  text += format_ == HeadingFormat::kNmea ? "\r\n" : "\n";
+void HeadingWriter::Write(const HeadingRecord& record, const std::vector<double>& extras,
+                          const std::optional<NmeaPosition>& position) {
+  std::string text = format_ == HeadingFormat::kNmea
+                         ? nmea_.FormatEpoch(record, position)
+                         : Format(record, format_, extra_columns_, extras) + "\n";
+  if (server_) {
+    server_->Write(text);
+    return;
+  }
   out_->Write(text);
   if (flush_each_line_) out_->Flush();
 }
