@@ -93,6 +93,16 @@ TEST(SolveWindowCli, TimeColumnIsLastAndOffByTheLeapSeconds) {
   const auto u = lines(utc.out);
   ASSERT_EQ(u.size(), 2u);
   EXPECT_TRUE(u[1].ends_with(",\"time_utc\":\"2024-06-24T08:19:43.000Z\"}")) << u[1];
+  // --live: after its latency_ms column.
+  const std::string live = test::TmpPath("live_time_column.csv");
+  ASSERT_EQ(test::RunCli(kPair + " --quiet --live --live-idle-exit-s 0.3 --time-column gpst " +
+                         "--output " + live)
+                .exit_code,
+            0);
+  const auto live_lines = test::ReadLines(live);
+  ASSERT_EQ(live_lines.size(), 302u);
+  EXPECT_TRUE(live_lines[0].ends_with(",latency_ms,time_gpst")) << live_lines[0];
+  EXPECT_TRUE(live_lines[301].ends_with(",2024-06-24T08:25:00.000")) << live_lines[301];
   // Default: the columns as before.
   const auto plain = test::RunCli(kPair + " --quiet --output - --end 2320:116400");
   EXPECT_TRUE(lines(plain.out)[0].ends_with(",reason,chi2_ratio")) << plain.out;
