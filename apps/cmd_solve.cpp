@@ -14,15 +14,18 @@
 #include "apps/gyro_model_options.h"
 #include "apps/log_inputs.h"
 #include "apps/option_checks.h"
+#include "apps/progress_line.h"
 #include "apps/relposned_compare.h"
 #include "apps/solve_live.h"
 #include "apps/solve_output.h"
+#include "apps/time_window_options.h"
 #include "dualheading/io/csv/imu_csv.h"
 #include "dualheading/io/output/heading_writer.h"
 #include "dualheading/io/output/output_file.h"
 #include "dualheading/io/rinex/rinex_nav_reader.h"
 #include "dualheading/io/rinex/rinex_obs_reader.h"
 #include "dualheading/io/stream/byte_stream.h"
+#include "dualheading/io/time_window.h"
 #include "dualheading/nav/fusion/gyro_aided_heading.h"
 #include "dualheading/solver/gnss/epoch_pairer.h"
 #include "dualheading/solver/heading/heading_pipeline.h"
@@ -63,6 +66,8 @@ struct SolveArgs {
   nav::GyroModel gyro_model;  // the same options and defaults as `fuse`
   double gyro_alignment_turn_deg = 30.0, gyro_alignment_span_s = 300.0;
   bool compare_relposned = false;
+  TimeWindowArgs window;  // --start/--end/--interval-s
+  std::string time_column = "none";
   bool live = false;
   LiveSolveOptions live_options;  // the --live-* options
 };
@@ -72,6 +77,13 @@ std::vector<std::string> InputsOf(const SolveArgs& a) {
   std::vector<std::string> inputs = {a.base, a.rover, a.imu};
   inputs.insert(inputs.end(), a.nav.begin(), a.nav.end());
   return inputs;
+}
+
+// The --time-column, as the last column of csv and jsonl (none: nothing).
+std::vector<io::ExtraColumn> TimeColumns(const std::string& name) {
+  if (name == "gpst") return {{"time_gpst", 3, io::ExtraColumn::Kind::kIsoGpst}};
+  if (name == "utc") return {{"time_utc", 3, io::ExtraColumn::Kind::kIsoUtc}};
+  return {};
 }
 
 io::HeadingFormat FormatOf(const std::string& name) {
@@ -154,6 +166,7 @@ int RunSolveLive(const SolveArgs& a, solver::HeadingPipeline::Options options) {
   }
   LiveSolveOptions live = a.live_options;
   live.quiet = a.quiet;
+  live.extra_columns = TimeColumns(a.time_column);
   live.nmea = a.nmea;
   live.inputs = InputsOf(a);
   if (live.reconnect_max_s < live.reconnect_initial_s) {
@@ -174,6 +187,14 @@ int RunSolve(const SolveArgs& a) {
   }
   if (a.live && !a.imu.empty()) {
     std::cerr << "solve: --imu validates fixes of recorded logs and cannot be used with --live\n";
+    return kExitUsage;
+  }
+  io::TimeWindow::Options window_options;
+  if (!BuildTimeWindow(a.window, "solve", &window_options)) return kExitUsage;
+  const io::TimeWindow window(window_options);
+  if (a.live && !window.All()) {
+    std::cerr << "solve: --start, --end and --interval-s select epochs of recorded logs and cannot "
+                 "be used with --live\n";
     return kExitUsage;
   }
   if (a.live) return RunSolveLive(a, options);
@@ -231,9 +252,10 @@ int RunSolve(const SolveArgs& a) {
     // Batch: OUT.partial, renamed when the last epoch is written.
     io::OutputFile::Options output;
     output.inputs = InputsOf(a);
-    writer = std::make_unique<io::HeadingWriter>(
-        a.output, FormatOf(a.format),
-        relposned ? RelPosNedComparison::Columns() : std::vector<io::ExtraColumn>{}, output);
+    std::vector<io::ExtraColumn> columns =
+        relposned ? RelPosNedComparison::Columns() : std::vector<io::ExtraColumn>{};
+    for (const auto& c : TimeColumns(a.time_column)) columns.push_back(c);
+    writer = std::make_unique<io::HeadingWriter>(a.output, FormatOf(a.format), columns, output);
   } catch (const io::OutputError& e) {
     std::cerr << "solve: " << e.what() << "\n";
     return kExitRuntime;
@@ -253,10 +275,20 @@ int RunSolve(const SolveArgs& a) {
   io::ObsEpoch base_epoch;
   std::optional<io::ObsEpoch> rover_epoch;
   SolveTally tally;
-  const bool progress = !a.quiet && isatty(STDERR_FILENO);
+  long outside_window = 0;
+  ProgressLine::Options progress_options;
+  progress_options.inputs = {a.base, a.rover};
+  ProgressLine progress(stderr, !a.quiet && ProgressLine::Wanted(), progress_options);
   try {
     while (pairer.Next(&base_epoch, &rover_epoch)) {
       in->DrainStreamedNav();
+      // Outside the window: skipped before any solving; past the end the
+      // logs (in time order) need not be read any further.
+      if (!window.Contains(base_epoch.time)) {
+        if (window.Past(base_epoch.time)) break;
+        ++outside_window;
+        continue;
+      }
       const io::ObsEpoch* rover = rover_epoch ? &*rover_epoch : nullptr;
       const auto result = gyro ? WithGyroReason(gyro->Process(base_epoch, rover))
                                : pipeline.Process(base_epoch, rover);
@@ -265,17 +297,23 @@ int RunSolve(const SolveArgs& a) {
                     relposned ? relposned->Compare(base_epoch.time, record) : std::vector<double>{},
                     nmea ? NmeaPositionOf(result.base_spp) : std::nullopt);
       tally.Add(result.fix, result.message);
-      if (progress && tally.epochs % 100 == 0)
-        std::fprintf(stderr, "\r%ld epochs, %ld fixed", tally.epochs, tally.fixed);
+      progress.Update(tally.epochs, tally.fixed, base_epoch.time);
     }
   } catch (const io::ParseError& e) {
-    std::cerr << "\nsolve: " << e.what() << "\n";
+    progress.Finish();
+    std::cerr << "solve: " << e.what() << "\n";
+    return kExitRuntime;
+  }
+  if (tally.epochs == 0 && !window.All()) {
+    // Nothing to write: the partial output is removed, an earlier one kept.
+    progress.Finish();
+    std::fprintf(stderr, "solve: no base epoch inside --start/--end/--interval-s\n");
     return kExitRuntime;
   }
   writer->Close();  // throws OutputError (exit 1) when a write failed
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (progress) std::fprintf(stderr, "\n");
+  progress.Finish();
   if (!a.quiet) {
     tally.Print(stderr);
     if (gyro) std::fprintf(stderr, "%s\n", gyro->summary().BriefReport().c_str());
@@ -285,6 +323,10 @@ int RunSolve(const SolveArgs& a) {
     const auto& c = pairer.counts();
     std::fprintf(stderr, "paired %ld, base only %ld, rover only %ld; warnings %zu\n", c.paired,
                  c.base_only, c.rover_only, warnings.count());
+    if (!window.All())
+      std::fprintf(stderr,
+                   "time window: %ld epochs solved, %ld before --start or off --interval-s\n",
+                   tally.epochs, outside_window);
     for (std::size_t i = 0; i < warnings.messages().size() && i < 5; ++i)
       std::fprintf(stderr, "  warning: %s\n", warnings.messages()[i].c_str());
     std::fprintf(stderr, "time %.3f s (%.3f ms per epoch)\n", seconds,
@@ -377,6 +419,13 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
                   "csv, jsonl (same fields) or nmea (ZDA, GGA, RMC from the base's single-point "
                   "position, PASHR pitch, HDT, THS)")
       ->check(CLI::IsMember({"csv", "jsonl", "nmea"}))
+      ->capture_default_str();
+  AddTimeWindowOptions(cmd, &args->window, "Solve");
+  cmd->add_option("--time-column", args->time_column,
+                  "Add the epoch time as ISO 8601 text, last column (csv) or field (jsonl): "
+                  "time_gpst (gpst) or time_utc (utc, GPS-UTC leap seconds applied); none: "
+                  "only gps_week, tow_s")
+      ->check(CLI::IsMember({"none", "gpst", "utc"}))
       ->capture_default_str();
   cmd->add_option("--nmea-talker", args->nmea.talker,
                   "--format nmea: talker ID of the standard sentences (two upper-case letters)")
