@@ -135,7 +135,7 @@ TEST(IntegrityCli, OutOfRangeValuesAreRefusedWithTheirLimits) {
       {"solve", "--elevation-mask-deg", "61", "[0, 60] deg"},
       {"fuse", "--step-s", "1e-6", "[0.001, 60] s"},
       {"fuse", "--ticks-per-rev", "0", "[1, 1e+06]"},
-      {"fuse", "--baseline-yaw-offset-deg", "270", "[-180, 180] deg"},
+      {"fuse", "--mounting-yaw-deg", "270", "[-180, 180] deg"},
       {"budget", "--heading-sigma-deg", "-0.1", "[0, 180] deg"},
       {"calibrate-wheels", "--outlier-threshold", "0.5", "[1, 100]"},
       {"zerobaseline", "--elevation-mask-deg", "90", "[0, 60] deg"},
