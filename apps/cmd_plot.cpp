@@ -12,6 +12,7 @@
 #include "apps/commands.h"
 #include "apps/log_inputs.h"
 #include "apps/option_checks.h"
+#include "io/angles.h"
 #include "io/constants.h"
 #include "io/csv_table.h"
 #include "io/heading_csv.h"
@@ -39,9 +40,6 @@ struct PlotArgs {
   int epoch_index = 0;
 };
 
-// Angle difference folded to [-180, 180).
-double Wrap180(double deg) { return deg - 360.0 * std::floor((deg + 180.0) / 360.0); }
-
 // Heading series made continuous (no 0/360 jumps), its median in [0, 360);
 // NaN entries stay NaN and do not break the unwrapping.
 std::vector<double> Unwrap(const std::vector<double>& heading_deg) {
@@ -50,7 +48,7 @@ std::vector<double> Unwrap(const std::vector<double>& heading_deg) {
   for (std::size_t i = 0; i < heading_deg.size(); ++i) {
     const double h = heading_deg[i];
     if (!std::isfinite(h)) continue;
-    out[i] = std::isfinite(prev) ? prev + Wrap180(h - prev) : h;
+    out[i] = std::isfinite(prev) ? prev + io::Wrap180_deg(h - prev) : h;
     prev = out[i];
   }
   // Whole turns chosen so the median lies in [0, 360).
@@ -252,7 +250,7 @@ int RunError(const PlotArgs& a) {
     }
     ++matched;
     if (r[i].status == io::HeadingStatus::kNone) continue;
-    eh[i] = Wrap180(r[i].heading_deg - truth_heading);
+    eh[i] = io::Wrap180_deg(r[i].heading_deg - truth_heading);
     ep[i] = r[i].pitch_deg - truth_pitch;
     sh[i] = r[i].sigma_heading_deg;
     sp[i] = r[i].sigma_pitch_deg;

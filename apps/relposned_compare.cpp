@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "io/angles.h"
 #include "io/obs_epoch.h"
 #include "io/obs_source_factory.h"
 #include "io/ubx_reader.h"
@@ -64,8 +65,7 @@ std::vector<double> RelPosNedComparison::Compare(const io::GnssTime& time,
   if (valid) {
     ++matched_valid_;
     if (ours.status != io::HeadingStatus::kNone) {
-      diff = std::remainder(ours.heading_deg - r.rel_pos_heading_deg, 360.0);
-      if (diff >= 180.0) diff -= 360.0;
+      diff = io::AngleDiff_deg(ours.heading_deg, r.rel_pos_heading_deg);
       if (ours.status == io::HeadingStatus::kFixed) {
         ++compared_;
         diff_sum_ += diff;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <utility>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "io/obs_epoch.h"
 
@@ -132,8 +133,7 @@ void SolveTally::Print(std::FILE* out) const {
   std::fprintf(out, "epochs %ld  fixed %ld (%.1f%%)  float %ld  none %ld\n", epochs, fixed,
                epochs ? 100.0 * fixed / epochs : 0.0, floats, epochs - fixed - floats);
   if (fixed > 0) {
-    double mean = std::atan2(sin_sum, cos_sum) * io::kRadToDeg;
-    if (mean < 0) mean += 360.0;
+    const double mean = io::Wrap360_deg(std::atan2(sin_sum, cos_sum) * io::kRadToDeg);
     std::fprintf(out, "mean heading of fixed epochs %.3f deg, mean satellites %.1f\n", mean,
                  static_cast<double>(sats_sum) / fixed);
   }

@@ -13,6 +13,7 @@
 #include <limits>
 #include <memory>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "nav/ceres_log.h"
 #include "nav/sample_spacing.h"
@@ -26,11 +27,6 @@ using io::kPi;
 using io::kRadToDeg;
 
 double WrapPi(double a) { return a - 2.0 * kPi * std::floor((a + kPi) / (2.0 * kPi)); }
-double Wrap360(double deg) {
-  const double w = std::fmod(deg, 360.0);
-  return w < 0.0 ? w + 360.0 : w;
-}
-
 // ---- Factors; every residual is whitened so ceres::Covariance is in units.
 
 // psi_{k+1} - psi_k - s (dtheta - b_k dt), sigma^2 = N^2 dt.
@@ -890,7 +886,7 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
     const auto uk = static_cast<std::size_t>(k);
     State& s = result.states[uk];
     s.time_s = times[uk];
-    s.heading_deg = Wrap360(est.psi[uk] * kRadToDeg);
+    s.heading_deg = io::Wrap360_deg(est.psi[uk] * kRadToDeg);
     s.sigma_heading_deg = std::sqrt(var_psi[uk]) * kRadToDeg;
     s.east_m = est.pos[uk][0];
     s.north_m = est.pos[uk][1];

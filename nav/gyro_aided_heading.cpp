@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <utility>
 
+#include "io/angles.h"
+
 namespace dualheading::nav {
 
 bool GyroAidedHeadingOptions::IsValid(std::string* why) const {
@@ -58,7 +60,7 @@ double GyroAidedHeading::FixSigma(const solver::HeadingFix& fix) const {
 bool GyroAidedHeading::Agree(double a_deg, double sigma_a_deg, double b_deg,
                              double sigma_b_deg) const {
   const double k = pipeline_->options().tracker.temporal_sigma_factor;
-  return std::abs(std::remainder(a_deg - b_deg, 360.0)) <= k * std::hypot(sigma_a_deg, sigma_b_deg);
+  return std::abs(io::AngleDiff_deg(a_deg, b_deg)) <= k * std::hypot(sigma_a_deg, sigma_b_deg);
 }
 
 GyroAidedHeading::Votes GyroAidedHeading::Vote(std::deque<Candidate>* pool,

@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "nav/allan_deviation.h"
 #include "nav/sample_spacing.h"
-#include "solver/heading_angle.h"
 
 namespace dualheading::nav {
 
@@ -15,7 +15,6 @@ namespace {
 using io::kDegToRad;
 using io::kRadToDeg;
 
-double Wrap180(double deg) { return std::remainder(deg, 360.0); }
 }  // namespace
 
 bool GyroHeadingPredictorOptions::IsValid(std::string* why) const {
@@ -186,7 +185,7 @@ void GyroHeadingPredictor::SetBias(double bias_dps, double sigma_dps) {
 void GyroHeadingPredictor::Initialize(double time_s, double heading_deg, double sigma_deg) {
   initialized_ = true;
   time_s_ = time_s;
-  x_(0) = solver::Wrap360_deg(heading_deg);
+  x_(0) = io::Wrap360_deg(heading_deg);
   p_(0, 0) = sigma_deg * sigma_deg;
   p_(0, 1) = p_(1, 0) = 0.0;
 }
@@ -194,7 +193,7 @@ void GyroHeadingPredictor::Initialize(double time_s, double heading_deg, double 
 void GyroHeadingPredictor::PropagateState(double dt_s, double change_deg, Eigen::Vector2d* x,
                                           Eigen::Matrix2d* p) const {
   // change_deg already has the bias of x removed; F = [1 -s dt; 0 1].
-  (*x)(0) = solver::Wrap360_deg((*x)(0) + change_deg);
+  (*x)(0) = io::Wrap360_deg((*x)(0) + change_deg);
   Eigen::Matrix2d f = Eigen::Matrix2d::Identity();
   f(0, 1) = -sign_ * dt_s;
   const double q_bias =
@@ -226,7 +225,7 @@ GyroHeadingPredictor::Prediction GyroHeadingPredictor::Predict(double time_s) co
   PropagateState(out.dt_s, change, &x, &p);
   out.ok = true;
   out.heading_deg = x(0);
-  out.baseline_heading_deg = solver::Wrap360_deg(x(0) + options_.mounting_yaw_deg);
+  out.baseline_heading_deg = io::Wrap360_deg(x(0) + options_.mounting_yaw_deg);
   out.sigma_deg = std::max(options_.min_sigma_deg, std::sqrt(std::max(0.0, p(0, 0))));
   out.sigma_gyro_deg = std::sqrt(GyroVariance(out.dt_s));
   return out;
@@ -250,9 +249,9 @@ bool GyroHeadingPredictor::Update(double time_s, double heading_deg, double sigm
   const double s = p_(0, 0) + r;
   if (!(s > 0.0)) return true;
   const Eigen::Vector2d k = p_.col(0) / s;
-  const double innovation = Wrap180(heading_deg - x_(0));
+  const double innovation = io::Wrap180_deg(heading_deg - x_(0));
   x_ += k * innovation;
-  x_(0) = solver::Wrap360_deg(x_(0));
+  x_(0) = io::Wrap360_deg(x_(0));
   // Joseph form keeps P symmetric and positive.
   Eigen::Matrix2d ikh = Eigen::Matrix2d::Identity();
   ikh.col(0) -= k;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "io/angles.h"
 #include "io/constants.h"
 
 namespace dualheading::nav {
@@ -31,13 +32,6 @@ Eigen::Vector3d VelocityEnu(const solver::VehicleState& s) {
 
 double Horizontal(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::hypot(a.x() - b.x(), a.y() - b.y());
-}
-
-double AngleDiffDeg(double a, double b) {
-  double d = std::fmod(a - b, 360.0);
-  if (d > 180.0) d -= 360.0;
-  if (d <= -180.0) d += 360.0;
-  return d;
 }
 
 }  // namespace
@@ -165,7 +159,7 @@ PaperExperimentRun PaperExperiment::Run(std::uint64_t seed, double heading_error
   go.compute_covariance = false;
   HeadingMeasurement h;
   h.time_s = o.fix_time_s;
-  h.heading_deg = std::fmod(fix_deg + 360.0, 360.0);
+  h.heading_deg = io::Wrap360_deg(fix_deg);
   h.sigma_deg = o.heading_sigma_deg;
   h.status = HeadingMeasurement::Status::kFixed;
   const auto gao = GaoSmoother(go).Run(imu, wheels, {h});
@@ -182,7 +176,7 @@ PaperExperimentRun PaperExperiment::Run(std::uint64_t seed, double heading_error
       Horizontal(Eigen::Vector3d(g_far.east_m, g_far.north_m, 0.0), truth_far.pos_enu_m);
   run.gao_end_error_m =
       Horizontal(Eigen::Vector3d(g_end.east_m, g_end.north_m, 0.0), truth_end.pos_enu_m);
-  run.gao_end_heading_error_deg = AngleDiffDeg(g_end.heading_deg, truth_end.heading_deg);
+  run.gao_end_heading_error_deg = io::AngleDiff_deg(g_end.heading_deg, truth_end.heading_deg);
 
   if (o.run_smc) {
     SmcNavigator::Options so;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "io/angles.h"
 #include "nav/specific_force_tilt.h"
 
 namespace dualheading::nav {
@@ -34,11 +35,6 @@ Eigen::Quaterniond RotationVector(const Eigen::Vector3d& r) {
   const double a = r.norm();
   if (a < 1e-12) return Eigen::Quaterniond(1.0, 0.5 * r.x(), 0.5 * r.y(), 0.5 * r.z()).normalized();
   return Eigen::Quaterniond(Eigen::AngleAxisd(a, r / a));
-}
-
-double Wrap360(double deg) {
-  const double w = std::fmod(deg, 360.0);
-  return w < 0.0 ? w + 360.0 : w;
 }
 
 // Body (FLU) -> ENU rotation from roll, pitch and heading (clockwise from north).
@@ -207,7 +203,7 @@ SmcNavigator::Result SmcNavigator::Run(const std::vector<io::ImuSample>& imu_in,
     State st;
     st.time_s = t;
     const Eigen::Matrix3d C = q.toRotationMatrix();
-    st.heading_deg = Wrap360(std::atan2(C(0, 0), C(1, 0)) * kRadToDeg);
+    st.heading_deg = io::Wrap360_deg(std::atan2(C(0, 0), C(1, 0)) * kRadToDeg);
     st.pitch_deg = std::asin(std::clamp(C(2, 0), -1.0, 1.0)) * kRadToDeg;
     st.roll_deg = std::atan2(C(2, 1), C(2, 2)) * kRadToDeg;
     st.sigma_heading_deg = std::sqrt(P(2, 2)) * kRadToDeg;

@@ -13,24 +13,17 @@
 #include <set>
 #include <tuple>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "solver/ambiguity_validation.h"
 #include "solver/cramer_rao.h"
 #include "solver/free_length_fit.h"
-#include "solver/heading_angle.h"
 
 namespace dualheading::solver {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-double AngleDiffDeg(double a, double b) {
-  double d = std::fmod(a - b, 360.0);
-  if (d > 180.0) d -= 360.0;
-  if (d < -180.0) d += 360.0;
-  return d;
-}
 
 // One row of the epoch re-expressed against its group's pivot satellite:
 // row(plus) - row(minus), either index -1 for the reference (whose row is 0).
@@ -244,10 +237,10 @@ FixReason AmbiguityTracker::HeadingPlausible(const HeadingFix& fix, double dt_s)
     const double sigma_last = std::max(options_.min_temporal_sigma_deg, last_sigma_heading_deg_);
     const double bound =
         k * std::hypot(sigma_fix, sigma_last) + options_.max_heading_rate_dps * dt_s;
-    if (bound < 180.0 && std::abs(AngleDiffDeg(fix.heading_deg, last_heading_deg_)) > bound)
+    if (bound < 180.0 && std::abs(io::AngleDiff_deg(fix.heading_deg, last_heading_deg_)) > bound)
       return FixReason::kHeadingJump;
   }
-  if (prior_ && std::abs(AngleDiffDeg(fix.heading_deg, prior_->first)) >
+  if (prior_ && std::abs(io::AngleDiff_deg(fix.heading_deg, prior_->first)) >
                     k * std::hypot(sigma_fix, prior_->second))
     return FixReason::kGyroDisagrees;
   return FixReason::kNone;
@@ -559,7 +552,7 @@ HeadingFix AmbiguityTracker::Track(const DdSystem& system, Summary* summary, boo
   const auto& h = options_.heading;
   fix.baseline_enu_m = fit.b;
   fix.length_m = fit.b.norm();
-  fix.heading_deg = Wrap360_deg(CramerRao::HeadingDeg(fit.b) - h.mounting_yaw_deg);
+  fix.heading_deg = io::Wrap360_deg(CramerRao::HeadingDeg(fit.b) - h.mounting_yaw_deg);
   fix.pitch_deg = CramerRao::PitchDeg(fit.b) - h.mounting_pitch_deg;
   // Fisher information of (heading, pitch) with the integers known: what
   // ceres::Covariance gives at the optimum of this linear problem.

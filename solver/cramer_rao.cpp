@@ -5,15 +5,13 @@
 #include <Eigen/LU>
 #include <cmath>
 
+#include "io/angles.h"
 #include "io/constants.h"
 
 namespace dualheading::solver {
 
 double CramerRao::HeadingDeg(const Eigen::Vector3d& b) {
-  double h = std::atan2(b.x(), b.y()) * io::kRadToDeg;
-  if (h < 0.0) h += 360.0;
-  if (h >= 360.0) h -= 360.0;
-  return h;
+  return io::Wrap360_deg(std::atan2(b.x(), b.y()) * io::kRadToDeg);
 }
 
 double CramerRao::PitchDeg(const Eigen::Vector3d& b) {

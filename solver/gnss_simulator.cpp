@@ -8,6 +8,7 @@
 #include <set>
 #include <tuple>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "solver/atmosphere.h"
 #include "solver/cramer_rao.h"
@@ -50,8 +51,8 @@ std::optional<RangeState> Range(const EphemerisStore& store, const io::SatId& sa
 bool Blocked(const Scenario& s, const AzEl& ae) {
   const double az = ae.azimuth_rad * io::kRadToDeg, el = ae.elevation_rad * io::kRadToDeg;
   for (const auto& b : s.blockages) {
-    const double lo = std::fmod(std::fmod(b.azimuth_min_deg, 360.0) + 360.0, 360.0);
-    const double hi = std::fmod(std::fmod(b.azimuth_max_deg, 360.0) + 360.0, 360.0);
+    const double lo = io::Wrap360_deg(b.azimuth_min_deg);
+    const double hi = io::Wrap360_deg(b.azimuth_max_deg);
     const bool in_az = lo <= hi ? (az >= lo && az <= hi) : (az >= lo || az <= hi);
     if (in_az && el < b.elevation_max_deg) return true;
   }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "io/angles.h"
 #include "solver/free_length_fit.h"
 #include "solver/lambda_heading.h"
 
@@ -31,7 +32,7 @@ bool AgreesWithPrior(const HeadingFix& fix, const std::pair<double, double>& pri
                      const AmbiguityTracker::Options& t) {
   const double sigma_h = std::isfinite(fix.sigma_heading_deg()) ? fix.sigma_heading_deg() : 0.0;
   const double sigma_fix = std::max(t.min_temporal_sigma_deg, sigma_h);
-  const double diff = std::abs(std::remainder(fix.heading_deg - prior.first, 360.0));
+  const double diff = std::abs(io::AngleDiff_deg(fix.heading_deg, prior.first));
   return diff <= t.temporal_sigma_factor * std::hypot(sigma_fix, prior.second);
 }
 

@@ -8,10 +8,10 @@
 #include <limits>
 #include <sstream>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "solver/cramer_rao.h"
 #include "solver/free_length_fit.h"
-#include "solver/heading_angle.h"
 #include "solver/lambda_heading.h"
 #include "solver/wrapped_phase_cost.h"
 
@@ -195,7 +195,7 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
   for (const auto& r : refined) {
     vin.candidates.push_back({r.ssr, r.pitch_deg - options_.mounting_pitch_deg, r.b_enu_m.norm()});
     Candidate c;
-    c.heading_deg = Wrap360_deg(r.heading_deg - options_.mounting_yaw_deg);
+    c.heading_deg = io::Wrap360_deg(r.heading_deg - options_.mounting_yaw_deg);
     c.pitch_deg = r.pitch_deg - options_.mounting_pitch_deg;
     c.ssr = r.ssr;
     c.converged = r.converged;
@@ -215,7 +215,7 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
   const SphereRefiner::Result& win = best.converged && best.covariance_valid ? best : best0;
   fix.baseline_enu_m = win.b_enu_m;
   fix.length_m = win.b_enu_m.norm();
-  fix.heading_deg = Wrap360_deg(win.heading_deg - options_.mounting_yaw_deg);
+  fix.heading_deg = io::Wrap360_deg(win.heading_deg - options_.mounting_yaw_deg);
   fix.pitch_deg = win.pitch_deg - options_.mounting_pitch_deg;
   fix.covariance_deg2 =
       win.covariance_valid

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "solver/integer_least_squares.h"
 #include "solver/wrapped_phase_cost.h"
@@ -34,10 +35,7 @@ bool InvertSpd(const Eigen::MatrixXd& m, Eigen::MatrixXd* inverse) {
 void Attitude(const Eigen::Vector3d& b, const Eigen::Matrix3d& c, LambdaHeading::Result* r) {
   const double e = b.x(), n = b.y(), u = b.z();
   const double h2 = e * e + n * n, h = std::sqrt(h2), r2 = h2 + u * u;
-  double psi = std::atan2(e, n);
-  if (psi < 0.0) psi += 2.0 * io::kPi;
-  r->heading_deg = psi * io::kRadToDeg;
-  if (r->heading_deg >= 360.0) r->heading_deg -= 360.0;
+  r->heading_deg = io::Wrap360_deg(std::atan2(e, n) * io::kRadToDeg);
   r->pitch_deg = std::atan2(u, h) * io::kRadToDeg;
   if (h2 <= 0.0) {
     r->sigma_heading_deg = r->sigma_pitch_deg = std::numeric_limits<double>::infinity();

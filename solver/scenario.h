@@ -7,6 +7,7 @@
 #include <map>
 #include <vector>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "io/scenario.h"
 
@@ -38,9 +39,7 @@ inline ScenarioPose PoseAt(const Scenario& s, double t_s) {
     default:
       break;
   }
-  h = std::fmod(h + s.mounting_yaw_deg, 360.0);
-  if (h < 0.0) h += 360.0;
-  return {h, p + s.mounting_pitch_deg};
+  return {io::Wrap360_deg(h + s.mounting_yaw_deg), p + s.mounting_pitch_deg};
 }
 
 // Baseline rover - base [m] in ENU for a pose: R(heading, pitch) [0, L, 0].

@@ -8,17 +8,13 @@
 #include <cmath>
 #include <random>
 
+#include "io/angles.h"
 #include "io/constants.h"
 
 namespace dualheading::solver {
 namespace {
 
 constexpr double kTwoPi = 2.0 * io::kPi;
-
-double Wrap360(double deg) {
-  deg = std::fmod(deg, 360.0);
-  return deg < 0.0 ? deg + 360.0 : deg;
-}
 
 // Allan-deviation maximum of a first-order Gauss-Markov process: 0.6174 sigma
 // (at an averaging time of 1.89 tau).
@@ -249,7 +245,7 @@ VehicleState VehicleTrajectory::StateAt(double t_s) const {
   const double dg_ds = A * kTwoPi / L * std::cos(kTwoPi * s / L);
   st.pos_enu_m = Eigen::Vector3d(p.x(), p.y(), A * L / kTwoPi * (1.0 - std::cos(kTwoPi * s / L)));
   st.heading_change_rad = dpsi;
-  st.heading_deg = Wrap360((heading0_rad_ + dpsi) * io::kRadToDeg);
+  st.heading_deg = io::Wrap360_deg((heading0_rad_ + dpsi) * io::kRadToDeg);
   st.pitch_deg = std::atan(g) * io::kRadToDeg;
   st.distance_m = s;
   st.speed_mps = v;
@@ -261,7 +257,7 @@ VehicleState VehicleTrajectory::StateAt(double t_s) const {
 }
 
 ScenarioPose VehiclePose(const io::Scenario& s, const VehicleState& state) {
-  return {Wrap360(state.heading_deg + s.mounting_yaw_deg),
+  return {io::Wrap360_deg(state.heading_deg + s.mounting_yaw_deg),
           state.pitch_deg + s.motion.pitch_deg + s.mounting_pitch_deg};
 }
 

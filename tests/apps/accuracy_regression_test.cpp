@@ -12,6 +12,7 @@
 #include <map>
 #include <string>
 
+#include "io/angles.h"
 #include "io/heading_csv.h"
 #include "io/imu_csv.h"
 #include "io/truth_csv.h"
@@ -27,8 +28,6 @@ struct Score {
   double rmse_deg = 0.0, crb_rms_deg = 0.0;
   double first_fix_s = -1.0;
 };
-
-double Wrap180(double d) { return std::fmod(d + 540.0, 360.0) - 180.0; }
 
 // Simulates `scenario_json` into a scratch folder and solves it with `solve_args`.
 Score SimulateAndSolve(const std::string& name, const std::string& nav,
@@ -58,7 +57,7 @@ Score SimulateAndSolve(const std::string& name, const std::string& nav,
     if (it == truth.end() || h.status != io::HeadingStatus::kFixed) continue;
     ++s.fixed;
     if (s.first_fix_s < 0) s.first_fix_s = h.tow_s - t0;
-    const double err = Wrap180(h.heading_deg - it->second.heading_deg);
+    const double err = io::Wrap180_deg(h.heading_deg - it->second.heading_deg);
     const double crb = it->second.crb_heading_deg;
     if (std::fabs(err) > std::max(3.0, std::isfinite(crb) ? 5.0 * crb : 3.0)) {
       ++s.wrong;

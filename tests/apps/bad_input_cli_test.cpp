@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "io/angles.h"
 #include "io/heading_csv.h"
 #include "popen_cli.h"
 #include "test_paths.h"
@@ -44,8 +45,6 @@ std::string ReadAll(const std::string& path) {
 void WriteAll(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
-
-double AngleError(double a_deg, double b_deg) { return std::remainder(a_deg - b_deg, 360.0); }
 
 // A RINEX 3 observation file as header lines and epochs (each its '>' line
 // followed by its satellite lines).
@@ -197,7 +196,8 @@ void ExpectNoWrongFix(const std::vector<io::HeadingRecord>& records, const std::
   const double clean_deg = MeanFixedHeading(Clean(clean_extra).records);
   int wrong = 0;
   for (const auto& r : records)
-    if (r.status == io::HeadingStatus::kFixed && std::abs(AngleError(r.heading_deg, clean_deg)) > 1)
+    if (r.status == io::HeadingStatus::kFixed &&
+        std::abs(io::AngleDiff_deg(r.heading_deg, clean_deg)) > 1)
       ++wrong;
   EXPECT_EQ(wrong, 0) << what;
 }
@@ -221,7 +221,7 @@ TEST(BadInputCli, CleanShortPairIsTheReference) {
   ASSERT_EQ(c.run.exit_code, 0) << c.run.err;
   ASSERT_EQ(c.records.size(), static_cast<std::size_t>(kEpochs));
   EXPECT_GE(CountFixed(c.records, 0, kEpochs), kEpochs - 2);
-  EXPECT_LT(std::abs(AngleError(MeanFixedHeading(c.records), kTruthHeadingDeg)), 0.3);
+  EXPECT_LT(std::abs(io::AngleDiff_deg(MeanFixedHeading(c.records), kTruthHeadingDeg)), 0.3);
   EXPECT_EQ(SummaryCount(c.run.err, "base only"), 0) << c.run.err;
   EXPECT_GE(SummaryCount(c.run.err, "warnings"), 0) << c.run.err;
 }

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "io/angles.h"
 #include "io/heading_csv.h"
 #include "popen_cli.h"
 #include "test_paths.h"
@@ -113,7 +114,7 @@ TEST(FixedIntegrityProperty, NoWrongFixedHeadingInAnyConfiguration) {
         continue;
       }
       ++fixed;
-      const double err = std::remainder(r.heading_deg - expected, 360.0);
+      const double err = io::AngleDiff_deg(r.heading_deg, expected);
       if (std::abs(err) > std::max(1.0, 5.0 * r.sigma_heading_deg)) {
         if (wrong++ == 0)
           first_wrong = "tow " + std::to_string(r.tow_s) + " heading " +

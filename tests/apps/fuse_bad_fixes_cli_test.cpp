@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "apps/popen_cli.h"
+#include "io/angles.h"
 #include "io/heading_csv.h"
 #include "io/imu_csv.h"
 #include "io/wheel_csv.h"
@@ -36,7 +37,7 @@ class FuseBadFixesCli : public ::testing::Test {
       r.gps_week = 2300;
       r.tow_s = h.time_s;
       r.status = io::HeadingStatus::kFixed;
-      r.heading_deg = i < 30 ? std::fmod(h.heading_deg + 180.0, 360.0) : h.heading_deg;
+      r.heading_deg = i < 30 ? io::Wrap360_deg(h.heading_deg + 180.0) : h.heading_deg;
       r.sigma_heading_deg = h.sigma_deg;
       r.sigma_pitch_deg = 0.4;
       r.length_m = 1.0;
@@ -88,7 +89,7 @@ TEST_F(FuseBadFixesCli, FlippedFixesAreNamedAndDoNotSurvive) {
     char c = 0;
     std::istringstream ss(line);
     ss >> t >> c >> h;
-    worst = std::max(worst, std::abs(test::AngleDiffDeg(h, sim_->TrueHeadingDeg(t))));
+    worst = std::max(worst, std::abs(io::AngleDiff_deg(h, sim_->TrueHeadingDeg(t))));
     ++rows;
   }
   EXPECT_EQ(rows, 2951);

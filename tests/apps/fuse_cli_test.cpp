@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "apps/popen_cli.h"
+#include "io/angles.h"
 #include "io/heading_csv.h"
 #include "io/imu_calibration_file.h"
 #include "io/imu_csv.h"
@@ -108,7 +109,7 @@ class FuseCli : public ::testing::Test {
     EXPECT_NEAR(rows.front().t, kTow0, 1e-6);
     double sum2 = 0.0, bias = 0.0;
     for (const auto& row : rows) {
-      const double e = test::AngleDiffDeg(row.heading, sim_->TrueHeadingDeg(row.t - kTow0));
+      const double e = io::AngleDiff_deg(row.heading, sim_->TrueHeadingDeg(row.t - kTow0));
       sum2 += e * e;
       bias += row.bias;
       EXPECT_GT(row.sigma, 0.0);

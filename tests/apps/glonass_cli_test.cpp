@@ -15,6 +15,7 @@
 #include <string>
 #include <tuple>
 
+#include "io/angles.h"
 #include "io/heading_csv.h"
 #include "popen_cli.h"
 #include "test_paths.h"
@@ -42,7 +43,7 @@ Counts SolveAndCount(const std::string& options, const std::string& name) {
     ++c.epochs;
     if (r.status != io::HeadingStatus::kFixed) continue;
     ++c.fixed;
-    const double error = std::abs(std::remainder(r.heading_deg - kTruthHeadingDeg, 360.0));
+    const double error = std::abs(io::AngleDiff_deg(r.heading_deg, kTruthHeadingDeg));
     if (!(error <= std::max(1.0, 5.0 * r.sigma_heading_deg))) ++c.wrong;
     c.worst_error_deg = std::max(c.worst_error_deg, error);
   }
@@ -189,7 +190,7 @@ TEST_P(GlonassSimulated, NoWrongFix) {
     ++fixed;
     const auto it = truth.find(std::lround(r.tow_s));
     ASSERT_NE(it, truth.end());
-    const double error = std::abs(std::remainder(r.heading_deg - it->second, 360.0));
+    const double error = std::abs(io::AngleDiff_deg(r.heading_deg, it->second));
     if (!(error <= std::max(1.0, 5.0 * r.sigma_heading_deg))) ++wrong;
   }
   EXPECT_EQ(epochs, 120);

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "apps/popen_cli.h"
+#include "io/angles.h"
 #include "io/heading_csv.h"
 #include "io/plot.h"
 #include "test_paths.h"
@@ -170,10 +171,10 @@ TEST(PlotCliSimTest, TrajectoryAndAllanFromCsv) {
     r << "time_s,east_m,north_m,heading_deg\n";
     for (int i = 0; i <= 100; ++i) {
       const double t = i * 0.1, ang = t * 0.3;
-      f << t << "," << std::fmod(90 - ang * 57.29578 + 720, 360) << ",0.5," << 10 * std::sin(ang)
-        << "," << 10 * std::cos(ang) << ",0.001\n";
+      f << t << "," << io::Wrap360_deg(90 - ang * 57.29578) << ",0.5," << 10 * std::sin(ang) << ","
+        << 10 * std::cos(ang) << ",0.001\n";
       r << t << "," << 10 * std::sin(ang) + 0.1 << "," << 10 * std::cos(ang) << ","
-        << std::fmod(90 - ang * 57.29578 + 720, 360) << "\n";
+        << io::Wrap360_deg(90 - ang * 57.29578) << "\n";
     }
     a << "tau_s,gyro_x,gyro_z\n";
     for (double tau = 0.01; tau < 1000; tau *= 2)

@@ -10,6 +10,7 @@
 #include <map>
 #include <string>
 
+#include "io/angles.h"
 #include "io/heading_csv.h"
 #include "io/rinex_nav_reader.h"
 #include "io/rinex_obs_reader.h"
@@ -55,7 +56,7 @@ Score SolveUbxPair(const std::string& dir, double length_m) {
     const auto it = truth.find(std::lround(h.tow_s * 1000));
     if (it == truth.end() || h.status != io::HeadingStatus::kFixed) continue;
     ++s.fixed;
-    const double e = std::remainder(h.heading_deg - it->second.heading_deg, 360.0);
+    const double e = io::AngleDiff_deg(h.heading_deg, it->second.heading_deg);
     if (std::abs(e) > 1.0) ++s.wrong;
     sq += e * e;
   }

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/angles.h"
 #include "io/heading_csv.h"
 #include "popen_cli.h"
 #include "test_paths.h"
@@ -25,8 +26,6 @@ struct Stats {
   double rmse_deg = 0, pitch_rmse_deg = 0, mean_sigma_deg = 0;
 };
 
-double AngleError(double a_deg, double b_deg) { return std::remainder(a_deg - b_deg, 360.0); }
-
 Stats Evaluate(const std::vector<io::HeadingRecord>& records) {
   Stats s;
   double sum2 = 0, psum2 = 0;
@@ -34,7 +33,7 @@ Stats Evaluate(const std::vector<io::HeadingRecord>& records) {
     ++s.epochs;
     if (r.status != io::HeadingStatus::kFixed) continue;
     ++s.fixed;
-    const double e = AngleError(r.heading_deg, kTruthHeadingDeg);
+    const double e = io::AngleDiff_deg(r.heading_deg, kTruthHeadingDeg);
     if (std::abs(e) > 1.0) ++s.wrong;  // ten times the 0.1 deg accuracy target
     if (std::abs(e) <= 2.0 * r.sigma_heading_deg) ++s.within_2sigma;
     sum2 += e * e;

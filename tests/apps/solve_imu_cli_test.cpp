@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "io/angles.h"
 #include "io/truth_csv.h"
 #include "popen_cli.h"
 #include "test_paths.h"
@@ -80,7 +81,7 @@ class SolveImuCli : public ::testing::Test {
       if (f[2] != "fixed") continue;
       ++s.fixed;
       const auto it = truth.find(std::lround(std::stod(f[1])));
-      if (it == truth.end() || std::abs(std::remainder(std::stod(f[3]) - it->second, 360.0)) > 3.0)
+      if (it == truth.end() || std::abs(io::AngleDiff_deg(std::stod(f[3]), it->second)) > 3.0)
         ++s.wrong;
     }
     return s;

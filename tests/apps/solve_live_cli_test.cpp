@@ -26,6 +26,7 @@
 #include <sstream>
 #include <thread>
 
+#include "io/angles.h"
 #include "io/heading_csv.h"
 #include "popen_cli.h"
 #include "test_paths.h"
@@ -240,7 +241,7 @@ TEST(SolveLiveCli, FifosWithStalledRover) {
       const double ref = o.status == io::HeadingStatus::kFixed ? o.heading_deg : kTruthHeadingDeg;
       const double tol = o.status == io::HeadingStatus::kFixed ? 0.5 : 1.0;
       ++compared;
-      if (std::abs(std::remainder(r.heading_deg - ref, 360.0)) > tol) ++wrong;
+      if (std::abs(io::AngleDiff_deg(r.heading_deg, ref)) > tol) ++wrong;
     }
   }
   EXPECT_EQ(none_in_stall, stall_epochs);
@@ -323,7 +324,7 @@ TEST(SolveLiveCli, TcpLoopbackEndsWhenTheServersClose) {
     if (l.record.status != io::HeadingStatus::kFixed) continue;
     ++fixed;
     const auto& o = offline.at(std::lround(l.record.tow_s * 1000));
-    EXPECT_NEAR(std::remainder(l.record.heading_deg - o.heading_deg, 360.0), 0.0, 1e-3);
+    EXPECT_NEAR(io::AngleDiff_deg(l.record.heading_deg, o.heading_deg), 0.0, 1e-3);
   }
   EXPECT_EQ(fixed, 301);
   EXPECT_EQ(SummaryCount(err, "paired"), 301) << err;

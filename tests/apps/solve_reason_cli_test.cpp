@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "io/angles.h"
 #include "io/heading_csv.h"
 #include "popen_cli.h"
 #include "test_paths.h"
@@ -161,7 +162,7 @@ void ExpectWrongLengthCaught(const std::string& length, const std::string& mode)
   for (const auto& r : records) {
     if (r.status != io::HeadingStatus::kFixed) continue;
     ++fixed;
-    const double err = std::remainder(r.heading_deg - kTruthHeadingDeg, 360.0);
+    const double err = io::AngleDiff_deg(r.heading_deg, kTruthHeadingDeg);
     EXPECT_LE(std::abs(err), std::max(1.0, 5.0 * r.sigma_heading_deg))
         << length << " " << mode << " tow " << r.tow_s;
   }

@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 
+#include "io/angles.h"
 #include "io/truth_csv.h"
 #include "io/ubx_messages.h"
 #include "io/ubx_writer.h"
@@ -68,7 +69,7 @@ class SolveRelPosNedCli : public ::testing::Test {
     ASSERT_FALSE(truth_.empty());
     std::ofstream out(dir_ + "/rover.ubx", std::ios::binary | std::ios::app);
     for (std::size_t k = 0; k < truth_.size(); ++k) {
-      const double h = std::fmod(truth_[k].heading_deg + kOffsetDeg + 360.0, 360.0);
+      const double h = io::Wrap360_deg(truth_[k].heading_deg + kOffsetDeg);
       const auto frame =
           io::EncodeUbxFrame(io::kUbxClassNav, io::kUbxIdNavRelPosNed,
                              RelPosNedPayload(truth_[k].tow_s, h, /*valid=*/k % 10 != 5));
@@ -96,7 +97,7 @@ TEST_F(SolveRelPosNedCli, AddsTheF9HeadingAndTheDifference) {
   int fixed_valid = 0, invalid = 0;
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const Row& r = rows[k];
-    const double planted = std::fmod(truth_[k].heading_deg + kOffsetDeg + 360.0, 360.0);
+    const double planted = io::Wrap360_deg(truth_[k].heading_deg + kOffsetDeg);
     EXPECT_NEAR(r.num("relposned_heading_deg"), planted, 1e-4) << k;
     const bool valid = k % 10 != 5;
     EXPECT_EQ(r.f.at("relposned_valid"), valid ? "1" : "0") << k;
@@ -111,7 +112,7 @@ TEST_F(SolveRelPosNedCli, AddsTheF9HeadingAndTheDifference) {
     }
     const double ours = r.num("heading_deg");
     const double diff = r.num("heading_minus_relposned_deg");
-    EXPECT_NEAR(diff, std::remainder(ours - planted, 360.0), 1e-3) << k;
+    EXPECT_NEAR(diff, io::AngleDiff_deg(ours, planted), 1e-3) << k;
     EXPECT_GE(diff, -180.0);
     EXPECT_LT(diff, 180.0);
     if (r.f.at("status") == "fixed") {

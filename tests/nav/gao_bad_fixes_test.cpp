@@ -10,13 +10,12 @@
 #include <cmath>
 #include <vector>
 
+#include "io/angles.h"
 #include "nav/gao_simulation_fixture.h"
 #include "nav/gao_smoother.h"
 
 namespace dualheading::nav {
 namespace {
-
-using test::AngleDiffDeg;
 
 struct Errors {
   double rmse_deg = 0.0, max_deg = 0.0;
@@ -28,7 +27,7 @@ Errors Score(const test::GaoSimulation& sim, const GaoSmoother::Result& r, doubl
   double sum2 = 0.0;
   int n = 0;
   for (const auto& s : r.states) {
-    const double d = AngleDiffDeg(s.heading_deg, sim.TrueHeadingDeg(s.time_s));
+    const double d = io::AngleDiff_deg(s.heading_deg, sim.TrueHeadingDeg(s.time_s));
     e.max_deg = std::max(e.max_deg, std::abs(d));
     if (s.time_s < rmse_from_s) continue;
     sum2 += d * d;
@@ -42,7 +41,7 @@ Errors Score(const test::GaoSimulation& sim, const GaoSmoother::Result& r, doubl
 void Corrupt(std::vector<HeadingMeasurement>* fixes, int first, int count, double offset_deg) {
   for (int i = first; i < first + count; ++i) {
     auto& h = (*fixes)[static_cast<std::size_t>(i)];
-    h.heading_deg = std::fmod(h.heading_deg + offset_deg + 720.0, 360.0);
+    h.heading_deg = io::Wrap360_deg(h.heading_deg + offset_deg);
   }
 }
 

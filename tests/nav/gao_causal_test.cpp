@@ -10,13 +10,12 @@
 #include <cstdio>
 #include <vector>
 
+#include "io/angles.h"
 #include "nav/gao_simulation_fixture.h"
 #include "nav/gao_smoother.h"
 
 namespace dualheading::nav {
 namespace {
-
-using test::AngleDiffDeg;
 
 TEST(GaoCausal, OutputUsesOnlyDataUpToItsLag) {
   test::GaoSimulation sim;
@@ -36,7 +35,7 @@ TEST(GaoCausal, OutputUsesOnlyDataUpToItsLag) {
       changed.push_back(h);
     } else if (static_cast<int>(h.time_s) % 3 != 0) {  // some dropped, the rest 0.5 deg off
       auto c = h;
-      c.heading_deg = std::fmod(c.heading_deg + 0.5, 360.0);
+      c.heading_deg = io::Wrap360_deg(c.heading_deg + 0.5);
       changed.push_back(c);
     }
   }
@@ -56,7 +55,7 @@ TEST(GaoCausal, OutputUsesOnlyDataUpToItsLag) {
     double sum2 = 0.0;
     for (std::size_t k = 0; k < a.states.size(); ++k) {
       const auto& sa = a.states[k];
-      const double err = AngleDiffDeg(sa.heading_deg, sim.TrueHeadingDeg(sa.time_s));
+      const double err = io::AngleDiff_deg(sa.heading_deg, sim.TrueHeadingDeg(sa.time_s));
       sum2 += err * err;
       if (sa.time_s + lag_s < t_change - 1e-6) {
         // Not bit for bit: two runs on the same data differ in the last

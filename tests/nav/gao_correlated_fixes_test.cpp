@@ -12,13 +12,12 @@
 #include <cstdio>
 #include <vector>
 
+#include "io/angles.h"
 #include "nav/gao_simulation_fixture.h"
 #include "nav/gao_smoother.h"
 
 namespace dualheading::nav {
 namespace {
-
-using test::AngleDiffDeg;
 
 TEST(GaoCorrelatedFixes, SharedStandstillErrorIsCoveredBySigma) {
   test::GaoSimulation sim;
@@ -28,7 +27,7 @@ TEST(GaoCorrelatedFixes, SharedStandstillErrorIsCoveredBySigma) {
   std::vector<HeadingMeasurement> fixes;
   for (auto h : sim.fixes) {
     if (h.time_s >= 10.0) continue;  // fixes only while standing at the start
-    h.heading_deg = std::fmod(h.heading_deg + shared_deg, 360.0);
+    h.heading_deg = io::Wrap360_deg(h.heading_deg + shared_deg);
     h.sigma_deg = fix_sigma_deg;
     fixes.push_back(h);
   }
@@ -42,7 +41,7 @@ TEST(GaoCorrelatedFixes, SharedStandstillErrorIsCoveredBySigma) {
     double sigma_at_12 = 0.0;
     for (const auto& s : r.states) {
       if (s.time_s < 10.0 || s.time_s > 200.0) continue;
-      const double err = AngleDiffDeg(s.heading_deg, sim.TrueHeadingDeg(s.time_s));
+      const double err = io::AngleDiff_deg(s.heading_deg, sim.TrueHeadingDeg(s.time_s));
       covered += std::abs(err) <= 2.0 * s.sigma_heading_deg ? 1 : 0;
       ++n;
       if (std::abs(s.time_s - 12.0) < 1e-6) sigma_at_12 = s.sigma_heading_deg;

@@ -26,6 +26,7 @@
 #include <map>
 #include <random>
 
+#include "io/angles.h"
 #include "io/rinex_nav_reader.h"
 #include "nav/error_budget.h"
 #include "nav/gao_smoother.h"
@@ -41,13 +42,6 @@ namespace {
 
 constexpr double kGapBegin = 110.0, kGapEnd = 170.0;  // scenario seconds, driving
 constexpr double kBaseline = 1.0;
-
-double AngleDiffDeg(double a, double b) {
-  double d = std::fmod(a - b, 360.0);
-  if (d > 180.0) d -= 360.0;
-  if (d <= -180.0) d += 360.0;
-  return d;
-}
 
 struct FusionRun {
   solver::VehicleTrajectory traj;
@@ -78,7 +72,7 @@ struct FusionRun {
       HeadingMeasurement h;
       h.time_s = t;
       const double err = crb.sigma_heading_deg * n01(rng);
-      h.heading_deg = std::fmod(psi + err + 360.0, 360.0);
+      h.heading_deg = io::Wrap360_deg(psi + err);
       h.sigma_deg = crb.sigma_heading_deg;
       h.status = HeadingMeasurement::Status::kFixed;
       fixes.push_back(h);
@@ -119,7 +113,7 @@ void Evaluate(const FusionRun& run, const GaoSmoother::Result& r, double* rmse_d
   double s2 = 0.0, worst_gap = 0.0;
   int n = 0;
   for (const auto& s : r.states) {
-    const double err = AngleDiffDeg(s.heading_deg, run.traj.StateAt(s.time_s).heading_deg);
+    const double err = io::AngleDiff_deg(s.heading_deg, run.traj.StateAt(s.time_s).heading_deg);
     ++pool->steps;
     if (std::abs(err) <= 2.0 * s.sigma_heading_deg) ++pool->within_2sigma;
     if (s.time_s > kGapBegin - 1.0 && s.time_s < kGapEnd) {
@@ -221,7 +215,7 @@ TEST(GaoFusionPipeline, FusedHeadingBeatsTheSolversSingleEpochBound) {
     fixes.push_back(h);
     crb.push_back(res.fix.crb_heading_deg);
     const double e =
-        AngleDiffDeg(h.heading_deg, truth.at(std::lround(sr.base[i].time.Tow() * 10.0)));
+        io::AngleDiff_deg(h.heading_deg, truth.at(std::lround(sr.base[i].time.Tow() * 10.0)));
     s2_fix += e * e;
   }
   ASSERT_GT(fixes.size(), 200u);
@@ -241,7 +235,7 @@ TEST(GaoFusionPipeline, FusedHeadingBeatsTheSolversSingleEpochBound) {
   for (const auto& st : r.states) {
     const auto it = truth.find(std::lround(st.time_s * 10.0));
     if (it == truth.end()) continue;
-    const double e = AngleDiffDeg(st.heading_deg, it->second);
+    const double e = io::AngleDiff_deg(st.heading_deg, it->second);
     const double t = st.time_s - t0;
     ++total;
     if (std::abs(e) <= 2.0 * st.sigma_heading_deg) ++within;

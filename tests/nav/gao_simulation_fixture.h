@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "io/imu_csv.h"
 #include "io/wheel_csv.h"
@@ -110,9 +111,7 @@ struct GaoSimulation {
       if (t >= gap_begin_s && t < gap_end_s) continue;
       nav::HeadingMeasurement h;
       h.time_s = t;
-      double deg = TrueHeadingDeg(t) + fix_sigma_deg * g(rng);
-      deg = std::fmod(deg, 360.0);
-      h.heading_deg = deg < 0 ? deg + 360.0 : deg;
+      h.heading_deg = io::Wrap360_deg(TrueHeadingDeg(t) + fix_sigma_deg * g(rng));
       h.sigma_deg = fix_sigma_deg;
       h.status = nav::HeadingMeasurement::Status::kFixed;
       fixes.push_back(h);
@@ -141,11 +140,4 @@ struct GaoSimulation {
 };
 
 // Angle difference a - b wrapped to (-180, 180] degrees.
-inline double AngleDiffDeg(double a, double b) {
-  double d = std::fmod(a - b, 360.0);
-  if (d > 180.0) d -= 360.0;
-  if (d <= -180.0) d += 360.0;
-  return d;
-}
-
 }  // namespace dualheading::test

@@ -11,12 +11,11 @@
 #include <cstdio>
 #include <random>
 
+#include "io/angles.h"
 #include "nav/gao_simulation_fixture.h"
 
 namespace dualheading::nav {
 namespace {
-
-using test::AngleDiffDeg;
 
 struct Metrics {
   double rmse_deg = 0.0;
@@ -42,7 +41,7 @@ Metrics Evaluate(const test::GaoSimulation& sim, const GaoSmoother::Result& r) {
     if (s.time_s >= sim.gap_end_s && sigma_edge_end == 0.0) sigma_edge_end = s.sigma_heading_deg;
   }
   for (const auto& s : r.states) {
-    const double err = AngleDiffDeg(s.heading_deg, sim.TrueHeadingDeg(s.time_s));
+    const double err = io::AngleDiff_deg(s.heading_deg, sim.TrueHeadingDeg(s.time_s));
     sum2 += err * err;
     sum_b += s.gyro_bias_dps;
     ++n;
@@ -143,17 +142,17 @@ TEST_F(GaoSmootherTest, WithoutFixesOnlyRelativeHeadingAndSaysSo) {
   ASSERT_TRUE(r.summary.usable);
   EXPECT_NE(r.summary.message.find("no usable heading fixes"), std::string::npos);
   // The heading change is still right: the standstill alignment removed the bias.
-  const double d_est = AngleDiffDeg(r.states[2000].heading_deg, r.states[0].heading_deg);
-  const double d_true = AngleDiffDeg(sim_->TrueHeadingDeg(200.0), sim_->TrueHeadingDeg(0.0));
+  const double d_est = io::AngleDiff_deg(r.states[2000].heading_deg, r.states[0].heading_deg);
+  const double d_true = io::AngleDiff_deg(sim_->TrueHeadingDeg(200.0), sim_->TrueHeadingDeg(0.0));
   EXPECT_NEAR(d_est, d_true, 0.2);
 }
 
 TEST_F(GaoSmootherTest, GrossFixOutlierIsDownWeighted) {
   auto fixes = sim_->fixes;
-  fixes[50].heading_deg = std::fmod(fixes[50].heading_deg + 20.0, 360.0);
+  fixes[50].heading_deg = io::Wrap360_deg(fixes[50].heading_deg + 20.0);
   const auto r = GaoSmoother(sim_->SmootherOptions()).Run(sim_->imu, sim_->wheels, fixes);
   ASSERT_TRUE(r.summary.usable);
-  const double err = AngleDiffDeg(r.states[510].heading_deg, sim_->TrueHeadingDeg(51.0));
+  const double err = io::AngleDiff_deg(r.states[510].heading_deg, sim_->TrueHeadingDeg(51.0));
   EXPECT_LT(std::abs(err), 0.3);
 }
 
@@ -175,7 +174,7 @@ TEST_P(GaoConsistency, SigmaIsConsistentOverSeeds) {
     ASSERT_TRUE(r.summary.usable);
     int w = 0;
     for (const auto& s : r.states) {
-      const double err = AngleDiffDeg(s.heading_deg, sim.TrueHeadingDeg(s.time_s));
+      const double err = io::AngleDiff_deg(s.heading_deg, sim.TrueHeadingDeg(s.time_s));
       if (std::abs(err) <= 2.0 * s.sigma_heading_deg) ++w;
     }
     std::printf("seed %u: %.1f%% within 2 sigma\n", seed, 100.0 * w / r.states.size());
@@ -192,12 +191,13 @@ INSTANTIATE_TEST_SUITE_P(BatchAndWindow, GaoConsistency, ::testing::Bool());
 TEST_F(GaoSmootherTest, BaselineYawOffsetMapsFixesToTheVehicleFrame) {
   // Antennas mounted across the vehicle: the baseline points 90 deg right.
   auto fixes = sim_->fixes;
-  for (auto& f : fixes) f.heading_deg = std::fmod(f.heading_deg + 90.0, 360.0);
+  for (auto& f : fixes) f.heading_deg = io::Wrap360_deg(f.heading_deg + 90.0);
   auto o = sim_->SmootherOptions();
   o.baseline_yaw_offset_deg = 90.0;
   const auto r = GaoSmoother(o).Run(sim_->imu, sim_->wheels, fixes);
   ASSERT_TRUE(r.summary.usable);
-  EXPECT_LT(std::abs(AngleDiffDeg(r.states[1000].heading_deg, sim_->TrueHeadingDeg(100.0))), 0.1);
+  EXPECT_LT(std::abs(io::AngleDiff_deg(r.states[1000].heading_deg, sim_->TrueHeadingDeg(100.0))),
+            0.1);
 }
 
 TEST_F(GaoSmootherTest, PositionFixesAnchorTrackAndEstimateWheelScale) {

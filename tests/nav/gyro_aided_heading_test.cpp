@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <map>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "io/rinex_nav_reader.h"
 #include "solver/gnss_simulator.h"
@@ -82,7 +83,7 @@ struct Score {
 
 // Truth: the simulator's antenna heading minus the mounting yaw.
 double ErrorDeg(const solver::HeadingFix& fix, const solver::SimTruthEpoch& truth) {
-  return std::remainder(fix.heading_deg - (truth.heading_deg - kMountingYawDeg), 360.0);
+  return io::AngleDiff_deg(fix.heading_deg, truth.heading_deg - kMountingYawDeg);
 }
 
 // A fixed heading more than 3 degrees off is a wrong integer fix (the right

@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "nav/error_budget.h"
 
@@ -203,7 +204,7 @@ TEST(GyroHeadingPredictorTest, SigmaIsConsistentOverAMonteCarlo) {
     p.Initialize(1012.0, TrueHeadingDeg(12.0), 1e-6);
     const auto pr = p.Predict(1072.0);
     ASSERT_TRUE(pr.ok);
-    const double z = std::remainder(pr.heading_deg - TrueHeadingDeg(72.0), 360.0) / pr.sigma_deg;
+    const double z = io::AngleDiff_deg(pr.heading_deg, TrueHeadingDeg(72.0)) / pr.sigma_deg;
     sum_z2 += z * z;
     if (std::abs(z) <= 2.0) ++inside;
   }
@@ -229,7 +230,7 @@ TEST(GyroHeadingPredictorTest, FixesMakeTheBiasObservable) {
   EXPECT_NEAR(p.bias_dps(), bias, 4.0 * sigma_b);
   const auto pr = p.Predict(1200.0);
   ASSERT_TRUE(pr.ok);
-  EXPECT_LT(std::abs(std::remainder(pr.heading_deg - TrueHeadingDeg(200.0), 360.0)), 0.3);
+  EXPECT_LT(std::abs(io::AngleDiff_deg(pr.heading_deg, TrueHeadingDeg(200.0))), 0.3);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "io/imu_csv.h"
 #include "nav/gao_simulation_fixture.h"
@@ -107,9 +108,8 @@ TEST(GyroModel, FuseAndSolveImuReadTheSameFileTheSameWay) {
   for (const auto& [a, b] : {std::pair{40.0, 41.0}, {60.0, 90.0}, {100.0, 200.0}}) {
     double predictor_deg = 0.0;
     ASSERT_TRUE(p.HeadingChange(a, b, 0.0, &predictor_deg));
-    const double smoother_deg =
-        std::remainder(state_at(b).heading_deg - state_at(a).heading_deg, 360.0);
-    const double truth_deg = std::remainder(sim.TrueHeadingDeg(b) - sim.TrueHeadingDeg(a), 360.0);
+    const double smoother_deg = io::AngleDiff_deg(state_at(b).heading_deg, state_at(a).heading_deg);
+    const double truth_deg = io::AngleDiff_deg(sim.TrueHeadingDeg(b), sim.TrueHeadingDeg(a));
     EXPECT_NEAR(smoother_deg, predictor_deg, 1e-4) << a << ".." << b;
     EXPECT_NEAR(predictor_deg, truth_deg, 1e-3) << a << ".." << b;
   }

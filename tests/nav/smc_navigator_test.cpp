@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "io/angles.h"
 #include "nav/paper_experiment.h"
 #include "solver/trajectory.h"
 
@@ -53,10 +54,7 @@ double HorizontalError(const solver::VehicleTrajectory& traj, const SmcNavigator
 }
 
 double HeadingError(const solver::VehicleTrajectory& traj, const SmcNavigator::State& s) {
-  double d = std::fmod(s.heading_deg - traj.StateAt(s.time_s).heading_deg, 360.0);
-  if (d > 180.0) d -= 360.0;
-  if (d <= -180.0) d += 360.0;
-  return d;
+  return io::AngleDiff_deg(s.heading_deg, traj.StateAt(s.time_s).heading_deg);
 }
 
 SmcNavigator::Options Integrating() {

@@ -12,6 +12,7 @@
 #include <random>
 #include <set>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "io/rinex_nav_reader.h"
 #include "io/rinex_obs_reader.h"
@@ -27,13 +28,6 @@ namespace {
 
 using io::GnssSystem;
 using io::SatId;
-
-double AngleErrDeg(double a, double b) {
-  double d = std::fmod(a - b, 360.0);
-  if (d > 180.0) d -= 360.0;
-  if (d < -180.0) d += 360.0;
-  return std::abs(d);
-}
 
 // A satellite moving linearly in azimuth and elevation over [rise, set).
 struct SimTrack {
@@ -73,7 +67,7 @@ class Scenario {
   bool doppler = true;
   double length_m = 1.0;
 
-  static double HeadingAt(double t) { return std::fmod(40.0 + 6.0 * t, 360.0); }
+  static double HeadingAt(double t) { return io::Wrap360_deg(40.0 + 6.0 * t); }
   static double PitchAt(double t) { return 3.0 * std::sin(t / 20.0); }
 
   std::vector<Epoch> Build(unsigned seed) const {
@@ -193,7 +187,7 @@ RunStats RunTracker(const std::vector<Epoch>& epochs, const AmbiguityTracker::Op
     ++st.epochs;
     if (fix.status == FixStatus::kFixed) {
       if (k > 0) ++st.fixed_after_first;
-      const double err = AngleErrDeg(fix.heading_deg, epochs[k].heading_deg);
+      const double err = std::abs(io::AngleDiff_deg(fix.heading_deg, epochs[k].heading_deg));
       if (err > 1.0) ++st.wrong_fixes;
       st.sq_err += err * err;
       ++st.num_err;
@@ -295,7 +289,7 @@ TEST_P(TrackerSequenceTest, SlipsGapsAndReferenceChangesWithoutWrongFix) {
     const HeadingFix f = solver.Solve(e.system);
     if (f.status != FixStatus::kFixed) continue;
     ++inst_fixed;
-    const double err = AngleErrDeg(f.heading_deg, e.heading_deg);
+    const double err = std::abs(io::AngleDiff_deg(f.heading_deg, e.heading_deg));
     if (err > 1.0) ++inst_wrong;
     sq += err * err;
     ++num;
@@ -324,7 +318,7 @@ TEST(AmbiguityTrackerTest, TrackedEpochsDoNotSearchAndAreFast) {
       const auto ref = SphereRefiner::RefineWithIntegers(e.system, sc.length_m, fix.baseline_enu_m,
                                                          fix.ambiguities, ropt);
       ASSERT_TRUE(ref.converged);
-      EXPECT_LT(AngleErrDeg(ref.heading_deg, fix.heading_deg), 1e-5);
+      EXPECT_LT(std::abs(io::AngleDiff_deg(ref.heading_deg, fix.heading_deg)), 1e-5);
       EXPECT_NEAR(ref.ssr, fix.ssr, 1e-6 * (1.0 + ref.ssr));
       EXPECT_NEAR(ref.covariance_deg2(0, 0), fix.covariance_deg2(0, 0),
                   1e-3 * ref.covariance_deg2(0, 0));
@@ -359,12 +353,12 @@ TEST(AmbiguityTrackerTest, WrongFixDoesNotPropagate) {
     wrong = SphereRefiner::Result();
     wrong.ssr = std::numeric_limits<double>::infinity();
     for (double hd = 0; hd < 360; hd += 0.5) {
-      if (AngleErrDeg(hd, epochs[0].heading_deg) < 5.0) continue;
+      if (std::abs(io::AngleDiff_deg(hd, epochs[0].heading_deg)) < 5.0) continue;
       SearchSeed sd;
       sd.azimuth_rad = hd * io::kDegToRad;
       sd.elevation_rad = 0.0;
       const auto r = SphereRefiner::Refine(sys, sc.length_m, sd, ropt);
-      if (r.converged && AngleErrDeg(r.heading_deg, epochs[0].heading_deg) > 3.0 &&
+      if (r.converged && std::abs(io::AngleDiff_deg(r.heading_deg, epochs[0].heading_deg)) > 3.0 &&
           r.ssr < wrong.ssr)
         wrong = r;
     }
@@ -388,7 +382,7 @@ TEST(AmbiguityTrackerTest, WrongFixDoesNotPropagate) {
   for (std::size_t k = 1; k < epochs.size(); ++k) {
     const HeadingFix fix = tracker.Process(epochs[k].system);
     const bool is_wrong = fix.status == FixStatus::kFixed &&
-                          AngleErrDeg(fix.heading_deg, epochs[k].heading_deg) > 1.0;
+                          std::abs(io::AngleDiff_deg(fix.heading_deg, epochs[k].heading_deg)) > 1.0;
     in_initial_run = in_initial_run && is_wrong;
     initial_wrong_run += in_initial_run;
     if (fix.status != FixStatus::kFixed) continue;
@@ -423,7 +417,7 @@ TEST(AmbiguityTrackerTest, HeadingPriorRejectsADisagreeingSearch) {
   // The prior lasts one epoch: the next search fixes.
   fix = tracker.Process(epochs[1].system, &s);
   EXPECT_EQ(fix.status, FixStatus::kFixed);
-  EXPECT_LT(AngleErrDeg(fix.heading_deg, epochs[1].heading_deg), 1.0);
+  EXPECT_LT(std::abs(io::AngleDiff_deg(fix.heading_deg, epochs[1].heading_deg)), 1.0);
   // A tracked epoch that disagrees with the prior goes back to the search.
   tracker.SetHeadingPrior(epochs[2].heading_deg + 30.0, 2.0);
   fix = tracker.Process(epochs[2].system, &s);
@@ -470,7 +464,7 @@ RealRun RunReal(HeadingMode mode) {
     if (run.epochs > 0 && res.fix.status == FixStatus::kFixed) ++run.fixed_after_first;
     ++run.epochs;
     if (res.fix.status != FixStatus::kFixed) continue;
-    const double err = AngleErrDeg(res.fix.heading_deg, kTruthHeadingDeg);
+    const double err = std::abs(io::AngleDiff_deg(res.fix.heading_deg, kTruthHeadingDeg));
     if (err > 1.5) ++run.wrong;
     run.sq += err * err;
     ++run.num;

@@ -8,19 +8,13 @@
 #include <cstdio>
 #include <random>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "solver/dd_simulation.h"
 #include "solver/wrapped_phase_cost.h"
 
 namespace dualheading::solver {
 namespace {
-
-double AngleDiffDeg(double a, double b) {
-  double d = std::fmod(a - b, 360.0);
-  if (d > 180.0) d -= 360.0;
-  if (d < -180.0) d += 360.0;
-  return d;
-}
 
 struct Case {
   DdSimulator::Result sim;
@@ -54,7 +48,7 @@ TEST(DirectSearch, FindsTrueHeadingOnCleanCases) {
       time_s += r.elapsed_s;
       max_time_s = std::max(max_time_s, r.elapsed_s);
       auto hit = [&](const SearchSeed& s) {
-        return std::abs(AngleDiffDeg(s.azimuth_rad * io::kRadToDeg, c.heading_deg)) < 3.0 &&
+        return std::abs(io::AngleDiff_deg(s.azimuth_rad * io::kRadToDeg, c.heading_deg)) < 3.0 &&
                std::abs(s.elevation_rad * io::kRadToDeg - c.pitch_deg) < 3.0;
       };
       best_hit += hit(r.seeds.front());
@@ -85,7 +79,7 @@ TEST(DirectSearch, HeadingAcrossTheAzimuthWrap) {
     const SearchSeed& best = r.seeds.front();
     EXPECT_GE(best.azimuth_rad, 0.0);
     EXPECT_LT(best.azimuth_rad, 2.0 * io::kPi);
-    EXPECT_LT(std::abs(AngleDiffDeg(best.azimuth_rad * io::kRadToDeg, heading_deg)), 3.0);
+    EXPECT_LT(std::abs(io::AngleDiff_deg(best.azimuth_rad * io::kRadToDeg, heading_deg)), 3.0);
   }
 }
 

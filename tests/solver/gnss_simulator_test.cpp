@@ -12,6 +12,7 @@
 #include <map>
 #include <optional>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "io/rinex_nav_reader.h"
 #include "solver/geodesy.h"
@@ -133,7 +134,7 @@ TEST(GnssSimulator, DdPhaseTurntableWithNoiseWithinNoise) {
   const auto r = sim.Run(s);
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_NEAR(r.truth[10].heading_deg,
-              std::fmod(37.0 + 10.0 * (10.0 - s.rover_clock.offset_s), 360.0), 1e-6);
+              io::Wrap360_deg(37.0 + 10.0 * (10.0 - s.rover_clock.offset_s)), 1e-6);
   // 4 undifferenced 1 mm / sin(10 deg) phases at most: < 0.25 cycles.
   EXPECT_LT(MaxDdFraction(r, s, sim.ephemeris(), true), 0.25);
 }

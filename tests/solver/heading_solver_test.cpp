@@ -7,13 +7,12 @@
 
 #include <cmath>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "solver/dd_simulation.h"
 
 namespace dualheading::solver {
 namespace {
-
-double HeadingError(double a, double b) { return std::remainder(a - b, 360.0); }
 
 struct Stats {
   int epochs = 0, fixed = 0, wrong_fixed = 0, within_2sigma = 0;
@@ -38,7 +37,7 @@ Stats RunEpochs(double length_m, int min_sats, int max_sats, int epochs, unsigne
     ++s.epochs;
     if (fix.status != FixStatus::kFixed) continue;
     ++s.fixed;
-    const double err = HeadingError(fix.heading_deg + opt.mounting_yaw_deg, h);
+    const double err = io::AngleDiff_deg(fix.heading_deg + opt.mounting_yaw_deg, h);
     // Wrong integers: beyond 3 deg, or beyond 5 Cramer-Rao sigmas on short
     // baselines where 3 deg is within the noise (0.2 m: sigma ~ 1.6 deg).
     if (std::abs(err) > std::max(3.0, 5.0 * fix.crb_heading_deg)) ++s.wrong_fixed;
@@ -119,7 +118,7 @@ TEST(HeadingSolverTest, WrongGivenLengthIsNeverAWrongFix) {
       if (fix.status == FixStatus::kFixed) {
         ++fixed;
         EXPECT_EQ(fix.reason, FixReason::kNone);
-        wrong += std::abs(HeadingError(fix.heading_deg, h)) >
+        wrong += std::abs(io::AngleDiff_deg(fix.heading_deg, h)) >
                  std::max(1.0, 5.0 * fix.sigma_heading_deg());
       } else {
         mismatch += fix.reason == FixReason::kLengthMismatch;
@@ -157,7 +156,7 @@ TEST(HeadingSolverTest, MountingOffsetIsApplied) {
   const auto mounted = HeadingSolver(opt).Solve(sim.system, &summary);
   ASSERT_EQ(plain.status, FixStatus::kFixed);
   ASSERT_EQ(mounted.status, FixStatus::kFixed) << summary.FullReport();
-  EXPECT_NEAR(HeadingError(mounted.heading_deg, plain.heading_deg), -25.0, 1e-6);
+  EXPECT_NEAR(io::AngleDiff_deg(mounted.heading_deg, plain.heading_deg), -25.0, 1e-6);
   EXPECT_NEAR(mounted.heading_deg, 345.0, 1.0);  // wrapped to [0, 360)
   EXPECT_NEAR(mounted.pitch_deg, plain.pitch_deg - 2.0, 1e-6);
   EXPECT_LT((mounted.baseline_enu_m - plain.baseline_enu_m).norm(), 1e-9);
@@ -182,7 +181,7 @@ TEST(HeadingSolverTest, FreeLengthAndOtherSearchBackEnds) {
       const auto fix = solver.Solve(sim.system);
       if (fix.status != FixStatus::kFixed) continue;
       ++fixed;
-      wrong += std::abs(HeadingError(fix.heading_deg, h)) > 3.0;
+      wrong += std::abs(io::AngleDiff_deg(fix.heading_deg, h)) > 3.0;
     }
     EXPECT_EQ(wrong, 0) << ToString(m);
     if (m != SearchMethod::kLambda) {

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <random>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "solver/dd_simulation.h"
 
@@ -24,13 +25,6 @@ struct Stats {
   double sum_z2_heading = 0.0;  // squared normalised heading errors of correct fixes
   double max_heading_error_deg = 0.0;
 };
-
-double AngleDiffDeg(double a, double b) {
-  double d = std::fmod(a - b, 360.0);
-  if (d > 180.0) d -= 360.0;
-  if (d < -180.0) d += 360.0;
-  return d;
-}
 
 DdSimulator::Options SimOptions(bool dual_frequency) {
   DdSimulator::Options o;
@@ -65,7 +59,7 @@ Stats RunEpochs(int epochs, int num_sats, double length_m, bool dual_frequency,
       if (!correct) {
         ++s.wrong_fixes;
       } else {
-        const double err = AngleDiffDeg(r.heading_deg, psi);
+        const double err = io::AngleDiff_deg(r.heading_deg, psi);
         s.sum_z2_heading += std::pow(err / r.sigma_heading_deg, 2);
         s.max_heading_error_deg = std::max(s.max_heading_error_deg, std::abs(err));
       }

@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "io/angles.h"
 #include "io/constants.h"
 #include "io/rinex_nav_reader.h"
 #include "solver/geodesy.h"
@@ -17,11 +18,6 @@
 
 namespace dualheading::solver {
 namespace {
-
-double AngleDiffDeg(double a, double b) {
-  double d = std::fmod(a - b + 540.0, 360.0) - 180.0;
-  return d;
-}
 
 TEST(VehicleTrajectory, PaperLoopShapeDurationAndStops) {
   const VehicleTrajectory traj(io::ScenarioVehicle{}, 90.0);
@@ -51,7 +47,7 @@ TEST(VehicleTrajectory, PaperLoopShapeDurationAndStops) {
   const VehicleState end = traj.StateAt(traj.duration_s() + 5.0);
   EXPECT_LT(end.pos_enu_m.norm(), 0.01);
   EXPECT_NEAR(end.heading_change_rad, 2.0 * io::kPi, 1e-9);
-  EXPECT_NEAR(AngleDiffDeg(end.heading_deg, 90.0), 0.0, 1e-6);
+  EXPECT_NEAR(io::AngleDiff_deg(end.heading_deg, 90.0), 0.0, 1e-6);
   EXPECT_EQ(end.speed_mps, 0.0);
 }
 
@@ -73,8 +69,9 @@ TEST(VehicleTrajectory, SpeedIsSmoothAndHeadingFollowsTheTangent) {
     const Eigen::Vector3d step = s.pos_enu_m - prev.pos_enu_m;
     if (step.head<2>().norm() > 0.02) {
       const double course = std::atan2(step.x(), step.y()) * io::kRadToDeg;
-      const double mid = prev.heading_deg + 0.5 * AngleDiffDeg(s.heading_deg, prev.heading_deg);
-      EXPECT_NEAR(AngleDiffDeg(course, mid), 0.0, 0.05) << t;
+      const double mid =
+          prev.heading_deg + 0.5 * io::AngleDiff_deg(s.heading_deg, prev.heading_deg);
+      EXPECT_NEAR(io::AngleDiff_deg(course, mid), 0.0, 0.05) << t;
     }
     EXPECT_NEAR(s.distance_m - prev.distance_m, 0.5 * (s.speed_mps + prev.speed_mps) * dt, 1e-3);
     prev = s;
@@ -229,7 +226,7 @@ TEST(GnssSimulatorVehicle, AntennasRideOnTheLoop) {
   for (const auto& t : r.truth) {
     const double t_s = (t.time - s.start) - t.rover_clock_s;
     const VehicleState v = traj.StateAt(t_s);
-    EXPECT_NEAR(AngleDiffDeg(t.heading_deg, v.heading_deg + 90.0), 0.0, 1e-6);
+    EXPECT_NEAR(io::AngleDiff_deg(t.heading_deg, v.heading_deg + 90.0), 0.0, 1e-6);
     EXPECT_NEAR((t.rover_ecef_m - t.base_ecef_m).norm(), 1.2, 1e-6);
     EXPECT_NEAR((R * (t.base_ecef_m - origin) - v.pos_enu_m).norm(), 0.0, 1e-3);
     EXPECT_NEAR((R * (t.rover_ecef_m - t.base_ecef_m) - t.b_enu_m).norm(), 0.0, 1e-3);
