@@ -16,6 +16,7 @@
 #include "io/angles.h"
 #include "io/constants.h"
 #include "nav/ceres_log.h"
+#include "nav/interpolation.h"
 #include "nav/sample_spacing.h"
 #include "nav/specific_force_tilt.h"
 
@@ -150,16 +151,6 @@ struct JointPriorFactor {
     return true;
   }
 };
-
-// Linear interpolation of a cumulative quantity sampled at `t`.
-double Interp(const std::vector<double>& t, const std::vector<double>& v, double x) {
-  if (x <= t.front()) return v.front();
-  if (x >= t.back()) return v.back();
-  const auto it = std::upper_bound(t.begin(), t.end(), x);
-  const std::size_t i = static_cast<std::size_t>(it - t.begin());
-  const double a = (x - t[i - 1]) / (t[i] - t[i - 1]);
-  return v[i - 1] + a * (v[i] - v[i - 1]);
-}
 
 struct Estimates {
   std::vector<double> psi, bias;
@@ -625,10 +616,10 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
     Step& s = steps[static_cast<std::size_t>(k)];
     const double a = times[static_cast<std::size_t>(k)], b = times[static_cast<std::size_t>(k + 1)];
     s.dt_s = b - a;
-    s.dtheta_rad = Interp(ti, theta, b) - Interp(ti, theta, a);
+    s.dtheta_rad = Interpolate(ti, theta, b) - Interpolate(ti, theta, a);
     s.distance_m = 0.5 *
-                   ((Interp(tw, left, b) - Interp(tw, left, a)) +
-                    (Interp(tw, right, b) - Interp(tw, right, a))) *
+                   ((Interpolate(tw, left, b) - Interpolate(tw, left, a)) +
+                    (Interpolate(tw, right, b) - Interpolate(tw, right, a))) *
                    m_per_tick;
     while (i_imu < imu.size() && imu[i_imu].time_s < a) ++i_imu;
     double sum = 0.0, sum2 = 0.0;
@@ -791,7 +782,7 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
     for (std::size_t j = 1; j < unwrapped.size(); ++j)
       unwrapped[j] = unwrapped[j - 1] + WrapPi(sc.offset[j] - sc.offset[j - 1]);
     for (std::size_t k = 0; k < est.psi.size(); ++k)
-      est.psi[k] += Interp(hfix_time, unwrapped, times[k]);
+      est.psi[k] += Interpolate(hfix_time, unwrapped, times[k]);
     PropagatePositions(pr, 0, num_states - 1, &est);
   } else {
     sm.message = "no usable heading fixes: heading is relative to the start";

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "io/angles.h"
+#include "nav/interpolation.h"
 #include "nav/specific_force_tilt.h"
 
 namespace dualheading::nav {
@@ -43,15 +44,6 @@ Eigen::Matrix3d AttitudeEnu(double roll, double pitch, double heading) {
           Eigen::AngleAxisd(-pitch, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
-}
-
-double Interp(const std::vector<double>& t, const std::vector<double>& v, double x) {
-  if (x <= t.front()) return v.front();
-  if (x >= t.back()) return v.back();
-  const auto it = std::upper_bound(t.begin(), t.end(), x);
-  const std::size_t i = static_cast<std::size_t>(it - t.begin());
-  const double a = (x - t[i - 1]) / (t[i] - t[i - 1]);
-  return v[i - 1] + a * (v[i] - v[i - 1]);
 }
 
 // Kalman update with Joseph form; returns the correction.
@@ -284,7 +276,7 @@ SmcNavigator::Result SmcNavigator::Run(const std::vector<io::ImuSample>& imu_in,
     const Eigen::Matrix3d Ct = Cn.transpose();
     bool standstill = false;
     if (use_wheels) {
-      const double d_wheel = Interp(tw, dw, t) - Interp(tw, dw, t_last);
+      const double d_wheel = Interpolate(tw, dw, t) - Interpolate(tw, dw, t_last);
       standstill = std::abs(d_wheel) / T < o.standstill_speed_mps;
       if (standstill) {
         Eigen::Matrix<double, 3, kN> H = Eigen::Matrix<double, 3, kN>::Zero();
@@ -298,7 +290,7 @@ SmcNavigator::Result SmcNavigator::Run(const std::vector<io::ImuSample>& imu_in,
       const Eigen::Matrix3d Hphi = Ct * Skew(v), Hv = Ct;
       const Eigen::Vector3d vb = Ct * v;
       if (use_wheels) {
-        const double d_wheel = Interp(tw, dw, t) - Interp(tw, dw, t_last);
+        const double d_wheel = Interpolate(tw, dw, t) - Interpolate(tw, dw, t_last);
         Eigen::Matrix<double, 3, kN> H = Eigen::Matrix<double, 3, kN>::Zero();
         H.block<3, 3>(0, 0) = Hphi;
         H.block<3, 3>(0, 3) = Hv;
