@@ -58,7 +58,9 @@ struct ScenarioVehicle {
 // paper's Table I; each rate sample is the mean true rate over the interval
 // before it (as an integrating gyro reports). Accelerometer: specific force
 // (gravity included) at the sample instant plus white noise and a constant
-// bias.
+// bias. These are the simulated sensor's truth; what the estimators assume
+// is nav::GyroModel (nav::TableIGyroAxes), whose defaults a test
+// (tests/nav/gyro_model_test.cpp) holds equal to these.
 struct ScenarioImu {
   double rate_hz = 200.0;
   double gyro_arw_mdps_rthz[3] = {2.06, 2.36, 1.54};

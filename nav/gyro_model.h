@@ -8,6 +8,7 @@
 // corner at 200 Hz).
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,18 @@ struct GyroModel {
   double FlickerRadps() const;     // B = BIS / 0.664 [rad/s]
   double BiasRandomWalkQ() const;  // q [(rad/s)^2 / s]
 };
+
+// The paper's Table I gyro per body axis (x, y, z): angle random walk 2.06,
+// 2.36, 1.54 mdeg/s/sqrt(Hz), bias instability 0.40, 0.68, 0.46 deg/h; the
+// other fields are GyroModel's defaults. GyroModel{} is its z axis.
+inline std::array<GyroModel, 3> TableIGyroAxes() {
+  std::array<GyroModel, 3> axes;
+  axes[0].arw_mdps_rthz = 2.06;
+  axes[0].bis_dph = 0.40;
+  axes[1].arw_mdps_rthz = 2.36;
+  axes[1].bis_dph = 0.68;
+  return axes;
+}
 
 // "end", "start", "middle" (CLI spelling); false for anything else.
 bool ParseGyroStamp(const std::string& name, GyroModel::Stamp* stamp);

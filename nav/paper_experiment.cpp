@@ -181,10 +181,10 @@ PaperExperimentRun PaperExperiment::Run(std::uint64_t seed, double heading_error
   if (o.run_smc) {
     SmcNavigator::Options so;
     for (int j = 0; j < 3; ++j) {
-      so.gyro_arw_mdps_rthz[j] = o.imu.gyro_arw_mdps_rthz[j];
-      so.gyro_bis_dph[j] = o.imu.gyro_bis_dph[j];
+      so.gyro[j].arw_mdps_rthz = o.imu.gyro_arw_mdps_rthz[j];
+      so.gyro[j].bis_dph = o.imu.gyro_bis_dph[j];
+      so.gyro[j].bias_correlation_time_s = o.imu.gyro_bias_correlation_s;
     }
-    so.gyro_bias_correlation_s = o.imu.gyro_bias_correlation_s;
     so.accel_noise_mps2_rthz = std::max(o.imu.accel_noise_mps2_rthz, 1e-6);
     so.accel_bias_sigma_mps2 = o.accel_bias_sigma_mps2;
     so.accel_is_preceding_mean = true;

@@ -66,10 +66,12 @@ bool SmcNavigatorOptions::IsValid(std::string* why) const {
     *why = m;
     return false;
   };
-  for (int j = 0; j < 3; ++j)
-    if (!(gyro_arw_mdps_rthz[j] > 0.0) || !(gyro_bis_dph[j] >= 0.0))
-      return fail("gyro_arw_mdps_rthz must be > 0 and gyro_bis_dph >= 0");
-  if (!(gyro_bias_correlation_s > 0.0)) return fail("gyro_bias_correlation_s must be > 0");
+  for (const GyroModel& axis : gyro) {
+    if (!(axis.arw_mdps_rthz > 0.0) || !(axis.bis_dph >= 0.0))
+      return fail("gyro arw_mdps_rthz must be > 0 and bis_dph >= 0");
+    if (!(axis.bias_correlation_time_s > 0.0))
+      return fail("gyro bias_correlation_time_s must be > 0");
+  }
   if (!(accel_noise_mps2_rthz > 0.0) || !(accel_bias_sigma_mps2 >= 0.0))
     return fail("accel_noise_mps2_rthz must be > 0 and accel_bias_sigma_mps2 >= 0");
   if (!(gravity_mps2 > 0.0)) return fail("gravity_mps2 must be > 0");
@@ -123,12 +125,12 @@ SmcNavigator::Result SmcNavigator::Run(const std::vector<io::ImuSample>& imu_in,
   const Eigen::Vector3d g_enu(0.0, 0.0, -g);
 
   // Per-axis noise densities.
-  Eigen::Vector3d n_g, sigma_bg;
+  Eigen::Vector3d n_g, sigma_bg, tau_bg;
   for (int j = 0; j < 3; ++j) {
-    n_g[j] = o.gyro_arw_mdps_rthz[j] * 1e-3 * kDegToRad;
-    sigma_bg[j] = std::max(o.gyro_bis_dph[j] / 3600.0 / kGaussMarkovAllanPeak * kDegToRad, 1e-9);
+    n_g[j] = o.gyro[j].arw_mdps_rthz * 1e-3 * kDegToRad;
+    sigma_bg[j] = std::max(o.gyro[j].bis_dph / 3600.0 / kGaussMarkovAllanPeak * kDegToRad, 1e-9);
+    tau_bg[j] = o.gyro[j].bias_correlation_time_s;
   }
-  const double tau_bg = o.gyro_bias_correlation_s;
 
   // --- Alignment: mean specific force gives roll and pitch; the mean rate
   // measures the gyro bias, combined with its Gauss-Markov prior.
@@ -212,7 +214,7 @@ SmcNavigator::Result SmcNavigator::Run(const std::vector<io::ImuSample>& imu_in,
   Eigen::Matrix3d sum_C = Eigen::Matrix3d::Zero();
   Eigen::Vector3d sum_fn = Eigen::Vector3d::Zero();
   double interval_dt = 0.0, ins_forward_m = 0.0;
-  const double decay_per_s = 1.0 / tau_bg;
+  const Eigen::Vector3d decay_per_s = tau_bg.cwiseInverse();
 
   for (std::size_t k = 1; k < imu.size(); ++k) {
     const double dt = imu[k].time_s - imu[k - 1].time_s;
@@ -239,7 +241,7 @@ SmcNavigator::Result SmcNavigator::Run(const std::vector<io::ImuSample>& imu_in,
     v += a * dt;
     ins_forward_m += (C_mid.transpose() * (0.5 * (v_old + v))).x() * dt;
     q = (q * RotationVector(w * dt)).normalized();
-    bg *= std::exp(-dt * decay_per_s);
+    bg = bg.cwiseProduct((-dt * decay_per_s).array().exp().matrix());
     sum_C += C_mid * dt;
     sum_fn += fn * dt;
     interval_dt += dt;
@@ -258,14 +260,15 @@ SmcNavigator::Result SmcNavigator::Run(const std::vector<io::ImuSample>& imu_in,
     F.block<3, 3>(3, 0) = -Skew(fn_mean);
     F.block<3, 3>(3, 12) = -C;
     F.block<3, 3>(6, 3) = Eigen::Matrix3d::Identity();
-    F.block<3, 3>(9, 9) = -decay_per_s * Eigen::Matrix3d::Identity();
+    F.block<3, 3>(9, 9) = -Eigen::Matrix3d(decay_per_s.asDiagonal());
     const Mat15 FT = F * T;
     const Mat15 Phi = Mat15::Identity() + FT + 0.5 * FT * FT;
     Mat15 Qc = Mat15::Zero();
     Qc.block<3, 3>(0, 0) = C * n_g.array().square().matrix().asDiagonal() * C.transpose();
     Qc.block<3, 3>(3, 3) =
         Eigen::Matrix3d::Identity() * o.accel_noise_mps2_rthz * o.accel_noise_mps2_rthz;
-    Qc.block<3, 3>(9, 9) = (2.0 * decay_per_s * sigma_bg.array().square()).matrix().asDiagonal();
+    Qc.block<3, 3>(9, 9) =
+        (2.0 * decay_per_s.array() * sigma_bg.array().square()).matrix().asDiagonal();
     // Van Loan to second order: Qd ~ Qc T + (F Qc + Qc F^T) T^2 / 2.
     const Mat15 Qd = Qc * T + 0.5 * (F * Qc + Qc * F.transpose()) * T * T;
     P = Phi * P * Phi.transpose() + 0.5 * (Qd + Qd.transpose());

@@ -15,24 +15,26 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <vector>
 
 #include "io/constants.h"
 #include "io/imu_csv.h"
 #include "io/wheel_csv.h"
+#include "nav/gyro_model.h"
 
 namespace dualheading::nav {
 
 // Outside the class so that it can be a default argument (see GaoSmoother).
 struct SmcNavigatorOptions {
   // --- IMU noise (paper Table I; x, y, z axes) ---
-  double gyro_arw_mdps_rthz[3] = {2.06, 2.36, 1.54};
-  double gyro_bis_dph[3] = {0.40, 0.68, 0.46};
-  // The gyro bias is modelled as first-order Gauss-Markov with this
-  // correlation time and a stationary sigma of BIS / 0.6174 (the Allan
-  // maximum of such a process), the way solver::SimulateImu draws it.
-  double gyro_bias_correlation_s = 300.0;
+  // Of each axis' GyroModel the angle random walk, bias instability and
+  // bias_correlation_time_s are used: the bias is first-order Gauss-Markov
+  // with that correlation time and a stationary sigma of BIS / 0.6174 (the
+  // Allan maximum of such a process), the way solver::SimulateImu draws it.
+  // Axis direction and time stamps are body_flu / gyro_rate_is_preceding_mean.
+  std::array<GyroModel, 3> gyro = TableIGyroAxes();
   double accel_noise_mps2_rthz = 1e-3;  // white specific-force noise
   double accel_bias_sigma_mps2 = 0.0;   // prior 1-sigma of a constant accel bias (0: none)
   // Body frame x forward, y left, z up; false for x forward, y right, z down

@@ -14,9 +14,11 @@
 #include "io/angles.h"
 #include "io/constants.h"
 #include "io/imu_csv.h"
+#include "io/scenario.h"
 #include "nav/gao_simulation_fixture.h"
 #include "nav/gao_smoother.h"
 #include "nav/gyro_heading_predictor.h"
+#include "nav/smc_navigator.h"
 #include "test_paths.h"
 
 namespace dualheading::nav {
@@ -113,6 +115,27 @@ TEST(GyroModel, FuseAndSolveImuReadTheSameFileTheSameWay) {
     EXPECT_NEAR(smoother_deg, predictor_deg, 1e-4) << a << ".." << b;
     EXPECT_NEAR(predictor_deg, truth_deg, 1e-3) << a << ".." << b;
   }
+}
+
+// One source of the Table I gyro: the estimators' defaults (GyroModel{} for
+// the z axis, SmcNavigator's three axes) and the simulated IMU's defaults
+// agree, so a simulated run is solved with the noise it was made with.
+TEST(GyroModel, TableIDefaultsAreOneSource) {
+  const auto axes = TableIGyroAxes();
+  const GyroModel z;
+  EXPECT_EQ(axes[2].arw_mdps_rthz, z.arw_mdps_rthz);
+  EXPECT_EQ(axes[2].bis_dph, z.bis_dph);
+  const io::ScenarioImu sim;
+  const SmcNavigator::Options smc;
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_EQ(axes[j].arw_mdps_rthz, sim.gyro_arw_mdps_rthz[j]) << j;
+    EXPECT_EQ(axes[j].bis_dph, sim.gyro_bis_dph[j]) << j;
+    EXPECT_EQ(axes[j].bias_correlation_time_s, sim.gyro_bias_correlation_s) << j;
+    EXPECT_EQ(smc.gyro[j].arw_mdps_rthz, axes[j].arw_mdps_rthz) << j;
+    EXPECT_EQ(smc.gyro[j].bis_dph, axes[j].bis_dph) << j;
+  }
+  EXPECT_EQ(axes[0].arw_mdps_rthz, 2.06);
+  EXPECT_EQ(axes[1].bis_dph, 0.68);
 }
 
 }  // namespace
