@@ -5,36 +5,17 @@
 #include <cmath>
 
 #include "io/constants.h"
+#include "io/nav_message/accuracy.h"
+#include "io/nav_message/bit_fields.h"
 
 namespace dualheading::io {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double P2(int exponent) { return std::ldexp(1.0, exponent); }
-
 bool Fail(std::string* error, const std::string& message) {
   if (error) *error = message;
   return false;
-}
-
-// GPS URA / BeiDou URAI index to metres (IS-GPS-200 20.3.3.3.1.3, upper
-// bounds; 15 means no accuracy prediction).
-double UraToMetres(int index) {
-  static constexpr std::array<double, 16> kUra = {2.4,   3.4,   4.85,   6.85,  9.65,  13.65,
-                                                  24.0,  48.0,  96.0,   192.0, 384.0, 768.0,
-                                                  1536., 3072., 6144.0, 6144.0};
-  return kUra[static_cast<std::size_t>(index & 15)];
-}
-
-// Galileo SISA index to metres (OS SIS ICD 5.1.12); 255 = no accuracy
-// prediction, reported as -1 like RINEX.
-double SisaToMetres(int n) {
-  if (n < 50) return n * 0.01;
-  if (n < 75) return 0.5 + (n - 50) * 0.02;
-  if (n < 100) return 1.0 + (n - 75) * 0.04;
-  if (n < 126) return 2.0 + (n - 100) * 0.16;
-  return -1.0;
 }
 
 // Resolves a week number known modulo `modulus` against `reference`.
@@ -45,92 +26,6 @@ int ResolveWeek(int week_mod, int modulus, int reference_week) {
 }
 
 }  // namespace
-
-std::uint64_t BitReader::U(int bits) {
-  std::uint64_t v = 0;
-  if (pos_ + static_cast<std::size_t>(bits) > size_bits_) {
-    pos_ += static_cast<std::size_t>(bits);
-    return 0;
-  }
-  for (int i = 0; i < bits; ++i, ++pos_)
-    v = (v << 1) | ((data_[pos_ >> 3] >> (7 - (pos_ & 7))) & 1u);
-  return v;
-}
-
-std::int64_t BitReader::S(int bits) {
-  const std::uint64_t u = U(bits);
-  if (bits < 64 && (u >> (bits - 1)) & 1u)
-    return static_cast<std::int64_t>(u) - static_cast<std::int64_t>(std::uint64_t{1} << bits);
-  return static_cast<std::int64_t>(u);
-}
-
-std::int64_t BitReader::SM(int bits) {
-  const std::uint64_t u = U(bits);
-  const std::int64_t magnitude =
-      static_cast<std::int64_t>(u & ((std::uint64_t{1} << (bits - 1)) - 1));
-  return (u >> (bits - 1)) & 1u ? -magnitude : magnitude;
-}
-
-std::uint32_t Crc24q(const std::uint8_t* data, std::size_t size) {
-  std::uint32_t crc = 0;
-  for (std::size_t i = 0; i < size; ++i) {
-    crc ^= static_cast<std::uint32_t>(data[i]) << 16;
-    for (int b = 0; b < 8; ++b) {
-      crc <<= 1;
-      if (crc & 0x1000000u) crc ^= 0x1864CFBu;
-    }
-  }
-  return crc & 0xFFFFFFu;
-}
-
-namespace {
-
-constexpr std::uint32_t kCrc24qPoly = 0x1864CFBu;
-
-struct Crc24qTables {
-  std::array<std::uint32_t, 256> byte{};                           // per leading byte
-  std::array<std::uint32_t, kCrc24qMaxShiftBytes + 1> x_pow_8n{};  // x^(8n) mod G
-  Crc24qTables() {
-    for (std::uint32_t b = 0; b < 256; ++b) {
-      std::uint32_t crc = b << 16;
-      for (int k = 0; k < 8; ++k) {
-        crc <<= 1;
-        if (crc & 0x1000000u) crc ^= kCrc24qPoly;
-      }
-      byte[b] = crc & 0xFFFFFFu;
-    }
-    std::uint32_t p = 1;
-    for (std::size_t n = 0; n <= kCrc24qMaxShiftBytes; ++n) {
-      x_pow_8n[n] = p;
-      for (int k = 0; k < 8; ++k) {
-        p <<= 1;
-        if (p & 0x1000000u) p ^= kCrc24qPoly;
-      }
-    }
-  }
-};
-
-const Crc24qTables& Tables() {
-  static const Crc24qTables tables;
-  return tables;
-}
-
-}  // namespace
-
-std::uint32_t Crc24qExtend(std::uint32_t crc, std::uint8_t byte) {
-  return ((crc << 8) ^ Tables().byte[((crc >> 16) ^ byte) & 0xFFu]) & 0xFFFFFFu;
-}
-
-std::uint32_t Crc24qShift(std::uint32_t crc, std::size_t bytes) {
-  // Carry-less product of two polynomials of degree < 24, reduced mod G.
-  const std::uint64_t b = Tables().x_pow_8n[bytes];
-  std::uint64_t r = 0;
-  for (int i = 0; i < 24; ++i)
-    if ((crc >> i) & 1u) r ^= b << i;
-  for (int i = 46; i >= 24; --i)
-    if ((r >> i) & 1u) r ^= static_cast<std::uint64_t>(kCrc24qPoly) << (i - 24);
-  return static_cast<std::uint32_t>(r);
-}
 
 int RtcmMessageNumber(const std::uint8_t* payload, std::size_t size) {
   if (size < 2) return 0;
@@ -277,7 +172,7 @@ std::optional<MsmMessage> DecodeMsm(const std::uint8_t* payload, std::size_t siz
   if (extended_sat)
     for (std::size_t s = 0; s < nsat; ++s) ext[s] = static_cast<int>(r.U(4));
   for (std::size_t s = 0; s < nsat; ++s)
-    rough_ms[s] += static_cast<double>(r.U(10)) * P2(-10);  // DF398
+    rough_ms[s] += static_cast<double>(r.U(10)) * Pow2(-10);  // DF398
   if (has_rate)
     for (std::size_t s = 0; s < nsat; ++s) {
       const auto v = r.S(14);  // DF399 [m/s]
@@ -290,19 +185,19 @@ std::optional<MsmMessage> DecodeMsm(const std::uint8_t* payload, std::size_t siz
   for (std::size_t c = 0; c < n; ++c) {
     if (high_res) {
       const auto v = r.S(20);  // DF405, 2^-29 ms
-      if (v != -524288) fine_pr[c] = static_cast<double>(v) * P2(-29);
+      if (v != -524288) fine_pr[c] = static_cast<double>(v) * Pow2(-29);
     } else {
       const auto v = r.S(15);  // DF400, 2^-24 ms
-      if (v != -16384) fine_pr[c] = static_cast<double>(v) * P2(-24);
+      if (v != -16384) fine_pr[c] = static_cast<double>(v) * Pow2(-24);
     }
   }
   for (std::size_t c = 0; c < n; ++c) {
     if (high_res) {
       const auto v = r.S(24);  // DF406, 2^-31 ms
-      if (v != -8388608) fine_ph[c] = static_cast<double>(v) * P2(-31);
+      if (v != -8388608) fine_ph[c] = static_cast<double>(v) * Pow2(-31);
     } else {
       const auto v = r.S(22);  // DF401, 2^-29 ms
-      if (v != -2097152) fine_ph[c] = static_cast<double>(v) * P2(-29);
+      if (v != -2097152) fine_ph[c] = static_cast<double>(v) * Pow2(-29);
     }
   }
   for (std::size_t c = 0; c < n; ++c) lock[c] = static_cast<int>(r.U(high_res ? 10 : 4));
@@ -384,53 +279,53 @@ std::optional<KeplerEphemeris> DecodeKeplerEphemeris(const std::uint8_t* payload
     if (type == 1019) {
       e.sat = {GnssSystem::kGps, static_cast<int>(r.U(6))};           // DF009
       week = ResolveWeek(static_cast<int>(r.U(10)), 1024, ref_week);  // DF076
-      e.accuracy_m = UraToMetres(static_cast<int>(r.U(4)));           // DF077
+      e.accuracy_m = GpsUraMetres(static_cast<int>(r.U(4)));          // DF077
       r.Skip(2);                                                      // DF078
-      e.idot_radps = static_cast<double>(r.S(14)) * P2(-43) * sc;     // DF079
+      e.idot_radps = static_cast<double>(r.S(14)) * Pow2(-43) * sc;   // DF079
       e.iode = static_cast<int>(r.U(8));                              // DF071
       toc_s = static_cast<double>(r.U(16)) * 16.0;                    // DF081
-      e.af2_sps2 = static_cast<double>(r.S(8)) * P2(-55);             // DF082
-      e.af1_sps = static_cast<double>(r.S(16)) * P2(-43);             // DF083
-      e.af0_s = static_cast<double>(r.S(22)) * P2(-31);               // DF084
+      e.af2_sps2 = static_cast<double>(r.S(8)) * Pow2(-55);           // DF082
+      e.af1_sps = static_cast<double>(r.S(16)) * Pow2(-43);           // DF083
+      e.af0_s = static_cast<double>(r.S(22)) * Pow2(-31);             // DF084
       e.iodc = static_cast<int>(r.U(10));                             // DF085
     } else {
       const int id = static_cast<int>(r.U(4));  // DF429: PRN - 192
       e.sat = {GnssSystem::kQzss, id};
       e.type = NavMessageType::kQzssLnav;
-      toc_s = static_cast<double>(r.U(16)) * 16.0;         // DF430
-      e.af2_sps2 = static_cast<double>(r.S(8)) * P2(-55);  // DF431
-      e.af1_sps = static_cast<double>(r.S(16)) * P2(-43);  // DF432
-      e.af0_s = static_cast<double>(r.S(22)) * P2(-31);    // DF433
-      e.iode = static_cast<int>(r.U(8));                   // DF434
+      toc_s = static_cast<double>(r.U(16)) * 16.0;           // DF430
+      e.af2_sps2 = static_cast<double>(r.S(8)) * Pow2(-55);  // DF431
+      e.af1_sps = static_cast<double>(r.S(16)) * Pow2(-43);  // DF432
+      e.af0_s = static_cast<double>(r.S(22)) * Pow2(-31);    // DF433
+      e.iode = static_cast<int>(r.U(8));                     // DF434
     }
-    e.crs_m = static_cast<double>(r.S(16)) * P2(-5);
-    e.delta_n_radps = static_cast<double>(r.S(16)) * P2(-43) * sc;
-    e.m0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;
-    e.cuc_rad = static_cast<double>(r.S(16)) * P2(-29);
-    e.e = static_cast<double>(r.U(32)) * P2(-33);
-    e.cus_rad = static_cast<double>(r.S(16)) * P2(-29);
-    e.sqrt_a_sqrtm = static_cast<double>(r.U(32)) * P2(-19);
+    e.crs_m = static_cast<double>(r.S(16)) * Pow2(-5);
+    e.delta_n_radps = static_cast<double>(r.S(16)) * Pow2(-43) * sc;
+    e.m0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;
+    e.cuc_rad = static_cast<double>(r.S(16)) * Pow2(-29);
+    e.e = static_cast<double>(r.U(32)) * Pow2(-33);
+    e.cus_rad = static_cast<double>(r.S(16)) * Pow2(-29);
+    e.sqrt_a_sqrtm = static_cast<double>(r.U(32)) * Pow2(-19);
     toe_s = static_cast<double>(r.U(16)) * 16.0;
-    e.cic_rad = static_cast<double>(r.S(16)) * P2(-29);
-    e.omega0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;
-    e.cis_rad = static_cast<double>(r.S(16)) * P2(-29);
-    e.i0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;
-    e.crc_m = static_cast<double>(r.S(16)) * P2(-5);
-    e.omega_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;
-    e.omega_dot_radps = static_cast<double>(r.S(24)) * P2(-43) * sc;
+    e.cic_rad = static_cast<double>(r.S(16)) * Pow2(-29);
+    e.omega0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;
+    e.cis_rad = static_cast<double>(r.S(16)) * Pow2(-29);
+    e.i0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;
+    e.crc_m = static_cast<double>(r.S(16)) * Pow2(-5);
+    e.omega_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;
+    e.omega_dot_radps = static_cast<double>(r.S(24)) * Pow2(-43) * sc;
     int fit_flag = 0;
     if (type == 1019) {
-      e.group_delay_s[0] = static_cast<double>(r.S(8)) * P2(-31);  // DF101
-      e.health = static_cast<int>(r.U(6));                         // DF102
-      r.Skip(1);                                                   // DF103
-      fit_flag = static_cast<int>(r.U(1));                         // DF137
+      e.group_delay_s[0] = static_cast<double>(r.S(8)) * Pow2(-31);  // DF101
+      e.health = static_cast<int>(r.U(6));                           // DF102
+      r.Skip(1);                                                     // DF103
+      fit_flag = static_cast<int>(r.U(1));                           // DF137
     } else {
-      e.idot_radps = static_cast<double>(r.S(14)) * P2(-43) * sc;     // DF450
+      e.idot_radps = static_cast<double>(r.S(14)) * Pow2(-43) * sc;   // DF450
       r.Skip(2);                                                      // DF451
       week = ResolveWeek(static_cast<int>(r.U(10)), 1024, ref_week);  // DF452
-      e.accuracy_m = UraToMetres(static_cast<int>(r.U(4)));           // DF453
+      e.accuracy_m = GpsUraMetres(static_cast<int>(r.U(4)));          // DF453
       e.health = static_cast<int>(r.U(6));                            // DF454
-      e.group_delay_s[0] = static_cast<double>(r.S(8)) * P2(-31);     // DF455
+      e.group_delay_s[0] = static_cast<double>(r.S(8)) * Pow2(-31);   // DF455
       e.iodc = static_cast<int>(r.U(10));                             // DF456
       fit_flag = static_cast<int>(r.U(1));                            // DF457
     }
@@ -446,33 +341,33 @@ std::optional<KeplerEphemeris> DecodeKeplerEphemeris(const std::uint8_t* payload
     e.sat = {GnssSystem::kBeidou, prn};
     // GEO satellites (C01-C05, C59+) broadcast D2, the others D1.
     e.type = (prn <= 5 || prn >= 59) ? NavMessageType::kBeidouD2 : NavMessageType::kBeidouD1;
-    week = static_cast<int>(r.U(13));                                 // DF489 (BDT week)
-    e.accuracy_m = UraToMetres(static_cast<int>(r.U(4)));             // DF490
-    e.idot_radps = static_cast<double>(r.S(14)) * P2(-43) * sc;       // DF491
-    e.iode = static_cast<int>(r.U(5));                                // DF492 AODE
-    toc_s = static_cast<double>(r.U(17)) * 8.0;                       // DF493
-    e.af2_sps2 = static_cast<double>(r.S(11)) * P2(-66);              // DF494
-    e.af1_sps = static_cast<double>(r.S(22)) * P2(-50);               // DF495
-    e.af0_s = static_cast<double>(r.S(24)) * P2(-33);                 // DF496
-    e.iodc = static_cast<int>(r.U(5));                                // DF497 AODC
-    e.crs_m = static_cast<double>(r.S(18)) * P2(-6);                  // DF498
-    e.delta_n_radps = static_cast<double>(r.S(16)) * P2(-43) * sc;    // DF499
-    e.m0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;           // DF500
-    e.cuc_rad = static_cast<double>(r.S(18)) * P2(-31);               // DF501
-    e.e = static_cast<double>(r.U(32)) * P2(-33);                     // DF502
-    e.cus_rad = static_cast<double>(r.S(18)) * P2(-31);               // DF503
-    e.sqrt_a_sqrtm = static_cast<double>(r.U(32)) * P2(-19);          // DF504
-    toe_s = static_cast<double>(r.U(17)) * 8.0;                       // DF505
-    e.cic_rad = static_cast<double>(r.S(18)) * P2(-31);               // DF506
-    e.omega0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;       // DF507
-    e.cis_rad = static_cast<double>(r.S(18)) * P2(-31);               // DF508
-    e.i0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;           // DF509
-    e.crc_m = static_cast<double>(r.S(18)) * P2(-6);                  // DF510
-    e.omega_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;        // DF511
-    e.omega_dot_radps = static_cast<double>(r.S(24)) * P2(-43) * sc;  // DF512
-    e.group_delay_s[0] = static_cast<double>(r.S(10)) * 1e-10;        // DF513 TGD1
-    e.group_delay_s[1] = static_cast<double>(r.S(10)) * 1e-10;        // DF514 TGD2
-    e.health = static_cast<int>(r.U(1));                              // DF515
+    week = static_cast<int>(r.U(13));                                   // DF489 (BDT week)
+    e.accuracy_m = GpsUraMetres(static_cast<int>(r.U(4)));              // DF490
+    e.idot_radps = static_cast<double>(r.S(14)) * Pow2(-43) * sc;       // DF491
+    e.iode = static_cast<int>(r.U(5));                                  // DF492 AODE
+    toc_s = static_cast<double>(r.U(17)) * 8.0;                         // DF493
+    e.af2_sps2 = static_cast<double>(r.S(11)) * Pow2(-66);              // DF494
+    e.af1_sps = static_cast<double>(r.S(22)) * Pow2(-50);               // DF495
+    e.af0_s = static_cast<double>(r.S(24)) * Pow2(-33);                 // DF496
+    e.iodc = static_cast<int>(r.U(5));                                  // DF497 AODC
+    e.crs_m = static_cast<double>(r.S(18)) * Pow2(-6);                  // DF498
+    e.delta_n_radps = static_cast<double>(r.S(16)) * Pow2(-43) * sc;    // DF499
+    e.m0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;           // DF500
+    e.cuc_rad = static_cast<double>(r.S(18)) * Pow2(-31);               // DF501
+    e.e = static_cast<double>(r.U(32)) * Pow2(-33);                     // DF502
+    e.cus_rad = static_cast<double>(r.S(18)) * Pow2(-31);               // DF503
+    e.sqrt_a_sqrtm = static_cast<double>(r.U(32)) * Pow2(-19);          // DF504
+    toe_s = static_cast<double>(r.U(17)) * 8.0;                         // DF505
+    e.cic_rad = static_cast<double>(r.S(18)) * Pow2(-31);               // DF506
+    e.omega0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;       // DF507
+    e.cis_rad = static_cast<double>(r.S(18)) * Pow2(-31);               // DF508
+    e.i0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;           // DF509
+    e.crc_m = static_cast<double>(r.S(18)) * Pow2(-6);                  // DF510
+    e.omega_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;        // DF511
+    e.omega_dot_radps = static_cast<double>(r.S(24)) * Pow2(-43) * sc;  // DF512
+    e.group_delay_s[0] = static_cast<double>(r.S(10)) * 1e-10;          // DF513 TGD1
+    e.group_delay_s[1] = static_cast<double>(r.S(10)) * 1e-10;          // DF514 TGD2
+    e.health = static_cast<int>(r.U(1));                                // DF515
     e.fit_interval_h = 0.0;
   } else if (type == 1045 || type == 1046) {
     scale = TimeScale::kGalileo;
@@ -480,28 +375,28 @@ std::optional<KeplerEphemeris> DecodeKeplerEphemeris(const std::uint8_t* payload
     week = static_cast<int>(r.U(12));                          // DF289 (GST week)
     e.iode = static_cast<int>(r.U(10));                        // DF290 IODnav
     e.iodc = e.iode;
-    e.accuracy_m = SisaToMetres(static_cast<int>(r.U(8)));            // DF291
-    e.idot_radps = static_cast<double>(r.S(14)) * P2(-43) * sc;       // DF292
-    toc_s = static_cast<double>(r.U(14)) * 60.0;                      // DF293
-    e.af2_sps2 = static_cast<double>(r.S(6)) * P2(-59);               // DF294
-    e.af1_sps = static_cast<double>(r.S(21)) * P2(-46);               // DF295
-    e.af0_s = static_cast<double>(r.S(31)) * P2(-34);                 // DF296
-    e.crs_m = static_cast<double>(r.S(16)) * P2(-5);                  // DF297
-    e.delta_n_radps = static_cast<double>(r.S(16)) * P2(-43) * sc;    // DF298
-    e.m0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;           // DF299
-    e.cuc_rad = static_cast<double>(r.S(16)) * P2(-29);               // DF300
-    e.e = static_cast<double>(r.U(32)) * P2(-33);                     // DF301
-    e.cus_rad = static_cast<double>(r.S(16)) * P2(-29);               // DF302
-    e.sqrt_a_sqrtm = static_cast<double>(r.U(32)) * P2(-19);          // DF303
-    toe_s = static_cast<double>(r.U(14)) * 60.0;                      // DF304
-    e.cic_rad = static_cast<double>(r.S(16)) * P2(-29);               // DF305
-    e.omega0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;       // DF306
-    e.cis_rad = static_cast<double>(r.S(16)) * P2(-29);               // DF307
-    e.i0_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;           // DF308
-    e.crc_m = static_cast<double>(r.S(16)) * P2(-5);                  // DF309
-    e.omega_rad = static_cast<double>(r.S(32)) * P2(-31) * sc;        // DF310
-    e.omega_dot_radps = static_cast<double>(r.S(24)) * P2(-43) * sc;  // DF311
-    e.group_delay_s[0] = static_cast<double>(r.S(10)) * P2(-32);      // DF312 BGD E1/E5a
+    e.accuracy_m = GalileoSisaMetres(static_cast<int>(r.U(8)));         // DF291
+    e.idot_radps = static_cast<double>(r.S(14)) * Pow2(-43) * sc;       // DF292
+    toc_s = static_cast<double>(r.U(14)) * 60.0;                        // DF293
+    e.af2_sps2 = static_cast<double>(r.S(6)) * Pow2(-59);               // DF294
+    e.af1_sps = static_cast<double>(r.S(21)) * Pow2(-46);               // DF295
+    e.af0_s = static_cast<double>(r.S(31)) * Pow2(-34);                 // DF296
+    e.crs_m = static_cast<double>(r.S(16)) * Pow2(-5);                  // DF297
+    e.delta_n_radps = static_cast<double>(r.S(16)) * Pow2(-43) * sc;    // DF298
+    e.m0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;           // DF299
+    e.cuc_rad = static_cast<double>(r.S(16)) * Pow2(-29);               // DF300
+    e.e = static_cast<double>(r.U(32)) * Pow2(-33);                     // DF301
+    e.cus_rad = static_cast<double>(r.S(16)) * Pow2(-29);               // DF302
+    e.sqrt_a_sqrtm = static_cast<double>(r.U(32)) * Pow2(-19);          // DF303
+    toe_s = static_cast<double>(r.U(14)) * 60.0;                        // DF304
+    e.cic_rad = static_cast<double>(r.S(16)) * Pow2(-29);               // DF305
+    e.omega0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;       // DF306
+    e.cis_rad = static_cast<double>(r.S(16)) * Pow2(-29);               // DF307
+    e.i0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;           // DF308
+    e.crc_m = static_cast<double>(r.S(16)) * Pow2(-5);                  // DF309
+    e.omega_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;        // DF310
+    e.omega_dot_radps = static_cast<double>(r.S(24)) * Pow2(-43) * sc;  // DF311
+    e.group_delay_s[0] = static_cast<double>(r.S(10)) * Pow2(-32);      // DF312 BGD E1/E5a
     if (type == 1045) {
       e.type = NavMessageType::kGalileoFnav;
       const int e5a_hs = static_cast<int>(r.U(2));   // DF314
@@ -511,11 +406,11 @@ std::optional<KeplerEphemeris> DecodeKeplerEphemeris(const std::uint8_t* payload
       e.data_sources = (1 << 1) | (1 << 8);  // F/NAV, clock for E5a,E1
     } else {
       e.type = NavMessageType::kGalileoInav;
-      e.group_delay_s[1] = static_cast<double>(r.S(10)) * P2(-32);  // DF313 BGD E1/E5b
-      const int e5b_hs = static_cast<int>(r.U(2));                  // DF316
-      const int e5b_dvs = static_cast<int>(r.U(1));                 // DF317
-      const int e1_hs = static_cast<int>(r.U(2));                   // DF287
-      const int e1_dvs = static_cast<int>(r.U(1));                  // DF288
+      e.group_delay_s[1] = static_cast<double>(r.S(10)) * Pow2(-32);  // DF313 BGD E1/E5b
+      const int e5b_hs = static_cast<int>(r.U(2));                    // DF316
+      const int e5b_dvs = static_cast<int>(r.U(1));                   // DF317
+      const int e1_hs = static_cast<int>(r.U(2));                     // DF287
+      const int e1_dvs = static_cast<int>(r.U(1));                    // DF288
       // RINEX health bits: 0 E1-B DVS, 1-2 E1-B HS, 6 E5b DVS, 7-8 E5b HS.
       e.health = e1_dvs | (e1_hs << 1) | (e5b_dvs << 6) | (e5b_hs << 7);
       e.data_sources = (1 << 0) | (1 << 2) | (1 << 9);  // I/NAV E1-B + E5b, clock E5b,E1
@@ -572,15 +467,15 @@ std::optional<GlonassEphemeris> DecodeGlonassEphemeris(const std::uint8_t* paylo
   const int tb = static_cast<int>(r.U(7));                   // DF110 [15 min]
   for (int axis = 0; axis < 3; ++axis) {
     g.velocity_mps[static_cast<std::size_t>(axis)] =
-        static_cast<double>(r.SM(24)) * P2(-20) * 1e3;  // km/s
-    g.position_m[static_cast<std::size_t>(axis)] = static_cast<double>(r.SM(27)) * P2(-11) * 1e3;
+        static_cast<double>(r.SM(24)) * Pow2(-20) * 1e3;  // km/s
+    g.position_m[static_cast<std::size_t>(axis)] = static_cast<double>(r.SM(27)) * Pow2(-11) * 1e3;
     g.acceleration_mps2[static_cast<std::size_t>(axis)] =
-        static_cast<double>(r.SM(5)) * P2(-30) * 1e3;
+        static_cast<double>(r.SM(5)) * Pow2(-30) * 1e3;
   }
-  r.Skip(1);                                            // DF120 P3
-  g.gamma_n = static_cast<double>(r.SM(11)) * P2(-40);  // DF121
-  r.Skip(2 + 1);                                        // DF122 P, DF123 ln
-  g.tau_n_s = static_cast<double>(r.SM(22)) * P2(-30);  // DF124
+  r.Skip(1);                                              // DF120 P3
+  g.gamma_n = static_cast<double>(r.SM(11)) * Pow2(-40);  // DF121
+  r.Skip(2 + 1);                                          // DF122 P, DF123 ln
+  g.tau_n_s = static_cast<double>(r.SM(22)) * Pow2(-30);  // DF124
   r.Skip(5 + 5 + 1 + 4 + 11 + 2 + 1 + 11 + 32 + 5 + 22 + 1 + 7);
   if (r.overrun()) {
     Fail(error, "ephemeris 1020 truncated (" + std::to_string(size) + " bytes)");

@@ -1,5 +1,5 @@
-// RTCM 10403.x message payload decoding: a big-endian bit reader, the CRC-24Q
-// of the transport layer, Multiple Signal Messages (MSM4..MSM7 of GPS,
+// RTCM 10403.x message payload decoding (bit fields and the transport layer's
+// CRC-24Q are io/nav_message/): Multiple Signal Messages (MSM4..MSM7 of GPS,
 // GLONASS, Galileo, QZSS, BeiDou), broadcast ephemerides (1019, 1020, 1042,
 // 1044, 1045, 1046) and the station position (1005/1006). Field numbers
 // (DFnnn) refer to the RTCM standard's data field table.
@@ -19,38 +19,6 @@
 #include "io/signal.h"
 
 namespace dualheading::io {
-
-// Reads unsigned, two's-complement and sign-magnitude integers of up to 64
-// bits, most significant bit first. Reading past the end sets overrun() and
-// yields zeros, so a decoder checks once at the end instead of per field.
-class BitReader {
- public:
-  BitReader(const std::uint8_t* data, std::size_t size_bytes)
-      : data_(data), size_bits_(size_bytes * 8) {}
-  std::uint64_t U(int bits);
-  std::int64_t S(int bits);   // two's complement
-  std::int64_t SM(int bits);  // sign-magnitude (GLONASS fields): MSB is the sign
-  void Skip(int bits) { pos_ += static_cast<std::size_t>(bits); }
-  std::size_t position_bits() const { return pos_; }
-  bool overrun() const { return pos_ > size_bits_; }
-
- private:
-  const std::uint8_t* data_;
-  std::size_t size_bits_;
-  std::size_t pos_ = 0;
-};
-
-// CRC-24Q (generator 0x1864CFB, initial value 0) over `size` bytes, as the
-// RTCM 3 transport layer computes it over preamble, length and payload.
-std::uint32_t Crc24q(const std::uint8_t* data, std::size_t size);
-// CRC-24Q algebra for O(1) checks of any byte range: with running values
-// P[k] = CRC of the first k bytes (Crc24qExtend byte by byte from 0), the
-// CRC of bytes [s, e) is P[e] ^ Crc24qShift(P[s], e - s), since the CRC is
-// linear with zero start and no final xor. Crc24qShift(crc, n) is
-// crc * x^(8n) mod the generator, n <= kCrc24qMaxShiftBytes.
-inline constexpr std::size_t kCrc24qMaxShiftBytes = 1029;
-std::uint32_t Crc24qExtend(std::uint32_t crc, std::uint8_t byte);
-std::uint32_t Crc24qShift(std::uint32_t crc, std::size_t bytes);
 
 // DF002 of a payload; 0 if shorter than 12 bits.
 int RtcmMessageNumber(const std::uint8_t* payload, std::size_t size);

@@ -7,6 +7,7 @@
 
 #include "io/byte_stream.h"
 #include "io/constants.h"
+#include "io/nav_message/crc24q.h"
 
 namespace dualheading::io {
 namespace {

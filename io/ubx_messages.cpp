@@ -10,6 +10,9 @@
 #include <cstring>
 
 #include "io/constants.h"
+#include "io/nav_message/accuracy.h"
+#include "io/nav_message/bit_fields.h"
+#include "io/nav_message/crc24q.h"
 
 namespace dualheading::io {
 namespace {
@@ -32,47 +35,6 @@ double R8(const std::uint8_t* p) {
   double d;
   std::memcpy(&d, &u, sizeof d);
   return d;
-}
-
-// Big-endian bit fields in a byte buffer (bit 0 = MSB of byte 0).
-std::uint64_t Bits(const std::uint8_t* b, int pos, int len) {
-  std::uint64_t v = 0;
-  for (int i = pos; i < pos + len; ++i) v = (v << 1) | ((b[i / 8] >> (7 - i % 8)) & 1u);
-  return v;
-}
-std::int64_t SBits(const std::uint8_t* b, int pos, int len) {
-  const std::uint64_t u = Bits(b, pos, len);
-  if ((u >> (len - 1)) & 1u) return static_cast<std::int64_t>(u) - (std::int64_t{1} << len);
-  return static_cast<std::int64_t>(u);
-}
-void SetBits(std::uint8_t* b, int pos, int len, std::uint64_t v) {
-  for (int i = 0; i < len; ++i) {
-    const int k = pos + i;
-    const std::uint8_t mask = static_cast<std::uint8_t>(0x80u >> (k % 8));
-    if ((v >> (len - 1 - i)) & 1u)
-      b[k / 8] |= mask;
-    else
-      b[k / 8] &= static_cast<std::uint8_t>(~mask);
-  }
-}
-
-double P2(int n) { return std::ldexp(1.0, n); }
-
-// GPS URA index / BeiDou URAI -> nominal URA in metres (IS-GPS-200
-// 20.3.3.3.1.3: 2^(1+N/2) for N <= 6, 2^(N-2) above; 15 = no prediction).
-double UraMetres(int index) {
-  static constexpr double kUra[] = {2.0,  2.8,   4.0,   5.7,   8.0,    11.3,   16.0,   32.0,
-                                    64.0, 128.0, 256.0, 512.0, 1024.0, 2048.0, 4096.0, 8192.0};
-  return kUra[std::clamp(index, 0, 15)];
-}
-
-// Galileo SISA index -> metres (OS SIS ICD 5.1.12); 255 = no accuracy prediction.
-double SisaMetres(int n) {
-  if (n < 50) return 0.01 * n;
-  if (n < 75) return 0.5 + 0.02 * (n - 50);
-  if (n < 100) return 1.0 + 0.04 * (n - 75);
-  if (n < 126) return 2.0 + 0.16 * (n - 100);
-  return -1.0;
 }
 
 // GPS fit interval [h] from the fit flag and IODC (IS-GPS-200 20.3.4.4).
@@ -203,17 +165,6 @@ std::optional<Signal> UbxSignal(int gnss_id, int sig_id) {
   return std::nullopt;
 }
 
-std::uint32_t Crc24q(const std::uint8_t* b, int pos, int len) {
-  std::uint32_t crc = 0;
-  for (int i = pos; i < pos + len; ++i) {
-    const std::uint32_t bit = (b[i / 8] >> (7 - i % 8)) & 1u;
-    const std::uint32_t top = ((crc >> 23) & 1u) ^ bit;
-    crc = (crc << 1) & 0xFFFFFFu;
-    if (top) crc ^= 0x864CFBu;
-  }
-  return crc;
-}
-
 std::uint32_t GpsLnavParity(std::uint32_t data24, std::uint32_t prev_d29_d30) {
   // Source data bits d1..d24 in each parity sum (IS-GPS-200 Table 20-XIV);
   // D25, D27, D30 start from D29*, the others from D30*.
@@ -244,7 +195,7 @@ std::uint32_t GlonassHamming(const std::uint8_t* b) {
   // bits 9..84 take the Hamming positions that are not powers of two
   // (3, 5, 6, 7, 9, ...); beta_k (k = 1..7) is the parity of those whose
   // position has bit k-1 set, beta_8 the parity of bits 1..84 (with beta_1-7).
-  auto bit = [b](int n) { return static_cast<std::uint32_t>(Bits(b, 85 - n, 1)); };
+  auto bit = [b](int n) { return static_cast<std::uint32_t>(GetBits(b, 85 - n, 1)); };
   std::uint32_t beta[9] = {};
   int position = 2;
   for (int n = 9; n <= 84; ++n) {
@@ -571,19 +522,19 @@ void UbxNavDecoder::AddGps(const SatId& sat, const std::uint32_t* words, int n) 
     }
     SetBits(sf.data(), 24 * i, 24, data);
   }
-  const int id = static_cast<int>(Bits(sf.data(), 43, 3));
+  const int id = static_cast<int>(GetBits(sf.data(), 43, 3));
   if (id < 1 || id > 5) {
     ++summary_.bad_frames;
     return;
   }
   ++summary_.gps_subframes;
-  if (id == 4 && Bits(sf.data(), 50, 6) == 56) {  // page 18: ionosphere and UTC
+  if (id == 4 && GetBits(sf.data(), 50, 6) == 56) {  // page 18: ionosphere and UTC
     const std::uint8_t* s = sf.data();
     KlobucharParams k;
     static constexpr int kAlphaScale[4] = {-30, -27, -24, -24}, kBetaScale[4] = {11, 14, 16, 16};
     for (int i = 0; i < 4; ++i) {
-      k.alpha[i] = static_cast<double>(SBits(s, 56 + 8 * i, 8)) * P2(kAlphaScale[i]);
-      k.beta[i] = static_cast<double>(SBits(s, 88 + 8 * i, 8)) * P2(kBetaScale[i]);
+      k.alpha[i] = static_cast<double>(GetSignedBits(s, 56 + 8 * i, 8)) * Pow2(kAlphaScale[i]);
+      k.beta[i] = static_cast<double>(GetSignedBits(s, 88 + 8 * i, 8)) * Pow2(kBetaScale[i]);
     }
     k.valid = true;
     ++summary_.ionosphere_pages;
@@ -601,51 +552,51 @@ std::optional<KeplerEphemeris> UbxNavDecoder::DecodeGps(const SatId& sat, const 
   const std::uint8_t* s1 = set.page[0].data();
   const std::uint8_t* s2 = set.page[1].data();
   const std::uint8_t* s3 = set.page[2].data();
-  const int iodc = static_cast<int>((Bits(s1, 70, 2) << 8) | Bits(s1, 168, 8));
-  const int iode2 = static_cast<int>(Bits(s2, 48, 8));
-  const int iode3 = static_cast<int>(Bits(s3, 216, 8));
+  const int iodc = static_cast<int>((GetBits(s1, 70, 2) << 8) | GetBits(s1, 168, 8));
+  const int iode2 = static_cast<int>(GetBits(s2, 48, 8));
+  const int iode3 = static_cast<int>(GetBits(s3, 216, 8));
   // Mid-upload: wait for a consistent set. The 10-bit week needs a reference.
   if (iode2 != iode3 || (iodc & 0xFF) != iode2 || !reference_) return std::nullopt;
 
   KeplerEphemeris e;
   e.sat = sat;
   e.type = NavMessageType::kGpsLnav;
-  const double tow_s = 6.0 * static_cast<double>(Bits(s1, 24, 17)) - 6.0;  // start of subframe 1
-  const int week10 = static_cast<int>(Bits(s1, 48, 10));
+  const double tow_s = 6.0 * static_cast<double>(GetBits(s1, 24, 17)) - 6.0;  // start of subframe 1
+  const int week10 = static_cast<int>(GetBits(s1, 48, 10));
   const int ref_week = reference_->Week();
   int week = ref_week - ((ref_week - week10) % 1024 + 1024) % 1024;
   if (ref_week - week > 512) week += 1024;
   e.transmission_time = GnssTime::FromWeekTow(week, tow_s);
-  e.accuracy_m = UraMetres(static_cast<int>(Bits(s1, 60, 4)));
-  e.health = static_cast<int>(Bits(s1, 64, 6));
+  e.accuracy_m = GpsUraMetres(static_cast<int>(GetBits(s1, 60, 4)));
+  e.health = static_cast<int>(GetBits(s1, 64, 6));
   e.iodc = iodc;
   e.iode = iode2;
-  e.group_delay_s = {static_cast<double>(SBits(s1, 160, 8)) * P2(-31), 0.0};
-  e.toc = NearTo(GnssTime::FromWeekTow(week, 16.0 * static_cast<double>(Bits(s1, 176, 16))),
+  e.group_delay_s = {static_cast<double>(GetSignedBits(s1, 160, 8)) * Pow2(-31), 0.0};
+  e.toc = NearTo(GnssTime::FromWeekTow(week, 16.0 * static_cast<double>(GetBits(s1, 176, 16))),
                  e.transmission_time);
-  e.af2_sps2 = static_cast<double>(SBits(s1, 192, 8)) * P2(-55);
-  e.af1_sps = static_cast<double>(SBits(s1, 200, 16)) * P2(-43);
-  e.af0_s = static_cast<double>(SBits(s1, 216, 22)) * P2(-31);
+  e.af2_sps2 = static_cast<double>(GetSignedBits(s1, 192, 8)) * Pow2(-55);
+  e.af1_sps = static_cast<double>(GetSignedBits(s1, 200, 16)) * Pow2(-43);
+  e.af0_s = static_cast<double>(GetSignedBits(s1, 216, 22)) * Pow2(-31);
 
-  e.crs_m = static_cast<double>(SBits(s2, 56, 16)) * P2(-5);
-  e.delta_n_radps = static_cast<double>(SBits(s2, 72, 16)) * P2(-43) * kPi;
-  e.m0_rad = static_cast<double>(SBits(s2, 88, 32)) * P2(-31) * kPi;
-  e.cuc_rad = static_cast<double>(SBits(s2, 120, 16)) * P2(-29);
-  e.e = static_cast<double>(Bits(s2, 136, 32)) * P2(-33);
-  e.cus_rad = static_cast<double>(SBits(s2, 168, 16)) * P2(-29);
-  e.sqrt_a_sqrtm = static_cast<double>(Bits(s2, 184, 32)) * P2(-19);
-  e.toe = NearTo(GnssTime::FromWeekTow(week, 16.0 * static_cast<double>(Bits(s2, 216, 16))),
+  e.crs_m = static_cast<double>(GetSignedBits(s2, 56, 16)) * Pow2(-5);
+  e.delta_n_radps = static_cast<double>(GetSignedBits(s2, 72, 16)) * Pow2(-43) * kPi;
+  e.m0_rad = static_cast<double>(GetSignedBits(s2, 88, 32)) * Pow2(-31) * kPi;
+  e.cuc_rad = static_cast<double>(GetSignedBits(s2, 120, 16)) * Pow2(-29);
+  e.e = static_cast<double>(GetBits(s2, 136, 32)) * Pow2(-33);
+  e.cus_rad = static_cast<double>(GetSignedBits(s2, 168, 16)) * Pow2(-29);
+  e.sqrt_a_sqrtm = static_cast<double>(GetBits(s2, 184, 32)) * Pow2(-19);
+  e.toe = NearTo(GnssTime::FromWeekTow(week, 16.0 * static_cast<double>(GetBits(s2, 216, 16))),
                  e.transmission_time);
-  e.fit_interval_h = GpsFitHours(static_cast<int>(Bits(s2, 232, 1)), iodc);
+  e.fit_interval_h = GpsFitHours(static_cast<int>(GetBits(s2, 232, 1)), iodc);
 
-  e.cic_rad = static_cast<double>(SBits(s3, 48, 16)) * P2(-29);
-  e.omega0_rad = static_cast<double>(SBits(s3, 64, 32)) * P2(-31) * kPi;
-  e.cis_rad = static_cast<double>(SBits(s3, 96, 16)) * P2(-29);
-  e.i0_rad = static_cast<double>(SBits(s3, 112, 32)) * P2(-31) * kPi;
-  e.crc_m = static_cast<double>(SBits(s3, 144, 16)) * P2(-5);
-  e.omega_rad = static_cast<double>(SBits(s3, 160, 32)) * P2(-31) * kPi;
-  e.omega_dot_radps = static_cast<double>(SBits(s3, 192, 24)) * P2(-43) * kPi;
-  e.idot_radps = static_cast<double>(SBits(s3, 224, 14)) * P2(-43) * kPi;
+  e.cic_rad = static_cast<double>(GetSignedBits(s3, 48, 16)) * Pow2(-29);
+  e.omega0_rad = static_cast<double>(GetSignedBits(s3, 64, 32)) * Pow2(-31) * kPi;
+  e.cis_rad = static_cast<double>(GetSignedBits(s3, 96, 16)) * Pow2(-29);
+  e.i0_rad = static_cast<double>(GetSignedBits(s3, 112, 32)) * Pow2(-31) * kPi;
+  e.crc_m = static_cast<double>(GetSignedBits(s3, 144, 16)) * Pow2(-5);
+  e.omega_rad = static_cast<double>(GetSignedBits(s3, 160, 32)) * Pow2(-31) * kPi;
+  e.omega_dot_radps = static_cast<double>(GetSignedBits(s3, 192, 24)) * Pow2(-43) * kPi;
+  e.idot_radps = static_cast<double>(GetSignedBits(s3, 224, 14)) * Pow2(-43) * kPi;
   return e;
 }
 
@@ -658,26 +609,26 @@ void UbxNavDecoder::AddGalileo(const SatId& sat, int sig_id, const std::uint32_t
   }
   std::uint8_t page[32] = {};
   for (int i = 0; i < 8; ++i) SetBits(page, 32 * i, 32, words[i]);
-  if (Bits(page, 0, 1) != 0 || Bits(page, 128, 1) != 1) {
+  if (GetBits(page, 0, 1) != 0 || GetBits(page, 128, 1) != 1) {
     ++summary_.bad_frames;
     return;
   }
-  if (Bits(page, 1, 1) != 0 || Bits(page, 129, 1) != 0) {  // alert pages
+  if (GetBits(page, 1, 1) != 0 || GetBits(page, 129, 1) != 0) {  // alert pages
     ++summary_.ignored;
     return;
   }
   // CRC-24Q over the even part's 114 bits and the odd part's first 82 bits.
   std::uint8_t crc_in[25] = {};
-  for (int i = 0; i < 114; ++i) SetBits(crc_in, i, 1, Bits(page, i, 1));
-  for (int i = 0; i < 82; ++i) SetBits(crc_in, 114 + i, 1, Bits(page, 128 + i, 1));
-  if (Crc24q(crc_in, 0, 196) != Bits(page, 128 + 82, 24)) {
+  for (int i = 0; i < 114; ++i) SetBits(crc_in, i, 1, GetBits(page, i, 1));
+  for (int i = 0; i < 82; ++i) SetBits(crc_in, 114 + i, 1, GetBits(page, 128 + i, 1));
+  if (Crc24qBits(crc_in, 0, 196) != GetBits(page, 128 + 82, 24)) {
     ++summary_.galileo_crc_failures;
     return;
   }
   std::array<std::uint8_t, 16> word{};
-  for (int i = 0; i < 112; ++i) SetBits(word.data(), i, 1, Bits(page, 2 + i, 1));
-  for (int i = 0; i < 16; ++i) SetBits(word.data(), 112 + i, 1, Bits(page, 130 + i, 1));
-  const int type = static_cast<int>(Bits(word.data(), 0, 6));
+  for (int i = 0; i < 112; ++i) SetBits(word.data(), i, 1, GetBits(page, 2 + i, 1));
+  for (int i = 0; i < 16; ++i) SetBits(word.data(), 112 + i, 1, GetBits(page, 130 + i, 1));
+  const int type = static_cast<int>(GetBits(word.data(), 0, 6));
   ++summary_.galileo_words;
   if (type > 5) return;
   Store(gal_[sat], type, word.data(),
@@ -693,49 +644,49 @@ std::optional<KeplerEphemeris> UbxNavDecoder::DecodeGalileo(const SatId& sat, in
   const std::uint8_t* w3 = set.page[3].data();
   const std::uint8_t* w4 = set.page[4].data();
   const std::uint8_t* w5 = set.page[5].data();
-  const std::uint64_t iod = Bits(w1, 6, 10);
-  if (Bits(w2, 6, 10) != iod || Bits(w3, 6, 10) != iod || Bits(w4, 6, 10) != iod)
+  const std::uint64_t iod = GetBits(w1, 6, 10);
+  if (GetBits(w2, 6, 10) != iod || GetBits(w3, 6, 10) != iod || GetBits(w4, 6, 10) != iod)
     return std::nullopt;
 
   KeplerEphemeris e;
   e.sat = sat;
   e.type = NavMessageType::kGalileoInav;
-  const int wn = static_cast<int>(Bits(w5, 73, 12));
-  const double tow_s = static_cast<double>(Bits(w5, 85, 20));
+  const int wn = static_cast<int>(GetBits(w5, 73, 12));
+  const double tow_s = static_cast<double>(GetBits(w5, 85, 20));
   const GnssTime ref = GnssTime::FromWeekTow(wn, tow_s, TimeScale::kGalileo);
   e.transmission_time = ref;
   e.iode = e.iodc = static_cast<int>(iod);
-  e.toe = NearTo(
-      GnssTime::FromWeekTow(wn, 60.0 * static_cast<double>(Bits(w1, 16, 14)), TimeScale::kGalileo),
-      ref);
-  e.m0_rad = static_cast<double>(SBits(w1, 30, 32)) * P2(-31) * kPi;
-  e.e = static_cast<double>(Bits(w1, 62, 32)) * P2(-33);
-  e.sqrt_a_sqrtm = static_cast<double>(Bits(w1, 94, 32)) * P2(-19);
-  e.omega0_rad = static_cast<double>(SBits(w2, 16, 32)) * P2(-31) * kPi;
-  e.i0_rad = static_cast<double>(SBits(w2, 48, 32)) * P2(-31) * kPi;
-  e.omega_rad = static_cast<double>(SBits(w2, 80, 32)) * P2(-31) * kPi;
-  e.idot_radps = static_cast<double>(SBits(w2, 112, 14)) * P2(-43) * kPi;
-  e.omega_dot_radps = static_cast<double>(SBits(w3, 16, 24)) * P2(-43) * kPi;
-  e.delta_n_radps = static_cast<double>(SBits(w3, 40, 16)) * P2(-43) * kPi;
-  e.cuc_rad = static_cast<double>(SBits(w3, 56, 16)) * P2(-29);
-  e.cus_rad = static_cast<double>(SBits(w3, 72, 16)) * P2(-29);
-  e.crc_m = static_cast<double>(SBits(w3, 88, 16)) * P2(-5);
-  e.crs_m = static_cast<double>(SBits(w3, 104, 16)) * P2(-5);
-  e.accuracy_m = SisaMetres(static_cast<int>(Bits(w3, 120, 8)));
-  e.cic_rad = static_cast<double>(SBits(w4, 22, 16)) * P2(-29);
-  e.cis_rad = static_cast<double>(SBits(w4, 38, 16)) * P2(-29);
-  e.toc = NearTo(
-      GnssTime::FromWeekTow(wn, 60.0 * static_cast<double>(Bits(w4, 54, 14)), TimeScale::kGalileo),
-      ref);
-  e.af0_s = static_cast<double>(SBits(w4, 68, 31)) * P2(-34);
-  e.af1_sps = static_cast<double>(SBits(w4, 99, 21)) * P2(-46);
-  e.af2_sps2 = static_cast<double>(SBits(w4, 120, 6)) * P2(-59);
-  e.group_delay_s = {static_cast<double>(SBits(w5, 47, 10)) * P2(-32),
-                     static_cast<double>(SBits(w5, 57, 10)) * P2(-32)};
-  const int e5b_hs = static_cast<int>(Bits(w5, 67, 2));
-  const int e1b_hs = static_cast<int>(Bits(w5, 69, 2));
-  const int e5b_dvs = static_cast<int>(Bits(w5, 71, 1));
-  const int e1b_dvs = static_cast<int>(Bits(w5, 72, 1));
+  e.toe = NearTo(GnssTime::FromWeekTow(wn, 60.0 * static_cast<double>(GetBits(w1, 16, 14)),
+                                       TimeScale::kGalileo),
+                 ref);
+  e.m0_rad = static_cast<double>(GetSignedBits(w1, 30, 32)) * Pow2(-31) * kPi;
+  e.e = static_cast<double>(GetBits(w1, 62, 32)) * Pow2(-33);
+  e.sqrt_a_sqrtm = static_cast<double>(GetBits(w1, 94, 32)) * Pow2(-19);
+  e.omega0_rad = static_cast<double>(GetSignedBits(w2, 16, 32)) * Pow2(-31) * kPi;
+  e.i0_rad = static_cast<double>(GetSignedBits(w2, 48, 32)) * Pow2(-31) * kPi;
+  e.omega_rad = static_cast<double>(GetSignedBits(w2, 80, 32)) * Pow2(-31) * kPi;
+  e.idot_radps = static_cast<double>(GetSignedBits(w2, 112, 14)) * Pow2(-43) * kPi;
+  e.omega_dot_radps = static_cast<double>(GetSignedBits(w3, 16, 24)) * Pow2(-43) * kPi;
+  e.delta_n_radps = static_cast<double>(GetSignedBits(w3, 40, 16)) * Pow2(-43) * kPi;
+  e.cuc_rad = static_cast<double>(GetSignedBits(w3, 56, 16)) * Pow2(-29);
+  e.cus_rad = static_cast<double>(GetSignedBits(w3, 72, 16)) * Pow2(-29);
+  e.crc_m = static_cast<double>(GetSignedBits(w3, 88, 16)) * Pow2(-5);
+  e.crs_m = static_cast<double>(GetSignedBits(w3, 104, 16)) * Pow2(-5);
+  e.accuracy_m = GalileoSisaMetres(static_cast<int>(GetBits(w3, 120, 8)));
+  e.cic_rad = static_cast<double>(GetSignedBits(w4, 22, 16)) * Pow2(-29);
+  e.cis_rad = static_cast<double>(GetSignedBits(w4, 38, 16)) * Pow2(-29);
+  e.toc = NearTo(GnssTime::FromWeekTow(wn, 60.0 * static_cast<double>(GetBits(w4, 54, 14)),
+                                       TimeScale::kGalileo),
+                 ref);
+  e.af0_s = static_cast<double>(GetSignedBits(w4, 68, 31)) * Pow2(-34);
+  e.af1_sps = static_cast<double>(GetSignedBits(w4, 99, 21)) * Pow2(-46);
+  e.af2_sps2 = static_cast<double>(GetSignedBits(w4, 120, 6)) * Pow2(-59);
+  e.group_delay_s = {static_cast<double>(GetSignedBits(w5, 47, 10)) * Pow2(-32),
+                     static_cast<double>(GetSignedBits(w5, 57, 10)) * Pow2(-32)};
+  const int e5b_hs = static_cast<int>(GetBits(w5, 67, 2));
+  const int e1b_hs = static_cast<int>(GetBits(w5, 69, 2));
+  const int e5b_dvs = static_cast<int>(GetBits(w5, 71, 1));
+  const int e1b_dvs = static_cast<int>(GetBits(w5, 72, 1));
   // RINEX health bits: E1-B DVS/HS in bits 0-2, E5b DVS/HS in bits 6-8.
   e.health = e1b_dvs | (e1b_hs << 1) | (e5b_dvs << 6) | (e5b_hs << 7);
   // RINEX data sources: I/NAV from E1-B (bit 0) or E5b (bit 2); clock for E1,E5b (bit 9).
@@ -762,7 +713,7 @@ void UbxNavDecoder::AddBeidou(const SatId& sat, const std::uint32_t* words, int 
                 BeidouBchParity((w >> 8) & 0x7FF) == (w & 0xF);
     SetBits(sf.data(), 26 + 22 * (i - 1), 22, (w >> 8) & 0x3FFFFF);
   }
-  if (Bits(sf.data(), 0, 11) != 0x712) {
+  if (GetBits(sf.data(), 0, 11) != 0x712) {
     ++summary_.bad_frames;
     return;
   }
@@ -770,7 +721,7 @@ void UbxNavDecoder::AddBeidou(const SatId& sat, const std::uint32_t* words, int 
     ++summary_.parity_failures;
     return;
   }
-  const int id = static_cast<int>(Bits(sf.data(), 15, 3));
+  const int id = static_cast<int>(GetBits(sf.data(), 15, 3));
   if (id < 1 || id > 5) {
     ++summary_.bad_frames;
     return;
@@ -782,7 +733,7 @@ void UbxNavDecoder::AddBeidou(const SatId& sat, const std::uint32_t* words, int 
     return;
   }
   // D2: only subframe 1 carries the ephemeris, spread over its pages 1-10.
-  const int page = static_cast<int>(Bits(sf.data(), 38, 4));
+  const int page = static_cast<int>(GetBits(sf.data(), 38, 4));
   if (id != 1 || page < 1 || page > 10) return;
   Store(bds_geo_[sat], page - 1, sf.data(),
         [&](const BdsD2Set& b) { return DecodeBeidouD2(sat, b); });
@@ -796,44 +747,44 @@ std::optional<KeplerEphemeris> UbxNavDecoder::DecodeBeidouD1(const SatId& sat,
   const std::uint8_t* s3 = set.page[2].data();
   // Subframes 1-3 of one frame are 6 s apart; only a consecutive triple is
   // known to belong to one ephemeris (toe is split over subframes 2 and 3).
-  const auto sow1 = Bits(s1, 18, 20), sow2 = Bits(s2, 18, 20), sow3 = Bits(s3, 18, 20);
+  const auto sow1 = GetBits(s1, 18, 20), sow2 = GetBits(s2, 18, 20), sow3 = GetBits(s3, 18, 20);
   if (sow2 != sow1 + 6 || sow3 != sow2 + 6) return std::nullopt;
 
   KeplerEphemeris e;
   e.sat = sat;
   e.type = NavMessageType::kBeidouD1;
-  const int wn = static_cast<int>(Bits(s1, 48, 13));
+  const int wn = static_cast<int>(GetBits(s1, 48, 13));
   const GnssTime ref = GnssTime::FromWeekTow(wn, static_cast<double>(sow1), TimeScale::kBeidou);
   e.transmission_time = ref;
-  e.health = static_cast<int>(Bits(s1, 38, 1));
-  e.iodc = static_cast<int>(Bits(s1, 39, 5));
-  e.accuracy_m = UraMetres(static_cast<int>(Bits(s1, 44, 4)));
+  e.health = static_cast<int>(GetBits(s1, 38, 1));
+  e.iodc = static_cast<int>(GetBits(s1, 39, 5));
+  e.accuracy_m = GpsUraMetres(static_cast<int>(GetBits(s1, 44, 4)));
   e.toc = NearTo(
-      GnssTime::FromWeekTow(wn, 8.0 * static_cast<double>(Bits(s1, 61, 17)), TimeScale::kBeidou),
+      GnssTime::FromWeekTow(wn, 8.0 * static_cast<double>(GetBits(s1, 61, 17)), TimeScale::kBeidou),
       ref);
-  e.group_delay_s = {1e-10 * static_cast<double>(SBits(s1, 78, 10)),
-                     1e-10 * static_cast<double>(SBits(s1, 88, 10))};
-  e.af2_sps2 = static_cast<double>(SBits(s1, 162, 11)) * P2(-66);
-  e.af0_s = static_cast<double>(SBits(s1, 173, 24)) * P2(-33);
-  e.af1_sps = static_cast<double>(SBits(s1, 197, 22)) * P2(-50);
-  e.iode = static_cast<int>(Bits(s1, 219, 5));
-  e.delta_n_radps = static_cast<double>(SBits(s2, 38, 16)) * P2(-43) * kPi;
-  e.cuc_rad = static_cast<double>(SBits(s2, 54, 18)) * P2(-31);
-  e.m0_rad = static_cast<double>(SBits(s2, 72, 32)) * P2(-31) * kPi;
-  e.e = static_cast<double>(Bits(s2, 104, 32)) * P2(-33);
-  e.cus_rad = static_cast<double>(SBits(s2, 136, 18)) * P2(-31);
-  e.crc_m = static_cast<double>(SBits(s2, 154, 18)) * P2(-6);
-  e.crs_m = static_cast<double>(SBits(s2, 172, 18)) * P2(-6);
-  e.sqrt_a_sqrtm = static_cast<double>(Bits(s2, 190, 32)) * P2(-19);
-  const double toe_s = 8.0 * static_cast<double>((Bits(s2, 222, 2) << 15) | Bits(s3, 38, 15));
+  e.group_delay_s = {1e-10 * static_cast<double>(GetSignedBits(s1, 78, 10)),
+                     1e-10 * static_cast<double>(GetSignedBits(s1, 88, 10))};
+  e.af2_sps2 = static_cast<double>(GetSignedBits(s1, 162, 11)) * Pow2(-66);
+  e.af0_s = static_cast<double>(GetSignedBits(s1, 173, 24)) * Pow2(-33);
+  e.af1_sps = static_cast<double>(GetSignedBits(s1, 197, 22)) * Pow2(-50);
+  e.iode = static_cast<int>(GetBits(s1, 219, 5));
+  e.delta_n_radps = static_cast<double>(GetSignedBits(s2, 38, 16)) * Pow2(-43) * kPi;
+  e.cuc_rad = static_cast<double>(GetSignedBits(s2, 54, 18)) * Pow2(-31);
+  e.m0_rad = static_cast<double>(GetSignedBits(s2, 72, 32)) * Pow2(-31) * kPi;
+  e.e = static_cast<double>(GetBits(s2, 104, 32)) * Pow2(-33);
+  e.cus_rad = static_cast<double>(GetSignedBits(s2, 136, 18)) * Pow2(-31);
+  e.crc_m = static_cast<double>(GetSignedBits(s2, 154, 18)) * Pow2(-6);
+  e.crs_m = static_cast<double>(GetSignedBits(s2, 172, 18)) * Pow2(-6);
+  e.sqrt_a_sqrtm = static_cast<double>(GetBits(s2, 190, 32)) * Pow2(-19);
+  const double toe_s = 8.0 * static_cast<double>((GetBits(s2, 222, 2) << 15) | GetBits(s3, 38, 15));
   e.toe = NearTo(GnssTime::FromWeekTow(wn, toe_s, TimeScale::kBeidou), ref);
-  e.i0_rad = static_cast<double>(SBits(s3, 53, 32)) * P2(-31) * kPi;
-  e.cic_rad = static_cast<double>(SBits(s3, 85, 18)) * P2(-31);
-  e.omega_dot_radps = static_cast<double>(SBits(s3, 103, 24)) * P2(-43) * kPi;
-  e.cis_rad = static_cast<double>(SBits(s3, 127, 18)) * P2(-31);
-  e.idot_radps = static_cast<double>(SBits(s3, 145, 14)) * P2(-43) * kPi;
-  e.omega0_rad = static_cast<double>(SBits(s3, 159, 32)) * P2(-31) * kPi;
-  e.omega_rad = static_cast<double>(SBits(s3, 191, 32)) * P2(-31) * kPi;
+  e.i0_rad = static_cast<double>(GetSignedBits(s3, 53, 32)) * Pow2(-31) * kPi;
+  e.cic_rad = static_cast<double>(GetSignedBits(s3, 85, 18)) * Pow2(-31);
+  e.omega_dot_radps = static_cast<double>(GetSignedBits(s3, 103, 24)) * Pow2(-43) * kPi;
+  e.cis_rad = static_cast<double>(GetSignedBits(s3, 127, 18)) * Pow2(-31);
+  e.idot_radps = static_cast<double>(GetSignedBits(s3, 145, 14)) * Pow2(-43) * kPi;
+  e.omega0_rad = static_cast<double>(GetSignedBits(s3, 159, 32)) * Pow2(-31) * kPi;
+  e.omega_rad = static_cast<double>(GetSignedBits(s3, 191, 32)) * Pow2(-31) * kPi;
   e.fit_interval_h = 0.0;
   return e;
 }
@@ -845,49 +796,51 @@ std::optional<KeplerEphemeris> UbxNavDecoder::DecodeBeidouD2(const SatId& sat,
   for (int k = 0; k < 10; ++k)
     if (k != 1 && !set.have[k]) return std::nullopt;
   auto pg = [&](int k) { return set.page[k - 1].data(); };
-  const auto sow1 = Bits(pg(1), 18, 20);
+  const auto sow1 = GetBits(pg(1), 18, 20);
   for (int k = 3; k <= 10; ++k)
-    if (Bits(pg(k), 18, 20) != sow1 + 3 * (k - 1)) return std::nullopt;
+    if (GetBits(pg(k), 18, 20) != sow1 + 3 * (k - 1)) return std::nullopt;
   auto join_s = [](std::int64_t msb, std::uint64_t lsb, int lsb_bits) {
     return static_cast<double>(msb * (std::int64_t{1} << lsb_bits) +
                                static_cast<std::int64_t>(lsb));
   };
-  const double toc_s = 8.0 * static_cast<double>(Bits(pg(1), 65, 17));
-  const double toe_s = 8.0 * static_cast<double>(Bits(pg(7), 68, 17));
+  const double toc_s = 8.0 * static_cast<double>(GetBits(pg(1), 65, 17));
+  const double toe_s = 8.0 * static_cast<double>(GetBits(pg(7), 68, 17));
   if (toc_s != toe_s) return std::nullopt;  // pages from two uploads
 
   KeplerEphemeris e;
   e.sat = sat;
   e.type = NavMessageType::kBeidouD2;
-  const int wn = static_cast<int>(Bits(pg(1), 52, 13));
+  const int wn = static_cast<int>(GetBits(pg(1), 52, 13));
   const GnssTime ref = GnssTime::FromWeekTow(wn, static_cast<double>(sow1), TimeScale::kBeidou);
   e.transmission_time = ref;
-  e.health = static_cast<int>(Bits(pg(1), 42, 1));
-  e.iodc = static_cast<int>(Bits(pg(1), 43, 5));
-  e.accuracy_m = UraMetres(static_cast<int>(Bits(pg(1), 48, 4)));
+  e.health = static_cast<int>(GetBits(pg(1), 42, 1));
+  e.iodc = static_cast<int>(GetBits(pg(1), 43, 5));
+  e.accuracy_m = GpsUraMetres(static_cast<int>(GetBits(pg(1), 48, 4)));
   e.toc = NearTo(GnssTime::FromWeekTow(wn, toc_s, TimeScale::kBeidou), ref);
-  e.group_delay_s = {1e-10 * static_cast<double>(SBits(pg(1), 82, 10)),
-                     1e-10 * static_cast<double>(SBits(pg(1), 92, 10))};
-  e.af0_s = static_cast<double>(SBits(pg(3), 80, 24)) * P2(-33);
-  e.af1_sps = join_s(SBits(pg(3), 104, 4), Bits(pg(4), 42, 18), 18) * P2(-50);
-  e.af2_sps2 = static_cast<double>(SBits(pg(4), 60, 11)) * P2(-66);
-  e.iode = static_cast<int>(Bits(pg(4), 71, 5));
-  e.delta_n_radps = static_cast<double>(SBits(pg(4), 76, 16)) * P2(-43) * kPi;
-  e.cuc_rad = join_s(SBits(pg(4), 92, 14), Bits(pg(5), 42, 4), 4) * P2(-31);
-  e.m0_rad = static_cast<double>(SBits(pg(5), 46, 32)) * P2(-31) * kPi;
-  e.cus_rad = static_cast<double>(SBits(pg(5), 78, 18)) * P2(-31);
-  e.e = join_s(static_cast<std::int64_t>(Bits(pg(5), 96, 10)), Bits(pg(6), 42, 22), 22) * P2(-33);
-  e.sqrt_a_sqrtm = static_cast<double>(Bits(pg(6), 64, 32)) * P2(-19);
-  e.cic_rad = join_s(SBits(pg(6), 96, 10), Bits(pg(7), 42, 8), 8) * P2(-31);
-  e.cis_rad = static_cast<double>(SBits(pg(7), 50, 18)) * P2(-31);
+  e.group_delay_s = {1e-10 * static_cast<double>(GetSignedBits(pg(1), 82, 10)),
+                     1e-10 * static_cast<double>(GetSignedBits(pg(1), 92, 10))};
+  e.af0_s = static_cast<double>(GetSignedBits(pg(3), 80, 24)) * Pow2(-33);
+  e.af1_sps = join_s(GetSignedBits(pg(3), 104, 4), GetBits(pg(4), 42, 18), 18) * Pow2(-50);
+  e.af2_sps2 = static_cast<double>(GetSignedBits(pg(4), 60, 11)) * Pow2(-66);
+  e.iode = static_cast<int>(GetBits(pg(4), 71, 5));
+  e.delta_n_radps = static_cast<double>(GetSignedBits(pg(4), 76, 16)) * Pow2(-43) * kPi;
+  e.cuc_rad = join_s(GetSignedBits(pg(4), 92, 14), GetBits(pg(5), 42, 4), 4) * Pow2(-31);
+  e.m0_rad = static_cast<double>(GetSignedBits(pg(5), 46, 32)) * Pow2(-31) * kPi;
+  e.cus_rad = static_cast<double>(GetSignedBits(pg(5), 78, 18)) * Pow2(-31);
+  e.e = join_s(static_cast<std::int64_t>(GetBits(pg(5), 96, 10)), GetBits(pg(6), 42, 22), 22) *
+        Pow2(-33);
+  e.sqrt_a_sqrtm = static_cast<double>(GetBits(pg(6), 64, 32)) * Pow2(-19);
+  e.cic_rad = join_s(GetSignedBits(pg(6), 96, 10), GetBits(pg(7), 42, 8), 8) * Pow2(-31);
+  e.cis_rad = static_cast<double>(GetSignedBits(pg(7), 50, 18)) * Pow2(-31);
   e.toe = NearTo(GnssTime::FromWeekTow(wn, toe_s, TimeScale::kBeidou), ref);
-  e.i0_rad = join_s(SBits(pg(7), 85, 21), Bits(pg(8), 42, 11), 11) * P2(-31) * kPi;
-  e.crc_m = static_cast<double>(SBits(pg(8), 53, 18)) * P2(-6);
-  e.crs_m = static_cast<double>(SBits(pg(8), 71, 18)) * P2(-6);
-  e.omega_dot_radps = join_s(SBits(pg(8), 89, 19), Bits(pg(9), 42, 5), 5) * P2(-43) * kPi;
-  e.omega0_rad = static_cast<double>(SBits(pg(9), 47, 32)) * P2(-31) * kPi;
-  e.omega_rad = join_s(SBits(pg(9), 79, 27), Bits(pg(10), 42, 5), 5) * P2(-31) * kPi;
-  e.idot_radps = static_cast<double>(SBits(pg(10), 47, 14)) * P2(-43) * kPi;
+  e.i0_rad = join_s(GetSignedBits(pg(7), 85, 21), GetBits(pg(8), 42, 11), 11) * Pow2(-31) * kPi;
+  e.crc_m = static_cast<double>(GetSignedBits(pg(8), 53, 18)) * Pow2(-6);
+  e.crs_m = static_cast<double>(GetSignedBits(pg(8), 71, 18)) * Pow2(-6);
+  e.omega_dot_radps =
+      join_s(GetSignedBits(pg(8), 89, 19), GetBits(pg(9), 42, 5), 5) * Pow2(-43) * kPi;
+  e.omega0_rad = static_cast<double>(GetSignedBits(pg(9), 47, 32)) * Pow2(-31) * kPi;
+  e.omega_rad = join_s(GetSignedBits(pg(9), 79, 27), GetBits(pg(10), 42, 5), 5) * Pow2(-31) * kPi;
+  e.idot_radps = static_cast<double>(GetSignedBits(pg(10), 47, 14)) * Pow2(-43) * kPi;
   e.fit_interval_h = 0.0;
   return e;
 }
@@ -901,11 +854,11 @@ void UbxNavDecoder::AddGlonass(const SatId& sat, int freq_id, const std::uint32_
   }
   std::uint8_t str[16] = {};
   for (int i = 0; i < 4; ++i) SetBits(str, 32 * i, 32, words[i]);
-  if (GlonassHamming(str) != Bits(str, 77, 8)) {
+  if (GlonassHamming(str) != GetBits(str, 77, 8)) {
     ++summary_.parity_failures;
     return;
   }
-  const int m = static_cast<int>(Bits(str, 1, 4));
+  const int m = static_cast<int>(GetBits(str, 1, 4));
   if (m < 1 || m > 15) {
     ++summary_.bad_frames;
     return;
@@ -930,26 +883,26 @@ std::optional<GlonassEphemeris> UbxNavDecoder::DecodeGlonass(const SatId& sat,
   const std::uint8_t* s2 = set.page[1].data();
   const std::uint8_t* s3 = set.page[2].data();
   const std::uint8_t* s4 = set.page[3].data();
-  if (static_cast<int>(Bits(s4, 70, 5)) != sat.prn) return std::nullopt;  // slot n
+  if (static_cast<int>(GetBits(s4, 70, 5)) != sat.prn) return std::nullopt;  // slot n
   // Sign-magnitude numbers (GLONASS ICD 4.4).
   auto sm = [](const std::uint8_t* b, int pos, int len) {
-    const double mag = static_cast<double>(Bits(b, pos + 1, len - 1));
-    return Bits(b, pos, 1) ? -mag : mag;
+    const double mag = static_cast<double>(GetBits(b, pos + 1, len - 1));
+    return GetBits(b, pos, 1) ? -mag : mag;
   };
   GlonassEphemeris e;
   e.sat = sat;
   const std::uint8_t* xyz[3] = {s1, s2, s3};
   for (int k = 0; k < 3; ++k) {
-    e.velocity_mps[k] = sm(xyz[k], 21, 24) * P2(-20) * 1e3;
-    e.acceleration_mps2[k] = sm(xyz[k], 45, 5) * P2(-30) * 1e3;
-    e.position_m[k] = sm(xyz[k], 50, 27) * P2(-11) * 1e3;
+    e.velocity_mps[k] = sm(xyz[k], 21, 24) * Pow2(-20) * 1e3;
+    e.acceleration_mps2[k] = sm(xyz[k], 45, 5) * Pow2(-30) * 1e3;
+    e.position_m[k] = sm(xyz[k], 50, 27) * Pow2(-11) * 1e3;
   }
-  e.health = static_cast<int>(Bits(s2, 5, 1));  // MSB of Bn, the one users evaluate (ICD 4.4)
-  e.gamma_n = sm(s3, 6, 11) * P2(-40);
-  e.tau_n_s = sm(s4, 5, 22) * P2(-30);
+  e.health = static_cast<int>(GetBits(s2, 5, 1));  // MSB of Bn, the one users evaluate (ICD 4.4)
+  e.gamma_n = sm(s3, 6, 11) * Pow2(-40);
+  e.tau_n_s = sm(s4, 5, 22) * Pow2(-30);
   e.frequency_k = set.freq_id - 7;
   // tb counts 15 min from the start of the Moscow (UTC(SU) + 3 h) day.
-  const int tb = static_cast<int>(Bits(s2, 9, 7));
+  const int tb = static_cast<int>(GetBits(s2, 9, 7));
   CalendarTime day = at(1).ToCalendar(TimeScale::kGlonass);
   day.hour = day.minute = 0;
   day.second = 0.0;

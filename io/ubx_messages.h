@@ -58,9 +58,7 @@ std::optional<UbxSignalId> ToUbxSignal(const SatId& sat, Signal signal);
 std::uint32_t GpsLnavParity(std::uint32_t data24, std::uint32_t prev_d29_d30);
 // BeiDou D1/D2: parity of one (15,11) BCH code word, g(x) = x^4 + x + 1.
 std::uint32_t BeidouBchParity(std::uint32_t info11);
-// Galileo I/NAV: CRC-24Q (polynomial 0x1864CFB, init 0) over `len` bits of a
-// big-endian bit buffer starting at bit `pos`.
-std::uint32_t Crc24q(const std::uint8_t* bits, int pos, int len);
+// Galileo I/NAV pages are checked with Crc24qBits (io/nav_message/crc24q.h).
 // GLONASS string (85 bits, bit 0 = first transmitted, as u-blox packs it in
 // four dwords): Hamming check bits beta1..beta8 (ICD 4.7) for data bits 9-84.
 std::uint32_t GlonassHamming(const std::uint8_t* string_bits);

@@ -9,6 +9,9 @@
 
 #include "io/constants.h"
 #include "io/diagnostics.h"
+#include "io/nav_message/accuracy.h"
+#include "io/nav_message/bit_fields.h"
+#include "io/nav_message/crc24q.h"
 #include "io/ubx_messages.h"
 
 namespace dualheading::io {
@@ -33,51 +36,11 @@ void PutR4(std::vector<std::uint8_t>& b, std::size_t at, float f) {
   PutU4(b, at, u);
 }
 
-// Big-endian bit fields (bit 0 = MSB of byte 0); negative values are stored
-// in two's complement of `len` bits.
-void SetBits(std::uint8_t* b, int pos, int len, std::int64_t value) {
-  const auto v = static_cast<std::uint64_t>(value);
-  for (int i = 0; i < len; ++i) {
-    const int k = pos + i;
-    const auto mask = static_cast<std::uint8_t>(0x80u >> (k % 8));
-    if ((v >> (len - 1 - i)) & 1u)
-      b[k / 8] |= mask;
-    else
-      b[k / 8] &= static_cast<std::uint8_t>(~mask);
-  }
-}
-std::uint32_t GetBits(const std::uint8_t* b, int pos, int len) {
-  std::uint32_t v = 0;
-  for (int i = pos; i < pos + len; ++i) v = (v << 1) | ((b[i / 8] >> (7 - i % 8)) & 1u);
-  return v;
-}
-// Sign-magnitude field (GLONASS).
-void SetSignMagnitude(std::uint8_t* b, int pos, int len, std::int64_t value) {
-  SetBits(b, pos, 1, value < 0 ? 1 : 0);
-  SetBits(b, pos + 1, len - 1, value < 0 ? -value : value);
-}
-
 // Value in units of 2^scale_log2 (times pi for semicircle fields given in rad).
 std::int64_t Q(double value, int scale_log2) {
   return std::llround(std::ldexp(value, -scale_log2));
 }
 std::int64_t Qsc(double rad, int scale_log2) { return Q(rad / kPi, scale_log2); }
-
-int UraIndex(double metres) {
-  static constexpr double kUra[] = {2.0,  2.8,   4.0,   5.7,   8.0,    11.3,   16.0,  32.0,
-                                    64.0, 128.0, 256.0, 512.0, 1024.0, 2048.0, 4096.0};
-  for (int i = 0; i < 15; ++i)
-    if (metres <= kUra[i] + 1e-9) return i;
-  return 15;
-}
-int SisaIndex(double m) {
-  if (m < 0) return 255;
-  if (m < 0.5) return static_cast<int>(std::lround(m / 0.01));
-  if (m < 1.0) return 50 + static_cast<int>(std::lround((m - 0.5) / 0.02));
-  if (m < 2.0) return 75 + static_cast<int>(std::lround((m - 1.0) / 0.04));
-  if (m < 6.0) return 100 + static_cast<int>(std::lround((m - 2.0) / 0.16));
-  return 255;
-}
 
 std::vector<std::uint8_t> SfrbxHeader(int gnss_id, int sv_id, int sig_id, int freq_id,
                                       int num_words) {
@@ -125,7 +88,7 @@ std::vector<std::vector<std::uint8_t>> EncodeGps(const KeplerEphemeris& e, const
     if (id == 1) {
       SetBits(s, 48, 10, week % 1024);
       SetBits(s, 58, 2, 1);  // C/A on L2
-      SetBits(s, 60, 4, UraIndex(e.accuracy_m));
+      SetBits(s, 60, 4, GpsUraIndex(e.accuracy_m));
       SetBits(s, 64, 6, e.health & 0x3F);
       SetBits(s, 70, 2, iodc >> 8);
       SetBits(s, 160, 8, Q(e.group_delay_s[0], -31));
@@ -173,7 +136,7 @@ std::vector<std::uint8_t> GalileoPage(int prn, const std::array<std::uint8_t, 16
   std::uint8_t crc_in[25] = {};
   for (int i = 0; i < 114; ++i) SetBits(crc_in, i, 1, GetBits(page, i, 1));
   for (int i = 0; i < 82; ++i) SetBits(crc_in, 114 + i, 1, GetBits(page, 128 + i, 1));
-  SetBits(page, 210, 24, Crc24q(crc_in, 0, 196));
+  SetBits(page, 210, 24, Crc24qBits(crc_in, 0, 196));
   auto p = SfrbxHeader(2, prn, 1, 0, 8);  // E1-B
   for (int w = 0; w < 8; ++w)
     PutU4(p, 8 + 4 * static_cast<std::size_t>(w), GetBits(page, 32 * w, 32));
@@ -207,7 +170,7 @@ std::vector<std::vector<std::uint8_t>> EncodeGalileo(const KeplerEphemeris& e, c
   SetBits(w3, 72, 16, Q(e.cus_rad, -29));
   SetBits(w3, 88, 16, Q(e.crc_m, -5));
   SetBits(w3, 104, 16, Q(e.crs_m, -5));
-  SetBits(w3, 120, 8, SisaIndex(e.accuracy_m));
+  SetBits(w3, 120, 8, GalileoSisaIndex(e.accuracy_m));
   std::uint8_t* w4 = w[4].data();
   SetBits(w4, 16, 6, e.sat.prn);
   SetBits(w4, 22, 16, Q(e.cic_rad, -29));
@@ -261,7 +224,7 @@ std::vector<std::vector<std::uint8_t>> EncodeBeidouD1(const KeplerEphemeris& e, 
   std::uint8_t* s1 = sf[0].data();
   SetBits(s1, 38, 1, e.health & 0x1);
   SetBits(s1, 39, 5, e.iodc & 0x1F);
-  SetBits(s1, 44, 4, UraIndex(e.accuracy_m));
+  SetBits(s1, 44, 4, GpsUraIndex(e.accuracy_m));
   SetBits(s1, 48, 13, t.Week(TimeScale::kBeidou));
   SetBits(s1, 61, 17, std::llround(e.toc.Tow(TimeScale::kBeidou) / 8.0));
   SetBits(s1, 78, 10, std::llround(e.group_delay_s[0] / 1e-10));
@@ -313,7 +276,7 @@ std::vector<std::vector<std::uint8_t>> EncodeBeidouD2(const KeplerEphemeris& e, 
   auto P = [&](int k) { return pg[k - 1].data(); };
   SetBits(P(1), 42, 1, e.health & 0x1);
   SetBits(P(1), 43, 5, e.iodc & 0x1F);
-  SetBits(P(1), 48, 4, UraIndex(e.accuracy_m));
+  SetBits(P(1), 48, 4, GpsUraIndex(e.accuracy_m));
   SetBits(P(1), 52, 13, t.Week(TimeScale::kBeidou));
   SetBits(P(1), 65, 17, std::llround(e.toc.Tow(TimeScale::kBeidou) / 8.0));
   SetBits(P(1), 82, 10, std::llround(e.group_delay_s[0] / 1e-10));
@@ -412,9 +375,9 @@ std::vector<std::vector<std::uint8_t>> EncodeSfrbx(const GlonassEphemeris& e, co
     SetBits(s, 1, 4, m);
     if (m <= 3) {
       const int k = m - 1;
-      SetSignMagnitude(s, 21, 24, Q(e.velocity_mps[k] * 1e-3, -20));
-      SetSignMagnitude(s, 45, 5, Q(e.acceleration_mps2[k] * 1e-3, -30));
-      SetSignMagnitude(s, 50, 27, Q(e.position_m[k] * 1e-3, -11));
+      SetSignMagnitudeBits(s, 21, 24, Q(e.velocity_mps[k] * 1e-3, -20));
+      SetSignMagnitudeBits(s, 45, 5, Q(e.acceleration_mps2[k] * 1e-3, -30));
+      SetSignMagnitudeBits(s, 50, 27, Q(e.position_m[k] * 1e-3, -11));
     }
     if (m == 1) {
       SetBits(s, 9, 5, frame_s / 3600);
@@ -424,9 +387,9 @@ std::vector<std::vector<std::uint8_t>> EncodeSfrbx(const GlonassEphemeris& e, co
       SetBits(s, 5, 1, e.health != 0 ? 1 : 0);  // MSB of Bn
       SetBits(s, 9, 7, tb);
     } else if (m == 3) {
-      SetSignMagnitude(s, 6, 11, Q(e.gamma_n, -40));
+      SetSignMagnitudeBits(s, 6, 11, Q(e.gamma_n, -40));
     } else {
-      SetSignMagnitude(s, 5, 22, Q(e.tau_n_s, -30));
+      SetSignMagnitudeBits(s, 5, 22, Q(e.tau_n_s, -30));
       SetBits(s, 70, 5, e.sat.prn);
       SetBits(s, 75, 2, 1);  // GLONASS-M
     }

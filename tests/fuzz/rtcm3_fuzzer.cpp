@@ -7,22 +7,13 @@
 #include <vector>
 
 #include "io/gnss_time.h"
+#include "io/nav_message/crc24q.h"
 #include "io/rtcm3_reader.h"
 #include "tests/fuzz/fuzz_common.h"
 
 namespace {
 
-std::uint32_t Crc24q(const std::uint8_t* p, std::size_t n) {
-  std::uint32_t crc = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    crc ^= static_cast<std::uint32_t>(p[i]) << 16;
-    for (int b = 0; b < 8; ++b) {
-      crc <<= 1;
-      if (crc & 0x1000000u) crc ^= 0x1864CFBu;
-    }
-  }
-  return crc & 0xFFFFFFu;
-}
+using dualheading::io::Crc24q;
 
 void FixCrcs(std::vector<std::uint8_t>* b) {
   std::vector<std::uint8_t>& v = *b;

@@ -11,36 +11,12 @@
 #include <vector>
 
 #include "io/constants.h"
+#include "io/nav_message/bit_fields.h"
+#include "io/nav_message/crc24q.h"
 #include "test_paths.h"
 
 namespace dualheading::io {
 namespace {
-
-// Packs fields MSB first, the inverse of BitReader.
-class BitWriter {
- public:
-  void U(std::uint64_t value, int bits) {
-    for (int i = bits - 1; i >= 0; --i) {
-      if (pos_ / 8 >= bytes_.size()) bytes_.push_back(0);
-      if (i < 64 && ((value >> i) & 1u))
-        bytes_[pos_ / 8] |= static_cast<std::uint8_t>(0x80u >> (pos_ % 8));
-      ++pos_;
-    }
-  }
-  void S(std::int64_t value, int bits) {
-    U(static_cast<std::uint64_t>(value) & ((std::uint64_t{1} << bits) - 1), bits);
-  }
-  void SM(std::int64_t value, int bits) {
-    U((value < 0 ? std::uint64_t{1} << (bits - 1) : 0) |
-          static_cast<std::uint64_t>(value < 0 ? -value : value),
-      bits);
-  }
-  const std::vector<std::uint8_t>& bytes() const { return bytes_; }
-
- private:
-  std::vector<std::uint8_t> bytes_;
-  std::size_t pos_ = 0;
-};
 
 TEST(BitReader, ReadsUnsignedSignedAndSignMagnitude) {
   BitWriter w;
@@ -218,7 +194,7 @@ TEST(DecodeKeplerEphemeris, ScalesA1019AndResolvesTheWeek) {
   w.U(1019, 12);
   w.U(7, 6);  // PRN
   w.U(2009 % 1024, 10);
-  w.U(0, 4);  // URA 2.4 m
+  w.U(0, 4);  // URA index 0: 2.0 m nominal
   w.U(1, 2);
   w.S(-100, 14);         // IDOT
   w.U(55, 8);            // IODE
@@ -259,6 +235,9 @@ TEST(DecodeKeplerEphemeris, ScalesA1019AndResolvesTheWeek) {
   EXPECT_DOUBLE_EQ(e->omega_dot_radps, -40000 * std::ldexp(1.0, -43) * kPi);
   EXPECT_DOUBLE_EQ(e->group_delay_s[0], -10 * std::ldexp(1.0, -31));
   EXPECT_EQ(e->iode, 55);
+  // Bug fixed: URA index 0 read as 2.4 m (the range's upper bound), not the
+  // 2.0 m RINEX and the UBX decoder give (tests/io/nav_message_test.cpp).
+  EXPECT_EQ(e->accuracy_m, 2.0);
   EXPECT_DOUBLE_EQ(e->fit_interval_h, 4.0);
   // The same message read 1024 weeks later resolves to that era.
   const auto later = DecodeKeplerEphemeris(w.bytes().data(), w.bytes().size(),

@@ -19,6 +19,8 @@
 #include <tuple>
 
 #include "io/constants.h"
+#include "io/nav_message/bit_fields.h"
+#include "io/nav_message/crc24q.h"
 #include "io/obs_source_factory.h"
 #include "io/rinex_nav_reader.h"
 #include "io/rinex_obs_reader.h"
@@ -148,22 +150,6 @@ TEST(Rtcm3Reader, OpenObsSourceDetectsRtcm) {
 
 // ---- hand-built MSM7 frames ------------------------------------------------
 
-class BitWriter {
- public:
-  void U(std::uint64_t value, int bits) {
-    for (int i = bits - 1; i >= 0; --i) {
-      if (pos_ / 8 >= bytes_.size()) bytes_.push_back(0);
-      if ((value >> i) & 1u) bytes_[pos_ / 8] |= static_cast<std::uint8_t>(0x80u >> (pos_ % 8));
-      ++pos_;
-    }
-  }
-  void S(std::int64_t value, int bits) {
-    U(static_cast<std::uint64_t>(value) & ((std::uint64_t{1} << bits) - 1), bits);
-  }
-  std::vector<std::uint8_t> bytes_;
-  std::size_t pos_ = 0;
-};
-
 // One-satellite, one-signal (signal ID 2 = 1C) MSM7 in a transport frame.
 std::vector<char> Msm7Frame(int message, std::uint32_t epoch_field, bool multiple, int sat_id,
                             int ext_info, int lock, bool half_cycle) {
@@ -186,9 +172,9 @@ std::vector<char> Msm7Frame(int message, std::uint32_t epoch_field, bool multipl
   w.U(half_cycle, 1);
   w.U(16 * 44, 10);
   w.S(-2500, 15);
-  std::vector<std::uint8_t> frame = {0xD3, static_cast<std::uint8_t>(w.bytes_.size() >> 8),
-                                     static_cast<std::uint8_t>(w.bytes_.size() & 0xFF)};
-  frame.insert(frame.end(), w.bytes_.begin(), w.bytes_.end());
+  std::vector<std::uint8_t> frame = {0xD3, static_cast<std::uint8_t>(w.bytes().size() >> 8),
+                                     static_cast<std::uint8_t>(w.bytes().size() & 0xFF)};
+  frame.insert(frame.end(), w.bytes().begin(), w.bytes().end());
   const std::uint32_t crc = Crc24q(frame.data(), frame.size());
   frame.push_back(static_cast<std::uint8_t>(crc >> 16));
   frame.push_back(static_cast<std::uint8_t>(crc >> 8));
