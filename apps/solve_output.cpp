@@ -87,7 +87,7 @@ io::HeadingRecord ToRecord(const solver::HeadingFix& fix) {
   return r;
 }
 
-solver::HeadingPipeline::EpochResult WithGyroReason(nav::GyroAidedHeading::EpochResult r) {
+solver::HeadingPipeline::Result WithGyroReason(nav::GyroAidedHeading::Result r) {
   solver::HeadingFix& fix = r.pipeline.fix;
   if (fix.status == solver::FixStatus::kFixed)
     fix.reason = solver::FixReason::kNone;  // e.g. a realignment at a rejected fix

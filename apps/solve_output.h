@@ -23,7 +23,7 @@ io::HeadingRecord ToRecord(const solver::HeadingFix& fix);
 
 // The pipeline result of a --imu epoch with fix.reason saying what the gyro
 // decided (awaiting alignment, contradicted, or fixed again by a realignment).
-solver::HeadingPipeline::EpochResult WithGyroReason(nav::GyroAidedHeading::EpochResult r);
+solver::HeadingPipeline::Result WithGyroReason(nav::GyroAidedHeading::Result r);
 
 // Counts, the circular mean heading of the epochs written, the epochs per
 // reason and the free-length fits (HeadingFix::free_length_m).

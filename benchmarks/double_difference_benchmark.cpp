@@ -128,7 +128,7 @@ BENCHMARK(BM_HeadingSolveReal)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 void BM_PipelineEpochReal(benchmark::State& state) {
   const auto& r = Real();
   solver::HeadingPipeline pipeline(PipelineOptions(state.range(0) != 0), r.ephemeris);
-  solver::HeadingPipeline::EpochResult result;
+  solver::HeadingPipeline::Result result;
   for (auto _ : state) benchmark::DoNotOptimize(result = pipeline.Process(r.base, &r.rover));
   state.counters["fixed"] = result.fix.status == solver::FixStatus::kFixed;
 }

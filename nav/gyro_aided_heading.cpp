@@ -110,9 +110,9 @@ void GyroAidedHeading::StartChain(const Candidate& c) {
   ++summary_.alignments;
 }
 
-GyroAidedHeading::EpochResult GyroAidedHeading::Process(const io::ObsEpoch& base,
-                                                        const io::ObsEpoch* rover) {
-  EpochResult r;
+GyroAidedHeading::Result GyroAidedHeading::Process(const io::ObsEpoch& base,
+                                                   const io::ObsEpoch* rover) {
+  Result r;
   ++summary_.epochs;
   const double t = base.time.Tow();
   if (aligned_) {

@@ -72,9 +72,9 @@ class GyroAidedHeading {
  public:
   using Options = GyroAidedHeadingOptions;
 
-  struct EpochResult {
+  struct Result {
     // The pipeline's result; pipeline.fix carries the validated status.
-    solver::HeadingPipeline::EpochResult pipeline;
+    solver::HeadingPipeline::Result pipeline;
     // The solver validated a fix (before the gyro's check).
     bool solver_fixed = false;
     bool prior_set = false;                       // a gyro prior went into the pipeline
@@ -102,7 +102,7 @@ class GyroAidedHeading {
   GyroAidedHeading(const Options& options, solver::HeadingPipeline* pipeline,
                    std::vector<io::ImuSample> imu);
 
-  EpochResult Process(const io::ObsEpoch& base, const io::ObsEpoch* rover);
+  Result Process(const io::ObsEpoch& base, const io::ObsEpoch* rover);
 
   const Summary& summary() const { return summary_; }
   const GyroHeadingPredictor& predictor() const { return predictor_; }

@@ -532,7 +532,7 @@ HeadingFix AmbiguityTracker::Track(const DdSystem& system, Summary* summary, boo
   summary->chi2_threshold = AmbiguityValidation::Chi2Quantile(options_.chi2_probability, m - 2);
   summary->ssr = fit.ssr;
   const FreeLengthFit free_length = FreeLengthFit::FromNormal(fit.normal, fit.g, fit.c, m);
-  AmbiguityValidation::Options vopt = options_.heading.validation;
+  AmbiguityValidation::Options vopt = options_.heading.ValidationOptions();
   vopt.chi2_probability = options_.chi2_probability;
   if (!AmbiguityValidation::FreeLengthAgrees(free_length, length, length_sigma, vopt)) {
     char buf[160];

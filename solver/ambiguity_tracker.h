@@ -56,9 +56,9 @@ class AmbiguityTracker {
  public:
   enum class State { kSearch, kFixed };
 
-  struct Options {
-    // The search (and baseline length, mounting, pitch band) used in SEARCH.
-    HeadingSolver::Options heading;
+  // The tracking thresholds: what HeadingPipeline holds (its own `heading`
+  // is the search's one source).
+  struct Tuning {
     // Nominal epoch interval [s]; 0 learns it as the smallest step seen.
     double nominal_interval_s = 0.0;
     // A step longer than this many intervals forgets every integer.
@@ -85,6 +85,10 @@ class AmbiguityTracker {
     // Floor of the heading sigma [deg] used in the temporal checks (the
     // formal sigma of a good fix is optimistic at the 0.1 deg level).
     double min_temporal_sigma_deg = 0.2;
+  };
+  struct Options : Tuning {
+    // The search (and baseline length, mounting, pitch band) used in SEARCH.
+    HeadingSolver::Options heading;
 
     bool IsValid(std::string* error) const;
   };

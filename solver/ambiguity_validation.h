@@ -44,12 +44,11 @@ struct ValidationCandidate {
 
 class AmbiguityValidation {
  public:
-  struct Options {
-    double ratio_threshold = 2.0;
+  // What a composing solver passes through unchanged (HeadingSolver holds
+  // only this; ratio threshold and pitch prior are its own fields).
+  struct Tuning {
     double difference_threshold = 10.0;
     double chi2_probability = 0.999;
-    double pitch_min_deg = -30.0;
-    double pitch_max_deg = 30.0;
     double length_sigma_factor = 3.0;
     // Free-length test (see above). The floor covers what the formal sigma
     // of one epoch misses (multipath common to the epoch's rows).
@@ -58,6 +57,11 @@ class AmbiguityValidation {
     // 4 rows = 5 satellites of one system; tests with 5 satellites show the
     // ratio test then rejects (no wrong fixes) rather than this gate.
     int min_rows = 4;
+  };
+  struct Options : Tuning {
+    double ratio_threshold = 2.0;
+    double pitch_min_deg = -30.0;
+    double pitch_max_deg = 30.0;
 
     bool IsValid(std::string* error) const;
   };

@@ -17,14 +17,13 @@ namespace dualheading::solver {
 
 class DirectSearch {
  public:
-  struct Options {
+  // What a composing solver passes through unchanged (HeadingSolver holds
+  // only this; the pitch band it derives from its own fields).
+  struct Tuning {
     // Total cost evaluations, DIRECT and polish together.
     int max_evaluations = 20000;
     // Wall-clock limit of the DIRECT stage [s].
     double max_time_s = 0.2;
-    // Pitch prior of the baseline [deg]; the elevation bounds of the search.
-    double pitch_min_deg = -30.0;
-    double pitch_max_deg = 30.0;
     // Number of best distinct seeds returned.
     int max_seeds = 8;
     // Evaluations of the local BOBYQA polish per candidate (0: no polish,
@@ -40,6 +39,11 @@ class DirectSearch {
     // 22/40 epochs with 1 sector, 38/40 with 4 and 40/40 with 16; at L = 5 m
     // 31/40 with 16 and 36/40 with 32 (raise max_evaluations there).
     int azimuth_sectors = 16;
+  };
+  struct Options : Tuning {
+    // Pitch prior of the baseline [deg]; the elevation bounds of the search.
+    double pitch_min_deg = -30.0;
+    double pitch_max_deg = 30.0;
 
     bool IsValid(std::string* error) const;
   };

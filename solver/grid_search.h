@@ -23,12 +23,11 @@ namespace dualheading::solver {
 
 class GridSearch {
  public:
-  struct Options {
+  // What a composing solver passes through unchanged (HeadingSolver holds
+  // only this; the pitch band it derives from its own fields).
+  struct Tuning {
     // Number of best distinct seeds returned (K).
     int max_seeds = 8;
-    // Pitch prior of the baseline [deg]: only this band of the sphere is searched.
-    double pitch_min_deg = -30.0;
-    double pitch_max_deg = 30.0;
     // Lattice spacing as a fraction of the cost period 1 / (max|h| L). 0.5
     // keeps every basin's rounding region hit (see above) and, with the
     // polish, ranks the true basin first as reliably as 0.25 does (tested)
@@ -42,6 +41,11 @@ class GridSearch {
     double min_separation_spacings = 2.0;
     // Best lattice minima polished on the sphere (0: return raw lattice minima).
     int polish_candidates = 32;
+  };
+  struct Options : Tuning {
+    // Pitch prior of the baseline [deg]: only this band of the sphere is searched.
+    double pitch_min_deg = -30.0;
+    double pitch_max_deg = 30.0;
 
     bool IsValid(std::string* error) const;
   };

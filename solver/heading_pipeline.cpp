@@ -22,14 +22,15 @@ PairDifferencer::Options DifferencingOptions(const HeadingPipeline::Options& o) 
 }
 
 AmbiguityTracker::Options TrackerOptions(const HeadingPipeline::Options& o) {
-  AmbiguityTracker::Options t = o.tracker;
+  AmbiguityTracker::Options t;
+  static_cast<AmbiguityTracker::Tuning&>(t) = o.tracker;
   t.heading = o.heading;
   return t;
 }
 
 // The tracker's prior test (AmbiguityTracker::HeadingPlausible), for both modes.
 bool AgreesWithPrior(const HeadingFix& fix, const std::pair<double, double>& prior,
-                     const AmbiguityTracker::Options& t) {
+                     const AmbiguityTracker::Tuning& t) {
   const double sigma_h = std::isfinite(fix.sigma_heading_deg()) ? fix.sigma_heading_deg() : 0.0;
   const double sigma_fix = std::max(t.min_temporal_sigma_deg, sigma_h);
   const double diff = std::abs(io::AngleDiff_deg(fix.heading_deg, prior.first));
@@ -52,9 +53,9 @@ HeadingPipeline::HeadingPipeline(const Options& options, const EphemerisStore& e
       tracker_(TrackerOptions(options)),
       variance_factor_(options.variance_factor) {}
 
-HeadingPipeline::EpochResult HeadingPipeline::Process(const io::ObsEpoch& base,
+HeadingPipeline::Result HeadingPipeline::Process(const io::ObsEpoch& base,
                                                       const io::ObsEpoch* rover) {
-  EpochResult out = Resolve(base, rover);
+  Result out = Resolve(base, rover);
   // Sphere: heading and pitch; free length: the length too.
   const int parameters = options_.heading.baseline_sigma_m > 0.0 ? 3 : 2;
   variance_factor_.AddAndScale(&out.fix, parameters);
@@ -62,10 +63,10 @@ HeadingPipeline::EpochResult HeadingPipeline::Process(const io::ObsEpoch& base,
   return out;
 }
 
-HeadingPipeline::EpochResult HeadingPipeline::Resolve(const io::ObsEpoch& base,
+HeadingPipeline::Result HeadingPipeline::Resolve(const io::ObsEpoch& base,
                                                       const io::ObsEpoch* rover) {
   const auto prior = std::exchange(prior_, std::nullopt);
-  EpochResult out;
+  Result out;
   out.fix.time = base.time;
   out.fix.status = FixStatus::kNone;
   if (rover == nullptr) {
@@ -122,14 +123,14 @@ void HeadingPipeline::ProbeLength(const DdSystem& system, HeadingFix* fix) const
   const LambdaHeading::Result lambda = LambdaHeading::Solve(system, LambdaHeading::Options{});
   if (!lambda.fixed) return;
   const FreeLengthFit fit = FreeLengthFit::Compute(system, lambda.integers);
-  if (!AmbiguityValidation::FreeLengthMeaningful(fit, options_.heading.validation)) return;
+  if (!AmbiguityValidation::FreeLengthMeaningful(fit, options_.heading.ValidationOptions())) return;
   fix->free_length_m = fit.length_m;
   fix->free_length_sigma_m = fit.sigma_m;
   // Integers found without the length that contradict it explain the failed
   // test better than the test itself.
   if (!AmbiguityValidation::FreeLengthAgrees(fit, options_.heading.baseline_length_m,
                                              options_.heading.baseline_sigma_m,
-                                             options_.heading.validation))
+                                             options_.heading.ValidationOptions()))
     fix->reason = FixReason::kLengthMismatch;
 }
 

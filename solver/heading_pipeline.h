@@ -32,9 +32,9 @@ class HeadingPipeline {
     SppSolver::Options spp;
     DoubleDifferencer::Options dd;
     HeadingSolver::Options heading;
-    // Tracking thresholds for kContinuous; its `heading` is taken from the
-    // field above, and slip-flagged phases are kept (marked) for it.
-    AmbiguityTracker::Options tracker;
+    // Tracking thresholds for kContinuous (the tracker searches with
+    // `heading` above); slip-flagged phases are kept (marked) for it.
+    AmbiguityTracker::Tuning tracker;
     // A surveyed base position [ECEF m] to difference around instead of the
     // per-epoch SPP (an SPP error of metres changes nothing at short baselines).
     std::optional<Eigen::Vector3d> base_position_ecef_m;
@@ -53,7 +53,7 @@ class HeadingPipeline {
     bool probe_length = true;
   };
 
-  struct EpochResult {
+  struct Result {
     HeadingFix fix;
     HeadingSolver::Summary solver_summary;      // when a search ran
     AmbiguityTracker::Summary tracker_summary;  // kContinuous only
@@ -69,7 +69,7 @@ class HeadingPipeline {
   HeadingPipeline(const Options& options, const EphemerisStore& ephemeris);
 
   // `rover` null: the base epoch has no partner (status none).
-  EpochResult Process(const io::ObsEpoch& base, const io::ObsEpoch* rover);
+  Result Process(const io::ObsEpoch& base, const io::ObsEpoch* rover);
   // Vehicle heading prior [deg] with its sigma (e.g. gyro-propagated,
   // nav::GyroAidedHeading) for the next Process call only. kContinuous: the
   // tracker's prior (a searched fix must agree, a tracked one is re-searched);
@@ -86,7 +86,7 @@ class HeadingPipeline {
   HeadingSolver heading_solver_;
   AmbiguityTracker tracker_;
 
-  EpochResult Resolve(const io::ObsEpoch& base, const io::ObsEpoch* rover);
+  Result Resolve(const io::ObsEpoch& base, const io::ObsEpoch* rover);
   // The probe_length diagnostic on an epoch's DD system.
   void ProbeLength(const DdSystem& system, HeadingFix* fix) const;
 

@@ -7,6 +7,8 @@
 #include <iomanip>
 #include <limits>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 #include "io/angles.h"
 #include "io/constants.h"
@@ -50,16 +52,61 @@ bool HeadingSolver::Options::IsValid(std::string* error) const {
   if (!std::isfinite(mounting_yaw_deg) || !(std::abs(mounting_pitch_deg) < 90.0))
     return fail("mounting offsets must be finite, |pitch| < 90");
   if (num_refine < 1) return fail("num_refine must be >= 1");
+  // The stages' tunings with their default band: a band that mounting_pitch_deg
+  // pushes out of [-90, 90] is the search's failure, reported per epoch.
   std::string sub;
-  if (!grid.IsValid(&sub)) return fail("grid: " + sub);
-  if (!direct.IsValid(&sub)) return fail("direct: " + sub);
-  if (!refine.IsValid(&sub)) return fail("refine: " + sub);
-  AmbiguityValidation::Options v = validation;
+  GridSearch::Options g;
+  static_cast<GridSearch::Tuning&>(g) = grid;
+  if (!g.IsValid(&sub)) return fail("grid: " + sub);
+  DirectSearch::Options d;
+  static_cast<DirectSearch::Tuning&>(d) = direct;
+  if (!d.IsValid(&sub)) return fail("direct: " + sub);
+  SphereRefiner::Options r;
+  static_cast<SphereRefiner::Tuning&>(r) = refine;
+  if (!r.IsValid(&sub)) return fail("refine: " + sub);
+  if (!ValidationOptions().IsValid(&sub)) return fail("validation: " + sub);
+  return true;
+}
+
+namespace {
+
+// Baseline pitch band searched = vehicle band + mounting pitch.
+std::pair<double, double> BaselineBand(const HeadingSolver::Options& o) {
+  return {std::max(-90.0, o.pitch_min_deg + o.mounting_pitch_deg),
+          std::min(90.0, o.pitch_max_deg + o.mounting_pitch_deg)};
+}
+
+}  // namespace
+
+GridSearch::Options HeadingSolver::Options::GridOptions() const {
+  GridSearch::Options g;
+  static_cast<GridSearch::Tuning&>(g) = grid;
+  std::tie(g.pitch_min_deg, g.pitch_max_deg) = BaselineBand(*this);
+  return g;
+}
+
+DirectSearch::Options HeadingSolver::Options::DirectOptions() const {
+  DirectSearch::Options d;
+  static_cast<DirectSearch::Tuning&>(d) = direct;
+  std::tie(d.pitch_min_deg, d.pitch_max_deg) = BaselineBand(*this);
+  return d;
+}
+
+SphereRefiner::Options HeadingSolver::Options::RefineOptions() const {
+  SphereRefiner::Options r;
+  static_cast<SphereRefiner::Tuning&>(r) = refine;
+  r.length_sigma_m = baseline_sigma_m;
+  r.compute_covariance = false;
+  return r;
+}
+
+AmbiguityValidation::Options HeadingSolver::Options::ValidationOptions() const {
+  AmbiguityValidation::Options v;
+  static_cast<AmbiguityValidation::Tuning&>(v) = validation;
   v.ratio_threshold = ratio_threshold;
   v.pitch_min_deg = pitch_min_deg;
   v.pitch_max_deg = pitch_max_deg;
-  if (!v.IsValid(&sub)) return fail("validation: " + sub);
-  return true;
+  return v;
 }
 
 HeadingSolver::HeadingSolver(const Options& options) : options_(options) {}
@@ -92,10 +139,7 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
   if (!options_.IsValid(&error))
     return finish(FixReason::kSearchFailed, "invalid options: " + error);
   const double length = options_.baseline_length_m;
-  AmbiguityValidation::Options vopt = options_.validation;
-  vopt.ratio_threshold = options_.ratio_threshold;
-  vopt.pitch_min_deg = options_.pitch_min_deg;
-  vopt.pitch_max_deg = options_.pitch_max_deg;
+  const AmbiguityValidation::Options vopt = options_.ValidationOptions();
   if (system.NumRows() < vopt.min_rows) {
     return finish(FixReason::kTooFewSatellites, "too few DD rows (" +
                                                     std::to_string(system.NumRows()) + " < " +
@@ -105,31 +149,19 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
       system.covariance_cycles2.cols() != system.NumRows()) {
     return finish(FixReason::kSearchFailed, "DD covariance size does not match the rows");
   }
-  // Baseline pitch band searched = vehicle band + mounting pitch.
-  const double band_min = std::max(-90.0, options_.pitch_min_deg + options_.mounting_pitch_deg);
-  const double band_max = std::min(90.0, options_.pitch_max_deg + options_.mounting_pitch_deg);
-
-  SphereRefiner::Options ropt = options_.refine;
-  ropt.length_sigma_m = options_.baseline_sigma_m;
-  ropt.compute_covariance = false;  // only for the winner, below
+  const SphereRefiner::Options ropt = options_.RefineOptions();  // covariance: winner only
 
   // 1. Global search -> seeds (or, for LAMBDA, integer vectors).
   std::vector<SearchSeed> seeds;
   std::vector<SphereRefiner::Result> refined;
   const auto t_search = Clock::now();
   if (options_.search == SearchMethod::kGrid) {
-    GridSearch::Options gopt = options_.grid;
-    gopt.pitch_min_deg = band_min;
-    gopt.pitch_max_deg = band_max;
-    const auto g = GridSearch::Run(system, length, gopt);
+    const auto g = GridSearch::Run(system, length, options_.GridOptions());
     seeds = g.seeds;
     summary.num_grid_points = g.num_points;
     if (seeds.empty()) error = "grid search: " + g.message;
   } else if (options_.search == SearchMethod::kDirect) {
-    DirectSearch::Options dopt = options_.direct;
-    dopt.pitch_min_deg = band_min;
-    dopt.pitch_max_deg = band_max;
-    const auto d = DirectSearch::Run(system, length, dopt);
+    const auto d = DirectSearch::Run(system, length, options_.DirectOptions());
     seeds = d.seeds;
     summary.num_grid_points = d.evaluations;
     if (seeds.empty()) error = "DIRECT search: " + d.message;

@@ -38,8 +38,8 @@ class HeadingSolver {
     // mounting_pitch_deg.
     double pitch_min_deg = -30.0;
     double pitch_max_deg = 30.0;
-    // SSR_2 / SSR_1 needed for a fix (copied into validation; see
-    // ambiguity_validation.h for why 2 plus the difference test).
+    // SSR_2 / SSR_1 needed for a fix (see ambiguity_validation.h for why 2
+    // plus the difference test).
     double ratio_threshold = 2.0;
     // Antenna axis -> vehicle axis: heading_vehicle = heading_baseline -
     // mounting_yaw_deg, pitch_vehicle = pitch_baseline - mounting_pitch_deg
@@ -48,14 +48,26 @@ class HeadingSolver {
     double mounting_pitch_deg = 0.0;
     SearchMethod search = SearchMethod::kGrid;
     // Pitch bands inside these are overwritten from the fields above.
-    GridSearch::Options grid;
-    DirectSearch::Options direct;
-    SphereRefiner::Options refine;            // length_sigma_m from baseline_sigma_m
-    AmbiguityValidation::Options validation;  // ratio/pitch from the fields above
+    // The stages' own parameters. What a stage shares with the fields above
+    // (pitch band, ratio threshold, length prior) is not in its Tuning: the
+    // fields above are the one source, and the *Options() below combine.
+    GridSearch::Tuning grid;
+    DirectSearch::Tuning direct;
+    SphereRefiner::Tuning refine;
+    AmbiguityValidation::Tuning validation;
     // Seeds refined (at least; more when they give < 2 distinct candidates).
     int num_refine = 4;
 
     bool IsValid(std::string* error) const;
+
+    // Each stage's full options: its Tuning plus what the fields above set.
+    // The searched band is the vehicle pitch band plus mounting_pitch_deg;
+    // validation tests the vehicle pitch. compute_covariance is false (the
+    // covariance is computed for the winner only).
+    GridSearch::Options GridOptions() const;
+    DirectSearch::Options DirectOptions() const;
+    SphereRefiner::Options RefineOptions() const;
+    AmbiguityValidation::Options ValidationOptions() const;
   };
 
   struct Candidate {

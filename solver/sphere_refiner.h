@@ -22,16 +22,20 @@ namespace dualheading::solver {
 
 class SphereRefiner {
  public:
-  struct Options {
+  // What a composing solver passes through unchanged (HeadingSolver holds
+  // only this; length prior and covariance it sets itself).
+  struct Tuning {
     // Ceres limits; the problem is tiny (2-3 parameters, n residuals).
     int max_iterations = 50;
     double function_tolerance = 1e-12;
     double gradient_tolerance = 1e-14;
     double parameter_tolerance = 1e-12;
-    // 0: baseline length fixed (sphere); > 0: length free with this prior sigma [m].
-    double length_sigma_m = 0.0;
     // Re-round-and-re-solve passes allowed when b-hat implies other integers.
     int max_reroundings = 3;
+  };
+  struct Options : Tuning {
+    // 0: baseline length fixed (sphere); > 0: length free with this prior sigma [m].
+    double length_sigma_m = 0.0;
     // Run ceres::Covariance on the result (costs ~as much as the solve).
     bool compute_covariance = true;
 

@@ -60,7 +60,7 @@ class HeadingPipelineTest : public ::testing::Test {
   }
 
   struct Run {
-    std::vector<HeadingPipeline::EpochResult> results;
+    std::vector<HeadingPipeline::Result> results;
     int fixed = 0, searched = 0;
     double heading_sq = 0.0, pitch_sq = 0.0, worst_deg = 0.0;
     double HeadingRmse() const { return std::sqrt(heading_sq / fixed); }
