@@ -3,10 +3,10 @@
 
 #include <cmath>
 
-#include "io/angles.h"
-#include "io/obs_epoch.h"
-#include "io/obs_source_factory.h"
-#include "io/ubx_reader.h"
+#include "dualheading/io/angles.h"
+#include "dualheading/io/obs_epoch.h"
+#include "dualheading/io/obs_source_factory.h"
+#include "dualheading/io/ubx/ubx_reader.h"
 
 namespace dualheading::apps {
 namespace {

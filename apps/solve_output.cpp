@@ -5,9 +5,9 @@
 #include <cmath>
 #include <utility>
 
-#include "io/angles.h"
-#include "io/constants.h"
-#include "io/obs_epoch.h"
+#include "dualheading/io/angles.h"
+#include "dualheading/io/constants.h"
+#include "dualheading/io/obs_epoch.h"
 
 namespace dualheading::apps {
 namespace {

@@ -15,8 +15,8 @@
 #include <string>
 #include <tuple>
 
-#include "io/angles.h"
-#include "io/heading_csv.h"
+#include "dualheading/io/angles.h"
+#include "dualheading/io/csv/heading_csv.h"
 #include "popen_cli.h"
 #include "test_paths.h"
 

@@ -10,9 +10,9 @@
 #include <sstream>
 
 #include "apps/popen_cli.h"
-#include "io/angles.h"
-#include "io/heading_csv.h"
-#include "io/plot.h"
+#include "dualheading/io/angles.h"
+#include "dualheading/io/csv/heading_csv.h"
+#include "dualheading/io/plot/plot.h"
 #include "test_paths.h"
 
 namespace dualheading {

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "io/angles.h"
-#include "io/truth_csv.h"
+#include "dualheading/io/angles.h"
+#include "dualheading/io/csv/truth_csv.h"
 #include "popen_cli.h"
 #include "test_paths.h"
 

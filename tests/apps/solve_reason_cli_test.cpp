@@ -12,8 +12,8 @@
 #include <set>
 #include <sstream>
 
-#include "io/angles.h"
-#include "io/heading_csv.h"
+#include "dualheading/io/angles.h"
+#include "dualheading/io/csv/heading_csv.h"
 #include "popen_cli.h"
 #include "test_paths.h"
 

@@ -1,5 +1,5 @@
 // Tests of the angle helpers: ranges, exactness and the ±180° convention.
-#include "io/angles.h"
+#include "dualheading/io/angles.h"
 
 #include <gtest/gtest.h>
 
