@@ -20,10 +20,7 @@
 #include "dualheading/solver/heading/free_length_fit.h"
 
 namespace dualheading::solver {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+namespace tracker_detail {
 
 // One row of the epoch re-expressed against its group's pivot satellite:
 // row(plus) - row(minus), either index -1 for the reference (whose row is 0).
@@ -37,23 +34,6 @@ struct Combo {
   bool known = false;
   double integer = 0.0;  // a_sat - a_pivot when known (or once resolved)
 };
-
-double ComboCov(const Eigen::MatrixXd& q, const Combo& a, const Combo& b) {
-  auto qq = [&](int i, int j) { return i < 0 || j < 0 ? 0.0 : q(i, j); };
-  return qq(a.plus, b.plus) - qq(a.plus, b.minus) - qq(a.minus, b.plus) + qq(a.minus, b.minus);
-}
-
-// d b / d(heading, pitch) [m/rad] of a baseline on the sphere.
-Eigen::Matrix<double, 3, 2> SphereJacobian(const Eigen::Vector3d& b) {
-  const double len = b.norm();
-  const double psi = std::atan2(b.x(), b.y());
-  const double th = std::asin(std::clamp(b.z() / len, -1.0, 1.0));
-  Eigen::Matrix<double, 3, 2> j;
-  j.col(0) << len * std::cos(th) * std::cos(psi), -len * std::cos(th) * std::sin(psi), 0.0;
-  j.col(1) << -len * std::sin(th) * std::sin(psi), -len * std::sin(th) * std::cos(psi),
-      len * std::cos(th);
-  return j;
-}
 
 // min ||W (y - H b)||^2 over |b| = L (or with the length prior), the same
 // optimum SphereRefiner::RefineWithIntegers finds, in closed form: whitening
@@ -71,6 +51,33 @@ struct Fit {
   Eigen::VectorXd residual;                          // y - h.b per chosen combo
   Eigen::VectorXd sigma;                             // sqrt of the combo variances
 };
+
+}  // namespace tracker_detail
+
+namespace {
+
+using tracker_detail::Combo;
+using tracker_detail::Fit;
+
+using Clock = std::chrono::steady_clock;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double ComboCov(const Eigen::MatrixXd& q, const Combo& a, const Combo& b) {
+  auto qq = [&](int i, int j) { return i < 0 || j < 0 ? 0.0 : q(i, j); };
+  return qq(a.plus, b.plus) - qq(a.plus, b.minus) - qq(a.minus, b.plus) + qq(a.minus, b.minus);
+}
+
+// d b / d(heading, pitch) [m/rad] of a baseline on the sphere.
+Eigen::Matrix<double, 3, 2> SphereJacobian(const Eigen::Vector3d& b) {
+  const double len = b.norm();
+  const double psi = std::atan2(b.x(), b.y());
+  const double th = std::asin(std::clamp(b.z() / len, -1.0, 1.0));
+  Eigen::Matrix<double, 3, 2> j;
+  j.col(0) << len * std::cos(th) * std::cos(psi), -len * std::cos(th) * std::sin(psi), 0.0;
+  j.col(1) << -len * std::sin(th) * std::sin(psi), -len * std::sin(th) * std::cos(psi),
+      len * std::cos(th);
+  return j;
+}
 
 Fit FitWithIntegers(const DdSystem& system, const std::vector<Combo>& combos,
                     const std::vector<int>& chosen, double length_m, double length_sigma_m,
@@ -149,6 +156,9 @@ Fit FitWithIntegers(const DdSystem& system, const std::vector<Combo>& combos,
 }
 
 }  // namespace
+
+using tracker_detail::Combo;
+using tracker_detail::Fit;
 
 std::string ToString(AmbiguityTracker::State state) {
   return state == AmbiguityTracker::State::kFixed ? "fixed" : "search";
@@ -326,23 +336,9 @@ HeadingFix AmbiguityTracker::Search(const DdSystem& system, Summary* summary) {
   return fix;
 }
 
-HeadingFix AmbiguityTracker::Track(const DdSystem& system, Summary* summary, bool* need_search) {
-  HeadingFix fix;
-  fix.time = system.time;
-  fix.status = FixStatus::kNone;
+// 1. Slips and absences: forget those integers.
+void AmbiguityTracker::ForgetSlips(const DdSystem& system, double dt, Summary* summary) {
   const int n = system.NumRows();
-  auto lost = [&](const std::string& why) {
-    *need_search = true;
-    summary->message = why;
-    return fix;
-  };
-  if (n < options_.min_held_rows) return lost("too few rows");
-  if (system.covariance_cycles2.rows() != n || system.covariance_cycles2.cols() != n)
-    return lost("DD covariance size does not match the rows");
-  const double length = options_.heading.baseline_length_m;
-  const double dt = last_time_ ? system.time - *last_time_ : 0.0;
-
-  // 1. Slips and absences: forget those integers.
   std::set<Key> present;
   for (const DdRow& r : system.rows) {
     present.insert({r.sat, r.signal});
@@ -394,8 +390,12 @@ HeadingFix AmbiguityTracker::Track(const DdSystem& system, Summary* summary, boo
       }
     }
   }
+}
 
-  // 2. Combos per group against a pivot with a known integer.
+// 2. Combos per group against a pivot with a known integer (a group with no
+// known member gets its reference's integer 0: its constant is free).
+std::vector<tracker_detail::Combo> AmbiguityTracker::PivotCombos(const DdSystem& system) {
+  const int n = system.NumRows();
   std::vector<Combo> combos;
   std::map<int, std::vector<int>> group_rows;
   for (int i = 0; i < n; ++i) group_rows[system.rows[i].group].push_back(i);
@@ -451,56 +451,61 @@ HeadingFix AmbiguityTracker::Track(const DdSystem& system, Summary* summary, boo
       combos.push_back(std::move(c));
     }
   }
+  return combos;
+}
 
+// 3. Fit with the held integers; drop outliers while chi^2 fails. Empty, or
+// why tracking is lost.
+std::string AmbiguityTracker::FitHeld(const DdSystem& system, const Eigen::Vector3d& b_start,
+                                      std::vector<tracker_detail::Combo>* combos,
+                                      std::vector<int>* held, tracker_detail::Fit* fit,
+                                      Summary* summary) {
+  const double length = options_.heading.baseline_length_m;
   const double length_sigma = options_.heading.baseline_sigma_m;
-  const Eigen::Vector3d b_start =
-      last_b_enu_m_.norm() > 0.0 ? last_b_enu_m_ : Eigen::Vector3d(0.0, length, 0.0);
-
-  std::vector<int> held;
-  for (int j = 0; j < static_cast<int>(combos.size()); ++j)
-    if (combos[j].known) held.push_back(j);
-
-  // 3. Fit with the held integers; drop outliers while chi^2 fails.
-  Fit fit;
   int removed = 0;
   for (;;) {
-    if (static_cast<int>(held.size()) < options_.min_held_rows)
-      return lost("only " + std::to_string(held.size()) + " rows with held integers");
-    fit = FitWithIntegers(system, combos, held, length, length_sigma, b_start);
-    if (!fit.ok) return lost("refinement with held integers failed");
-    const int m = static_cast<int>(held.size());
+    if (static_cast<int>(held->size()) < options_.min_held_rows)
+      return "only " + std::to_string(held->size()) + " rows with held integers";
+    *fit = FitWithIntegers(system, *combos, *held, length, length_sigma, b_start);
+    if (!fit->ok) return "refinement with held integers failed";
+    const int m = static_cast<int>(held->size());
     const double thr = AmbiguityValidation::Chi2Quantile(options_.chi2_probability, m - 2);
-    if (fit.ssr <= thr) break;
+    if (fit->ssr <= thr) break;
     int worst = -1;
     double worst_z = 0.0;
     for (int j = 0; j < m; ++j) {
-      const double z = std::abs(fit.residual(j)) / fit.sigma(j);
+      const double z = std::abs(fit->residual(j)) / fit->sigma(j);
       if (z > worst_z) {
         worst_z = z;
         worst = j;
       }
     }
     if (worst_z <= options_.outlier_sigma_factor)
-      return lost("chi^2 of the tracked fit " + std::to_string(fit.ssr) + " > " +
-                  std::to_string(thr) + " without a single outlier");
+      return "chi^2 of the tracked fit " + std::to_string(fit->ssr) + " > " + std::to_string(thr) +
+             " without a single outlier";
     if (++removed > options_.max_outlier_rows)
-      return lost("more than " + std::to_string(options_.max_outlier_rows) +
-                  " rows jumped at once");
-    Combo& c = combos[held[worst]];
+      return "more than " + std::to_string(options_.max_outlier_rows) + " rows jumped at once";
+    Combo& c = (*combos)[(*held)[worst]];
     c.known = false;
     integers_.erase({c.sat, c.signal});
     ++summary->residual_slips;
-    held.erase(held.begin() + worst);
+    held->erase(held->begin() + worst);
   }
-  summary->held_rows = static_cast<int>(held.size());
+  return {};
+}
 
-  // 4. Resolve the unknown integers with the held ones.
+// 4. Resolve the unknown integers with the held ones; the rows now known.
+std::vector<int> AmbiguityTracker::ResolveNew(const DdSystem& system,
+                                              const tracker_detail::Fit& fit,
+                                              const std::vector<int>& held,
+                                              std::vector<tracker_detail::Combo>* combos,
+                                              Summary* summary) {
   const Eigen::Matrix<double, 3, 2> bj = SphereJacobian(fit.b);
   const Eigen::Matrix2d fisher = bj.transpose() * fit.normal * bj;
   const Eigen::Matrix3d cov_b = bj * fisher.inverse() * bj.transpose();
   std::vector<int> used = held;
-  for (int j = 0; j < static_cast<int>(combos.size()); ++j) {
-    Combo& c = combos[j];
+  for (int j = 0; j < static_cast<int>(combos->size()); ++j) {
+    Combo& c = (*combos)[j];
     if (c.known) continue;
     const double f = c.dd - c.h.dot(fit.b);
     const double sigma =
@@ -522,6 +527,42 @@ HeadingFix AmbiguityTracker::Track(const DdSystem& system, Summary* summary, boo
       ++summary->unresolved_rows;
     }
   }
+  return used;
+}
+
+HeadingFix AmbiguityTracker::Track(const DdSystem& system, Summary* summary, bool* need_search) {
+  HeadingFix fix;
+  fix.time = system.time;
+  fix.status = FixStatus::kNone;
+  const int n = system.NumRows();
+  auto lost = [&](const std::string& why) {
+    *need_search = true;
+    summary->message = why;
+    return fix;
+  };
+  if (n < options_.min_held_rows) return lost("too few rows");
+  if (system.covariance_cycles2.rows() != n || system.covariance_cycles2.cols() != n)
+    return lost("DD covariance size does not match the rows");
+  const double length = options_.heading.baseline_length_m;
+  const double dt = last_time_ ? system.time - *last_time_ : 0.0;
+
+  ForgetSlips(system, dt, summary);
+  std::vector<Combo> combos = PivotCombos(system);
+
+  const double length_sigma = options_.heading.baseline_sigma_m;
+  const Eigen::Vector3d b_start =
+      last_b_enu_m_.norm() > 0.0 ? last_b_enu_m_ : Eigen::Vector3d(0.0, length, 0.0);
+
+  std::vector<int> held;
+  for (int j = 0; j < static_cast<int>(combos.size()); ++j)
+    if (combos[j].known) held.push_back(j);
+
+  Fit fit;
+  if (const std::string why = FitHeld(system, b_start, &combos, &held, &fit, summary); !why.empty())
+    return lost(why);
+  summary->held_rows = static_cast<int>(held.size());
+
+  const std::vector<int> used = ResolveNew(system, fit, held, &combos, summary);
 
   // 5. Final fit with every known integer.
   if (used.size() != held.size()) {

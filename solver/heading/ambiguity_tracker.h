@@ -52,6 +52,12 @@
 
 namespace dualheading::solver {
 
+// Per-epoch working types of AmbiguityTracker::Track (ambiguity_tracker.cpp).
+namespace tracker_detail {
+struct Combo;
+struct Fit;
+}  // namespace tracker_detail
+
 class AmbiguityTracker {
  public:
   enum class State { kSearch, kFixed };
@@ -145,7 +151,17 @@ class AmbiguityTracker {
     double dd_doppler_hz = 0.0;
   };
 
+  // Track's steps (ambiguity_tracker.cpp): 1. ForgetSlips, 2. PivotCombos,
+  // 3. FitHeld, 4. ResolveNew, then the final fit.
   HeadingFix Track(const DdSystem& system, Summary* summary, bool* need_search);
+  void ForgetSlips(const DdSystem& system, double dt, Summary* summary);
+  std::vector<tracker_detail::Combo> PivotCombos(const DdSystem& system);
+  std::string FitHeld(const DdSystem& system, const Eigen::Vector3d& b_start,
+                      std::vector<tracker_detail::Combo>* combos, std::vector<int>* held,
+                      tracker_detail::Fit* fit, Summary* summary);
+  std::vector<int> ResolveNew(const DdSystem& system, const tracker_detail::Fit& fit,
+                              const std::vector<int>& held,
+                              std::vector<tracker_detail::Combo>* combos, Summary* summary);
   HeadingFix Search(const DdSystem& system, Summary* summary);
   void AdoptIntegers(const DdSystem& system, const Eigen::VectorXd& integers);
   void Remember(const DdSystem& system, const HeadingFix& fix);
