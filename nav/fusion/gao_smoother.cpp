@@ -516,6 +516,324 @@ void CheckFixConsistency(const GaoSmootherOptions& o, const std::vector<Fix>& fi
   }
 }
 
+// 1. The chain's steps: integrated gyro angle (exact for the stamp
+// convention), middle-wheel distance and standstill flag from state k to k+1.
+std::vector<Step> BuildSteps(const GaoSmootherOptions& o, const std::vector<io::ImuSample>& imu,
+                             const std::vector<io::WheelSample>& wheels,
+                             const std::vector<double>& times) {
+  // Cumulative gyro angle and ticks.
+  std::vector<double> ti(imu.size()), wz(imu.size());
+  for (std::size_t i = 0; i < imu.size(); ++i) {
+    ti[i] = imu[i].time_s;
+    wz[i] = imu[i].gyro_radps.z();
+  }
+  const std::vector<double> theta = CumulativeZAngle_rad(ti, wz, o.gyro.stamp);
+  std::vector<double> tw(wheels.size()), left(wheels.size()), right(wheels.size());
+  for (std::size_t i = 0; i < wheels.size(); ++i) {
+    tw[i] = wheels[i].time_s;
+    left[i] = static_cast<double>(wheels[i].left_ticks);
+    right[i] = static_cast<double>(wheels[i].right_ticks);
+  }
+  const double imu_hz = 1.0 / MedianSpacing_s(ti);
+  const double arw_rad_rts = o.gyro.ArwRadPerRootS();
+  const double still_gyro_std = o.standstill_gyro_std_dps > 0.0
+                                    ? o.standstill_gyro_std_dps * kDegToRad
+                                    : 4.0 * arw_rad_rts * std::sqrt(imu_hz);
+  const double m_per_tick = o.wheel_circumference_m / o.ticks_per_revolution;
+
+  const int num_states = static_cast<int>(times.size());
+  std::vector<Step> steps(static_cast<std::size_t>(num_states - 1));
+  std::size_t i_imu = 0;
+  for (int k = 0; k + 1 < num_states; ++k) {
+    Step& s = steps[static_cast<std::size_t>(k)];
+    const double a = times[static_cast<std::size_t>(k)], b = times[static_cast<std::size_t>(k + 1)];
+    s.dt_s = b - a;
+    s.dtheta_rad = Interpolate(ti, theta, b) - Interpolate(ti, theta, a);
+    s.distance_m = 0.5 *
+                   ((Interpolate(tw, left, b) - Interpolate(tw, left, a)) +
+                    (Interpolate(tw, right, b) - Interpolate(tw, right, a))) *
+                   m_per_tick;
+    while (i_imu < imu.size() && imu[i_imu].time_s < a) ++i_imu;
+    double sum = 0.0, sum2 = 0.0;
+    int n = 0;
+    for (std::size_t i = i_imu; i < imu.size() && imu[i].time_s <= b; ++i, ++n) {
+      sum += imu[i].gyro_radps.z();
+      sum2 += imu[i].gyro_radps.z() * imu[i].gyro_radps.z();
+    }
+    s.gyro_std_radps = n > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1)))
+                             : std::numeric_limits<double>::infinity();
+    s.standstill = std::abs(s.distance_m) / s.dt_s < o.standstill_speed_mps &&
+                   s.gyro_std_radps < still_gyro_std;
+  }
+  return steps;
+}
+
+// 2. Keeps only standstill runs long enough to trust; the step index one
+// past the standstill that starts the run (-1: it starts moving).
+int MarkStandstills(const GaoSmootherOptions& o, const std::vector<double>& times,
+                    std::vector<Step>* steps_out, GaoSmoother::Summary* summary) {
+  std::vector<Step>& steps = *steps_out;
+  GaoSmoother::Summary& sm = *summary;
+  int first_still_end = -1;  // step index one past the standstill that starts the run
+  for (std::size_t k = 0; k < steps.size();) {
+    if (!steps[k].standstill) {
+      ++k;
+      continue;
+    }
+    std::size_t e = k;
+    while (e < steps.size() && steps[e].standstill) ++e;
+    const double dur = times[e] - times[k];
+    if (dur + 1e-9 < o.standstill_min_duration_s) {
+      for (std::size_t j = k; j < e; ++j) steps[j].standstill = false;
+    } else {
+      ++sm.standstill_segments;
+      sm.standstill_duration_s += dur;
+      if (k == 0) first_still_end = static_cast<int>(e);
+    }
+    k = e;
+  }
+  return first_still_end;
+}
+
+// 3. Heading and position fixes onto the step grid (rejected ones counted);
+// heading sigmas inflated for fix errors shared over fix_error_correlation_s.
+void PlaceFixes(const GaoSmootherOptions& o, const std::vector<HeadingMeasurement>& headings,
+                const std::vector<PositionMeasurement>& positions, const std::vector<double>& times,
+                bool causal, std::vector<Fix>* hfix_out, std::vector<double>* hfix_time_out,
+                std::vector<Fix>* pfix_out, GaoSmoother::Summary* summary) {
+  std::vector<Fix>& hfix = *hfix_out;
+  std::vector<double>& hfix_time = *hfix_time_out;
+  std::vector<Fix>& pfix = *pfix_out;
+  GaoSmoother::Summary& sm = *summary;
+  const double t0 = times.front();
+  const int num_states = static_cast<int>(times.size());
+  const auto locate = [&](double t, Fix* f) {
+    if (t < times.front() || t > times.back()) return false;
+    int k = static_cast<int>(std::floor((t - t0) / o.step_s));
+    k = std::clamp(k, 0, num_states - 2);
+    f->k = k;
+    f->alpha = std::clamp((t - times[static_cast<std::size_t>(k)]) / o.step_s, 0.0, 1.0);
+    return true;
+  };
+  std::vector<HeadingMeasurement> hs = headings;
+  std::sort(hs.begin(), hs.end(), [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
+  for (const auto& h : hs) {
+    const bool status_ok = h.status == HeadingMeasurement::Status::kFixed ||
+                           (o.use_float_fixes && h.status == HeadingMeasurement::Status::kFloat);
+    Fix f;
+    if (!status_ok || !std::isfinite(h.heading_deg) || !(h.sigma_deg > 0.0) ||
+        !locate(h.time_s, &f)) {
+      ++sm.heading_fixes_rejected;
+      continue;
+    }
+    f.value = WrapPi((h.heading_deg - o.baseline_yaw_offset_deg) * kDegToRad);
+    f.sigma = std::max(h.sigma_deg, o.heading_sigma_floor_deg) * kDegToRad;
+    hfix.push_back(f);
+    hfix_time.push_back(h.time_s);
+  }
+  for (const auto& p : positions) {
+    Fix f;
+    if (!std::isfinite(p.east_m) || !std::isfinite(p.north_m) || !(p.sigma_m > 0.0) ||
+        !locate(p.time_s, &f))
+      continue;
+    f.value = p.east_m;
+    f.value2 = p.north_m;
+    f.sigma = p.sigma_m;
+    pfix.push_back(f);
+  }
+  sm.heading_fixes_used = static_cast<int>(hfix.size());  // less the inconsistent ones, later
+  if (o.fix_error_correlation_s > 0.0) {
+    // n fixes within +-tau/2 (hfix is in time order): each gets sigma sqrt(n).
+    // A lagged (causal) run counts only the fixes of the past tau.
+    const double before = causal ? o.fix_error_correlation_s : 0.5 * o.fix_error_correlation_s;
+    const double after = causal ? 0.0 : 0.5 * o.fix_error_correlation_s;
+    std::vector<double> sigma(hfix.size());
+    std::size_t lo = 0, hi = 0;
+    for (std::size_t j = 0; j < hfix.size(); ++j) {
+      while (hfix_time[lo] < hfix_time[j] - before) ++lo;
+      while (hi < hfix.size() && hfix_time[hi] <= hfix_time[j] + after) ++hi;
+      sigma[j] = hfix[j].sigma * std::sqrt(static_cast<double>(hi - lo));
+    }
+    for (std::size_t j = 0; j < hfix.size(); ++j) hfix[j].sigma = sigma[j];
+  }
+  sm.position_fixes_used = static_cast<int>(pfix.size());
+}
+
+// 4. Alignment at the opening standstill: gyro offset from the mean rate,
+// roll and pitch from the mean specific force; the prior of the first state.
+Prior AlignAtStandstill(const GaoSmootherOptions& o, const std::vector<io::ImuSample>& imu,
+                        const std::vector<double>& times, int first_still_end,
+                        const std::vector<Fix>& pfix, GaoSmoother::Summary* summary) {
+  GaoSmoother::Summary& sm = *summary;
+  const double arw_rad_rts = o.gyro.ArwRadPerRootS();
+  const double b_flicker = o.gyro.FlickerRadps();
+  Prior prior;
+  prior.bias = 0.0;
+  prior.sigma_bias = o.gyro.turn_on_bias_sigma_dps * kDegToRad;
+  if (first_still_end > 0) {
+    const double ta = times.front(), tb = times[static_cast<std::size_t>(first_still_end)];
+    double sum_w = 0.0;
+    Eigen::Vector3d sum_f = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (const auto& s : imu) {
+      if (s.time_s < ta || s.time_s > tb) continue;
+      sum_w += s.gyro_radps.z();
+      sum_f += s.accel_mps2;
+      ++n;
+    }
+    if (n > 10) {
+      const Eigen::Vector3d f = sum_f / n;
+      sm.aligned_at_standstill = true;
+      prior.bias = sum_w / n;
+      // The mean of n white samples: sigma = N / sqrt(T); floor at the
+      // bias-instability level, which the mean cannot beat.
+      prior.sigma_bias = std::hypot(arw_rad_rts / std::sqrt(tb - ta), 0.1 * b_flicker);
+      sm.alignment_bias_dps = prior.bias * kRadToDeg;
+      const Tilt tilt = TiltFromSpecificForce(f, o.gyro.z_up);
+      sm.alignment_roll_deg = tilt.roll_rad * kRadToDeg;
+      sm.alignment_pitch_deg = tilt.pitch_rad * kRadToDeg;
+    }
+  }
+  if (!pfix.empty()) {
+    prior.east = pfix.front().value;
+    prior.north = pfix.front().value2;
+    prior.sigma_pos = 1e3;  // the position factors anchor the track
+  }
+  return prior;
+}
+
+// 5. Initial values: dead reckoning plus the screened fixes' tracked offset
+// (a causal run: the first fix's); the heading prior of the first state.
+Estimates InitialValues(const GaoSmootherOptions& o, const Chain& pr,
+                        const std::vector<double>& hfix_time, bool causal, Prior* prior_io,
+                        GaoSmoother::Summary* summary) {
+  Prior& prior = *prior_io;
+  GaoSmoother::Summary& sm = *summary;
+  const std::vector<Fix>& hfix = pr.headings;
+  const std::vector<double>& times = pr.times;
+  const int num_states = static_cast<int>(times.size());
+  const double arw_rad_rts = pr.arw_rad_rts;
+  Estimates est;
+  est.psi.assign(static_cast<std::size_t>(num_states), 0.0);
+  est.bias.assign(static_cast<std::size_t>(num_states), prior.bias);
+  est.pos.assign(static_cast<std::size_t>(num_states), {prior.east, prior.north});
+  est.scale = o.odometry_scale;
+  Propagate(pr, 0, num_states - 1, &est);
+  if (!hfix.empty() && causal) {
+    const double off = WrapPi(-FixResidual(hfix.front(), est));
+    for (double& p : est.psi) p += off;
+    PropagatePositions(pr, 0, num_states - 1, &est);
+  } else if (!hfix.empty()) {
+    std::vector<double> offset(hfix.size());
+    for (std::size_t j = 0; j < hfix.size(); ++j) offset[j] = WrapPi(-FixResidual(hfix[j], est));
+    const double sigma_b = prior.sigma_bias;
+    const auto drift_var = [&](double dt) {
+      dt = std::abs(dt);
+      return arw_rad_rts * arw_rad_rts * dt + sigma_b * sigma_b * dt * dt +
+             pr.q_bias * dt * dt * dt / 3.0;
+    };
+    const Screening sc =
+        ScreenFixes(o, hfix, hfix_time, offset, drift_var, pr.fix_bad, pr.fix_residual);
+    std::vector<double> unwrapped = sc.offset;
+    for (std::size_t j = 1; j < unwrapped.size(); ++j)
+      unwrapped[j] = unwrapped[j - 1] + WrapPi(sc.offset[j] - sc.offset[j - 1]);
+    for (std::size_t k = 0; k < est.psi.size(); ++k)
+      est.psi[k] += Interpolate(hfix_time, unwrapped, times[k]);
+    PropagatePositions(pr, 0, num_states - 1, &est);
+  } else {
+    sm.message = "no usable heading fixes: heading is relative to the start";
+    prior.sigma_psi = kPi;
+  }
+  prior.psi = est.psi[0];
+  return est;
+}
+
+// 6b. Fixed-lag window: states leave the window with their estimate and
+// sigma from the last window that held them (see the comment inside). True
+// when every solve converged.
+bool SolveSlidingWindow(const GaoSmootherOptions& o, const Chain& pr, const Prior& prior,
+                        Estimates* est_io, std::vector<double>* var_psi_out,
+                        GaoSmoother::Summary* summary) {
+  Estimates& est = *est_io;
+  std::vector<double>& var_psi = *var_psi_out;
+  GaoSmoother::Summary& sm = *summary;
+  const int num_states = static_cast<int>(pr.times.size());
+  bool all_converged = true;
+  // Fixed-lag window: states leave the window with their estimate and
+  // sigma from the last window that held them. The prior on the next
+  // window's first state is its marginal given only the factors before it
+  // (a second, short solve over the leaving steps), so no measurement is
+  // counted twice; it is a joint Gaussian in (psi, b, p), keeping their
+  // correlations (a diagonal prior made sigma ~1.4x optimistic through
+  // fix gaps: tests/nav/fusion/gao_fusion_test.cpp).
+  // With output_lag_steps >= 0 a state is output from the first window
+  // that reaches lag steps past it instead (0 with advance 1: causal).
+  Estimates out = est;
+  int k0 = 0, next_out = 0;
+  Prior window_prior = prior;
+  const bool lagged = o.output_lag_steps >= 0;
+  while (true) {
+    const int k1 = std::min(k0 + o.window_steps, num_states - 1);
+    const bool last = k1 == num_states - 1;
+    const int leave_end = last ? k1 + 1 : k0 + o.window_advance_steps;
+    const int out_end = last ? k1 + 1 : lagged ? k1 - o.output_lag_steps + 1 : leave_end;
+    const int out_begin = std::max(next_out, k0);
+    const WindowOutcome w = SolveWindow(pr, k0, k1, window_prior, -1, out_begin,
+                                        o.compute_covariance ? out_end - 1 : -1, &est);
+    ++sm.solves;
+    sm.iterations += w.iterations;
+    if (sm.solves == 1) sm.initial_cost = w.initial_cost;
+    sm.final_cost += w.final_cost;
+    all_converged = all_converged && w.converged;
+    sm.covariance_ok = sm.covariance_ok && w.covariance_ok;
+    for (int k = out_begin; k < out_end; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      var_psi[uk] = w.var_psi[static_cast<std::size_t>(k - k0)];
+      out.psi[uk] = est.psi[uk];
+      out.bias[uk] = est.bias[uk];
+      out.pos[uk] = est.pos[uk];
+    }
+    next_out = std::max(next_out, out_end);
+    if (last) break;
+    const WindowOutcome m = SolveWindow(pr, k0, leave_end, window_prior, leave_end, 0, -1, &est);
+    all_converged = all_converged && m.converged;
+    sm.covariance_ok = sm.covariance_ok && m.covariance_ok;
+    // New states entering the next window start from dead reckoning.
+    Propagate(pr, k1, std::min(k1 + o.window_advance_steps, num_states - 1), &est);
+    window_prior = m.marginal;
+    window_prior.sigma_psi = std::max(window_prior.sigma_psi, 1e-9);
+    window_prior.sigma_bias = std::max(window_prior.sigma_bias, 1e-12);
+    window_prior.sigma_pos = std::max(window_prior.sigma_pos, 1e-6);
+    k0 = leave_end;
+  }
+  out.scale = est.scale;
+  est = out;
+  sm.message += std::string(sm.message.empty() ? "" : "; ") +
+                "sliding window: marginals as joint Gaussian priors on (heading, bias, "
+                "position)";
+  return all_converged;
+}
+
+// 7. The output states.
+std::vector<GaoSmoother::State> OutputStates(const std::vector<double>& times,
+                                             const std::vector<Step>& steps, const Estimates& est,
+                                             const std::vector<double>& var_psi) {
+  const int num_states = static_cast<int>(times.size());
+  std::vector<GaoSmoother::State> states(static_cast<std::size_t>(num_states));
+  for (int k = 0; k < num_states; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    GaoSmoother::State& s = states[uk];
+    s.time_s = times[uk];
+    s.heading_deg = io::Wrap360_deg(est.psi[uk] * kRadToDeg);
+    s.sigma_heading_deg = std::sqrt(var_psi[uk]) * kRadToDeg;
+    s.east_m = est.pos[uk][0];
+    s.north_m = est.pos[uk][1];
+    s.gyro_bias_dps = est.bias[uk] * kRadToDeg;
+    s.standstill = k < num_states - 1 ? steps[uk].standstill : steps[uk - 1].standstill;
+  }
+  return states;
+}
+
 }  // namespace
 
 bool GaoSmootherOptions::IsValid(std::string* why) const {
@@ -589,208 +907,30 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
   std::vector<double> times(static_cast<std::size_t>(num_states));
   for (int k = 0; k < num_states; ++k) times[static_cast<std::size_t>(k)] = t0 + k * o.step_s;
 
-  // Cumulative gyro angle (exact for the stamp convention) and ticks.
-  std::vector<double> ti(imu.size()), wz(imu.size());
-  for (std::size_t i = 0; i < imu.size(); ++i) {
-    ti[i] = imu[i].time_s;
-    wz[i] = imu[i].gyro_radps.z();
-  }
-  const std::vector<double> theta = CumulativeZAngle_rad(ti, wz, o.gyro.stamp);
-  std::vector<double> tw(wheels.size()), left(wheels.size()), right(wheels.size());
-  for (std::size_t i = 0; i < wheels.size(); ++i) {
-    tw[i] = wheels[i].time_s;
-    left[i] = static_cast<double>(wheels[i].left_ticks);
-    right[i] = static_cast<double>(wheels[i].right_ticks);
-  }
-  const double imu_hz = 1.0 / MedianSpacing_s(ti);
-  const double arw_rad_rts = o.gyro.ArwRadPerRootS();
-  const double still_gyro_std = o.standstill_gyro_std_dps > 0.0
-                                    ? o.standstill_gyro_std_dps * kDegToRad
-                                    : 4.0 * arw_rad_rts * std::sqrt(imu_hz);
-  const double m_per_tick = o.wheel_circumference_m / o.ticks_per_revolution;
-  const double b_flicker = o.gyro.FlickerRadps();
-
-  std::vector<Step> steps(static_cast<std::size_t>(num_states - 1));
-  std::size_t i_imu = 0;
-  for (int k = 0; k + 1 < num_states; ++k) {
-    Step& s = steps[static_cast<std::size_t>(k)];
-    const double a = times[static_cast<std::size_t>(k)], b = times[static_cast<std::size_t>(k + 1)];
-    s.dt_s = b - a;
-    s.dtheta_rad = Interpolate(ti, theta, b) - Interpolate(ti, theta, a);
-    s.distance_m = 0.5 *
-                   ((Interpolate(tw, left, b) - Interpolate(tw, left, a)) +
-                    (Interpolate(tw, right, b) - Interpolate(tw, right, a))) *
-                   m_per_tick;
-    while (i_imu < imu.size() && imu[i_imu].time_s < a) ++i_imu;
-    double sum = 0.0, sum2 = 0.0;
-    int n = 0;
-    for (std::size_t i = i_imu; i < imu.size() && imu[i].time_s <= b; ++i, ++n) {
-      sum += imu[i].gyro_radps.z();
-      sum2 += imu[i].gyro_radps.z() * imu[i].gyro_radps.z();
-    }
-    s.gyro_std_radps = n > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1)))
-                             : std::numeric_limits<double>::infinity();
-    s.standstill = std::abs(s.distance_m) / s.dt_s < o.standstill_speed_mps &&
-                   s.gyro_std_radps < still_gyro_std;
-  }
-  // Keep only standstill runs long enough to trust.
-  int first_still_end = -1;  // step index one past the standstill that starts the run
-  for (std::size_t k = 0; k < steps.size();) {
-    if (!steps[k].standstill) {
-      ++k;
-      continue;
-    }
-    std::size_t e = k;
-    while (e < steps.size() && steps[e].standstill) ++e;
-    const double dur = times[e] - times[k];
-    if (dur + 1e-9 < o.standstill_min_duration_s) {
-      for (std::size_t j = k; j < e; ++j) steps[j].standstill = false;
-    } else {
-      ++sm.standstill_segments;
-      sm.standstill_duration_s += dur;
-      if (k == 0) first_still_end = static_cast<int>(e);
-    }
-    k = e;
-  }
-
-  // Fixes onto the step grid.
-  const auto locate = [&](double t, Fix* f) {
-    if (t < times.front() || t > times.back()) return false;
-    int k = static_cast<int>(std::floor((t - t0) / o.step_s));
-    k = std::clamp(k, 0, num_states - 2);
-    f->k = k;
-    f->alpha = std::clamp((t - times[static_cast<std::size_t>(k)]) / o.step_s, 0.0, 1.0);
-    return true;
-  };
-  std::vector<Fix> hfix, pfix;
-  std::vector<double> hfix_time;
-  std::vector<HeadingMeasurement> hs = headings;
-  std::sort(hs.begin(), hs.end(), [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
-  for (const auto& h : hs) {
-    const bool status_ok = h.status == HeadingMeasurement::Status::kFixed ||
-                           (o.use_float_fixes && h.status == HeadingMeasurement::Status::kFloat);
-    Fix f;
-    if (!status_ok || !std::isfinite(h.heading_deg) || !(h.sigma_deg > 0.0) ||
-        !locate(h.time_s, &f)) {
-      ++sm.heading_fixes_rejected;
-      continue;
-    }
-    f.value = WrapPi((h.heading_deg - o.baseline_yaw_offset_deg) * kDegToRad);
-    f.sigma = std::max(h.sigma_deg, o.heading_sigma_floor_deg) * kDegToRad;
-    hfix.push_back(f);
-    hfix_time.push_back(h.time_s);
-  }
-  for (const auto& p : positions) {
-    Fix f;
-    if (!std::isfinite(p.east_m) || !std::isfinite(p.north_m) || !(p.sigma_m > 0.0) ||
-        !locate(p.time_s, &f))
-      continue;
-    f.value = p.east_m;
-    f.value2 = p.north_m;
-    f.sigma = p.sigma_m;
-    pfix.push_back(f);
-  }
-  sm.heading_fixes_used = static_cast<int>(hfix.size());  // less the inconsistent ones, later
+  std::vector<Step> steps = BuildSteps(o, imu, wheels, times);
+  const int first_still_end = MarkStandstills(o, times, &steps, &sm);
   // A lagged window must not look at later data: no screening of all fixes
   // (the residual gate in each window remains), initial values from the
   // first fix.
   const bool causal = !o.batch && o.output_lag_steps >= 0;
-  if (o.fix_error_correlation_s > 0.0) {
-    // n fixes within +-tau/2 (hfix is in time order): each gets sigma sqrt(n).
-    // A lagged (causal) run counts only the fixes of the past tau.
-    const double before = causal ? o.fix_error_correlation_s : 0.5 * o.fix_error_correlation_s;
-    const double after = causal ? 0.0 : 0.5 * o.fix_error_correlation_s;
-    std::vector<double> sigma(hfix.size());
-    std::size_t lo = 0, hi = 0;
-    for (std::size_t j = 0; j < hfix.size(); ++j) {
-      while (hfix_time[lo] < hfix_time[j] - before) ++lo;
-      while (hi < hfix.size() && hfix_time[hi] <= hfix_time[j] + after) ++hi;
-      sigma[j] = hfix[j].sigma * std::sqrt(static_cast<double>(hi - lo));
-    }
-    for (std::size_t j = 0; j < hfix.size(); ++j) hfix[j].sigma = sigma[j];
-  }
-  sm.position_fixes_used = static_cast<int>(pfix.size());
+  std::vector<Fix> hfix, pfix;
+  std::vector<double> hfix_time;
+  PlaceFixes(o, headings, positions, times, causal, &hfix, &hfix_time, &pfix, &sm);
 
   Chain pr{o, times, steps, hfix, pfix};
   pr.sign = o.gyro.HeadingSign();
-  pr.arw_rad_rts = arw_rad_rts;
+  pr.arw_rad_rts = o.gyro.ArwRadPerRootS();
   pr.q_bias = o.gyro.BiasRandomWalkQ();
   pr.estimate_scale = !pfix.empty();
-
-  // Alignment at the opening standstill: gyro offset from the mean rate,
-  // roll and pitch from the mean specific force.
-  Prior prior;
-  prior.bias = 0.0;
-  prior.sigma_bias = o.gyro.turn_on_bias_sigma_dps * kDegToRad;
-  if (first_still_end > 0) {
-    const double ta = times.front(), tb = times[static_cast<std::size_t>(first_still_end)];
-    double sum_w = 0.0;
-    Eigen::Vector3d sum_f = Eigen::Vector3d::Zero();
-    int n = 0;
-    for (const auto& s : imu) {
-      if (s.time_s < ta || s.time_s > tb) continue;
-      sum_w += s.gyro_radps.z();
-      sum_f += s.accel_mps2;
-      ++n;
-    }
-    if (n > 10) {
-      const Eigen::Vector3d f = sum_f / n;
-      sm.aligned_at_standstill = true;
-      prior.bias = sum_w / n;
-      // The mean of n white samples: sigma = N / sqrt(T); floor at the
-      // bias-instability level, which the mean cannot beat.
-      prior.sigma_bias = std::hypot(arw_rad_rts / std::sqrt(tb - ta), 0.1 * b_flicker);
-      sm.alignment_bias_dps = prior.bias * kRadToDeg;
-      const Tilt tilt = TiltFromSpecificForce(f, o.gyro.z_up);
-      sm.alignment_roll_deg = tilt.roll_rad * kRadToDeg;
-      sm.alignment_pitch_deg = tilt.pitch_rad * kRadToDeg;
-    }
-  }
-  if (!pfix.empty()) {
-    prior.east = pfix.front().value;
-    prior.north = pfix.front().value2;
-    prior.sigma_pos = 1e3;  // the position factors anchor the track
-  }
-
-  // Initial values: dead reckoning plus the screened fixes' tracked offset.
   std::vector<char> fix_bad(hfix.size(), 0);
   std::vector<double> fix_residual(hfix.size(), 0.0);
   pr.fix_bad = &fix_bad;
   pr.fix_residual = &fix_residual;
-  Estimates est;
-  est.psi.assign(static_cast<std::size_t>(num_states), 0.0);
-  est.bias.assign(static_cast<std::size_t>(num_states), prior.bias);
-  est.pos.assign(static_cast<std::size_t>(num_states), {prior.east, prior.north});
-  est.scale = o.odometry_scale;
-  Propagate(pr, 0, num_states - 1, &est);
-  if (!hfix.empty() && causal) {
-    const double off = WrapPi(-FixResidual(hfix.front(), est));
-    for (double& p : est.psi) p += off;
-    PropagatePositions(pr, 0, num_states - 1, &est);
-  } else if (!hfix.empty()) {
-    std::vector<double> offset(hfix.size());
-    for (std::size_t j = 0; j < hfix.size(); ++j) offset[j] = WrapPi(-FixResidual(hfix[j], est));
-    const double sigma_b = prior.sigma_bias;
-    const auto drift_var = [&](double dt) {
-      dt = std::abs(dt);
-      return arw_rad_rts * arw_rad_rts * dt + sigma_b * sigma_b * dt * dt +
-             pr.q_bias * dt * dt * dt / 3.0;
-    };
-    const Screening sc =
-        ScreenFixes(o, hfix, hfix_time, offset, drift_var, &fix_bad, &fix_residual);
-    std::vector<double> unwrapped = sc.offset;
-    for (std::size_t j = 1; j < unwrapped.size(); ++j)
-      unwrapped[j] = unwrapped[j - 1] + WrapPi(sc.offset[j] - sc.offset[j - 1]);
-    for (std::size_t k = 0; k < est.psi.size(); ++k)
-      est.psi[k] += Interpolate(hfix_time, unwrapped, times[k]);
-    PropagatePositions(pr, 0, num_states - 1, &est);
-  } else {
-    sm.message = "no usable heading fixes: heading is relative to the start";
-    prior.sigma_psi = kPi;
-  }
-  prior.psi = est.psi[0];
 
-  result.states.resize(static_cast<std::size_t>(num_states));
+  Prior prior = AlignAtStandstill(o, imu, times, first_still_end, pfix, &sm);
+  Estimates est = InitialValues(o, pr, hfix_time, causal, &prior, &sm);
+
+  // 6. Solve: one batch, or the fixed-lag window.
   std::vector<double> var_psi(static_cast<std::size_t>(num_states),
                               std::numeric_limits<double>::quiet_NaN());
   sm.steps = num_states;
@@ -808,58 +948,7 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
     var_psi = w.var_psi;
     if (!w.message.empty()) sm.message += (sm.message.empty() ? "" : "; ") + w.message;
   } else {
-    // Fixed-lag window: states leave the window with their estimate and
-    // sigma from the last window that held them. The prior on the next
-    // window's first state is its marginal given only the factors before it
-    // (a second, short solve over the leaving steps), so no measurement is
-    // counted twice; it is a joint Gaussian in (psi, b, p), keeping their
-    // correlations (a diagonal prior made sigma ~1.4x optimistic through
-    // fix gaps: tests/nav/fusion/gao_fusion_test.cpp).
-    // With output_lag_steps >= 0 a state is output from the first window
-    // that reaches lag steps past it instead (0 with advance 1: causal).
-    Estimates out = est;
-    int k0 = 0, next_out = 0;
-    Prior window_prior = prior;
-    const bool lagged = o.output_lag_steps >= 0;
-    while (true) {
-      const int k1 = std::min(k0 + o.window_steps, num_states - 1);
-      const bool last = k1 == num_states - 1;
-      const int leave_end = last ? k1 + 1 : k0 + o.window_advance_steps;
-      const int out_end = last ? k1 + 1 : lagged ? k1 - o.output_lag_steps + 1 : leave_end;
-      const int out_begin = std::max(next_out, k0);
-      const WindowOutcome w = SolveWindow(pr, k0, k1, window_prior, -1, out_begin,
-                                          o.compute_covariance ? out_end - 1 : -1, &est);
-      ++sm.solves;
-      sm.iterations += w.iterations;
-      if (sm.solves == 1) sm.initial_cost = w.initial_cost;
-      sm.final_cost += w.final_cost;
-      all_converged = all_converged && w.converged;
-      sm.covariance_ok = sm.covariance_ok && w.covariance_ok;
-      for (int k = out_begin; k < out_end; ++k) {
-        const auto uk = static_cast<std::size_t>(k);
-        var_psi[uk] = w.var_psi[static_cast<std::size_t>(k - k0)];
-        out.psi[uk] = est.psi[uk];
-        out.bias[uk] = est.bias[uk];
-        out.pos[uk] = est.pos[uk];
-      }
-      next_out = std::max(next_out, out_end);
-      if (last) break;
-      const WindowOutcome m = SolveWindow(pr, k0, leave_end, window_prior, leave_end, 0, -1, &est);
-      all_converged = all_converged && m.converged;
-      sm.covariance_ok = sm.covariance_ok && m.covariance_ok;
-      // New states entering the next window start from dead reckoning.
-      Propagate(pr, k1, std::min(k1 + o.window_advance_steps, num_states - 1), &est);
-      window_prior = m.marginal;
-      window_prior.sigma_psi = std::max(window_prior.sigma_psi, 1e-9);
-      window_prior.sigma_bias = std::max(window_prior.sigma_bias, 1e-12);
-      window_prior.sigma_pos = std::max(window_prior.sigma_pos, 1e-6);
-      k0 = leave_end;
-    }
-    out.scale = est.scale;
-    est = out;
-    sm.message += std::string(sm.message.empty() ? "" : "; ") +
-                  "sliding window: marginals as joint Gaussian priors on (heading, bias, "
-                  "position)";
+    all_converged = SolveSlidingWindow(o, pr, prior, &est, &var_psi, &sm);
   }
   sm.odometry_scale = est.scale;
   sm.usable = all_converged;
@@ -873,17 +962,7 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
                   std::to_string(sm.solver_log_messages) +
                   " Ceres warnings (first: " + ceres_log.messages().front() + ")";
 
-  for (int k = 0; k < num_states; ++k) {
-    const auto uk = static_cast<std::size_t>(k);
-    State& s = result.states[uk];
-    s.time_s = times[uk];
-    s.heading_deg = io::Wrap360_deg(est.psi[uk] * kRadToDeg);
-    s.sigma_heading_deg = std::sqrt(var_psi[uk]) * kRadToDeg;
-    s.east_m = est.pos[uk][0];
-    s.north_m = est.pos[uk][1];
-    s.gyro_bias_dps = est.bias[uk] * kRadToDeg;
-    s.standstill = k < num_states - 1 ? steps[uk].standstill : steps[uk - 1].standstill;
-  }
+  result.states = OutputStates(times, steps, est, var_psi);
   return result;
 }
 
