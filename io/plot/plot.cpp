@@ -498,6 +498,254 @@ bool CheckSeries(const std::vector<LineSeries>& lines, const std::vector<Scatter
 
 }  // namespace
 
+// Figure::Save's steps per axes: grid, series, frame with ticks and labels,
+// legend. A friend of Axes (plot.h), so they read its series.
+struct AxesPainter {
+  // Tick values are already axis values (log10 on log axes).
+  static double TickX(const Frame& fr, const Tick& t) {
+    const PixelRect& r = fr.area;
+    return r.left + (t.value - fr.x0) / (fr.x1 - fr.x0) * r.width;
+  }
+  static double TickY(const Frame& fr, const Tick& t) {
+    const PixelRect& r = fr.area;
+    return r.top + r.height - (t.value - fr.y0) / (fr.y1 - fr.y0) * r.height;
+  }
+  static void Stroke(cairo_t* cr, double x0, double y0, double x1, double y1) {
+    cairo_move_to(cr, x0, y0);
+    cairo_line_to(cr, x1, y1);
+    cairo_stroke(cr);
+  }
+
+  // Grid, on pixel centres so 1 px lines stay sharp.
+  static void Grid(cairo_t* cr, const Frame& fr, const std::vector<Tick>& xticks,
+                   const std::vector<Tick>& yticks) {
+    const PixelRect& r = fr.area;
+    cairo_set_line_width(cr, 1.0);
+    for (const Tick& t : xticks) {
+      SetColor(cr, Rgb{0.85, 0.85, 0.85}, t.major ? 1.0 : 0.5);
+      const double x = std::round(TickX(fr, t)) + 0.5;
+      Stroke(cr, x, r.top, x, r.top + r.height);
+    }
+    for (const Tick& t : yticks) {
+      SetColor(cr, Rgb{0.85, 0.85, 0.85}, t.major ? 1.0 : 0.5);
+      const double y = std::round(TickY(fr, t)) + 0.5;
+      Stroke(cr, r.left, y, r.left + r.width, y);
+    }
+  }
+
+  // Series in the order added, clipped to the plot area.
+  static void Series(cairo_t* cr, const Frame& fr, const Axes& a) {
+    const PixelRect& r = fr.area;
+    cairo_save(cr);
+    cairo_rectangle(cr, r.left, r.top, r.width, r.height);
+    cairo_clip(cr);
+    for (const auto& e : a.order_) {
+      switch (e.kind) {
+        case Axes::Entry::kImage:
+          DrawImage(cr, fr, a.images_[e.index]);
+          break;
+        case Axes::Entry::kBand: {
+          const BandSeries& s = a.bands_[e.index];
+          const auto ok = [&](std::size_t i) {
+            return Finite(fr.Px(s.x[i])) && Finite(fr.Py(s.lower[i])) && Finite(fr.Py(s.upper[i]));
+          };
+          ForRuns(s.x.size(), ok, [&](std::size_t b, std::size_t end) {
+            for (std::size_t i = b; i < end; ++i)
+              cairo_line_to(cr, fr.Px(s.x[i]), fr.Py(s.upper[i]));
+            for (std::size_t i = end; i-- > b;) cairo_line_to(cr, fr.Px(s.x[i]), fr.Py(s.lower[i]));
+            cairo_close_path(cr);
+            SetColor(cr, s.color, s.alpha);
+            cairo_fill(cr);
+          });
+          break;
+        }
+        case Axes::Entry::kLine: {
+          const LineSeries& s = a.lines_[e.index];
+          const auto ok = [&](std::size_t i) {
+            return Finite(fr.Px(s.x[i])) && Finite(fr.Py(s.y[i]));
+          };
+          SetColor(cr, s.color);
+          cairo_set_line_width(cr, s.width_px);
+          const double dash[] = {6.0, 4.0};
+          cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
+          ForRuns(s.x.size(), ok, [&](std::size_t b, std::size_t end) {
+            cairo_move_to(cr, fr.Px(s.x[b]), fr.Py(s.y[b]));
+            for (std::size_t i = b + 1; i < end; ++i)
+              cairo_line_to(cr, fr.Px(s.x[i]), fr.Py(s.y[i]));
+            if (end - b == 1) cairo_line_to(cr, fr.Px(s.x[b]) + 0.01, fr.Py(s.y[b]));
+            cairo_stroke(cr);
+          });
+          cairo_set_dash(cr, dash, 0, 0);
+          break;
+        }
+        case Axes::Entry::kScatter: {
+          const ScatterSeries& s = a.scatters_[e.index];
+          for (std::size_t i = 0; i < s.x.size(); ++i) {
+            const double px = fr.Px(s.x[i]), py = fr.Py(s.y[i]);
+            if (!Finite(px) || !Finite(py)) continue;
+            SetColor(cr, s.colors.empty() ? s.color : s.colors[i]);
+            cairo_new_sub_path(cr);
+            cairo_arc(cr, px, py, s.radius_px, 0, 2 * kPiLocal);
+            cairo_fill(cr);
+          }
+          break;
+        }
+        case Axes::Entry::kMarker: {
+          const MarkerSeries& s = a.markers_[e.index];
+          for (std::size_t i = 0; i < s.x.size(); ++i) {
+            const double px = fr.Px(s.x[i]), py = fr.Py(s.y[i]);
+            if (Finite(px) && Finite(py)) DrawMarker(cr, s, px, py);
+          }
+          break;
+        }
+      }
+    }
+    cairo_restore(cr);
+  }
+
+  // Frame, ticks and labels (and the first image's colour bar).
+  static void FrameAndLabels(cairo_t* cr, const Frame& fr, const Axes& a,
+                             const std::vector<Tick>& xticks, const std::vector<Tick>& yticks,
+                             double font) {
+    const PixelRect& r = fr.area;
+    SetColor(cr, plot_colors::kBlack);
+    cairo_set_line_width(cr, 1.0);
+    cairo_rectangle(cr, std::round(r.left) + 0.5, std::round(r.top) + 0.5, std::round(r.width),
+                    std::round(r.height));
+    cairo_stroke(cr);
+    for (const Tick& t : xticks) {
+      const double x = TickX(fr, t), bottom = r.top + r.height;
+      Stroke(cr, x, bottom, x, bottom + (t.major ? 5 : 3));
+      DrawText(cr, t.label, x, bottom + 0.5 * font, 0.5, 0.0);
+    }
+    for (const Tick& t : yticks) {
+      const double y = TickY(fr, t);
+      Stroke(cr, r.left, y, r.left - (t.major ? 5 : 3), y);
+      DrawText(cr, t.label, r.left - 0.6 * font, y, 1.0, 0.5);
+    }
+    DrawText(cr, a.x_label_, r.left + r.width / 2, r.top + r.height + 1.9 * font, 0.5, 0.0);
+    DrawText(cr, a.y_label_, 1.0 * font, r.top + r.height / 2, 0.5, 0.5, -kPiLocal / 2);
+    if (!a.title_.empty()) {
+      cairo_select_font_face(cr, kFontFace, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
+      DrawText(cr, a.title_, r.left + r.width / 2, r.top - 0.4 * font, 0.5, 1.0);
+      cairo_select_font_face(cr, kFontFace, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    }
+    for (const auto& im : a.images_)
+      if (!im.colorbar_label.empty()) {
+        DrawColorbar(cr, fr, im, font);
+        break;
+      }
+  }
+
+  // Legend in the corner of the plot area covering the fewest data points.
+  static void Legend(cairo_t* cr, const Frame& fr, const Axes& a, double font) {
+    const PixelRect& r = fr.area;
+    struct Item {
+      Axes::Entry entry;
+      std::string label;
+    };
+    std::vector<Item> items;
+    double text_w = 0;
+    for (const auto& e : a.order_) {
+      std::string label;
+      switch (e.kind) {
+        case Axes::Entry::kLine:
+          label = a.lines_[e.index].label;
+          break;
+        case Axes::Entry::kScatter:
+          label = a.scatters_[e.index].label;
+          break;
+        case Axes::Entry::kBand:
+          label = a.bands_[e.index].label;
+          break;
+        case Axes::Entry::kMarker:
+          label = a.markers_[e.index].label;
+          break;
+        case Axes::Entry::kImage:
+          break;
+      }
+      if (label.empty()) continue;
+      items.push_back({e, label});
+      text_w = std::max(text_w, TextWidth(cr, label));
+    }
+    if (!items.empty()) {
+      const double row_h = 1.4 * font, sample_w = 2.2 * font, pad = 0.5 * font;
+      const double box_w = pad * 3 + sample_w + text_w, box_h = pad * 2 + row_h * items.size();
+      // The corner covering the fewest data points: top right, top left,
+      // bottom right, bottom left.
+      const double m = 0.5 * font;
+      const double corners[4][2] = {{r.left + r.width - box_w - m, r.top + m},
+                                    {r.left + m, r.top + m},
+                                    {r.left + r.width - box_w - m, r.top + r.height - box_h - m},
+                                    {r.left + m, r.top + r.height - box_h - m}};
+      std::array<long, 4> covered{};
+      const auto count = [&](const std::vector<double>& xs, const std::vector<double>& ys) {
+        for (std::size_t i = 0; i < xs.size() && i < ys.size(); ++i) {
+          const double px = fr.Px(xs[i]), py = fr.Py(ys[i]);
+          for (int c = 0; c < 4; ++c)
+            covered[c] += px >= corners[c][0] && px <= corners[c][0] + box_w &&
+                          py >= corners[c][1] && py <= corners[c][1] + box_h;
+        }
+      };
+      for (const auto& s : a.lines_) count(s.x, s.y);
+      for (const auto& s : a.scatters_) count(s.x, s.y);
+      for (const auto& s : a.markers_) count(s.x, s.y);
+      for (const auto& s : a.bands_) {
+        count(s.x, s.lower);
+        count(s.x, s.upper);
+      }
+      const int best =
+          static_cast<int>(std::min_element(covered.begin(), covered.end()) - covered.begin());
+      const double bx = corners[best][0], by = corners[best][1];
+      cairo_rectangle(cr, bx, by, box_w, box_h);
+      cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+      cairo_fill_preserve(cr);
+      SetColor(cr, Rgb{0.6, 0.6, 0.6});
+      cairo_stroke(cr);
+      for (std::size_t k = 0; k < items.size(); ++k) {
+        const double cy = by + pad + row_h * (k + 0.5), sx = bx + pad;
+        const auto& e = items[k].entry;
+        switch (e.kind) {
+          case Axes::Entry::kLine: {
+            const auto& s = a.lines_[e.index];
+            SetColor(cr, s.color);
+            cairo_set_line_width(cr, s.width_px);
+            const double dash[] = {6.0, 4.0};
+            cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
+            cairo_move_to(cr, sx, cy);
+            cairo_line_to(cr, sx + sample_w, cy);
+            cairo_stroke(cr);
+            cairo_set_dash(cr, dash, 0, 0);
+            break;
+          }
+          case Axes::Entry::kScatter: {
+            const auto& s = a.scatters_[e.index];
+            SetColor(cr, s.color);
+            cairo_new_sub_path(cr);
+            cairo_arc(cr, sx + sample_w / 2, cy, std::max(3.0, s.radius_px), 0, 2 * kPiLocal);
+            cairo_fill(cr);
+            break;
+          }
+          case Axes::Entry::kBand: {
+            const auto& s = a.bands_[e.index];
+            SetColor(cr, s.color, s.alpha);
+            cairo_rectangle(cr, sx, cy - 0.4 * font, sample_w, 0.8 * font);
+            cairo_fill(cr);
+            break;
+          }
+          case Axes::Entry::kMarker:
+            DrawMarker(cr, a.markers_[e.index], sx + sample_w / 2, cy);
+            break;
+          case Axes::Entry::kImage:
+            break;
+        }
+        SetColor(cr, plot_colors::kBlack);
+        DrawText(cr, items[k].label, sx + sample_w + pad, cy, 0.0, 0.5);
+      }
+    }
+  }
+};
+
 bool Figure::Save(const std::string& path, std::string* error) const {
   try {
     OutputFile out(path);  // PATH.partial until Commit()
@@ -571,234 +819,10 @@ bool Figure::Save(OutputFile* out, std::string* error) const {
     const auto xticks = MakeTicks(fr.x0, fr.x1, a.log_x_, a.x_tick_step_, r.width / (7 * font));
     const auto yticks = MakeTicks(fr.y0, fr.y1, a.log_y_, a.y_tick_step_, r.height / (3 * font));
 
-    // Tick values are already axis values (log10 on log axes).
-    const auto tick_x = [&](const Tick& t) {
-      return r.left + (t.value - fr.x0) / (fr.x1 - fr.x0) * r.width;
-    };
-    const auto tick_y = [&](const Tick& t) {
-      return r.top + r.height - (t.value - fr.y0) / (fr.y1 - fr.y0) * r.height;
-    };
-    const auto stroke = [cr](double x0, double y0, double x1, double y1) {
-      cairo_move_to(cr, x0, y0);
-      cairo_line_to(cr, x1, y1);
-      cairo_stroke(cr);
-    };
-
-    // Grid, on pixel centres so 1 px lines stay sharp.
-    cairo_set_line_width(cr, 1.0);
-    for (const Tick& t : xticks) {
-      SetColor(cr, Rgb{0.85, 0.85, 0.85}, t.major ? 1.0 : 0.5);
-      const double x = std::round(tick_x(t)) + 0.5;
-      stroke(x, r.top, x, r.top + r.height);
-    }
-    for (const Tick& t : yticks) {
-      SetColor(cr, Rgb{0.85, 0.85, 0.85}, t.major ? 1.0 : 0.5);
-      const double y = std::round(tick_y(t)) + 0.5;
-      stroke(r.left, y, r.left + r.width, y);
-    }
-
-    // Series, clipped to the plot area.
-    cairo_save(cr);
-    cairo_rectangle(cr, r.left, r.top, r.width, r.height);
-    cairo_clip(cr);
-    for (const auto& e : a.order_) {
-      switch (e.kind) {
-        case Axes::Entry::kImage:
-          DrawImage(cr, fr, a.images_[e.index]);
-          break;
-        case Axes::Entry::kBand: {
-          const BandSeries& s = a.bands_[e.index];
-          const auto ok = [&](std::size_t i) {
-            return Finite(fr.Px(s.x[i])) && Finite(fr.Py(s.lower[i])) && Finite(fr.Py(s.upper[i]));
-          };
-          ForRuns(s.x.size(), ok, [&](std::size_t b, std::size_t end) {
-            for (std::size_t i = b; i < end; ++i)
-              cairo_line_to(cr, fr.Px(s.x[i]), fr.Py(s.upper[i]));
-            for (std::size_t i = end; i-- > b;) cairo_line_to(cr, fr.Px(s.x[i]), fr.Py(s.lower[i]));
-            cairo_close_path(cr);
-            SetColor(cr, s.color, s.alpha);
-            cairo_fill(cr);
-          });
-          break;
-        }
-        case Axes::Entry::kLine: {
-          const LineSeries& s = a.lines_[e.index];
-          const auto ok = [&](std::size_t i) {
-            return Finite(fr.Px(s.x[i])) && Finite(fr.Py(s.y[i]));
-          };
-          SetColor(cr, s.color);
-          cairo_set_line_width(cr, s.width_px);
-          const double dash[] = {6.0, 4.0};
-          cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
-          ForRuns(s.x.size(), ok, [&](std::size_t b, std::size_t end) {
-            cairo_move_to(cr, fr.Px(s.x[b]), fr.Py(s.y[b]));
-            for (std::size_t i = b + 1; i < end; ++i)
-              cairo_line_to(cr, fr.Px(s.x[i]), fr.Py(s.y[i]));
-            if (end - b == 1) cairo_line_to(cr, fr.Px(s.x[b]) + 0.01, fr.Py(s.y[b]));
-            cairo_stroke(cr);
-          });
-          cairo_set_dash(cr, dash, 0, 0);
-          break;
-        }
-        case Axes::Entry::kScatter: {
-          const ScatterSeries& s = a.scatters_[e.index];
-          for (std::size_t i = 0; i < s.x.size(); ++i) {
-            const double px = fr.Px(s.x[i]), py = fr.Py(s.y[i]);
-            if (!Finite(px) || !Finite(py)) continue;
-            SetColor(cr, s.colors.empty() ? s.color : s.colors[i]);
-            cairo_new_sub_path(cr);
-            cairo_arc(cr, px, py, s.radius_px, 0, 2 * kPiLocal);
-            cairo_fill(cr);
-          }
-          break;
-        }
-        case Axes::Entry::kMarker: {
-          const MarkerSeries& s = a.markers_[e.index];
-          for (std::size_t i = 0; i < s.x.size(); ++i) {
-            const double px = fr.Px(s.x[i]), py = fr.Py(s.y[i]);
-            if (Finite(px) && Finite(py)) DrawMarker(cr, s, px, py);
-          }
-          break;
-        }
-      }
-    }
-    cairo_restore(cr);
-
-    // Frame, ticks and labels.
-    SetColor(cr, plot_colors::kBlack);
-    cairo_set_line_width(cr, 1.0);
-    cairo_rectangle(cr, std::round(r.left) + 0.5, std::round(r.top) + 0.5, std::round(r.width),
-                    std::round(r.height));
-    cairo_stroke(cr);
-    for (const Tick& t : xticks) {
-      const double x = tick_x(t), bottom = r.top + r.height;
-      stroke(x, bottom, x, bottom + (t.major ? 5 : 3));
-      DrawText(cr, t.label, x, bottom + 0.5 * font, 0.5, 0.0);
-    }
-    for (const Tick& t : yticks) {
-      const double y = tick_y(t);
-      stroke(r.left, y, r.left - (t.major ? 5 : 3), y);
-      DrawText(cr, t.label, r.left - 0.6 * font, y, 1.0, 0.5);
-    }
-    DrawText(cr, a.x_label_, r.left + r.width / 2, r.top + r.height + 1.9 * font, 0.5, 0.0);
-    DrawText(cr, a.y_label_, 1.0 * font, r.top + r.height / 2, 0.5, 0.5, -kPiLocal / 2);
-    if (!a.title_.empty()) {
-      cairo_select_font_face(cr, kFontFace, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
-      DrawText(cr, a.title_, r.left + r.width / 2, r.top - 0.4 * font, 0.5, 1.0);
-      cairo_select_font_face(cr, kFontFace, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-    }
-    for (const auto& im : a.images_)
-      if (!im.colorbar_label.empty()) {
-        DrawColorbar(cr, fr, im, font);
-        break;
-      }
-
-    // Legend, top right inside the plot area.
-    if (a.legend_) {
-      struct Item {
-        Axes::Entry entry;
-        std::string label;
-      };
-      std::vector<Item> items;
-      double text_w = 0;
-      for (const auto& e : a.order_) {
-        std::string label;
-        switch (e.kind) {
-          case Axes::Entry::kLine:
-            label = a.lines_[e.index].label;
-            break;
-          case Axes::Entry::kScatter:
-            label = a.scatters_[e.index].label;
-            break;
-          case Axes::Entry::kBand:
-            label = a.bands_[e.index].label;
-            break;
-          case Axes::Entry::kMarker:
-            label = a.markers_[e.index].label;
-            break;
-          case Axes::Entry::kImage:
-            break;
-        }
-        if (label.empty()) continue;
-        items.push_back({e, label});
-        text_w = std::max(text_w, TextWidth(cr, label));
-      }
-      if (!items.empty()) {
-        const double row_h = 1.4 * font, sample_w = 2.2 * font, pad = 0.5 * font;
-        const double box_w = pad * 3 + sample_w + text_w, box_h = pad * 2 + row_h * items.size();
-        // The corner covering the fewest data points: top right, top left,
-        // bottom right, bottom left.
-        const double m = 0.5 * font;
-        const double corners[4][2] = {{r.left + r.width - box_w - m, r.top + m},
-                                      {r.left + m, r.top + m},
-                                      {r.left + r.width - box_w - m, r.top + r.height - box_h - m},
-                                      {r.left + m, r.top + r.height - box_h - m}};
-        std::array<long, 4> covered{};
-        const auto count = [&](const std::vector<double>& xs, const std::vector<double>& ys) {
-          for (std::size_t i = 0; i < xs.size() && i < ys.size(); ++i) {
-            const double px = fr.Px(xs[i]), py = fr.Py(ys[i]);
-            for (int c = 0; c < 4; ++c)
-              covered[c] += px >= corners[c][0] && px <= corners[c][0] + box_w &&
-                            py >= corners[c][1] && py <= corners[c][1] + box_h;
-          }
-        };
-        for (const auto& s : a.lines_) count(s.x, s.y);
-        for (const auto& s : a.scatters_) count(s.x, s.y);
-        for (const auto& s : a.markers_) count(s.x, s.y);
-        for (const auto& s : a.bands_) {
-          count(s.x, s.lower);
-          count(s.x, s.upper);
-        }
-        const int best =
-            static_cast<int>(std::min_element(covered.begin(), covered.end()) - covered.begin());
-        const double bx = corners[best][0], by = corners[best][1];
-        cairo_rectangle(cr, bx, by, box_w, box_h);
-        cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
-        cairo_fill_preserve(cr);
-        SetColor(cr, Rgb{0.6, 0.6, 0.6});
-        cairo_stroke(cr);
-        for (std::size_t k = 0; k < items.size(); ++k) {
-          const double cy = by + pad + row_h * (k + 0.5), sx = bx + pad;
-          const auto& e = items[k].entry;
-          switch (e.kind) {
-            case Axes::Entry::kLine: {
-              const auto& s = a.lines_[e.index];
-              SetColor(cr, s.color);
-              cairo_set_line_width(cr, s.width_px);
-              const double dash[] = {6.0, 4.0};
-              cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
-              cairo_move_to(cr, sx, cy);
-              cairo_line_to(cr, sx + sample_w, cy);
-              cairo_stroke(cr);
-              cairo_set_dash(cr, dash, 0, 0);
-              break;
-            }
-            case Axes::Entry::kScatter: {
-              const auto& s = a.scatters_[e.index];
-              SetColor(cr, s.color);
-              cairo_new_sub_path(cr);
-              cairo_arc(cr, sx + sample_w / 2, cy, std::max(3.0, s.radius_px), 0, 2 * kPiLocal);
-              cairo_fill(cr);
-              break;
-            }
-            case Axes::Entry::kBand: {
-              const auto& s = a.bands_[e.index];
-              SetColor(cr, s.color, s.alpha);
-              cairo_rectangle(cr, sx, cy - 0.4 * font, sample_w, 0.8 * font);
-              cairo_fill(cr);
-              break;
-            }
-            case Axes::Entry::kMarker:
-              DrawMarker(cr, a.markers_[e.index], sx + sample_w / 2, cy);
-              break;
-            case Axes::Entry::kImage:
-              break;
-          }
-          SetColor(cr, plot_colors::kBlack);
-          DrawText(cr, items[k].label, sx + sample_w + pad, cy, 0.0, 0.5);
-        }
-      }
-    }
+    AxesPainter::Grid(cr, fr, xticks, yticks);
+    AxesPainter::Series(cr, fr, a);
+    AxesPainter::FrameAndLabels(cr, fr, a, xticks, yticks, font);
+    if (a.legend_) AxesPainter::Legend(cr, fr, a, font);
   }
 
   cairo_destroy(cr);

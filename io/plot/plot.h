@@ -118,6 +118,7 @@ class Axes {
 
  private:
   friend class Figure;
+  friend struct AxesPainter;  // plot.cpp: Figure::Save's drawing steps
   struct Entry {
     enum Kind { kLine, kScatter, kBand, kImage, kMarker } kind;
     std::size_t index;
