@@ -211,6 +211,150 @@ double EvaluateCandidate(const SppSolver::Options& options, const io::KlobucharP
   return corrections_m;
 }
 
+// Geometry, corrections and residual of every active candidate at `pos`.
+void EvaluateActive(const SppSolver::Options& options, const io::KlobucharParams& klobuchar,
+                    const io::GnssTime& time, const Eigen::Vector3d& pos, bool fine,
+                    const std::vector<bool>& active,
+                    const std::map<io::GnssSystem, double>& clock_m, std::vector<Candidate>* all) {
+  Geodetic geo;
+  const bool on_earth = pos.norm() > 1.0e3;
+  Eigen::Matrix3d r_enu_ecef = Eigen::Matrix3d::Identity();
+  if (on_earth) {
+    geo = GeodeticFromEcef(pos);
+    r_enu_ecef = RotationEnuFromEcef(geo.lat_deg * io::kDegToRad, geo.lon_deg * io::kDegToRad);
+  }
+  for (std::size_t i = 0; i < all->size(); ++i) {
+    if (!active[i]) continue;
+    Candidate& c = (*all)[i];
+    const double corrections_m =
+        EvaluateCandidate(options, klobuchar, time, pos, geo, r_enu_ecef, on_earth, fine, &c);
+    const auto clock = clock_m.find(c.sat.system);
+    const double clock_term_m = clock == clock_m.end() ? 0.0 : clock->second;
+    c.residual_m =
+        c.pseudorange_m + kC * c.sat_clock_s - (c.range_m + clock_term_m + corrections_m);
+  }
+}
+
+// Rows of the next fit: active candidates, above the mask in the fine pass;
+// a clock column per system in order of appearance.
+void SelectRows(const std::vector<Candidate>& all, const std::vector<bool>& active, bool fine,
+                const Eigen::Vector3d& pos, double mask_rad, std::vector<int>* rows,
+                std::map<io::GnssSystem, int>* column) {
+  rows->clear();
+  column->clear();
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (!active[i]) continue;
+    if (fine && pos.norm() > 1.0e3 && all[i].azel.elevation_rad < mask_rad) continue;
+    rows->push_back(static_cast<int>(i));
+    if (!column->count(all[i].sat.system)) {
+      const int next = 3 + static_cast<int>(column->size());
+      (*column)[all[i].sat.system] = next;
+    }
+  }
+}
+
+// The position fit's solution: position, clocks, used satellites, residual
+// RMS, DOP; false (with the message) for a GDOP above max_gdop or a height
+// off the Earth's surface (the far-away mirror solution).
+bool FinishPosition(const SppSolver::Options& options, const std::vector<Candidate>& all,
+                    const std::vector<int>& rows, const std::map<io::GnssSystem, int>& column,
+                    std::map<io::GnssSystem, double>& clock_m, const Eigen::MatrixXd& design,
+                    const Eigen::Vector3d& pos, const std::string& notes, SppSolution* sol) {
+  sol->position_ecef_m = pos;
+  for (const auto& [system, col] : column) sol->clock_bias_s[system] = clock_m[system] / kC;
+  sol->num_sats = static_cast<int>(rows.size());
+  double ss = 0.0;
+  for (const int i : rows) {
+    sol->used.push_back(all[i].sat);
+    ss += all[i].residual_m * all[i].residual_m;
+  }
+  sol->residual_rms_m = std::sqrt(ss / std::max<int>(1, sol->num_sats));
+  const Eigen::MatrixXd q = (design.transpose() * design).inverse();
+  sol->gdop = std::sqrt(q.trace());
+  sol->pdop = std::sqrt(q(0, 0) + q(1, 1) + q(2, 2));
+  if (!(sol->gdop <= options.max_gdop)) {
+    sol->message = "GDOP " + Fmt("%.1f", sol->gdop) + " exceeds max_gdop";
+    AppendMessage(&sol->message, notes);
+    return false;
+  }
+  // Pseudorange equations also have a far-away mirror solution; a vehicle
+  // receiver is near the surface.
+  const double height_m = GeodeticFromEcef(pos).h_m;
+  if (!(height_m > kMinHeight_m && height_m < kMaxHeight_m)) {
+    sol->message = "implausible height " + Fmt("%.0f", height_m) + " m";
+    AppendMessage(&sol->message, notes);
+    return false;
+  }
+  sol->valid = true;
+  sol->message = notes;
+  return true;
+}
+
+// Velocity and clock drift from the Doppler of the position fit's satellites
+// `rows`: D = -range_rate / lambda, with range_rate = e . (v_sat - v_rx) +
+// c (drift_rx - drift_sat). A Doppler outlier is removed while 5 remain.
+// Returns why there is no velocity, or notes on removed outliers.
+std::string SolveVelocity(const SppSolver::Options& options, const std::vector<Candidate>& all,
+                          const std::vector<int>& rows, SppSolution* sol) {
+  std::vector<int> vrows;
+  for (const int i : rows)
+    if (all[i].doppler_hz == all[i].doppler_hz) vrows.push_back(i);
+  std::string velocity_note;
+  for (;;) {
+    const int n = static_cast<int>(vrows.size());
+    if (n < 4) {
+      velocity_note = "velocity: " + std::to_string(n) + " Doppler measurements, need 4";
+      break;
+    }
+    Eigen::MatrixXd h(n, 4);
+    Eigen::VectorXd v(n), w(n);
+    for (int r = 0; r < n; ++r) {
+      const Candidate& c = all[vrows[r]];
+      const double tau_s = c.range_m / kC;
+      const Eigen::Vector3d sat_vel =
+          RotateForSignalTravel(c.state.velocity_ecef_mps, tau_s, c.omega_radps);
+      // Light time changes while the range changes: with X = R(w tau) s(t - tau) - r(t),
+      // d|X|/dt = e.(R v_s - v_r) / k, k = 1 + e.(R v_s - w dR/da s) / c (2 mm/s at 800 m/s).
+      const Eigen::Vector3d frame_rate(c.sat_pos_m.y(), -c.sat_pos_m.x(), 0.0);
+      const double k = 1.0 + c.los.dot(sat_vel - c.omega_radps * frame_rate) / kC;
+      const double wavelength_m = kC / c.frequency_hz;
+      const double range_rate_mps = -wavelength_m * c.doppler_hz;
+      h.block<1, 3>(r, 0) = -c.los.transpose() / k;
+      h(r, 3) = 1.0;
+      v(r) = range_rate_mps - c.los.dot(sat_vel) / k + kC * c.state.clock_drift_sps;
+      const double s = std::max(std::sin(c.azel.elevation_rad), 0.05);
+      w(r) = s / options.doppler_sigma_mps;
+    }
+    const Eigen::VectorXd x = (w.asDiagonal() * h).colPivHouseholderQr().solve(w.asDiagonal() * v);
+    const Eigen::VectorXd post = v - h * x;
+    int worst = 0;
+    for (int r = 1; r < n; ++r)
+      if (std::abs(post(r)) > std::abs(post(worst))) worst = r;
+    if (std::abs(post(worst)) > options.doppler_outlier_threshold_mps) {
+      if (n - 1 >= 5) {
+        AppendMessage(&velocity_note, all[vrows[worst]].sat.ToString() +
+                                          " Doppler outlier, residual " + Fmt("%.2f", post(worst)) +
+                                          " m/s");
+        vrows.erase(vrows.begin() + worst);
+        continue;
+      }
+      velocity_note = "velocity: Doppler residual " + Fmt("%.2f", post(worst)) +
+                      " m/s too large and too few satellites to remove it";
+      break;
+    }
+    if (!x.allFinite()) {
+      velocity_note = "velocity: singular geometry";
+      break;
+    }
+    sol->velocity_ecef_mps = x.head<3>();
+    sol->clock_drift_sps = x(3) / kC;
+    sol->velocity_residual_rms_mps = std::sqrt(post.squaredNorm() / n);
+    sol->velocity_valid = true;
+    break;
+  }
+  return velocity_note;
+}
+
 }  // namespace
 
 double SppSolution::ReceiverClockBias_s() const {
@@ -321,41 +465,10 @@ SppSolution SppSolver::Solve(const io::ObsEpoch& epoch, const SatStateFunction& 
   // epoch's solution) skips the coarse pass from the Earth's centre.
   bool fine = pos.norm() > 1.0e6;
 
-  // Geometry, corrections and residual of every active candidate at `pos`.
   auto evaluate = [&]() {
-    Geodetic geo;
-    const bool on_earth = pos.norm() > 1.0e3;
-    Eigen::Matrix3d r_enu_ecef = Eigen::Matrix3d::Identity();
-    if (on_earth) {
-      geo = GeodeticFromEcef(pos);
-      r_enu_ecef = RotationEnuFromEcef(geo.lat_deg * io::kDegToRad, geo.lon_deg * io::kDegToRad);
-    }
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      if (!active[i]) continue;
-      Candidate& c = all[i];
-      const double corrections_m = EvaluateCandidate(options_, klobuchar, epoch.time, pos, geo,
-                                                     r_enu_ecef, on_earth, fine, &c);
-      const auto clock = clock_m.find(c.sat.system);
-      const double clock_term_m = clock == clock_m.end() ? 0.0 : clock->second;
-      c.residual_m =
-          c.pseudorange_m + kC * c.sat_clock_s - (c.range_m + clock_term_m + corrections_m);
-    }
+    EvaluateActive(options_, klobuchar, epoch.time, pos, fine, active, clock_m, &all);
   };
-
-  // Rows of the next fit: active candidates, above the mask in the fine pass.
-  auto select_rows = [&]() {
-    rows.clear();
-    column.clear();
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      if (!active[i]) continue;
-      if (fine && pos.norm() > 1.0e3 && all[i].azel.elevation_rad < mask_rad) continue;
-      rows.push_back(static_cast<int>(i));
-      if (!column.count(all[i].sat.system)) {
-        const int next = 3 + static_cast<int>(column.size());
-        column[all[i].sat.system] = next;
-      }
-    }
-  };
+  auto select_rows = [&]() { SelectRows(all, active, fine, pos, mask_rad, &rows, &column); };
 
   Eigen::MatrixXd design;  // unweighted, of the last fit
   // One Gauss-Newton pass; false (with a message) if it cannot be solved.
@@ -447,93 +560,9 @@ SppSolution SppSolver::Solve(const io::ObsEpoch& epoch, const SatStateFunction& 
                              Fmt("%.1f", all[i].azel.elevation_rad * io::kRadToDeg) + " deg)");
   }
 
-  sol.position_ecef_m = pos;
-  for (const auto& [system, col] : column) sol.clock_bias_s[system] = clock_m[system] / kC;
-  sol.num_sats = static_cast<int>(rows.size());
-  double ss = 0.0;
-  for (const int i : rows) {
-    sol.used.push_back(all[i].sat);
-    ss += all[i].residual_m * all[i].residual_m;
-  }
-  sol.residual_rms_m = std::sqrt(ss / std::max<int>(1, sol.num_sats));
-  const Eigen::MatrixXd q = (design.transpose() * design).inverse();
-  sol.gdop = std::sqrt(q.trace());
-  sol.pdop = std::sqrt(q(0, 0) + q(1, 1) + q(2, 2));
-  if (!(sol.gdop <= options_.max_gdop)) {
-    sol.message = "GDOP " + Fmt("%.1f", sol.gdop) + " exceeds max_gdop";
-    AppendMessage(&sol.message, notes);
-    return sol;
-  }
-  // Pseudorange equations also have a far-away mirror solution; a vehicle
-  // receiver is near the surface.
-  const double height_m = GeodeticFromEcef(pos).h_m;
-  if (!(height_m > kMinHeight_m && height_m < kMaxHeight_m)) {
-    sol.message = "implausible height " + Fmt("%.0f", height_m) + " m";
-    AppendMessage(&sol.message, notes);
-    return sol;
-  }
-  sol.valid = true;
-  sol.message = notes;
+  if (!FinishPosition(options_, all, rows, column, clock_m, design, pos, notes, &sol)) return sol;
 
-  // Velocity and clock drift: D = -range_rate / lambda, with
-  // range_rate = e . (v_sat - v_rx) + c (drift_rx - drift_sat).
-  std::vector<int> vrows;
-  for (const int i : rows)
-    if (all[i].doppler_hz == all[i].doppler_hz) vrows.push_back(i);
-  std::string velocity_note;
-  for (;;) {
-    const int n = static_cast<int>(vrows.size());
-    if (n < 4) {
-      velocity_note = "velocity: " + std::to_string(n) + " Doppler measurements, need 4";
-      break;
-    }
-    Eigen::MatrixXd h(n, 4);
-    Eigen::VectorXd v(n), w(n);
-    for (int r = 0; r < n; ++r) {
-      const Candidate& c = all[vrows[r]];
-      const double tau_s = c.range_m / kC;
-      const Eigen::Vector3d sat_vel =
-          RotateForSignalTravel(c.state.velocity_ecef_mps, tau_s, c.omega_radps);
-      // Light time changes while the range changes: with X = R(w tau) s(t - tau) - r(t),
-      // d|X|/dt = e.(R v_s - v_r) / k, k = 1 + e.(R v_s - w dR/da s) / c (2 mm/s at 800 m/s).
-      const Eigen::Vector3d frame_rate(c.sat_pos_m.y(), -c.sat_pos_m.x(), 0.0);
-      const double k = 1.0 + c.los.dot(sat_vel - c.omega_radps * frame_rate) / kC;
-      const double wavelength_m = kC / c.frequency_hz;
-      const double range_rate_mps = -wavelength_m * c.doppler_hz;
-      h.block<1, 3>(r, 0) = -c.los.transpose() / k;
-      h(r, 3) = 1.0;
-      v(r) = range_rate_mps - c.los.dot(sat_vel) / k + kC * c.state.clock_drift_sps;
-      const double s = std::max(std::sin(c.azel.elevation_rad), 0.05);
-      w(r) = s / options_.doppler_sigma_mps;
-    }
-    const Eigen::VectorXd x = (w.asDiagonal() * h).colPivHouseholderQr().solve(w.asDiagonal() * v);
-    const Eigen::VectorXd post = v - h * x;
-    int worst = 0;
-    for (int r = 1; r < n; ++r)
-      if (std::abs(post(r)) > std::abs(post(worst))) worst = r;
-    if (std::abs(post(worst)) > options_.doppler_outlier_threshold_mps) {
-      if (n - 1 >= 5) {
-        AppendMessage(&velocity_note, all[vrows[worst]].sat.ToString() +
-                                          " Doppler outlier, residual " + Fmt("%.2f", post(worst)) +
-                                          " m/s");
-        vrows.erase(vrows.begin() + worst);
-        continue;
-      }
-      velocity_note = "velocity: Doppler residual " + Fmt("%.2f", post(worst)) +
-                      " m/s too large and too few satellites to remove it";
-      break;
-    }
-    if (!x.allFinite()) {
-      velocity_note = "velocity: singular geometry";
-      break;
-    }
-    sol.velocity_ecef_mps = x.head<3>();
-    sol.clock_drift_sps = x(3) / kC;
-    sol.velocity_residual_rms_mps = std::sqrt(post.squaredNorm() / n);
-    sol.velocity_valid = true;
-    break;
-  }
-  AppendMessage(&sol.message, velocity_note);
+  AppendMessage(&sol.message, SolveVelocity(options_, all, rows, &sol));
   return sol;
 }
 
