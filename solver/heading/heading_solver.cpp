@@ -109,6 +109,69 @@ AmbiguityValidation::Options HeadingSolver::Options::ValidationOptions() const {
   return v;
 }
 
+namespace {
+
+// Step 3's input: the refined candidates (sorted by SSR) as the vehicle's
+// attitude, with the free-length fit of the best one (the length test judges
+// the best only); the candidates also go to the summary.
+AmbiguityValidation::Input ValidationInput(const HeadingSolver::Options& o, const DdSystem& system,
+                                           const std::vector<SphereRefiner::Result>& refined,
+                                           double fallback_second,
+                                           std::vector<HeadingSolver::Candidate>* candidates) {
+  const double length = o.baseline_length_m;
+  AmbiguityValidation::Input vin;
+  vin.num_rows = system.NumRows();
+  vin.nominal_length_m = length;
+  vin.length_sigma_m = o.baseline_sigma_m;
+  vin.fallback_second_ssr =
+      refined.size() > 1 ? std::numeric_limits<double>::infinity() : fallback_second;
+  for (const auto& r : refined) {
+    vin.candidates.push_back({r.ssr, r.pitch_deg - o.mounting_pitch_deg, r.b_enu_m.norm()});
+    HeadingSolver::Candidate c;
+    c.heading_deg = io::Wrap360_deg(r.heading_deg - o.mounting_yaw_deg);
+    c.pitch_deg = r.pitch_deg - o.mounting_pitch_deg;
+    c.ssr = r.ssr;
+    c.converged = r.converged;
+    candidates->push_back(c);
+  }
+  // The length test needs the free fit of the best candidate only (the
+  // validation judges the best; refined is sorted by SSR).
+  vin.candidates.front().free_length = FreeLengthFit::Compute(system, refined.front().integers);
+  return vin;
+}
+
+// Step 4's fix from the winner: attitude (mounting removed), covariance,
+// test statistics, integers and the Cramer-Rao bound.
+void FillFromWinner(const HeadingSolver::Options& o, const DdSystem& system,
+                    const SphereRefiner::Result& win, const AmbiguityValidation::Result& v,
+                    const AmbiguityValidation::Input& vin, const AmbiguityValidation::Options& vopt,
+                    HeadingFix* fix) {
+  fix->baseline_enu_m = win.b_enu_m;
+  fix->length_m = win.b_enu_m.norm();
+  fix->heading_deg = io::Wrap360_deg(win.heading_deg - o.mounting_yaw_deg);
+  fix->pitch_deg = win.pitch_deg - o.mounting_pitch_deg;
+  fix->covariance_deg2 =
+      win.covariance_valid
+          ? win.covariance_deg2
+          : Eigen::Matrix2d(Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  fix->ssr = win.ssr;
+  fix->ratio = v.ratio;
+  if (v.chi2_threshold > 0.0) fix->chi2_ratio = v.ssr_best / v.chi2_threshold;
+  if (const FreeLengthFit& fl = vin.candidates[v.best_index].free_length;
+      AmbiguityValidation::FreeLengthMeaningful(fl, vopt)) {
+    fix->free_length_m = fl.length_m;
+    fix->free_length_sigma_m = fl.sigma_m;
+  }
+  fix->ambiguities = win.integers;
+  const auto crb = CramerRao::Compute(system, win.b_enu_m);
+  if (crb.valid) {
+    fix->crb_heading_deg = crb.sigma_heading_deg;
+    fix->crb_pitch_deg = crb.sigma_pitch_deg;
+  }
+}
+
+}  // namespace
+
 HeadingSolver::HeadingSolver(const Options& options) : options_(options) {}
 
 HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) const {
@@ -218,24 +281,8 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
             [](const auto& a, const auto& b) { return a.ssr < b.ssr; });
 
   // 3. Validation.
-  AmbiguityValidation::Input vin;
-  vin.num_rows = system.NumRows();
-  vin.nominal_length_m = length;
-  vin.length_sigma_m = options_.baseline_sigma_m;
-  vin.fallback_second_ssr =
-      refined.size() > 1 ? std::numeric_limits<double>::infinity() : fallback_second;
-  for (const auto& r : refined) {
-    vin.candidates.push_back({r.ssr, r.pitch_deg - options_.mounting_pitch_deg, r.b_enu_m.norm()});
-    Candidate c;
-    c.heading_deg = io::Wrap360_deg(r.heading_deg - options_.mounting_yaw_deg);
-    c.pitch_deg = r.pitch_deg - options_.mounting_pitch_deg;
-    c.ssr = r.ssr;
-    c.converged = r.converged;
-    summary.candidates.push_back(c);
-  }
-  // The length test needs the free fit of the best candidate only (the
-  // validation judges the best; refined is sorted by SSR).
-  vin.candidates.front().free_length = FreeLengthFit::Compute(system, refined.front().integers);
+  const AmbiguityValidation::Input vin =
+      ValidationInput(options_, system, refined, fallback_second, &summary.candidates);
   summary.validation = AmbiguityValidation::Validate(vin, vopt);
 
   // 4. The winner with its covariance.
@@ -245,29 +292,7 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
   const SphereRefiner::Result best =
       SphereRefiner::RefineWithIntegers(system, length, best0.b_enu_m, best0.integers, copt);
   const SphereRefiner::Result& win = best.converged && best.covariance_valid ? best : best0;
-  fix.baseline_enu_m = win.b_enu_m;
-  fix.length_m = win.b_enu_m.norm();
-  fix.heading_deg = io::Wrap360_deg(win.heading_deg - options_.mounting_yaw_deg);
-  fix.pitch_deg = win.pitch_deg - options_.mounting_pitch_deg;
-  fix.covariance_deg2 =
-      win.covariance_valid
-          ? win.covariance_deg2
-          : Eigen::Matrix2d(Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN()));
-  fix.ssr = win.ssr;
-  fix.ratio = summary.validation.ratio;
-  if (summary.validation.chi2_threshold > 0.0)
-    fix.chi2_ratio = summary.validation.ssr_best / summary.validation.chi2_threshold;
-  if (const FreeLengthFit& fl = vin.candidates[summary.validation.best_index].free_length;
-      AmbiguityValidation::FreeLengthMeaningful(fl, vopt)) {
-    fix.free_length_m = fl.length_m;
-    fix.free_length_sigma_m = fl.sigma_m;
-  }
-  fix.ambiguities = win.integers;
-  const auto crb = CramerRao::Compute(system, win.b_enu_m);
-  if (crb.valid) {
-    fix.crb_heading_deg = crb.sigma_heading_deg;
-    fix.crb_pitch_deg = crb.sigma_pitch_deg;
-  }
+  FillFromWinner(options_, system, win, summary.validation, vin, vopt, &fix);
   if (summary.validation.passed && win.covariance_valid) {
     fix.status = FixStatus::kFixed;
     return finish(FixReason::kNone, "");
