@@ -137,6 +137,76 @@ struct Polisher {
   }
 };
 
+// Polishes the best lattice minima (by lattice cost, `minima` sorted), then
+// keeps distinct ones by polished cost as the seeds.
+void PolishAndPick(const WrappedPhaseCost& cost, double length_m,
+                   const GridSearch::Options& options, double spacing,
+                   const Eigen::Matrix<double, 3, Eigen::Dynamic>& dirs,
+                   const std::vector<double>& costs, const std::vector<long long>& minima,
+                   GridSearch::Result* result) {
+  struct Candidate {
+    Eigen::Vector3d u;
+    double cost;
+  };
+  std::vector<Candidate> candidates;
+  const Polisher polisher(cost, length_m);
+  const std::size_t num_polish =
+      std::min<std::size_t>(minima.size(), static_cast<std::size_t>(options.polish_candidates));
+  for (std::size_t c = 0; c < minima.size(); ++c) {
+    Eigen::Vector3d u = dirs.col(minima[c]);
+    double c_cost = costs[minima[c]];
+    if (c < num_polish) {
+      const Eigen::Vector3d b = polisher.Run(u);
+      const double polished = cost(b);
+      if (polished <= c_cost) {
+        u = b.normalized();
+        c_cost = polished;
+      }
+    } else if (candidates.size() >= static_cast<std::size_t>(options.max_seeds) &&
+               c >= num_polish) {
+      break;
+    }
+    candidates.push_back({u, c_cost});
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+  const double min_sep = options.min_separation_spacings * spacing;
+  std::vector<Eigen::Vector3d> kept;
+  for (const Candidate& c : candidates) {
+    bool distinct = true;
+    for (const auto& k : kept)
+      if ((k - c.u).norm() <= min_sep) distinct = false;
+    if (!distinct) continue;
+    kept.push_back(c.u);
+    SearchSeed seed;
+    seed.azimuth_rad = std::atan2(c.u.x(), c.u.y());
+    if (seed.azimuth_rad < 0) seed.azimuth_rad += 2.0 * io::kPi;
+    seed.elevation_rad = std::asin(std::clamp(c.u.z(), -1.0, 1.0));
+    seed.cost = c.cost;
+    result->seeds.push_back(seed);
+    if (static_cast<int>(result->seeds.size()) >= options.max_seeds) break;
+  }
+}
+
+// Fibonacci index offsets that can hold a neighbour within sqrt(neighbour_chord2)
+// of a lattice point in the band [z_min, z_max] (see Run).
+std::vector<long long> NeighbourOffsets(long long total, double spacing, double z_min, double z_max,
+                                        double neighbour_chord2) {
+  const double max_dz = 1.5 * spacing;
+  const double rho_min = std::sqrt(std::max(0.0, 1.0 - std::max(z_min * z_min, z_max * z_max)));
+  std::vector<long long> fib;
+  for (long long a = 1, b = 2; a < total; std::swap(a, b), b += a) {
+    const double dz = 2.0 * static_cast<double>(a) / static_cast<double>(total);
+    if (dz > max_dz) break;
+    const double daz = std::fmod(static_cast<double>(a) * kGoldenAngle_rad, 2.0 * io::kPi);
+    const double bound = dz * dz + 2.0 * rho_min * rho_min * (1.0 - std::cos(daz));
+    // The margin covers rounding in the lattice's directions (~1e-14).
+    if (bound * (1.0 - 1e-9) - 1e-12 > neighbour_chord2) continue;
+    fib.push_back(a);
+  }
+  return fib;
+}
+
 }  // namespace
 
 bool GridSearch::Options::IsValid(std::string* error) const {
@@ -281,18 +351,8 @@ GridSearch::Result GridSearch::Run(const DdSystem& system, double length_m,
   // bound exceeds the neighbour distance are never neighbours and are not
   // tried (most of them: typically 3-4 of ~13 remain).
   const double neighbour_chord2 = std::pow(1.5 * spacing, 2);
-  const double max_dz = 1.5 * spacing;
-  const double rho_min = std::sqrt(std::max(0.0, 1.0 - std::max(z_min * z_min, z_max * z_max)));
-  std::vector<long long> fib;
-  for (long long a = 1, b = 2; a < total; std::swap(a, b), b += a) {
-    const double dz = 2.0 * static_cast<double>(a) / static_cast<double>(total);
-    if (dz > max_dz) break;
-    const double daz = std::fmod(static_cast<double>(a) * kGoldenAngle_rad, 2.0 * io::kPi);
-    const double bound = dz * dz + 2.0 * rho_min * rho_min * (1.0 - std::cos(daz));
-    // The margin covers rounding in the lattice's directions (~1e-14).
-    if (bound * (1.0 - 1e-9) - 1e-12 > neighbour_chord2) continue;
-    fib.push_back(a);
-  }
+  const std::vector<long long> fib =
+      NeighbourOffsets(total, spacing, z_min, z_max, neighbour_chord2);
   thread_local std::vector<char> reused_is_min;
   std::vector<char> local_is_min;
   std::vector<char>& is_min = reuse ? reused_is_min : local_is_min;
@@ -320,49 +380,7 @@ GridSearch::Result GridSearch::Run(const DdSystem& system, double length_m,
   std::sort(minima.begin(), minima.end(),
             [&](long long a, long long b) { return costs[a] < costs[b]; });
 
-  // Polish the best minima, then pick distinct ones by polished cost.
-  struct Candidate {
-    Eigen::Vector3d u;
-    double cost;
-  };
-  std::vector<Candidate> candidates;
-  const Polisher polisher(cost, length_m);
-  const std::size_t num_polish =
-      std::min<std::size_t>(minima.size(), static_cast<std::size_t>(options.polish_candidates));
-  for (std::size_t c = 0; c < minima.size(); ++c) {
-    Eigen::Vector3d u = dirs.col(minima[c]);
-    double c_cost = costs[minima[c]];
-    if (c < num_polish) {
-      const Eigen::Vector3d b = polisher.Run(u);
-      const double polished = cost(b);
-      if (polished <= c_cost) {
-        u = b.normalized();
-        c_cost = polished;
-      }
-    } else if (candidates.size() >= static_cast<std::size_t>(options.max_seeds) &&
-               c >= num_polish) {
-      break;
-    }
-    candidates.push_back({u, c_cost});
-  }
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
-  const double min_sep = options.min_separation_spacings * spacing;
-  std::vector<Eigen::Vector3d> kept;
-  for (const Candidate& c : candidates) {
-    bool distinct = true;
-    for (const auto& k : kept)
-      if ((k - c.u).norm() <= min_sep) distinct = false;
-    if (!distinct) continue;
-    kept.push_back(c.u);
-    SearchSeed seed;
-    seed.azimuth_rad = std::atan2(c.u.x(), c.u.y());
-    if (seed.azimuth_rad < 0) seed.azimuth_rad += 2.0 * io::kPi;
-    seed.elevation_rad = std::asin(std::clamp(c.u.z(), -1.0, 1.0));
-    seed.cost = c.cost;
-    result.seeds.push_back(seed);
-    if (static_cast<int>(result.seeds.size()) >= options.max_seeds) break;
-  }
+  PolishAndPick(cost, length_m, options, spacing, dirs, costs, minima, &result);
   if (result.seeds.empty()) result.message = "no local minimum in the pitch band";
   return result;
 }
