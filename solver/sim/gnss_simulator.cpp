@@ -104,6 +104,100 @@ struct GaussMarkov {
   }
 };
 
+// Elevation and line of sight (ENU, from the base) of what a receiver reports.
+using SeenSignals = std::map<std::pair<io::SatId, io::Signal>, std::pair<double, Eigen::Vector3d>>;
+
+// The epoch's truth: satellites both receivers report and the single-epoch
+// Cramer-Rao bound of their DD geometry (unit zenith sigma scaled by the
+// scenario's phase sigma).
+void AddTruthBound(const Scenario& s, const SeenSignals (&seen)[2], const bool (&reported)[2],
+                   SimTruthEpoch* truth) {
+  std::set<io::SatId> common;
+  std::map<std::pair<io::GnssSystem, io::Signal>, std::vector<std::pair<double, Eigen::Vector3d>>>
+      groups;
+  if (reported[0] && reported[1]) {
+    for (const auto& [ks, v] : seen[0]) {
+      if (!seen[1].count(ks)) continue;
+      common.insert(ks.first);
+      groups[{ks.first.system, ks.second}].push_back(v);
+    }
+  }
+  truth->num_sats = static_cast<int>(common.size());
+  DdSystem dd;
+  std::vector<double> sd_var;               // per row, and the reference's, per group
+  std::vector<std::pair<int, int>> blocks;  // first row, count
+  for (auto& [g, list] : groups) {
+    if (list.size() < 2) continue;
+    std::sort(list.begin(), list.end(),
+              [](const auto& a, const auto& b) { return a.first > b.first; });
+    // GLONASS FDMA: the channel-0 wavelength for every row (the bound
+    // moves by < 0.5 %).
+    const double lambda = kC / *io::CarrierFrequency_hz(g.first, g.second.band);
+    // Unit zenith sigma of 1 m; the bound scales linearly with sigma0.
+    auto var = [&](double el) {
+      const double sg = 1.0 / lambda / std::sin(el);
+      return 2.0 * sg * sg;
+    };
+    const int first = dd.NumRows();
+    for (std::size_t i = 1; i < list.size(); ++i) {
+      DdRow row;
+      row.wavelength_m = lambda;
+      row.h_enu_cpm = -(list[i].second - list[0].second) / lambda;
+      row.elevation_rad = list[i].first;
+      row.ref_elevation_rad = list[0].first;
+      dd.rows.push_back(row);
+      sd_var.push_back(var(list[i].first));
+    }
+    blocks.push_back({first, static_cast<int>(list.size()) - 1});
+    sd_var.push_back(var(list[0].first));  // marker for the block's reference
+  }
+  truth->crb_heading_deg = truth->crb_pitch_deg = std::nan("");
+  if (dd.NumRows() >= 2) {
+    const int n = dd.NumRows();
+    dd.covariance_cycles2 = Eigen::MatrixXd::Zero(n, n);
+    std::size_t v = 0;
+    for (const auto& [first, count] : blocks) {
+      const double ref_var = sd_var[v + count];
+      for (int i = 0; i < count; ++i) {
+        dd.covariance_cycles2(first + i, first + i) = sd_var[v + i];
+      }
+      dd.covariance_cycles2.block(first, first, count, count).array() += ref_var;
+      v += count + 1;
+    }
+    const CramerRao::Result crb = CramerRao::Compute(dd, truth->b_enu_m);
+    if (crb.valid) {
+      truth->crb_heading_deg = crb.sigma_heading_deg * s.noise.phase_sigma_m;
+      truth->crb_pitch_deg = crb.sigma_pitch_deg * s.noise.phase_sigma_m;
+    }
+  }
+}
+
+// The two RINEX 3.04 headers: observation types C, L, D, S of every signal.
+void FillHeaders(const Scenario& s, const Eigen::Vector3d (&approx_ecef_m)[2],
+                 GnssSimulator::Result* result) {
+  for (int r = 0; r < 2; ++r) {
+    io::RinexObsHeader& h = r == 0 ? result->base_header : result->rover_header;
+    h.version = 3.04;
+    h.satellite_system =
+        result->signals.size() == 1 ? io::SystemLetter(result->signals.begin()->first) : 'M';
+    h.program = "dualheading simulate";
+    h.marker_name = r == 0 ? "BASE" : "ROVER";
+    h.receiver_number = r == 0 ? "1" : "2";
+    h.receiver_type = "DUALHEADING SIM";
+    h.antenna_type = "SIMULATED";
+    h.approx_position_ecef_m = approx_ecef_m[r];
+    for (const auto& [sys, sigs] : result->signals) {
+      auto& codes = h.obs_types[sys];
+      for (const auto& sig : sigs)
+        for (char kind : {'C', 'L', 'D', 'S'}) codes.push_back(std::string{kind} + sig.ToString());
+    }
+    h.interval_s = 1.0 / s.rate_hz;
+    h.first_obs = s.start;
+    h.time_system = io::TimeScale::kGps;
+    h.signal_strength_unit = "DBHZ";
+  }
+}
+
 }  // namespace
 
 GnssSimulator::GnssSimulator(const io::NavData& nav) : GnssSimulator(nav, Options{}) {}
@@ -179,28 +273,8 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
     return base + R_ecef_enu * BaselineEnu(s.baseline_length_m, pose_at(t_s));
   };
 
-  // Headers.
-  for (int r = 0; r < 2; ++r) {
-    io::RinexObsHeader& h = r == 0 ? result.base_header : result.rover_header;
-    h.version = 3.04;
-    h.satellite_system =
-        result.signals.size() == 1 ? io::SystemLetter(result.signals.begin()->first) : 'M';
-    h.program = "dualheading simulate";
-    h.marker_name = r == 0 ? "BASE" : "ROVER";
-    h.receiver_number = r == 0 ? "1" : "2";
-    h.receiver_type = "DUALHEADING SIM";
-    h.antenna_type = "SIMULATED";
-    h.approx_position_ecef_m = antenna(r, s.start);
-    for (const auto& [sys, sigs] : result.signals) {
-      auto& codes = h.obs_types[sys];
-      for (const auto& sig : sigs)
-        for (char kind : {'C', 'L', 'D', 'S'}) codes.push_back(std::string{kind} + sig.ToString());
-    }
-    h.interval_s = 1.0 / s.rate_hz;
-    h.first_obs = s.start;
-    h.time_system = io::TimeScale::kGps;
-    h.signal_strength_unit = "DBHZ";
-  }
+  const Eigen::Vector3d approx_ecef_m[2] = {antenna(0, s.start), antenna(1, s.start)};
+  FillHeaders(s, approx_ecef_m, &result);
 
   const long n_epochs = static_cast<long>(std::floor(s.duration_s * s.rate_hz + 1e-9));
   std::mt19937_64 noise_rng[2] = {std::mt19937_64(s.seed * 2 + 11),
@@ -231,7 +305,7 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
     }
 
     // Elevation and line of sight (ENU, from the base) of what each receiver reports.
-    std::map<std::pair<io::SatId, io::Signal>, std::pair<double, Eigen::Vector3d>> seen[2];
+    SeenSignals seen[2];
     bool reported[2] = {false, false};
     for (int r = 0; r < 2; ++r) {
       bool out = false;
@@ -363,65 +437,7 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
       (r == 0 ? result.base : result.rover).push_back(std::move(epoch));
     }
 
-    // Truth: common satellites and the CRB of their DD geometry.
-    std::set<io::SatId> common;
-    std::map<std::pair<io::GnssSystem, io::Signal>, std::vector<std::pair<double, Eigen::Vector3d>>>
-        groups;
-    if (reported[0] && reported[1]) {
-      for (const auto& [ks, v] : seen[0]) {
-        if (!seen[1].count(ks)) continue;
-        common.insert(ks.first);
-        groups[{ks.first.system, ks.second}].push_back(v);
-      }
-    }
-    truth.num_sats = static_cast<int>(common.size());
-    DdSystem dd;
-    std::vector<double> sd_var;               // per row, and the reference's, per group
-    std::vector<std::pair<int, int>> blocks;  // first row, count
-    for (auto& [g, list] : groups) {
-      if (list.size() < 2) continue;
-      std::sort(list.begin(), list.end(),
-                [](const auto& a, const auto& b) { return a.first > b.first; });
-      // GLONASS FDMA: the channel-0 wavelength for every row (the bound
-      // moves by < 0.5 %).
-      const double lambda = kC / *io::CarrierFrequency_hz(g.first, g.second.band);
-      // Unit zenith sigma of 1 m; the bound scales linearly with sigma0.
-      auto var = [&](double el) {
-        const double sg = 1.0 / lambda / std::sin(el);
-        return 2.0 * sg * sg;
-      };
-      const int first = dd.NumRows();
-      for (std::size_t i = 1; i < list.size(); ++i) {
-        DdRow row;
-        row.wavelength_m = lambda;
-        row.h_enu_cpm = -(list[i].second - list[0].second) / lambda;
-        row.elevation_rad = list[i].first;
-        row.ref_elevation_rad = list[0].first;
-        dd.rows.push_back(row);
-        sd_var.push_back(var(list[i].first));
-      }
-      blocks.push_back({first, static_cast<int>(list.size()) - 1});
-      sd_var.push_back(var(list[0].first));  // marker for the block's reference
-    }
-    truth.crb_heading_deg = truth.crb_pitch_deg = std::nan("");
-    if (dd.NumRows() >= 2) {
-      const int n = dd.NumRows();
-      dd.covariance_cycles2 = Eigen::MatrixXd::Zero(n, n);
-      std::size_t v = 0;
-      for (const auto& [first, count] : blocks) {
-        const double ref_var = sd_var[v + count];
-        for (int i = 0; i < count; ++i) {
-          dd.covariance_cycles2(first + i, first + i) = sd_var[v + i];
-        }
-        dd.covariance_cycles2.block(first, first, count, count).array() += ref_var;
-        v += count + 1;
-      }
-      const CramerRao::Result crb = CramerRao::Compute(dd, truth.b_enu_m);
-      if (crb.valid) {
-        truth.crb_heading_deg = crb.sigma_heading_deg * s.noise.phase_sigma_m;
-        truth.crb_pitch_deg = crb.sigma_pitch_deg * s.noise.phase_sigma_m;
-      }
-    }
+    AddTruthBound(s, seen, reported, &truth);
     result.truth.push_back(truth);
   }
   if (vehicle) {
