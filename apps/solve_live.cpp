@@ -42,6 +42,10 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
     std::fprintf(stderr, "solve: %s\n", e.what());
     return kExitRuntime;
   }
+  writer->set_nmea_options(live.nmea);
+  if (writer->server() && !live.quiet)
+    std::fprintf(stderr, "solve: serving the output on %s\n", writer->server()->address().c_str());
+  const bool nmea = format == io::HeadingFormat::kNmea;
   const auto t0 = Clock::now();
   auto seconds = [t0](Clock::time_point t) {
     return std::chrono::duration<double>(t - t0).count();
@@ -69,7 +73,8 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
     while (pairer.Pop(seconds(Clock::now()), &d)) {
       const auto result = pipeline.Process(d.base, d.rover ? &*d.rover : nullptr);
       const double latency_ms = 1e3 * (seconds(Clock::now()) - d.ready_s);
-      writer->Write(ToRecord(result.fix), {latency_ms});
+      writer->Write(ToRecord(result.fix), {latency_ms},
+                    nmea ? NmeaPositionOf(result.base_spp) : std::nullopt);
       latencies_ms.push_back(latency_ms);
       tally.Add(result.fix, result.message);
     }
@@ -160,6 +165,8 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
     }
   }
   writer->Close();
+  if (writer->server() && !live.quiet)
+    std::fprintf(stderr, "tcp output: %s\n", writer->server()->summary().BriefReport().c_str());
   const std::string specs[2] = {base, rover};
   for (int k = 0; k < 2; ++k) {
     if (failed[k]) return epochs_from[k] == 0 ? kExitUsage : kExitRuntime;

@@ -8,6 +8,7 @@
 #include "dualheading/io/angles.h"
 #include "dualheading/io/constants.h"
 #include "dualheading/io/obs_epoch.h"
+#include "dualheading/solver/gnss/geodesy.h"
 
 namespace dualheading::apps {
 namespace {
@@ -85,6 +86,25 @@ io::HeadingRecord ToRecord(const solver::HeadingFix& fix) {
   r.length_m = fix.length_m;
   r.ratio = fix.ratio;
   return r;
+}
+
+std::optional<io::NmeaPosition> NmeaPositionOf(const solver::SppSolution& spp) {
+  if (!spp.valid) return std::nullopt;
+  const solver::Geodetic g = solver::GeodeticFromEcef(spp.position_ecef_m);
+  io::NmeaPosition p;
+  p.lat_deg = g.lat_deg;
+  p.lon_deg = g.lon_deg;
+  p.height_m = g.h_m;
+  p.num_sats = spp.num_sats;
+  p.hdop = spp.hdop;
+  if (spp.velocity_valid) {
+    const Eigen::Vector3d v_enu =
+        solver::RotationEnuFromEcef(g.lat_deg * io::kDegToRad, g.lon_deg * io::kDegToRad) *
+        spp.velocity_ecef_mps;
+    p.speed_mps = std::hypot(v_enu.x(), v_enu.y());
+    p.course_deg = std::atan2(v_enu.x(), v_enu.y()) * io::kRadToDeg;
+  }
+  return p;
 }
 
 solver::HeadingPipeline::Result WithGyroReason(nav::GyroAidedHeading::Result r) {

@@ -254,7 +254,7 @@ void SelectRows(const std::vector<Candidate>& all, const std::vector<bool>& acti
 }
 
 // The position fit's solution: position, clocks, used satellites, residual
-// RMS, DOP; false (with the message) for a GDOP above max_gdop or a height
+// RMS, DOP (GDOP, PDOP, HDOP); false (with the message) for a GDOP above max_gdop or a height
 // off the Earth's surface (the far-away mirror solution).
 bool FinishPosition(const SppSolver::Options& options, const std::vector<Candidate>& all,
                     const std::vector<int>& rows, const std::map<io::GnssSystem, int>& column,
@@ -279,7 +279,14 @@ bool FinishPosition(const SppSolver::Options& options, const std::vector<Candida
   }
   // Pseudorange equations also have a far-away mirror solution; a vehicle
   // receiver is near the surface.
-  const double height_m = GeodeticFromEcef(pos).h_m;
+  const Geodetic geodetic = GeodeticFromEcef(pos);
+  const double height_m = geodetic.h_m;
+  {
+    const Eigen::Matrix3d r =
+        RotationEnuFromEcef(geodetic.lat_deg * io::kDegToRad, geodetic.lon_deg * io::kDegToRad);
+    const Eigen::Matrix3d q_enu = r * q.topLeftCorner<3, 3>() * r.transpose();
+    sol->hdop = std::sqrt(q_enu(0, 0) + q_enu(1, 1));
+  }
   if (!(height_m > kMinHeight_m && height_m < kMaxHeight_m)) {
     sol->message = "implausible height " + Fmt("%.0f", height_m) + " m";
     AppendMessage(&sol->message, notes);
