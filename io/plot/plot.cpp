@@ -451,22 +451,6 @@ PixelRect Figure::PlotArea(std::size_t i) const {
   return r;
 }
 
-void Figure::DataToPixel(std::size_t i, double x, double y, double* px, double* py) const {
-  Frame fr;
-  fr.area = PlotArea(i);
-  const Axes& a = axes_.at(i);
-  double x0, x1, y0, y1;
-  a.Limits(&x0, &x1, &y0, &y1);
-  fr.log_x = a.log_x_;
-  fr.log_y = a.log_y_;
-  fr.x0 = AxisValue(x0, a.log_x_);
-  fr.x1 = AxisValue(x1, a.log_x_);
-  fr.y0 = AxisValue(y0, a.log_y_);
-  fr.y1 = AxisValue(y1, a.log_y_);
-  *px = fr.Px(x);
-  *py = fr.Py(y);
-}
-
 namespace {
 
 bool CheckSeries(const std::vector<LineSeries>& lines, const std::vector<ScatterSeries>& scatters,
@@ -501,6 +485,20 @@ bool CheckSeries(const std::vector<LineSeries>& lines, const std::vector<Scatter
 // Figure::Save's steps per axes: grid, series, frame with ticks and labels,
 // legend. A friend of Axes (plot.h), so they read its series.
 struct AxesPainter {
+  // The axes' limits (after auto-scaling) in axis values, on `area`.
+  static Frame FrameOf(const Axes& a, const PixelRect& area) {
+    Frame fr;
+    fr.area = area;
+    double x0, x1, y0, y1;
+    a.Limits(&x0, &x1, &y0, &y1);
+    fr.log_x = a.log_x_;
+    fr.log_y = a.log_y_;
+    fr.x0 = AxisValue(x0, a.log_x_);
+    fr.x1 = AxisValue(x1, a.log_x_);
+    fr.y0 = AxisValue(y0, a.log_y_);
+    fr.y1 = AxisValue(y1, a.log_y_);
+    return fr;
+  }
   // Tick values are already axis values (log10 on log axes).
   static double TickX(const Frame& fr, const Tick& t) {
     const PixelRect& r = fr.area;
@@ -746,6 +744,12 @@ struct AxesPainter {
   }
 };
 
+void Figure::DataToPixel(std::size_t i, double x, double y, double* px, double* py) const {
+  const Frame fr = AxesPainter::FrameOf(axes_.at(i), PlotArea(i));
+  *px = fr.Px(x);
+  *py = fr.Py(y);
+}
+
 bool Figure::Save(const std::string& path, std::string* error) const {
   try {
     OutputFile out(path);  // PATH.partial until Commit()
@@ -799,16 +803,7 @@ bool Figure::Save(OutputFile* out, std::string* error) const {
 
   for (std::size_t ai = 0; ai < axes_.size(); ++ai) {
     const Axes& a = axes_[ai];
-    Frame fr;
-    fr.area = PlotArea(ai);
-    double x0, x1, y0, y1;
-    a.Limits(&x0, &x1, &y0, &y1);
-    fr.log_x = a.log_x_;
-    fr.log_y = a.log_y_;
-    fr.x0 = AxisValue(x0, a.log_x_);
-    fr.x1 = AxisValue(x1, a.log_x_);
-    fr.y0 = AxisValue(y0, a.log_y_);
-    fr.y1 = AxisValue(y1, a.log_y_);
+    const Frame fr = AxesPainter::FrameOf(a, PlotArea(ai));
     if (!Finite(fr.x0) || !Finite(fr.x1) || !(fr.x1 > fr.x0) || !Finite(fr.y0) || !Finite(fr.y1) ||
         !(fr.y1 > fr.y0)) {
       cairo_destroy(cr);

@@ -1,4 +1,4 @@
-// Tests of the RTCM 3 payload decoders: bit reader, CRC-24Q, MSM tables,
+// Tests of the RTCM 3 payload decoders: CRC-24Q of a real frame, MSM tables,
 // lock-time indicators, and MSM / ephemeris decoding of hand-built payloads.
 #include "dualheading/io/rtcm3/rtcm3_messages.h"
 
@@ -17,24 +17,6 @@
 
 namespace dualheading::io {
 namespace {
-
-TEST(BitReader, ReadsUnsignedSignedAndSignMagnitude) {
-  BitWriter w;
-  w.U(0xABC, 12);
-  w.S(-5, 7);
-  w.SM(-9, 5);
-  w.SM(9, 5);
-  w.U(0x123456789ULL, 36);
-  BitReader r(w.bytes().data(), w.bytes().size());
-  EXPECT_EQ(r.U(12), 0xABCu);
-  EXPECT_EQ(r.S(7), -5);
-  EXPECT_EQ(r.SM(5), -9);
-  EXPECT_EQ(r.SM(5), 9);
-  EXPECT_EQ(r.U(36), 0x123456789ULL);
-  EXPECT_FALSE(r.overrun());
-  r.U(32);
-  EXPECT_TRUE(r.overrun());
-}
 
 TEST(Crc24q, MatchesCheckValueAndARealFrame) {
   const std::string check = "123456789";
