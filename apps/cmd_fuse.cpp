@@ -20,6 +20,7 @@
 #include "dualheading/io/csv/imu_csv.h"
 #include "dualheading/io/csv/wheel_csv.h"
 #include "dualheading/io/diagnostics.h"
+#include "dualheading/io/json/heading_jsonl.h"
 #include "dualheading/io/json/imu_calibration_file.h"
 #include "dualheading/io/output/output_file.h"
 #include "dualheading/nav/fusion/gao_smoother.h"
@@ -95,7 +96,7 @@ int RunFuse(FuseArgs args) {
     if (!args.imu_calibration_path.empty())
       calibrations = io::ImuCalibrationFile::Read(args.imu_calibration_path);
     wheels = io::WheelCsv::Read(args.wheels_path, &warnings);
-    records = io::HeadingCsv::Read(args.heading_path, &warnings);
+    records = io::ReadHeadingFile(args.heading_path, &warnings);
   } catch (const io::ParseError& e) {
     std::cerr << "dualheading fuse: " << e.what() << "\n";
     return kExitUsage;
@@ -210,7 +211,9 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
       ->check(FiniteRange(0, 1e4, "Hz"))
       ->capture_default_str();
   cmd->add_option("--wheels", args->wheels_path, "Wheel tick CSV")->required();
-  cmd->add_option("--heading", args->heading_path, "Heading CSV from `solve`")->required();
+  cmd->add_option("--heading", args->heading_path,
+                  "Heading file from `solve`: CSV or JSON lines (--format jsonl)")
+      ->required();
   cmd->add_option("--output", args->output_path,
                   "Output CSV, - for stdout; written as OUTPUT.partial and renamed at the end; "
                   "never one of the inputs")
@@ -227,14 +230,18 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
       ->check(FiniteRange(1e-3, 60, "s"))
       ->capture_default_str();
   AddGyroModelOptions(cmd, &o.gyro, "");
-  cmd->add_option("--wheel-circumference-m", o.wheel_circumference_m, "Rear wheel circumference")
+  cmd->add_option("--wheel-circumference-m", o.wheel_circumference_m,
+                  "Rear wheel circumference [m]")
       ->check(FiniteRange(0, 10, "m", LowerBound::kExclusive))
       ->capture_default_str();
   cmd->add_option("--ticks-per-rev", o.ticks_per_revolution, "Encoder ticks per revolution")
       ->check(IntegerRange(1, 1000000))
       ->capture_default_str();
-  cmd->add_option("--baseline-yaw-offset-deg", o.baseline_yaw_offset_deg,
-                  "Antenna baseline yaw in the vehicle frame")
+  // The name `solve` gives the same angle; the old name stays an alias.
+  cmd->add_option("--mounting-yaw-deg,--baseline-yaw-offset-deg", o.baseline_yaw_offset_deg,
+                  "Antenna axis yaw relative to the vehicle axis, as in `solve`: vehicle heading "
+                  "= heading fix - this (0 when `solve --mounting-yaw-deg` already removed it) "
+                  "[deg]")
       ->check(FiniteRange(-180, 180, "deg"))
       ->capture_default_str();
   cmd->add_option("--window-steps", o.window_steps, "Sliding window length [steps]")
