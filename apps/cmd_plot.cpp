@@ -16,6 +16,7 @@
 #include "apps/commands.h"
 #include "apps/log_inputs.h"
 #include "apps/option_checks.h"
+#include "dualheading/io/angles.h"
 #include "dualheading/io/constants.h"
 #include "dualheading/io/csv/csv_table.h"
 #include "dualheading/io/csv/heading_csv.h"
@@ -44,9 +45,6 @@ struct PlotArgs {
   double grid_step_deg = 0.5;
   int epoch_index = 0;
 };
-
-// Angle difference folded to [-180, 180).
-double Wrap180(double deg) { return deg - 360.0 * std::floor((deg + 180.0) / 360.0); }
 
 // A row of gray crosses below the data at the epochs without a solution
 // (status none), so that gaps in the curves are told apart from missing
@@ -268,7 +266,7 @@ int RunError(const PlotArgs& a) {
     }
     ++matched;
     if (r[i].status == io::HeadingStatus::kNone) continue;
-    eh[i] = Wrap180(r[i].heading_deg - truth_heading);
+    eh[i] = io::Wrap180_deg(r[i].heading_deg - truth_heading);
     ep[i] = r[i].pitch_deg - truth_pitch;
     sh[i] = r[i].sigma_heading_deg;
     sp[i] = r[i].sigma_pitch_deg;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <utility>
 
+#include "dualheading/io/angles.h"
 #include "dualheading/io/constants.h"
 #include "dualheading/io/obs_epoch.h"
 #include "dualheading/solver/gnss/geodesy.h"
@@ -106,7 +107,7 @@ std::optional<io::NmeaPosition> NmeaPositionOf(const solver::SppSolution& spp) {
   return p;
 }
 
-solver::HeadingPipeline::EpochResult WithGyroReason(nav::GyroAidedHeading::EpochResult r) {
+solver::HeadingPipeline::Result WithGyroReason(nav::GyroAidedHeading::Result r) {
   solver::HeadingFix& fix = r.pipeline.fix;
   if (fix.status == solver::FixStatus::kFixed)
     fix.reason = solver::FixReason::kNone;  // e.g. a realignment at a rejected fix
@@ -152,8 +153,7 @@ void SolveTally::Print(std::FILE* out) const {
   std::fprintf(out, "epochs %ld  fixed %ld (%.1f%%)  float %ld  none %ld\n", epochs, fixed,
                epochs ? 100.0 * fixed / epochs : 0.0, floats, epochs - fixed - floats);
   if (fixed > 0) {
-    double mean = std::atan2(sin_sum, cos_sum) * io::kRadToDeg;
-    if (mean < 0) mean += 360.0;
+    const double mean = io::Wrap360_deg(std::atan2(sin_sum, cos_sum) * io::kRadToDeg);
     std::fprintf(out, "mean heading of fixed epochs %.3f deg, mean satellites %.1f\n", mean,
                  static_cast<double>(sats_sum) / fixed);
   }

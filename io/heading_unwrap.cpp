@@ -5,15 +5,13 @@
 #include <cmath>
 #include <limits>
 
+#include "dualheading/io/angles.h"
 #include "dualheading/io/constants.h"
 
 namespace dualheading::io {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// Angle difference folded to [-180, 180).
-double Wrap180(double deg) { return deg - 360.0 * std::floor((deg + 180.0) / 360.0); }
 
 // Whole turns so that the median of the finite values lies in [0, 360).
 void CenterMedian(std::vector<double>* values) {
@@ -32,7 +30,7 @@ std::vector<double> ContinuityUnwrap(const std::vector<double>& angles_deg) {
   for (std::size_t i = 0; i < angles_deg.size(); ++i) {
     const double h = angles_deg[i];
     if (!std::isfinite(h)) continue;
-    out[i] = std::isfinite(prev) ? prev + Wrap180(h - prev) : h;
+    out[i] = std::isfinite(prev) ? prev + Wrap180_deg(h - prev) : h;
     prev = out[i];
   }
   return out;
@@ -78,7 +76,7 @@ std::vector<double> UnwrapHeadingSeries(const std::vector<HeadingRecord>& record
   for (std::size_t i = 0; i < n; ++i) {
     if (std::isfinite(out[i]) || !std::isfinite(solved[i])) continue;
     const double ref = std::isfinite(reference[i]) ? reference[i] : mean_deg;
-    out[i] = ref + Wrap180(solved[i] - ref);
+    out[i] = ref + Wrap180_deg(solved[i] - ref);
   }
   CenterMedian(&out);
   return out;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "dualheading/io/angles.h"
 #include "dualheading/io/gnss_time.h"
 
 namespace dualheading::io {
@@ -27,8 +28,7 @@ std::string Number(double v, int decimals) {
 // An angle in [0, 360) with two decimals: 359.996 is written 0.00, not 360.00.
 std::string Angle360(double deg) {
   if (!std::isfinite(deg)) return "";
-  double a = std::fmod(deg, 360.0);
-  if (a < 0) a += 360.0;
+  double a = Wrap360_deg(deg);
   if (std::round(a * 100.0) >= 36000.0) a = 0.0;
   return Number(a, 2);
 }

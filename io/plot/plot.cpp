@@ -451,22 +451,6 @@ PixelRect Figure::PlotArea(std::size_t i) const {
   return r;
 }
 
-void Figure::DataToPixel(std::size_t i, double x, double y, double* px, double* py) const {
-  Frame fr;
-  fr.area = PlotArea(i);
-  const Axes& a = axes_.at(i);
-  double x0, x1, y0, y1;
-  a.Limits(&x0, &x1, &y0, &y1);
-  fr.log_x = a.log_x_;
-  fr.log_y = a.log_y_;
-  fr.x0 = AxisValue(x0, a.log_x_);
-  fr.x1 = AxisValue(x1, a.log_x_);
-  fr.y0 = AxisValue(y0, a.log_y_);
-  fr.y1 = AxisValue(y1, a.log_y_);
-  *px = fr.Px(x);
-  *py = fr.Py(y);
-}
-
 namespace {
 
 bool CheckSeries(const std::vector<LineSeries>& lines, const std::vector<ScatterSeries>& scatters,
@@ -498,61 +482,13 @@ bool CheckSeries(const std::vector<LineSeries>& lines, const std::vector<Scatter
 
 }  // namespace
 
-bool Figure::Save(const std::string& path, std::string* error) const {
-  try {
-    OutputFile out(path);  // PATH.partial until Commit()
-    if (!Save(&out, error)) return false;
-    out.Commit();
-    return true;
-  } catch (const OutputError& e) {
-    if (error) *error = std::string("cannot write ") + e.what();
-    return false;
-  }
-}
-
-bool Figure::Save(OutputFile* out, std::string* error) const {
-  const std::string& path = out->path();
-  const auto fail = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
-  if (!options_.IsValid(error)) return false;
-  if (axes_.empty()) return fail("figure has no axes");
-  for (const auto& a : axes_)
-    if (!CheckSeries(a.lines_, a.scatters_, a.bands_, a.images_, a.markers_, error)) return false;
-  const std::string ext = LowerExtension(path);
-  if (ext != "png" && ext != "svg")
-    return fail("unknown plot format '" + ext + "' (use .png or .svg): " + path);
-
-  const int w = options_.width_px, h = options_.height_px;
-  cairo_surface_t* surface = ext == "png"
-                                 ? cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h)
-                                 : cairo_svg_surface_create_for_stream(WriteToOutput, out, w, h);
-  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
-    const std::string m = cairo_status_to_string(cairo_surface_status(surface));
-    cairo_surface_destroy(surface);
-    return fail("cannot create " + path + ": " + m);
-  }
-  cairo_t* cr = cairo_create(surface);
-  const double font = options_.font_size_px;
-  cairo_select_font_face(cr, kFontFace, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, font);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-
-  if (!options_.title.empty()) {
-    SetColor(cr, plot_colors::kBlack);
-    cairo_set_font_size(cr, font * 1.25);
-    DrawText(cr, options_.title, w / 2.0, 1.1 * font, 0.5, 0.5);
-    cairo_set_font_size(cr, font);
-  }
-
-  for (std::size_t ai = 0; ai < axes_.size(); ++ai) {
-    const Axes& a = axes_[ai];
+// Figure::Save's steps per axes: grid, series, frame with ticks and labels,
+// legend. A friend of Axes (plot.h), so they read its series.
+struct AxesPainter {
+  // The axes' limits (after auto-scaling) in axis values, on `area`.
+  static Frame FrameOf(const Axes& a, const PixelRect& area) {
     Frame fr;
-    fr.area = PlotArea(ai);
+    fr.area = area;
     double x0, x1, y0, y1;
     a.Limits(&x0, &x1, &y0, &y1);
     fr.log_x = a.log_x_;
@@ -561,43 +497,43 @@ bool Figure::Save(OutputFile* out, std::string* error) const {
     fr.x1 = AxisValue(x1, a.log_x_);
     fr.y0 = AxisValue(y0, a.log_y_);
     fr.y1 = AxisValue(y1, a.log_y_);
-    if (!Finite(fr.x0) || !Finite(fr.x1) || !(fr.x1 > fr.x0) || !Finite(fr.y0) || !Finite(fr.y1) ||
-        !(fr.y1 > fr.y0)) {
-      cairo_destroy(cr);
-      cairo_surface_destroy(surface);
-      return fail("axes limits must be finite, increasing (and positive on log axes)");
-    }
+    return fr;
+  }
+  // Tick values are already axis values (log10 on log axes).
+  static double TickX(const Frame& fr, const Tick& t) {
     const PixelRect& r = fr.area;
-    const auto xticks = MakeTicks(fr.x0, fr.x1, a.log_x_, a.x_tick_step_, r.width / (7 * font));
-    const auto yticks = MakeTicks(fr.y0, fr.y1, a.log_y_, a.y_tick_step_, r.height / (3 * font));
+    return r.left + (t.value - fr.x0) / (fr.x1 - fr.x0) * r.width;
+  }
+  static double TickY(const Frame& fr, const Tick& t) {
+    const PixelRect& r = fr.area;
+    return r.top + r.height - (t.value - fr.y0) / (fr.y1 - fr.y0) * r.height;
+  }
+  static void Stroke(cairo_t* cr, double x0, double y0, double x1, double y1) {
+    cairo_move_to(cr, x0, y0);
+    cairo_line_to(cr, x1, y1);
+    cairo_stroke(cr);
+  }
 
-    // Tick values are already axis values (log10 on log axes).
-    const auto tick_x = [&](const Tick& t) {
-      return r.left + (t.value - fr.x0) / (fr.x1 - fr.x0) * r.width;
-    };
-    const auto tick_y = [&](const Tick& t) {
-      return r.top + r.height - (t.value - fr.y0) / (fr.y1 - fr.y0) * r.height;
-    };
-    const auto stroke = [cr](double x0, double y0, double x1, double y1) {
-      cairo_move_to(cr, x0, y0);
-      cairo_line_to(cr, x1, y1);
-      cairo_stroke(cr);
-    };
-
-    // Grid, on pixel centres so 1 px lines stay sharp.
+  // Grid, on pixel centres so 1 px lines stay sharp.
+  static void Grid(cairo_t* cr, const Frame& fr, const std::vector<Tick>& xticks,
+                   const std::vector<Tick>& yticks) {
+    const PixelRect& r = fr.area;
     cairo_set_line_width(cr, 1.0);
     for (const Tick& t : xticks) {
       SetColor(cr, Rgb{0.85, 0.85, 0.85}, t.major ? 1.0 : 0.5);
-      const double x = std::round(tick_x(t)) + 0.5;
-      stroke(x, r.top, x, r.top + r.height);
+      const double x = std::round(TickX(fr, t)) + 0.5;
+      Stroke(cr, x, r.top, x, r.top + r.height);
     }
     for (const Tick& t : yticks) {
       SetColor(cr, Rgb{0.85, 0.85, 0.85}, t.major ? 1.0 : 0.5);
-      const double y = std::round(tick_y(t)) + 0.5;
-      stroke(r.left, y, r.left + r.width, y);
+      const double y = std::round(TickY(fr, t)) + 0.5;
+      Stroke(cr, r.left, y, r.left + r.width, y);
     }
+  }
 
-    // Series, clipped to the plot area.
+  // Series in the order added, clipped to the plot area.
+  static void Series(cairo_t* cr, const Frame& fr, const Axes& a) {
+    const PixelRect& r = fr.area;
     cairo_save(cr);
     cairo_rectangle(cr, r.left, r.top, r.width, r.height);
     cairo_clip(cr);
@@ -663,21 +599,26 @@ bool Figure::Save(OutputFile* out, std::string* error) const {
       }
     }
     cairo_restore(cr);
+  }
 
-    // Frame, ticks and labels.
+  // Frame, ticks and labels (and the first image's colour bar).
+  static void FrameAndLabels(cairo_t* cr, const Frame& fr, const Axes& a,
+                             const std::vector<Tick>& xticks, const std::vector<Tick>& yticks,
+                             double font) {
+    const PixelRect& r = fr.area;
     SetColor(cr, plot_colors::kBlack);
     cairo_set_line_width(cr, 1.0);
     cairo_rectangle(cr, std::round(r.left) + 0.5, std::round(r.top) + 0.5, std::round(r.width),
                     std::round(r.height));
     cairo_stroke(cr);
     for (const Tick& t : xticks) {
-      const double x = tick_x(t), bottom = r.top + r.height;
-      stroke(x, bottom, x, bottom + (t.major ? 5 : 3));
+      const double x = TickX(fr, t), bottom = r.top + r.height;
+      Stroke(cr, x, bottom, x, bottom + (t.major ? 5 : 3));
       DrawText(cr, t.label, x, bottom + 0.5 * font, 0.5, 0.0);
     }
     for (const Tick& t : yticks) {
-      const double y = tick_y(t);
-      stroke(r.left, y, r.left - (t.major ? 5 : 3), y);
+      const double y = TickY(fr, t);
+      Stroke(cr, r.left, y, r.left - (t.major ? 5 : 3), y);
       DrawText(cr, t.label, r.left - 0.6 * font, y, 1.0, 0.5);
     }
     DrawText(cr, a.x_label_, r.left + r.width / 2, r.top + r.height + 1.9 * font, 0.5, 0.0);
@@ -692,113 +633,191 @@ bool Figure::Save(OutputFile* out, std::string* error) const {
         DrawColorbar(cr, fr, im, font);
         break;
       }
+  }
 
-    // Legend, top right inside the plot area.
-    if (a.legend_) {
-      struct Item {
-        Axes::Entry entry;
-        std::string label;
+  // Legend in the corner of the plot area covering the fewest data points.
+  static void Legend(cairo_t* cr, const Frame& fr, const Axes& a, double font) {
+    const PixelRect& r = fr.area;
+    struct Item {
+      Axes::Entry entry;
+      std::string label;
+    };
+    std::vector<Item> items;
+    double text_w = 0;
+    for (const auto& e : a.order_) {
+      std::string label;
+      switch (e.kind) {
+        case Axes::Entry::kLine:
+          label = a.lines_[e.index].label;
+          break;
+        case Axes::Entry::kScatter:
+          label = a.scatters_[e.index].label;
+          break;
+        case Axes::Entry::kBand:
+          label = a.bands_[e.index].label;
+          break;
+        case Axes::Entry::kMarker:
+          label = a.markers_[e.index].label;
+          break;
+        case Axes::Entry::kImage:
+          break;
+      }
+      if (label.empty()) continue;
+      items.push_back({e, label});
+      text_w = std::max(text_w, TextWidth(cr, label));
+    }
+    if (!items.empty()) {
+      const double row_h = 1.4 * font, sample_w = 2.2 * font, pad = 0.5 * font;
+      const double box_w = pad * 3 + sample_w + text_w, box_h = pad * 2 + row_h * items.size();
+      // The corner covering the fewest data points: top right, top left,
+      // bottom right, bottom left.
+      const double m = 0.5 * font;
+      const double corners[4][2] = {{r.left + r.width - box_w - m, r.top + m},
+                                    {r.left + m, r.top + m},
+                                    {r.left + r.width - box_w - m, r.top + r.height - box_h - m},
+                                    {r.left + m, r.top + r.height - box_h - m}};
+      std::array<long, 4> covered{};
+      const auto count = [&](const std::vector<double>& xs, const std::vector<double>& ys) {
+        for (std::size_t i = 0; i < xs.size() && i < ys.size(); ++i) {
+          const double px = fr.Px(xs[i]), py = fr.Py(ys[i]);
+          for (int c = 0; c < 4; ++c)
+            covered[c] += px >= corners[c][0] && px <= corners[c][0] + box_w &&
+                          py >= corners[c][1] && py <= corners[c][1] + box_h;
+        }
       };
-      std::vector<Item> items;
-      double text_w = 0;
-      for (const auto& e : a.order_) {
-        std::string label;
+      for (const auto& s : a.lines_) count(s.x, s.y);
+      for (const auto& s : a.scatters_) count(s.x, s.y);
+      for (const auto& s : a.markers_) count(s.x, s.y);
+      for (const auto& s : a.bands_) {
+        count(s.x, s.lower);
+        count(s.x, s.upper);
+      }
+      const int best =
+          static_cast<int>(std::min_element(covered.begin(), covered.end()) - covered.begin());
+      const double bx = corners[best][0], by = corners[best][1];
+      cairo_rectangle(cr, bx, by, box_w, box_h);
+      cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+      cairo_fill_preserve(cr);
+      SetColor(cr, Rgb{0.6, 0.6, 0.6});
+      cairo_stroke(cr);
+      for (std::size_t k = 0; k < items.size(); ++k) {
+        const double cy = by + pad + row_h * (k + 0.5), sx = bx + pad;
+        const auto& e = items[k].entry;
         switch (e.kind) {
-          case Axes::Entry::kLine:
-            label = a.lines_[e.index].label;
+          case Axes::Entry::kLine: {
+            const auto& s = a.lines_[e.index];
+            SetColor(cr, s.color);
+            cairo_set_line_width(cr, s.width_px);
+            const double dash[] = {6.0, 4.0};
+            cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
+            cairo_move_to(cr, sx, cy);
+            cairo_line_to(cr, sx + sample_w, cy);
+            cairo_stroke(cr);
+            cairo_set_dash(cr, dash, 0, 0);
             break;
-          case Axes::Entry::kScatter:
-            label = a.scatters_[e.index].label;
+          }
+          case Axes::Entry::kScatter: {
+            const auto& s = a.scatters_[e.index];
+            SetColor(cr, s.color);
+            cairo_new_sub_path(cr);
+            cairo_arc(cr, sx + sample_w / 2, cy, std::max(3.0, s.radius_px), 0, 2 * kPiLocal);
+            cairo_fill(cr);
             break;
-          case Axes::Entry::kBand:
-            label = a.bands_[e.index].label;
+          }
+          case Axes::Entry::kBand: {
+            const auto& s = a.bands_[e.index];
+            SetColor(cr, s.color, s.alpha);
+            cairo_rectangle(cr, sx, cy - 0.4 * font, sample_w, 0.8 * font);
+            cairo_fill(cr);
             break;
+          }
           case Axes::Entry::kMarker:
-            label = a.markers_[e.index].label;
+            DrawMarker(cr, a.markers_[e.index], sx + sample_w / 2, cy);
             break;
           case Axes::Entry::kImage:
             break;
         }
-        if (label.empty()) continue;
-        items.push_back({e, label});
-        text_w = std::max(text_w, TextWidth(cr, label));
-      }
-      if (!items.empty()) {
-        const double row_h = 1.4 * font, sample_w = 2.2 * font, pad = 0.5 * font;
-        const double box_w = pad * 3 + sample_w + text_w, box_h = pad * 2 + row_h * items.size();
-        // The corner covering the fewest data points: top right, top left,
-        // bottom right, bottom left.
-        const double m = 0.5 * font;
-        const double corners[4][2] = {{r.left + r.width - box_w - m, r.top + m},
-                                      {r.left + m, r.top + m},
-                                      {r.left + r.width - box_w - m, r.top + r.height - box_h - m},
-                                      {r.left + m, r.top + r.height - box_h - m}};
-        std::array<long, 4> covered{};
-        const auto count = [&](const std::vector<double>& xs, const std::vector<double>& ys) {
-          for (std::size_t i = 0; i < xs.size() && i < ys.size(); ++i) {
-            const double px = fr.Px(xs[i]), py = fr.Py(ys[i]);
-            for (int c = 0; c < 4; ++c)
-              covered[c] += px >= corners[c][0] && px <= corners[c][0] + box_w &&
-                            py >= corners[c][1] && py <= corners[c][1] + box_h;
-          }
-        };
-        for (const auto& s : a.lines_) count(s.x, s.y);
-        for (const auto& s : a.scatters_) count(s.x, s.y);
-        for (const auto& s : a.markers_) count(s.x, s.y);
-        for (const auto& s : a.bands_) {
-          count(s.x, s.lower);
-          count(s.x, s.upper);
-        }
-        const int best =
-            static_cast<int>(std::min_element(covered.begin(), covered.end()) - covered.begin());
-        const double bx = corners[best][0], by = corners[best][1];
-        cairo_rectangle(cr, bx, by, box_w, box_h);
-        cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
-        cairo_fill_preserve(cr);
-        SetColor(cr, Rgb{0.6, 0.6, 0.6});
-        cairo_stroke(cr);
-        for (std::size_t k = 0; k < items.size(); ++k) {
-          const double cy = by + pad + row_h * (k + 0.5), sx = bx + pad;
-          const auto& e = items[k].entry;
-          switch (e.kind) {
-            case Axes::Entry::kLine: {
-              const auto& s = a.lines_[e.index];
-              SetColor(cr, s.color);
-              cairo_set_line_width(cr, s.width_px);
-              const double dash[] = {6.0, 4.0};
-              cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
-              cairo_move_to(cr, sx, cy);
-              cairo_line_to(cr, sx + sample_w, cy);
-              cairo_stroke(cr);
-              cairo_set_dash(cr, dash, 0, 0);
-              break;
-            }
-            case Axes::Entry::kScatter: {
-              const auto& s = a.scatters_[e.index];
-              SetColor(cr, s.color);
-              cairo_new_sub_path(cr);
-              cairo_arc(cr, sx + sample_w / 2, cy, std::max(3.0, s.radius_px), 0, 2 * kPiLocal);
-              cairo_fill(cr);
-              break;
-            }
-            case Axes::Entry::kBand: {
-              const auto& s = a.bands_[e.index];
-              SetColor(cr, s.color, s.alpha);
-              cairo_rectangle(cr, sx, cy - 0.4 * font, sample_w, 0.8 * font);
-              cairo_fill(cr);
-              break;
-            }
-            case Axes::Entry::kMarker:
-              DrawMarker(cr, a.markers_[e.index], sx + sample_w / 2, cy);
-              break;
-            case Axes::Entry::kImage:
-              break;
-          }
-          SetColor(cr, plot_colors::kBlack);
-          DrawText(cr, items[k].label, sx + sample_w + pad, cy, 0.0, 0.5);
-        }
+        SetColor(cr, plot_colors::kBlack);
+        DrawText(cr, items[k].label, sx + sample_w + pad, cy, 0.0, 0.5);
       }
     }
+  }
+};
+
+void Figure::DataToPixel(std::size_t i, double x, double y, double* px, double* py) const {
+  const Frame fr = AxesPainter::FrameOf(axes_.at(i), PlotArea(i));
+  *px = fr.Px(x);
+  *py = fr.Py(y);
+}
+
+bool Figure::Save(const std::string& path, std::string* error) const {
+  try {
+    OutputFile out(path);  // PATH.partial until Commit()
+    if (!Save(&out, error)) return false;
+    out.Commit();
+    return true;
+  } catch (const OutputError& e) {
+    if (error) *error = std::string("cannot write ") + e.what();
+    return false;
+  }
+}
+
+bool Figure::Save(OutputFile* out, std::string* error) const {
+  const std::string& path = out->path();
+  const auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (!options_.IsValid(error)) return false;
+  if (axes_.empty()) return fail("figure has no axes");
+  for (const auto& a : axes_)
+    if (!CheckSeries(a.lines_, a.scatters_, a.bands_, a.images_, a.markers_, error)) return false;
+  const std::string ext = LowerExtension(path);
+  if (ext != "png" && ext != "svg")
+    return fail("unknown plot format '" + ext + "' (use .png or .svg): " + path);
+
+  const int w = options_.width_px, h = options_.height_px;
+  cairo_surface_t* surface = ext == "png"
+                                 ? cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h)
+                                 : cairo_svg_surface_create_for_stream(WriteToOutput, out, w, h);
+  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
+    const std::string m = cairo_status_to_string(cairo_surface_status(surface));
+    cairo_surface_destroy(surface);
+    return fail("cannot create " + path + ": " + m);
+  }
+  cairo_t* cr = cairo_create(surface);
+  const double font = options_.font_size_px;
+  cairo_select_font_face(cr, kFontFace, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, font);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+
+  if (!options_.title.empty()) {
+    SetColor(cr, plot_colors::kBlack);
+    cairo_set_font_size(cr, font * 1.25);
+    DrawText(cr, options_.title, w / 2.0, 1.1 * font, 0.5, 0.5);
+    cairo_set_font_size(cr, font);
+  }
+
+  for (std::size_t ai = 0; ai < axes_.size(); ++ai) {
+    const Axes& a = axes_[ai];
+    const Frame fr = AxesPainter::FrameOf(a, PlotArea(ai));
+    if (!Finite(fr.x0) || !Finite(fr.x1) || !(fr.x1 > fr.x0) || !Finite(fr.y0) || !Finite(fr.y1) ||
+        !(fr.y1 > fr.y0)) {
+      cairo_destroy(cr);
+      cairo_surface_destroy(surface);
+      return fail("axes limits must be finite, increasing (and positive on log axes)");
+    }
+    const PixelRect& r = fr.area;
+    const auto xticks = MakeTicks(fr.x0, fr.x1, a.log_x_, a.x_tick_step_, r.width / (7 * font));
+    const auto yticks = MakeTicks(fr.y0, fr.y1, a.log_y_, a.y_tick_step_, r.height / (3 * font));
+
+    AxesPainter::Grid(cr, fr, xticks, yticks);
+    AxesPainter::Series(cr, fr, a);
+    AxesPainter::FrameAndLabels(cr, fr, a, xticks, yticks, font);
+    if (a.legend_) AxesPainter::Legend(cr, fr, a, font);
   }
 
   cairo_destroy(cr);

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "dualheading/io/constants.h"
+#include "dualheading/io/nav_message/crc24q.h"
 #include "dualheading/io/stream/byte_stream.h"
 
 namespace dualheading::io {

@@ -52,13 +52,19 @@
 
 namespace dualheading::solver {
 
+// Per-epoch working types of AmbiguityTracker::Track (ambiguity_tracker.cpp).
+namespace tracker_detail {
+struct Combo;
+struct Fit;
+}  // namespace tracker_detail
+
 class AmbiguityTracker {
  public:
   enum class State { kSearch, kFixed };
 
-  struct Options {
-    // The search (and baseline length, mounting, pitch band) used in SEARCH.
-    HeadingSolver::Options heading;
+  // The tracking thresholds: what HeadingPipeline holds (its own `heading`
+  // is the search's one source).
+  struct Tuning {
     // Nominal epoch interval [s]; 0 learns it as the smallest step seen.
     double nominal_interval_s = 0.0;
     // A step longer than this many intervals forgets every integer.
@@ -85,6 +91,10 @@ class AmbiguityTracker {
     // Floor of the heading sigma [deg] used in the temporal checks (the
     // formal sigma of a good fix is optimistic at the 0.1 deg level).
     double min_temporal_sigma_deg = 0.2;
+  };
+  struct Options : Tuning {
+    // The search (and baseline length, mounting, pitch band) used in SEARCH.
+    HeadingSolver::Options heading;
 
     bool IsValid(std::string* error) const;
   };
@@ -141,7 +151,17 @@ class AmbiguityTracker {
     double dd_doppler_hz = 0.0;
   };
 
+  // Track's steps (ambiguity_tracker.cpp): 1. ForgetSlips, 2. PivotCombos,
+  // 3. FitHeld, 4. ResolveNew, then the final fit.
   HeadingFix Track(const DdSystem& system, Summary* summary, bool* need_search);
+  void ForgetSlips(const DdSystem& system, double dt, Summary* summary);
+  std::vector<tracker_detail::Combo> PivotCombos(const DdSystem& system);
+  std::string FitHeld(const DdSystem& system, const Eigen::Vector3d& b_start,
+                      std::vector<tracker_detail::Combo>* combos, std::vector<int>* held,
+                      tracker_detail::Fit* fit, Summary* summary);
+  std::vector<int> ResolveNew(const DdSystem& system, const tracker_detail::Fit& fit,
+                              const std::vector<int>& held,
+                              std::vector<tracker_detail::Combo>* combos, Summary* summary);
   HeadingFix Search(const DdSystem& system, Summary* summary);
   void AdoptIntegers(const DdSystem& system, const Eigen::VectorXd& integers);
   void Remember(const DdSystem& system, const HeadingFix& fix);

@@ -7,12 +7,14 @@
 #include <iomanip>
 #include <limits>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
+#include "dualheading/io/angles.h"
 #include "dualheading/io/constants.h"
 #include "dualheading/solver/dd/cramer_rao.h"
 #include "dualheading/solver/dd/wrapped_phase_cost.h"
 #include "dualheading/solver/heading/free_length_fit.h"
-#include "dualheading/solver/heading/heading_angle.h"
 #include "dualheading/solver/heading/lambda_heading.h"
 
 namespace dualheading::solver {
@@ -50,17 +52,125 @@ bool HeadingSolver::Options::IsValid(std::string* error) const {
   if (!std::isfinite(mounting_yaw_deg) || !(std::abs(mounting_pitch_deg) < 90.0))
     return fail("mounting offsets must be finite, |pitch| < 90");
   if (num_refine < 1) return fail("num_refine must be >= 1");
+  // The stages' tunings with their default band: a band that mounting_pitch_deg
+  // pushes out of [-90, 90] is the search's failure, reported per epoch.
   std::string sub;
-  if (!grid.IsValid(&sub)) return fail("grid: " + sub);
-  if (!direct.IsValid(&sub)) return fail("direct: " + sub);
-  if (!refine.IsValid(&sub)) return fail("refine: " + sub);
-  AmbiguityValidation::Options v = validation;
+  GridSearch::Options g;
+  static_cast<GridSearch::Tuning&>(g) = grid;
+  if (!g.IsValid(&sub)) return fail("grid: " + sub);
+  DirectSearch::Options d;
+  static_cast<DirectSearch::Tuning&>(d) = direct;
+  if (!d.IsValid(&sub)) return fail("direct: " + sub);
+  SphereRefiner::Options r;
+  static_cast<SphereRefiner::Tuning&>(r) = refine;
+  if (!r.IsValid(&sub)) return fail("refine: " + sub);
+  if (!ValidationOptions().IsValid(&sub)) return fail("validation: " + sub);
+  return true;
+}
+
+namespace {
+
+// Baseline pitch band searched = vehicle band + mounting pitch.
+std::pair<double, double> BaselineBand(const HeadingSolver::Options& o) {
+  return {std::max(-90.0, o.pitch_min_deg + o.mounting_pitch_deg),
+          std::min(90.0, o.pitch_max_deg + o.mounting_pitch_deg)};
+}
+
+}  // namespace
+
+GridSearch::Options HeadingSolver::Options::GridOptions() const {
+  GridSearch::Options g;
+  static_cast<GridSearch::Tuning&>(g) = grid;
+  std::tie(g.pitch_min_deg, g.pitch_max_deg) = BaselineBand(*this);
+  return g;
+}
+
+DirectSearch::Options HeadingSolver::Options::DirectOptions() const {
+  DirectSearch::Options d;
+  static_cast<DirectSearch::Tuning&>(d) = direct;
+  std::tie(d.pitch_min_deg, d.pitch_max_deg) = BaselineBand(*this);
+  return d;
+}
+
+SphereRefiner::Options HeadingSolver::Options::RefineOptions() const {
+  SphereRefiner::Options r;
+  static_cast<SphereRefiner::Tuning&>(r) = refine;
+  r.length_sigma_m = baseline_sigma_m;
+  r.compute_covariance = false;
+  return r;
+}
+
+AmbiguityValidation::Options HeadingSolver::Options::ValidationOptions() const {
+  AmbiguityValidation::Options v;
+  static_cast<AmbiguityValidation::Tuning&>(v) = validation;
   v.ratio_threshold = ratio_threshold;
   v.pitch_min_deg = pitch_min_deg;
   v.pitch_max_deg = pitch_max_deg;
-  if (!v.IsValid(&sub)) return fail("validation: " + sub);
-  return true;
+  return v;
 }
+
+namespace {
+
+// Step 3's input: the refined candidates (sorted by SSR) as the vehicle's
+// attitude, with the free-length fit of the best one (the length test judges
+// the best only); the candidates also go to the summary.
+AmbiguityValidation::Input ValidationInput(const HeadingSolver::Options& o, const DdSystem& system,
+                                           const std::vector<SphereRefiner::Result>& refined,
+                                           double fallback_second,
+                                           std::vector<HeadingSolver::Candidate>* candidates) {
+  const double length = o.baseline_length_m;
+  AmbiguityValidation::Input vin;
+  vin.num_rows = system.NumRows();
+  vin.nominal_length_m = length;
+  vin.length_sigma_m = o.baseline_sigma_m;
+  vin.fallback_second_ssr =
+      refined.size() > 1 ? std::numeric_limits<double>::infinity() : fallback_second;
+  for (const auto& r : refined) {
+    vin.candidates.push_back({r.ssr, r.pitch_deg - o.mounting_pitch_deg, r.b_enu_m.norm()});
+    HeadingSolver::Candidate c;
+    c.heading_deg = io::Wrap360_deg(r.heading_deg - o.mounting_yaw_deg);
+    c.pitch_deg = r.pitch_deg - o.mounting_pitch_deg;
+    c.ssr = r.ssr;
+    c.converged = r.converged;
+    candidates->push_back(c);
+  }
+  // The length test needs the free fit of the best candidate only (the
+  // validation judges the best; refined is sorted by SSR).
+  vin.candidates.front().free_length = FreeLengthFit::Compute(system, refined.front().integers);
+  return vin;
+}
+
+// Step 4's fix from the winner: attitude (mounting removed), covariance,
+// test statistics, integers and the Cramer-Rao bound.
+void FillFromWinner(const HeadingSolver::Options& o, const DdSystem& system,
+                    const SphereRefiner::Result& win, const AmbiguityValidation::Result& v,
+                    const AmbiguityValidation::Input& vin, const AmbiguityValidation::Options& vopt,
+                    HeadingFix* fix) {
+  fix->baseline_enu_m = win.b_enu_m;
+  fix->length_m = win.b_enu_m.norm();
+  fix->heading_deg = io::Wrap360_deg(win.heading_deg - o.mounting_yaw_deg);
+  fix->pitch_deg = win.pitch_deg - o.mounting_pitch_deg;
+  fix->covariance_deg2 =
+      win.covariance_valid
+          ? win.covariance_deg2
+          : Eigen::Matrix2d(Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  fix->ssr = win.ssr;
+  fix->ratio = v.ratio;
+  if (v.chi2_threshold > 0.0) fix->chi2_ratio = v.ssr_best / v.chi2_threshold;
+  if (const FreeLengthFit& fl = vin.candidates[v.best_index].free_length;
+      AmbiguityValidation::FreeLengthMeaningful(fl, vopt)) {
+    fix->free_length_m = fl.length_m;
+    fix->free_length_sigma_m = fl.sigma_m;
+  }
+  fix->ambiguities = win.integers;
+  const auto crb = CramerRao::Compute(system, win.b_enu_m);
+  if (crb.valid) {
+    fix->crb_heading_deg = crb.sigma_heading_deg;
+    fix->crb_pitch_deg = crb.sigma_pitch_deg;
+  }
+}
+
+}  // namespace
 
 HeadingSolver::HeadingSolver(const Options& options) : options_(options) {}
 
@@ -92,10 +202,7 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
   if (!options_.IsValid(&error))
     return finish(FixReason::kSearchFailed, "invalid options: " + error);
   const double length = options_.baseline_length_m;
-  AmbiguityValidation::Options vopt = options_.validation;
-  vopt.ratio_threshold = options_.ratio_threshold;
-  vopt.pitch_min_deg = options_.pitch_min_deg;
-  vopt.pitch_max_deg = options_.pitch_max_deg;
+  const AmbiguityValidation::Options vopt = options_.ValidationOptions();
   if (system.NumRows() < vopt.min_rows) {
     return finish(FixReason::kTooFewSatellites, "too few DD rows (" +
                                                     std::to_string(system.NumRows()) + " < " +
@@ -105,31 +212,19 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
       system.covariance_cycles2.cols() != system.NumRows()) {
     return finish(FixReason::kSearchFailed, "DD covariance size does not match the rows");
   }
-  // Baseline pitch band searched = vehicle band + mounting pitch.
-  const double band_min = std::max(-90.0, options_.pitch_min_deg + options_.mounting_pitch_deg);
-  const double band_max = std::min(90.0, options_.pitch_max_deg + options_.mounting_pitch_deg);
-
-  SphereRefiner::Options ropt = options_.refine;
-  ropt.length_sigma_m = options_.baseline_sigma_m;
-  ropt.compute_covariance = false;  // only for the winner, below
+  const SphereRefiner::Options ropt = options_.RefineOptions();  // covariance: winner only
 
   // 1. Global search -> seeds (or, for LAMBDA, integer vectors).
   std::vector<SearchSeed> seeds;
   std::vector<SphereRefiner::Result> refined;
   const auto t_search = Clock::now();
   if (options_.search == SearchMethod::kGrid) {
-    GridSearch::Options gopt = options_.grid;
-    gopt.pitch_min_deg = band_min;
-    gopt.pitch_max_deg = band_max;
-    const auto g = GridSearch::Run(system, length, gopt);
+    const auto g = GridSearch::Run(system, length, options_.GridOptions());
     seeds = g.seeds;
     summary.num_grid_points = g.num_points;
     if (seeds.empty()) error = "grid search: " + g.message;
   } else if (options_.search == SearchMethod::kDirect) {
-    DirectSearch::Options dopt = options_.direct;
-    dopt.pitch_min_deg = band_min;
-    dopt.pitch_max_deg = band_max;
-    const auto d = DirectSearch::Run(system, length, dopt);
+    const auto d = DirectSearch::Run(system, length, options_.DirectOptions());
     seeds = d.seeds;
     summary.num_grid_points = d.evaluations;
     if (seeds.empty()) error = "DIRECT search: " + d.message;
@@ -186,24 +281,8 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
             [](const auto& a, const auto& b) { return a.ssr < b.ssr; });
 
   // 3. Validation.
-  AmbiguityValidation::Input vin;
-  vin.num_rows = system.NumRows();
-  vin.nominal_length_m = length;
-  vin.length_sigma_m = options_.baseline_sigma_m;
-  vin.fallback_second_ssr =
-      refined.size() > 1 ? std::numeric_limits<double>::infinity() : fallback_second;
-  for (const auto& r : refined) {
-    vin.candidates.push_back({r.ssr, r.pitch_deg - options_.mounting_pitch_deg, r.b_enu_m.norm()});
-    Candidate c;
-    c.heading_deg = Wrap360_deg(r.heading_deg - options_.mounting_yaw_deg);
-    c.pitch_deg = r.pitch_deg - options_.mounting_pitch_deg;
-    c.ssr = r.ssr;
-    c.converged = r.converged;
-    summary.candidates.push_back(c);
-  }
-  // The length test needs the free fit of the best candidate only (the
-  // validation judges the best; refined is sorted by SSR).
-  vin.candidates.front().free_length = FreeLengthFit::Compute(system, refined.front().integers);
+  const AmbiguityValidation::Input vin =
+      ValidationInput(options_, system, refined, fallback_second, &summary.candidates);
   summary.validation = AmbiguityValidation::Validate(vin, vopt);
 
   // 4. The winner with its covariance.
@@ -213,29 +292,7 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
   const SphereRefiner::Result best =
       SphereRefiner::RefineWithIntegers(system, length, best0.b_enu_m, best0.integers, copt);
   const SphereRefiner::Result& win = best.converged && best.covariance_valid ? best : best0;
-  fix.baseline_enu_m = win.b_enu_m;
-  fix.length_m = win.b_enu_m.norm();
-  fix.heading_deg = Wrap360_deg(win.heading_deg - options_.mounting_yaw_deg);
-  fix.pitch_deg = win.pitch_deg - options_.mounting_pitch_deg;
-  fix.covariance_deg2 =
-      win.covariance_valid
-          ? win.covariance_deg2
-          : Eigen::Matrix2d(Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN()));
-  fix.ssr = win.ssr;
-  fix.ratio = summary.validation.ratio;
-  if (summary.validation.chi2_threshold > 0.0)
-    fix.chi2_ratio = summary.validation.ssr_best / summary.validation.chi2_threshold;
-  if (const FreeLengthFit& fl = vin.candidates[summary.validation.best_index].free_length;
-      AmbiguityValidation::FreeLengthMeaningful(fl, vopt)) {
-    fix.free_length_m = fl.length_m;
-    fix.free_length_sigma_m = fl.sigma_m;
-  }
-  fix.ambiguities = win.integers;
-  const auto crb = CramerRao::Compute(system, win.b_enu_m);
-  if (crb.valid) {
-    fix.crb_heading_deg = crb.sigma_heading_deg;
-    fix.crb_pitch_deg = crb.sigma_pitch_deg;
-  }
+  FillFromWinner(options_, system, win, summary.validation, vin, vopt, &fix);
   if (summary.validation.passed && win.covariance_valid) {
     fix.status = FixStatus::kFixed;
     return finish(FixReason::kNone, "");

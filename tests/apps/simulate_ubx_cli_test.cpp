@@ -10,6 +10,7 @@
 #include <map>
 #include <string>
 
+#include "dualheading/io/angles.h"
 #include "dualheading/io/csv/heading_csv.h"
 #include "dualheading/io/csv/truth_csv.h"
 #include "dualheading/io/rinex/rinex_nav_reader.h"
@@ -55,7 +56,7 @@ Score SolveUbxPair(const std::string& dir, double length_m) {
     const auto it = truth.find(std::lround(h.tow_s * 1000));
     if (it == truth.end() || h.status != io::HeadingStatus::kFixed) continue;
     ++s.fixed;
-    const double e = std::remainder(h.heading_deg - it->second.heading_deg, 360.0);
+    const double e = io::AngleDiff_deg(h.heading_deg, it->second.heading_deg);
     if (std::abs(e) > 1.0) ++s.wrong;
     sq += e * e;
   }

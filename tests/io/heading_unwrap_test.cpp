@@ -11,6 +11,8 @@
 #include <cmath>
 #include <random>
 
+#include "dualheading/io/angles.h"
+
 namespace dualheading::io {
 namespace {
 
@@ -36,7 +38,7 @@ TEST(UnwrapHeadingSeries, FloatNoiseAddsNoTurns) {
   for (int i = 0; i < 2000; ++i) {
     const bool fixed = i % 100 == 50;
     double h = fixed ? 350.0 : 350.0 + noise(rng);
-    h = std::fmod(h + 360.0, 360.0);
+    h = Wrap360_deg(h);
     r.push_back(Rec(fixed ? HeadingStatus::kFixed : HeadingStatus::kFloat, h));
     raw.push_back(h);
   }
@@ -46,7 +48,7 @@ TEST(UnwrapHeadingSeries, FloatNoiseAddsNoTurns) {
   EXPECT_TRUE(std::isnan(out.back()));
   EXPECT_LE(Span(out), 340.0 + 1e-9);
   for (std::size_t i = 0; i + 1 < r.size(); ++i) {
-    EXPECT_NEAR(std::remainder(out[i] - r[i].heading_deg, 360.0), 0.0, 1e-9);  // same angle
+    EXPECT_NEAR(AngleDiff_deg(out[i], r[i].heading_deg), 0.0, 1e-9);  // same angle
     if (r[i].status == HeadingStatus::kFixed) {
       EXPECT_NEAR(out[i], 350.0, 1e-9);
     }
@@ -60,7 +62,7 @@ TEST(UnwrapHeadingSeries, TurningFixesAreContinuous) {
   for (int i = 0; i < 400; ++i) {
     const double truth = 2.0 * i;  // two full turns
     r.push_back(Rec(i % 7 == 3 ? HeadingStatus::kFloat : HeadingStatus::kFixed,
-                    std::fmod(truth + (i % 7 == 3 ? 20.0 : 0.0), 360.0)));
+                    Wrap360_deg(truth + (i % 7 == 3 ? 20.0 : 0.0))));
   }
   const auto out = UnwrapHeadingSeries(r);
   for (std::size_t i = 1; i < out.size(); ++i) EXPECT_LT(std::abs(out[i] - out[i - 1]), 30.0) << i;

@@ -11,10 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "dualheading/io/angles.h"
 #include "dualheading/io/constants.h"
 #include "dualheading/io/csv/imu_csv.h"
+#include "dualheading/io/scenario.h"
 #include "dualheading/nav/fusion/gao_smoother.h"
 #include "dualheading/nav/fusion/gyro_heading_predictor.h"
+#include "dualheading/nav/fusion/smc_navigator.h"
 #include "nav/fusion/gao_simulation_fixture.h"
 #include "test_paths.h"
 
@@ -107,12 +110,32 @@ TEST(GyroModel, FuseAndSolveImuReadTheSameFileTheSameWay) {
   for (const auto& [a, b] : {std::pair{40.0, 41.0}, {60.0, 90.0}, {100.0, 200.0}}) {
     double predictor_deg = 0.0;
     ASSERT_TRUE(p.HeadingChange(a, b, 0.0, &predictor_deg));
-    const double smoother_deg =
-        std::remainder(state_at(b).heading_deg - state_at(a).heading_deg, 360.0);
-    const double truth_deg = std::remainder(sim.TrueHeadingDeg(b) - sim.TrueHeadingDeg(a), 360.0);
+    const double smoother_deg = io::AngleDiff_deg(state_at(b).heading_deg, state_at(a).heading_deg);
+    const double truth_deg = io::AngleDiff_deg(sim.TrueHeadingDeg(b), sim.TrueHeadingDeg(a));
     EXPECT_NEAR(smoother_deg, predictor_deg, 1e-4) << a << ".." << b;
     EXPECT_NEAR(predictor_deg, truth_deg, 1e-3) << a << ".." << b;
   }
+}
+
+// One source of the Table I gyro: the estimators' defaults (GyroModel{} for
+// the z axis, SmcNavigator's three axes) and the simulated IMU's defaults
+// agree, so a simulated run is solved with the noise it was made with.
+TEST(GyroModel, TableIDefaultsAreOneSource) {
+  const auto axes = TableIGyroAxes();
+  const GyroModel z;
+  EXPECT_EQ(axes[2].arw_mdps_rthz, z.arw_mdps_rthz);
+  EXPECT_EQ(axes[2].bis_dph, z.bis_dph);
+  const io::ScenarioImu sim;
+  const SmcNavigator::Options smc;
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_EQ(axes[j].arw_mdps_rthz, sim.gyro_arw_mdps_rthz[j]) << j;
+    EXPECT_EQ(axes[j].bis_dph, sim.gyro_bis_dph[j]) << j;
+    EXPECT_EQ(axes[j].bias_correlation_time_s, sim.gyro_bias_correlation_s) << j;
+    EXPECT_EQ(smc.gyro[j].arw_mdps_rthz, axes[j].arw_mdps_rthz) << j;
+    EXPECT_EQ(smc.gyro[j].bis_dph, axes[j].bis_dph) << j;
+  }
+  EXPECT_EQ(axes[0].arw_mdps_rthz, 2.06);
+  EXPECT_EQ(axes[1].bis_dph, 0.68);
 }
 
 }  // namespace
