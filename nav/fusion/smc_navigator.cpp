@@ -59,6 +59,239 @@ Vec15 Update(const Eigen::Matrix<double, kM, kN>& H, const Eigen::Matrix<double,
   return K * r;
 }
 
+// The IMU in the FLU body frame the mechanisation uses: FRD input has y and z
+// flipped.
+std::vector<io::ImuSample> ToFlu(const std::vector<io::ImuSample>& imu_in, bool body_flu) {
+  std::vector<io::ImuSample> imu = imu_in;
+  if (!body_flu)
+    for (auto& s : imu) {
+      s.gyro_radps.y() = -s.gyro_radps.y();
+      s.gyro_radps.z() = -s.gyro_radps.z();
+      s.accel_mps2.y() = -s.accel_mps2.y();
+      s.accel_mps2.z() = -s.accel_mps2.z();
+    }
+  return imu;
+}
+
+// Per-axis gyro noise in SI units: white rate noise, Gauss-Markov bias sigma
+// and its correlation time.
+struct GyroNoise {
+  Eigen::Vector3d n_g, sigma_bg, tau_bg;
+};
+
+GyroNoise PerAxisGyroNoise(const SmcNavigatorOptions& o) {
+  GyroNoise noise;
+  for (int j = 0; j < 3; ++j) {
+    noise.n_g[j] = o.gyro[j].arw_mdps_rthz * 1e-3 * kDegToRad;
+    noise.sigma_bg[j] =
+        std::max(o.gyro[j].bis_dph / 3600.0 / kGaussMarkovAllanPeak * kDegToRad, 1e-9);
+    noise.tau_bg[j] = o.gyro[j].bias_correlation_time_s;
+  }
+  return noise;
+}
+
+// Start attitude and gyro bias with their uncertainties.
+struct Alignment {
+  double roll = 0.0, pitch = 0.0;
+  Eigen::Vector3d bg = Eigen::Vector3d::Zero(), var_bg;
+  double sigma_tilt = 0.01;  // unaligned: 0.6 deg
+};
+
+// Mean specific force gives roll and pitch; the mean rate measures the gyro
+// bias, combined with its Gauss-Markov prior. Without a usable window the start
+// is level with zero gyro offset.
+Alignment Align(const std::vector<io::ImuSample>& imu, const SmcNavigatorOptions& o,
+                const GyroNoise& noise, SmcNavigator::Summary* sm) {
+  Alignment al;
+  al.var_bg = noise.sigma_bg.array().square();
+  if (!(o.alignment_s > 0.0)) return al;
+  const double t0 = imu.front().time_s;
+  Eigen::Vector3d sum_f = Eigen::Vector3d::Zero(), sum_w = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const auto& s : imu) {
+    if (s.time_s > t0 + o.alignment_s) break;
+    sum_f += s.accel_mps2;
+    sum_w += s.gyro_radps;
+    ++n;
+  }
+  const double span = std::min(o.alignment_s, imu.back().time_s - t0);
+  if (n > 10 && span > 0.0) {
+    const Eigen::Vector3d f = sum_f / n, w = sum_w / n;
+    const Tilt tilt = TiltFromSpecificForce(f);  // body frame FLU
+    al.roll = tilt.roll_rad;
+    al.pitch = tilt.pitch_rad;
+    for (int j = 0; j < 3; ++j) {
+      const double var_mean = noise.n_g[j] * noise.n_g[j] / span;
+      const double var_post = 1.0 / (1.0 / al.var_bg[j] + 1.0 / var_mean);
+      al.bg[j] = var_post / var_mean * w[j];
+      al.var_bg[j] = var_post;
+    }
+    al.sigma_tilt = std::hypot(o.accel_noise_mps2_rthz / std::sqrt(span), o.accel_bias_sigma_mps2) /
+                    o.gravity_mps2;
+    al.sigma_tilt = std::max(al.sigma_tilt, 1e-5);
+    sm->aligned = true;
+    sm->alignment_roll_deg = al.roll * kRadToDeg;
+    sm->alignment_pitch_deg = al.pitch * kRadToDeg;
+    sm->alignment_gyro_bias_dps = al.bg * kRadToDeg;
+  } else {
+    sm->message = "alignment window holds too few samples: level start, zero gyro offset";
+  }
+  return al;
+}
+
+Mat15 InitialCovariance(const SmcNavigatorOptions& o, const Alignment& al) {
+  Mat15 P = Mat15::Zero();
+  P(0, 0) = P(1, 1) = al.sigma_tilt * al.sigma_tilt;
+  P(2, 2) = std::pow(o.initial_heading_sigma_deg * kDegToRad, 2);
+  P.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() * 1e-4;
+  P.block<3, 3>(6, 6) = Eigen::Matrix3d::Identity() * 1e-6;
+  P.block<3, 3>(9, 9) = al.var_bg.asDiagonal();
+  const double sigma_ba = std::max(o.accel_bias_sigma_mps2, 1e-6);
+  P.block<3, 3>(12, 12) = Eigen::Matrix3d::Identity() * sigma_ba * sigma_ba;
+  return P;
+}
+
+// Strapdown state between filter updates; the interval accumulators feed the
+// covariance step (mean C and f_n) and the wheel residual (forward distance).
+struct Strapdown {
+  Eigen::Quaterniond q;
+  Eigen::Vector3d v = Eigen::Vector3d::Zero(), p = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bg = Eigen::Vector3d::Zero(), ba = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sum_C = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d sum_fn = Eigen::Vector3d::Zero();
+  double interval_dt = 0.0, ins_forward_m = 0.0;
+};
+
+// One mechanisation step from `prev` to `cur` over dt, at mid-interval attitude.
+void Mechanise(const io::ImuSample& prev, const io::ImuSample& cur, double dt,
+               const SmcNavigatorOptions& o, const Eigen::Vector3d& g_enu,
+               const Eigen::Vector3d& decay_per_s, Strapdown* s) {
+  const Eigen::Vector3d w =
+      (o.gyro_rate_is_preceding_mean ? cur.gyro_radps : prev.gyro_radps) - s->bg;
+  const Eigen::Vector3d f =
+      (o.accel_is_preceding_mean ? cur.accel_mps2
+                                 : Eigen::Vector3d(0.5 * (prev.accel_mps2 + cur.accel_mps2))) -
+      s->ba;
+  const Eigen::Quaterniond q_mid = (s->q * RotationVector(0.5 * w * dt)).normalized();
+  const Eigen::Matrix3d C_mid = q_mid.toRotationMatrix();
+  const Eigen::Vector3d fn = C_mid * f;
+  const Eigen::Vector3d a = fn + g_enu;
+  const Eigen::Vector3d v_old = s->v;
+  s->p += s->v * dt + 0.5 * a * dt * dt;
+  s->v += a * dt;
+  s->ins_forward_m += (C_mid.transpose() * (0.5 * (v_old + s->v))).x() * dt;
+  s->q = (s->q * RotationVector(w * dt)).normalized();
+  s->bg = s->bg.cwiseProduct((-dt * decay_per_s).array().exp().matrix());
+  s->sum_C += C_mid * dt;
+  s->sum_fn += fn * dt;
+  s->interval_dt += dt;
+}
+
+// Covariance step over the interval with the mean C and f_n.
+void PropagateCovariance(const Strapdown& s, const SmcNavigatorOptions& o, const GyroNoise& noise,
+                         const Eigen::Vector3d& decay_per_s, Mat15* P) {
+  const double T = s.interval_dt;
+  const Eigen::Matrix3d C = s.sum_C / T;
+  const Eigen::Vector3d fn_mean = s.sum_fn / T;
+  Mat15 F = Mat15::Zero();
+  F.block<3, 3>(0, 9) = -C;
+  F.block<3, 3>(3, 0) = -Skew(fn_mean);
+  F.block<3, 3>(3, 12) = -C;
+  F.block<3, 3>(6, 3) = Eigen::Matrix3d::Identity();
+  F.block<3, 3>(9, 9) = -Eigen::Matrix3d(decay_per_s.asDiagonal());
+  const Mat15 FT = F * T;
+  const Mat15 Phi = Mat15::Identity() + FT + 0.5 * FT * FT;
+  Mat15 Qc = Mat15::Zero();
+  Qc.block<3, 3>(0, 0) = C * noise.n_g.array().square().matrix().asDiagonal() * C.transpose();
+  Qc.block<3, 3>(3, 3) =
+      Eigen::Matrix3d::Identity() * o.accel_noise_mps2_rthz * o.accel_noise_mps2_rthz;
+  Qc.block<3, 3>(9, 9) =
+      (2.0 * decay_per_s.array() * noise.sigma_bg.array().square()).matrix().asDiagonal();
+  // Van Loan to second order: Qd ~ Qc T + (F Qc + Qc F^T) T^2 / 2.
+  const Mat15 Qd = Qc * T + 0.5 * (F * Qc + Qc * F.transpose()) * T * T;
+  *P = Phi * (*P) * Phi.transpose() + 0.5 * (Qd + Qd.transpose());
+}
+
+// Cumulative middle-wheel distance against time.
+struct WheelDistance {
+  std::vector<double> tw, dw;
+};
+
+// ZUPT at standstill, otherwise NHC with (if wheels) the wheel forward speed;
+// returns the error-state correction.
+Vec15 VelocityUpdate(const Strapdown& s, const WheelDistance* wheels, double t_last, double t,
+                     const SmcNavigatorOptions& o, Mat15* P, SmcNavigator::Summary* sm) {
+  const double T = s.interval_dt;
+  Vec15 dx = Vec15::Zero();
+  const Eigen::Matrix3d Cn = s.q.toRotationMatrix();
+  const Eigen::Matrix3d Ct = Cn.transpose();
+  bool standstill = false;
+  if (wheels) {
+    const double d_wheel =
+        Interpolate(wheels->tw, wheels->dw, t) - Interpolate(wheels->tw, wheels->dw, t_last);
+    standstill = std::abs(d_wheel) / T < o.standstill_speed_mps;
+    if (standstill) {
+      Eigen::Matrix<double, 3, kN> H = Eigen::Matrix<double, 3, kN>::Zero();
+      H.block<3, 3>(0, 3) = Eigen::Matrix3d::Identity();
+      dx = Update<3>(H, -s.v, Eigen::Vector3d::Constant(o.zupt_sigma_mps), P);
+      ++sm->zupt_updates;
+    }
+  }
+  if (standstill) return dx;
+  // Body velocity v_b = C^T v: d v_b = C^T dv + C^T [v x] phi.
+  const Eigen::Matrix3d Hphi = Ct * Skew(s.v), Hv = Ct;
+  const Eigen::Vector3d vb = Ct * s.v;
+  if (wheels) {
+    const double d_wheel =
+        Interpolate(wheels->tw, wheels->dw, t) - Interpolate(wheels->tw, wheels->dw, t_last);
+    Eigen::Matrix<double, 3, kN> H = Eigen::Matrix<double, 3, kN>::Zero();
+    H.block<3, 3>(0, 0) = Hphi;
+    H.block<3, 3>(0, 3) = Hv;
+    // Forward speed residual from the interval's distance: wheel minus the
+    // strapdown's forward distance, so the comparison has no lag.
+    const Eigen::Vector3d r((d_wheel - s.ins_forward_m) / T, -vb.y(), -vb.z());
+    dx = Update<3>(H, r, Eigen::Vector3d(o.wheel_speed_sigma_mps, o.nhc_sigma_mps, o.nhc_sigma_mps),
+                   P);
+    ++sm->wheel_updates;
+  } else {
+    Eigen::Matrix<double, 2, kN> H = Eigen::Matrix<double, 2, kN>::Zero();
+    H.block<2, 3>(0, 0) = Hphi.bottomRows<2>();
+    H.block<2, 3>(0, 3) = Hv.bottomRows<2>();
+    dx = Update<2>(H, Eigen::Vector2d(-vb.y(), -vb.z()), Eigen::Vector2d::Constant(o.nhc_sigma_mps),
+                   P);
+  }
+  ++sm->nhc_updates;
+  return dx;
+}
+
+// Inject the correction (C_true = (I + [phi x]) C_hat) and restart the interval.
+void Inject(const Vec15& dx, bool estimate_accel_bias, Strapdown* s) {
+  s->q = (RotationVector(dx.segment<3>(0)) * s->q).normalized();
+  s->v += dx.segment<3>(3);
+  s->p += dx.segment<3>(6);
+  s->bg += dx.segment<3>(9);
+  if (estimate_accel_bias) s->ba += dx.segment<3>(12);
+  s->sum_C.setZero();
+  s->sum_fn.setZero();
+  s->interval_dt = 0.0;
+  s->ins_forward_m = 0.0;
+}
+
+SmcNavigator::State MakeState(double t, const Strapdown& s, const Mat15& P) {
+  SmcNavigator::State st;
+  st.time_s = t;
+  const Eigen::Matrix3d C = s.q.toRotationMatrix();
+  st.heading_deg = io::Wrap360_deg(std::atan2(C(0, 0), C(1, 0)) * kRadToDeg);
+  st.pitch_deg = std::asin(std::clamp(C(2, 0), -1.0, 1.0)) * kRadToDeg;
+  st.roll_deg = std::atan2(C(2, 1), C(2, 2)) * kRadToDeg;
+  st.sigma_heading_deg = std::sqrt(P(2, 2)) * kRadToDeg;
+  st.pos_enu_m = s.p;
+  st.vel_enu_mps = s.v;
+  st.sigma_horizontal_m = std::sqrt(P(6, 6) + P(7, 7));
+  st.gyro_bias_dps = s.bg * kRadToDeg;
+  return st;
+}
+
 }  // namespace
 
 bool SmcNavigatorOptions::IsValid(std::string* why) const {
@@ -111,111 +344,31 @@ SmcNavigator::Result SmcNavigator::Run(const std::vector<io::ImuSample>& imu_in,
     sm.message = "initial heading is not finite";
     return result;
   }
-  // FRD -> FLU: y and z change sign.
-  std::vector<io::ImuSample> imu = imu_in;
-  if (!o.body_flu)
-    for (auto& s : imu) {
-      s.gyro_radps.y() = -s.gyro_radps.y();
-      s.gyro_radps.z() = -s.gyro_radps.z();
-      s.accel_mps2.y() = -s.accel_mps2.y();
-      s.accel_mps2.z() = -s.accel_mps2.z();
-    }
+  const std::vector<io::ImuSample> imu = ToFlu(imu_in, o.body_flu);
   const double t0 = imu.front().time_s;
-  const double g = o.gravity_mps2;
-  const Eigen::Vector3d g_enu(0.0, 0.0, -g);
+  const Eigen::Vector3d g_enu(0.0, 0.0, -o.gravity_mps2);
+  const GyroNoise noise = PerAxisGyroNoise(o);
+  const Alignment al = Align(imu, o, noise, &sm);
 
-  // Per-axis noise densities.
-  Eigen::Vector3d n_g, sigma_bg, tau_bg;
-  for (int j = 0; j < 3; ++j) {
-    n_g[j] = o.gyro[j].arw_mdps_rthz * 1e-3 * kDegToRad;
-    sigma_bg[j] = std::max(o.gyro[j].bis_dph / 3600.0 / kGaussMarkovAllanPeak * kDegToRad, 1e-9);
-    tau_bg[j] = o.gyro[j].bias_correlation_time_s;
-  }
+  Strapdown s;
+  s.q = Eigen::Quaterniond(AttitudeEnu(al.roll, al.pitch, initial_heading_deg * kDegToRad));
+  s.bg = al.bg;
+  Mat15 P = InitialCovariance(o, al);
 
-  // --- Alignment: mean specific force gives roll and pitch; the mean rate
-  // measures the gyro bias, combined with its Gauss-Markov prior.
-  double roll = 0.0, pitch = 0.0;
-  Eigen::Vector3d bg = Eigen::Vector3d::Zero(), var_bg = sigma_bg.array().square();
-  double sigma_tilt = 0.01;  // unaligned: 0.6 deg
-  if (o.alignment_s > 0.0) {
-    Eigen::Vector3d sum_f = Eigen::Vector3d::Zero(), sum_w = Eigen::Vector3d::Zero();
-    int n = 0;
-    for (const auto& s : imu) {
-      if (s.time_s > t0 + o.alignment_s) break;
-      sum_f += s.accel_mps2;
-      sum_w += s.gyro_radps;
-      ++n;
-    }
-    const double span = std::min(o.alignment_s, imu.back().time_s - t0);
-    if (n > 10 && span > 0.0) {
-      const Eigen::Vector3d f = sum_f / n, w = sum_w / n;
-      const Tilt tilt = TiltFromSpecificForce(f);  // body frame FLU
-      roll = tilt.roll_rad;
-      pitch = tilt.pitch_rad;
-      for (int j = 0; j < 3; ++j) {
-        const double var_mean = n_g[j] * n_g[j] / span;
-        const double var_post = 1.0 / (1.0 / var_bg[j] + 1.0 / var_mean);
-        bg[j] = var_post / var_mean * w[j];
-        var_bg[j] = var_post;
-      }
-      sigma_tilt =
-          std::hypot(o.accel_noise_mps2_rthz / std::sqrt(span), o.accel_bias_sigma_mps2) / g;
-      sigma_tilt = std::max(sigma_tilt, 1e-5);
-      sm.aligned = true;
-      sm.alignment_roll_deg = roll * kRadToDeg;
-      sm.alignment_pitch_deg = pitch * kRadToDeg;
-      sm.alignment_gyro_bias_dps = bg * kRadToDeg;
-    } else {
-      sm.message = "alignment window holds too few samples: level start, zero gyro offset";
-    }
-  }
-  Eigen::Quaterniond q(AttitudeEnu(roll, pitch, initial_heading_deg * kDegToRad));
-  Eigen::Vector3d v = Eigen::Vector3d::Zero(), p = Eigen::Vector3d::Zero();
-  Eigen::Vector3d ba = Eigen::Vector3d::Zero();
-
-  Mat15 P = Mat15::Zero();
-  P(0, 0) = P(1, 1) = sigma_tilt * sigma_tilt;
-  P(2, 2) = std::pow(o.initial_heading_sigma_deg * kDegToRad, 2);
-  P.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() * 1e-4;
-  P.block<3, 3>(6, 6) = Eigen::Matrix3d::Identity() * 1e-6;
-  P.block<3, 3>(9, 9) = var_bg.asDiagonal();
-  const double sigma_ba = std::max(o.accel_bias_sigma_mps2, 1e-6);
-  P.block<3, 3>(12, 12) = Eigen::Matrix3d::Identity() * sigma_ba * sigma_ba;
-
-  // Wheels: cumulative middle-wheel distance.
+  WheelDistance wheel_distance;
   const bool use_wheels = wheels.size() >= 2;
-  std::vector<double> tw, dw;
   if (use_wheels) {
     const double m_per_tick = o.wheel_circumference_m / o.ticks_per_revolution;
     for (const auto& w : wheels) {
-      tw.push_back(w.time_s);
-      dw.push_back(0.5 * static_cast<double>(w.left_ticks + w.right_ticks) * m_per_tick);
+      wheel_distance.tw.push_back(w.time_s);
+      wheel_distance.dw.push_back(0.5 * static_cast<double>(w.left_ticks + w.right_ticks) *
+                                  m_per_tick);
     }
   }
 
-  const auto emit = [&](double t) {
-    State st;
-    st.time_s = t;
-    const Eigen::Matrix3d C = q.toRotationMatrix();
-    st.heading_deg = io::Wrap360_deg(std::atan2(C(0, 0), C(1, 0)) * kRadToDeg);
-    st.pitch_deg = std::asin(std::clamp(C(2, 0), -1.0, 1.0)) * kRadToDeg;
-    st.roll_deg = std::atan2(C(2, 1), C(2, 2)) * kRadToDeg;
-    st.sigma_heading_deg = std::sqrt(P(2, 2)) * kRadToDeg;
-    st.pos_enu_m = p;
-    st.vel_enu_mps = v;
-    st.sigma_horizontal_m = std::sqrt(P(6, 6) + P(7, 7));
-    st.gyro_bias_dps = bg * kRadToDeg;
-    result.states.push_back(st);
-  };
-  emit(t0);
-
-  // Interval accumulators for the covariance step and the wheel residual.
+  result.states.push_back(MakeState(t0, s, P));
   double t_last = t0;
-  Eigen::Matrix3d sum_C = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d sum_fn = Eigen::Vector3d::Zero();
-  double interval_dt = 0.0, ins_forward_m = 0.0;
-  const Eigen::Vector3d decay_per_s = tau_bg.cwiseInverse();
-
+  const Eigen::Vector3d decay_per_s = noise.tau_bg.cwiseInverse();
   for (std::size_t k = 1; k < imu.size(); ++k) {
     const double dt = imu[k].time_s - imu[k - 1].time_s;
     if (!(dt > 0.0) || dt > 1.0) {
@@ -225,106 +378,19 @@ SmcNavigator::Result SmcNavigator::Run(const std::vector<io::ImuSample>& imu_in,
                       std::string("IMU time gap (> 1 s) or non-increasing time");
       if (!(dt > 0.0)) continue;
     }
-    const Eigen::Vector3d w =
-        (o.gyro_rate_is_preceding_mean ? imu[k].gyro_radps : imu[k - 1].gyro_radps) - bg;
-    const Eigen::Vector3d f =
-        (o.accel_is_preceding_mean
-             ? imu[k].accel_mps2
-             : Eigen::Vector3d(0.5 * (imu[k - 1].accel_mps2 + imu[k].accel_mps2))) -
-        ba;
-    const Eigen::Quaterniond q_mid = (q * RotationVector(0.5 * w * dt)).normalized();
-    const Eigen::Matrix3d C_mid = q_mid.toRotationMatrix();
-    const Eigen::Vector3d fn = C_mid * f;
-    const Eigen::Vector3d a = fn + g_enu;
-    const Eigen::Vector3d v_old = v;
-    p += v * dt + 0.5 * a * dt * dt;
-    v += a * dt;
-    ins_forward_m += (C_mid.transpose() * (0.5 * (v_old + v))).x() * dt;
-    q = (q * RotationVector(w * dt)).normalized();
-    bg = bg.cwiseProduct((-dt * decay_per_s).array().exp().matrix());
-    sum_C += C_mid * dt;
-    sum_fn += fn * dt;
-    interval_dt += dt;
+    Mechanise(imu[k - 1], imu[k], dt, o, g_enu, decay_per_s, &s);
     ++sm.imu_samples;
 
     const double t = imu[k].time_s;
     const bool last = k + 1 == imu.size();
     if (t - t_last + 1e-9 < o.update_interval_s && !last) continue;
 
-    // --- Covariance step over the interval with the mean C and f_n.
-    const double T = interval_dt;
-    const Eigen::Matrix3d C = sum_C / T;
-    const Eigen::Vector3d fn_mean = sum_fn / T;
-    Mat15 F = Mat15::Zero();
-    F.block<3, 3>(0, 9) = -C;
-    F.block<3, 3>(3, 0) = -Skew(fn_mean);
-    F.block<3, 3>(3, 12) = -C;
-    F.block<3, 3>(6, 3) = Eigen::Matrix3d::Identity();
-    F.block<3, 3>(9, 9) = -Eigen::Matrix3d(decay_per_s.asDiagonal());
-    const Mat15 FT = F * T;
-    const Mat15 Phi = Mat15::Identity() + FT + 0.5 * FT * FT;
-    Mat15 Qc = Mat15::Zero();
-    Qc.block<3, 3>(0, 0) = C * n_g.array().square().matrix().asDiagonal() * C.transpose();
-    Qc.block<3, 3>(3, 3) =
-        Eigen::Matrix3d::Identity() * o.accel_noise_mps2_rthz * o.accel_noise_mps2_rthz;
-    Qc.block<3, 3>(9, 9) =
-        (2.0 * decay_per_s.array() * sigma_bg.array().square()).matrix().asDiagonal();
-    // Van Loan to second order: Qd ~ Qc T + (F Qc + Qc F^T) T^2 / 2.
-    const Mat15 Qd = Qc * T + 0.5 * (F * Qc + Qc * F.transpose()) * T * T;
-    P = Phi * P * Phi.transpose() + 0.5 * (Qd + Qd.transpose());
-
-    // --- Updates.
-    Vec15 dx = Vec15::Zero();
-    const Eigen::Matrix3d Cn = q.toRotationMatrix();
-    const Eigen::Matrix3d Ct = Cn.transpose();
-    bool standstill = false;
-    if (use_wheels) {
-      const double d_wheel = Interpolate(tw, dw, t) - Interpolate(tw, dw, t_last);
-      standstill = std::abs(d_wheel) / T < o.standstill_speed_mps;
-      if (standstill) {
-        Eigen::Matrix<double, 3, kN> H = Eigen::Matrix<double, 3, kN>::Zero();
-        H.block<3, 3>(0, 3) = Eigen::Matrix3d::Identity();
-        dx = Update<3>(H, -v, Eigen::Vector3d::Constant(o.zupt_sigma_mps), &P);
-        ++sm.zupt_updates;
-      }
-    }
-    if (!standstill) {
-      // Body velocity v_b = C^T v: d v_b = C^T dv + C^T [v x] phi.
-      const Eigen::Matrix3d Hphi = Ct * Skew(v), Hv = Ct;
-      const Eigen::Vector3d vb = Ct * v;
-      if (use_wheels) {
-        const double d_wheel = Interpolate(tw, dw, t) - Interpolate(tw, dw, t_last);
-        Eigen::Matrix<double, 3, kN> H = Eigen::Matrix<double, 3, kN>::Zero();
-        H.block<3, 3>(0, 0) = Hphi;
-        H.block<3, 3>(0, 3) = Hv;
-        // Forward speed residual from the interval's distance: wheel minus the
-        // strapdown's forward distance, so the comparison has no lag.
-        const Eigen::Vector3d r((d_wheel - ins_forward_m) / T, -vb.y(), -vb.z());
-        dx = Update<3>(
-            H, r, Eigen::Vector3d(o.wheel_speed_sigma_mps, o.nhc_sigma_mps, o.nhc_sigma_mps), &P);
-        ++sm.wheel_updates;
-      } else {
-        Eigen::Matrix<double, 2, kN> H = Eigen::Matrix<double, 2, kN>::Zero();
-        H.block<2, 3>(0, 0) = Hphi.bottomRows<2>();
-        H.block<2, 3>(0, 3) = Hv.bottomRows<2>();
-        dx = Update<2>(H, Eigen::Vector2d(-vb.y(), -vb.z()),
-                       Eigen::Vector2d::Constant(o.nhc_sigma_mps), &P);
-      }
-      ++sm.nhc_updates;
-    }
-    // Inject: C_true = (I + [phi x]) C_hat.
-    q = (RotationVector(dx.segment<3>(0)) * q).normalized();
-    v += dx.segment<3>(3);
-    p += dx.segment<3>(6);
-    bg += dx.segment<3>(9);
-    if (o.accel_bias_sigma_mps2 > 0.0) ba += dx.segment<3>(12);
-
-    emit(t);
+    PropagateCovariance(s, o, noise, decay_per_s, &P);
+    const Vec15 dx =
+        VelocityUpdate(s, use_wheels ? &wheel_distance : nullptr, t_last, t, o, &P, &sm);
+    Inject(dx, o.accel_bias_sigma_mps2 > 0.0, &s);
+    result.states.push_back(MakeState(t, s, P));
     t_last = t;
-    sum_C.setZero();
-    sum_fn.setZero();
-    interval_dt = 0.0;
-    ins_forward_m = 0.0;
   }
   sm.usable = true;
   return result;
