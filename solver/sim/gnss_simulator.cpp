@@ -198,6 +198,191 @@ void FillHeaders(const Scenario& s, const Eigen::Vector3d (&approx_ecef_m)[2],
   }
 }
 
+// Signals to simulate: the requested ones, or the defaults of every system
+// with ephemerides. Requested systems without ephemerides are noted.
+void SelectSignals(const Scenario& s, const std::map<io::GnssSystem, std::vector<io::SatId>>& sats,
+                   GnssSimulator::Result* result) {
+  if (s.signals.empty()) {
+    for (const auto& [sys, sigs] : DefaultScenarioSignals())
+      if (sats.count(sys)) result->signals[sys] = sigs;
+    return;
+  }
+  for (const auto& [sys, sigs] : s.signals) {
+    if (!sats.count(sys)) {
+      result->message += std::string("no ephemeris for system ") + io::SystemLetter(sys) + "; ";
+      continue;
+    }
+    result->signals[sys] = sigs;
+  }
+}
+
+// Ionosphere (L1) and troposphere delays at the receiver `at` for a satellite
+// seen at `sat_ecef`; zero for the effects the scenario switches off.
+void Delays(const Scenario& s, const io::KlobucharParams& klob, const Eigen::Vector3d& at,
+            const Eigen::Vector3d& sat_ecef, const io::GnssTime& when, double* iono_l1,
+            double* tropo) {
+  const Geodetic g = GeodeticFromEcef(at);
+  const double la = g.lat_deg * io::kDegToRad, lo = g.lon_deg * io::kDegToRad;
+  const AzEl a = AzimuthElevation(at, sat_ecef);
+  *iono_l1 =
+      s.ionosphere ? KlobucharDelayL1_m(klob, when, la, lo, a.azimuth_rad, a.elevation_rad) : 0.0;
+  *tropo = s.troposphere ? SaastamoinenDelay_m(la, g.h_m, a.elevation_rad) : 0.0;
+}
+
+// Random streams and per-signal memory carried across epochs. One normal
+// distribution for the run: it caches a second deviate between calls, so the
+// streams stay reproducible only if it is shared.
+struct NoiseStreams {
+  std::mt19937_64 rng[2];
+  std::normal_distribution<double> n01{0.0, 1.0};
+  GaussMarkov mp_code, mp_phase;
+  std::map<Key, int> ambiguity;
+  std::map<Key, double> last_report_s;
+};
+
+// What one satellite's signal shows a receiver at an epoch, before noise.
+struct SatGeometry {
+  const RangeState* rs;
+  double sin_el, iono_l1, tropo;
+  double range_rate, tropo_rate, iono_l1_rate;  // per second
+};
+
+// One signal's observation. The noise streams advance even when `out` (an
+// outage), which then returns nothing.
+std::optional<io::SignalObs> SignalObservation(const Scenario& s, const GnssSimulator::Options& opt,
+                                               int r, const io::SatId& sat, io::GnssSystem sys,
+                                               const io::Signal& sig, int glonass_k,
+                                               double offset_s, double dt_r, double drift_r,
+                                               bool out, const SatGeometry& geo,
+                                               NoiseStreams* noise) {
+  const RangeState* rs = geo.rs;
+  const double sin_el = geo.sin_el;
+  const double f = *io::CarrierFrequency_hz(sys, sig.band, glonass_k);
+  const double lambda = kC / f;
+  const double iono = geo.iono_l1 * (io::kFreqGpsL1_hz / f) * (io::kFreqGpsL1_hz / f);
+  const Key key{r, sat, sig};
+  auto amb = noise->ambiguity.find(key);
+  if (amb == noise->ambiguity.end()) {
+    auto krng = KeyedRng(s.seed, r, sat, sig);
+    std::uniform_int_distribution<int> u(-opt.max_ambiguity_cycles, opt.max_ambiguity_cycles);
+    amb = noise->ambiguity.emplace(key, u(krng)).first;
+  }
+  std::uint8_t lli = 0;
+  int slip_cycles = 0;
+  const auto last = noise->last_report_s.find(key);
+  for (const auto& sl : s.slips) {
+    if (!Applies(sl.receiver, r) || sl.sat != sat || (sl.signal && *sl.signal != sig)) continue;
+    if (sl.time_s <= offset_s + 1e-9) {
+      slip_cycles += sl.cycles;
+      const bool since_last = last == noise->last_report_s.end() || sl.time_s > last->second + 1e-9;
+      if (sl.flagged && since_last) lli |= io::kLliSlip;
+    }
+  }
+  double half = 0.0;
+  for (const auto& hc : s.half_cycles)
+    if (Applies(hc.receiver, r) && hc.sat == sat && offset_s >= hc.start_s && offset_s < hc.end_s) {
+      lli |= io::kLliHalfCycle;
+      half = 0.5;
+    }
+  std::mt19937_64& rng = noise->rng[r];
+  const double e_code = noise->n01(rng), e_phase = noise->n01(rng), e_dopp = noise->n01(rng);
+  const double m_code = noise->mp_code.Next(key, offset_s, s.noise.multipath_code_sigma_m,
+                                            s.noise.multipath_correlation_s, rng) /
+                        sin_el;
+  const double m_phase = noise->mp_phase.Next(key, offset_s, s.noise.multipath_phase_sigma_m,
+                                              s.noise.multipath_correlation_s, rng) /
+                         sin_el;
+  if (out) return std::nullopt;
+  io::SignalObs o;
+  o.signal = sig;
+  o.pseudorange_m = rs->range_m +
+                    kC * (dt_r - SppSolver::SatelliteClockForBand_s(sys, sig.band, rs->state)) +
+                    iono + geo.tropo + m_code + s.noise.code_sigma_m / sin_el * e_code;
+  o.phase_cycles = (rs->range_m + kC * (dt_r - rs->state.clock_bias_s) - iono + geo.tropo +
+                    m_phase + s.noise.phase_sigma_m / sin_el * e_phase) /
+                       lambda +
+                   amb->second + slip_cycles + half;
+  const double g = (io::kFreqGpsL1_hz / f) * (io::kFreqGpsL1_hz / f);
+  o.doppler_hz = -(geo.range_rate + geo.tropo_rate - g * geo.iono_l1_rate +
+                   kC * (drift_r - rs->state.clock_drift_sps)) /
+                     lambda +
+                 s.noise.doppler_sigma_hz / sin_el * e_dopp;
+  o.snr_dbhz = opt.snr_horizon_dbhz + (opt.snr_zenith_dbhz - opt.snr_horizon_dbhz) * sin_el;
+  o.snr_dbhz = std::round(o.snr_dbhz * 1000.0) / 1000.0;
+  o.signal_strength =
+      static_cast<std::uint8_t>(std::clamp(static_cast<int>(o.snr_dbhz / 6.0), 1, 9));
+  o.phase_lli = lli;
+  noise->last_report_s[key] = offset_s;
+  return o;
+}
+
+// One receiver's epoch at true time T; false (nothing added) during an outage.
+// `antenna(r, t)` is the antenna position at true instant t.
+template <typename AntennaFn>
+bool SimulateReceiverEpoch(const Scenario& s, const GnssSimulator::Options& opt,
+                           const EphemerisStore& store,
+                           const std::map<io::GnssSystem, std::vector<io::SatId>>& sats, int r,
+                           double offset_s, const io::GnssTime& T, const SimTruthEpoch& truth,
+                           const AntennaFn& antenna, const Eigen::Matrix3d& R_enu_ecef,
+                           NoiseStreams* noise, GnssSimulator::Result* result, SeenSignals* seen) {
+  bool out = false;
+  for (const auto& o : s.outages)
+    if (Applies(o.receiver, r) && offset_s >= o.start_s && offset_s < o.end_s) out = true;
+  const io::KlobucharParams& klob = store.klobuchar();
+  const double dt_r = r == 0 ? truth.base_clock_s : truth.rover_clock_s;
+  const double drift_r = (r == 0 ? s.base_clock : s.rover_clock).drift_sps;
+  const io::GnssTime t = T - dt_r;
+  const Eigen::Vector3d rx = antenna(r, t);
+  io::ObsEpoch epoch;
+  epoch.time = T;
+  for (const auto& [sys, sigs] : result->signals) {
+    for (const auto& sat : sats.at(sys)) {
+      const auto rs = Range(store, sat, rx, t);
+      if (!rs) continue;
+      const AzEl ae = AzimuthElevation(rx, rs->sat_ecef_m);
+      if (ae.elevation_rad * io::kRadToDeg < s.elevation_mask_deg || Blocked(s, ae)) continue;
+      SatGeometry geo{&*rs, std::sin(ae.elevation_rad), 0.0, 0.0, 0.0, 0.0, 0.0};
+      Delays(s, klob, rx, rs->sat_ecef_m, t, &geo.iono_l1, &geo.tropo);
+      // The Doppler is the carrier phase rate: range, troposphere and
+      // (phase-advancing) ionosphere rates by central differences, with
+      // the receiver's motion included.
+      constexpr double h = 0.01;
+      const Eigen::Vector3d rx_p = antenna(r, t + h), rx_m = antenna(r, t - h);
+      const auto rp = Range(store, sat, rx_p, t + h);
+      const auto rm = Range(store, sat, rx_m, t - h);
+      if (!rp || !rm) continue;
+      double ip = 0, tp = 0, im = 0, tm = 0;
+      Delays(s, klob, rx_p, rp->sat_ecef_m, t + h, &ip, &tp);
+      Delays(s, klob, rx_m, rm->sat_ecef_m, t - h, &im, &tm);
+      geo.range_rate = (rp->range_m - rm->range_m) / (2.0 * h);
+      geo.tropo_rate = (tp - tm) / (2.0 * h);
+      geo.iono_l1_rate = (ip - im) / (2.0 * h);
+      io::SatObs so;
+      so.sat = sat;
+      // GLONASS FDMA: the broadcast frequency channel, listed in both
+      // headers (GLONASS SLOT / FRQ #) as a receiver would.
+      if (sys == io::GnssSystem::kGlonass) {
+        so.glonass_k = rs->state.glonass_k;
+        result->base_header.glonass_k[sat] = result->rover_header.glonass_k[sat] = so.glonass_k;
+      }
+      for (const auto& sig : sigs) {
+        const std::optional<io::SignalObs> o = SignalObservation(
+            s, opt, r, sat, sys, sig, so.glonass_k, offset_s, dt_r, drift_r, out, geo, noise);
+        if (!o) continue;
+        so.signals.push_back(*o);
+        if (r == 0)
+          (*seen)[{sat, sig}] = {ae.elevation_rad, R_enu_ecef * (rs->sat_ecef_m - rx).normalized()};
+        else
+          (*seen)[{sat, sig}] = {ae.elevation_rad, Eigen::Vector3d::Zero()};
+      }
+      if (!so.signals.empty()) epoch.sats.push_back(std::move(so));
+    }
+  }
+  if (out) return false;
+  (r == 0 ? result->base : result->rover).push_back(std::move(epoch));
+  return true;
+}
+
 }  // namespace
 
 GnssSimulator::GnssSimulator(const io::NavData& nav) : GnssSimulator(nav, Options{}) {}
@@ -226,19 +411,7 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
     result.message = "rate_hz and baseline_length_m must be > 0, duration_s >= 0";
     return result;
   }
-  // Signals: requested ones, or the defaults of every system with ephemerides.
-  if (s.signals.empty()) {
-    for (const auto& [sys, sigs] : DefaultScenarioSignals())
-      if (sats_.count(sys)) result.signals[sys] = sigs;
-  } else {
-    for (const auto& [sys, sigs] : s.signals) {
-      if (!sats_.count(sys)) {
-        result.message += std::string("no ephemeris for system ") + io::SystemLetter(sys) + "; ";
-        continue;
-      }
-      result.signals[sys] = sigs;
-    }
-  }
+  SelectSignals(s, sats_, &result);
   if (result.signals.empty()) {
     result.message += "nothing to simulate: no requested system has ephemerides";
     return result;
@@ -248,7 +421,6 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
   const double lat = s.lat_deg * io::kDegToRad, lon = s.lon_deg * io::kDegToRad;
   const Eigen::Matrix3d R_enu_ecef = RotationEnuFromEcef(lat, lon);
   const Eigen::Matrix3d R_ecef_enu = R_enu_ecef.transpose();
-  const io::KlobucharParams& klob = store_.klobuchar();
 
   // Vehicle motion: the base antenna rides on the vehicle reference point.
   const bool vehicle = s.motion.kind == io::ScenarioMotion::Kind::kVehicle;
@@ -277,12 +449,9 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
   FillHeaders(s, approx_ecef_m, &result);
 
   const long n_epochs = static_cast<long>(std::floor(s.duration_s * s.rate_hz + 1e-9));
-  std::mt19937_64 noise_rng[2] = {std::mt19937_64(s.seed * 2 + 11),
-                                  std::mt19937_64(s.seed * 2 + 12)};
-  std::normal_distribution<double> n01(0.0, 1.0);
-  GaussMarkov mp_code, mp_phase;
-  std::map<Key, int> ambiguity;
-  std::map<Key, double> last_report_s;
+  NoiseStreams noise;
+  noise.rng[0] = std::mt19937_64(s.seed * 2 + 11);
+  noise.rng[1] = std::mt19937_64(s.seed * 2 + 12);
 
   for (long k = 0; k < n_epochs; ++k) {
     const double offset_s = k / s.rate_hz;
@@ -304,138 +473,11 @@ GnssSimulator::Result GnssSimulator::Run(const Scenario& s) const {
       truth.speed_mps = vs.speed_mps;
     }
 
-    // Elevation and line of sight (ENU, from the base) of what each receiver reports.
     SeenSignals seen[2];
     bool reported[2] = {false, false};
-    for (int r = 0; r < 2; ++r) {
-      bool out = false;
-      for (const auto& o : s.outages)
-        if (Applies(o.receiver, r) && offset_s >= o.start_s && offset_s < o.end_s) out = true;
-      const double dt_r = r == 0 ? truth.base_clock_s : truth.rover_clock_s;
-      const double drift_r = (r == 0 ? s.base_clock : s.rover_clock).drift_sps;
-      const io::GnssTime t = T - dt_r;
-      const Eigen::Vector3d rx = antenna(r, t);
-      io::ObsEpoch epoch;
-      epoch.time = T;
-      std::mt19937_64& rng = noise_rng[r];
-      for (const auto& [sys, sigs] : result.signals) {
-        for (const auto& sat : sats_.at(sys)) {
-          const auto rs = Range(store_, sat, rx, t);
-          if (!rs) continue;
-          const AzEl ae = AzimuthElevation(rx, rs->sat_ecef_m);
-          if (ae.elevation_rad * io::kRadToDeg < s.elevation_mask_deg || Blocked(s, ae)) continue;
-          const double sin_el = std::sin(ae.elevation_rad);
-          // Delays at the receiver for a satellite seen at `sat_ecef`.
-          auto delays = [&](const Eigen::Vector3d& at, const Eigen::Vector3d& sat_ecef,
-                            const io::GnssTime& when, double* iono_l1, double* tropo) {
-            const Geodetic g = GeodeticFromEcef(at);
-            const double la = g.lat_deg * io::kDegToRad, lo = g.lon_deg * io::kDegToRad;
-            const AzEl a = AzimuthElevation(at, sat_ecef);
-            *iono_l1 = s.ionosphere
-                           ? KlobucharDelayL1_m(klob, when, la, lo, a.azimuth_rad, a.elevation_rad)
-                           : 0.0;
-            *tropo = s.troposphere ? SaastamoinenDelay_m(la, g.h_m, a.elevation_rad) : 0.0;
-          };
-          double iono_l1 = 0.0, tropo = 0.0;
-          delays(rx, rs->sat_ecef_m, t, &iono_l1, &tropo);
-          // The Doppler is the carrier phase rate: range, troposphere and
-          // (phase-advancing) ionosphere rates by central differences, with
-          // the receiver's motion included.
-          constexpr double h = 0.01;
-          const Eigen::Vector3d rx_p = antenna(r, t + h), rx_m = antenna(r, t - h);
-          const auto rp = Range(store_, sat, rx_p, t + h);
-          const auto rm = Range(store_, sat, rx_m, t - h);
-          if (!rp || !rm) continue;
-          double ip = 0, tp = 0, im = 0, tm = 0;
-          delays(rx_p, rp->sat_ecef_m, t + h, &ip, &tp);
-          delays(rx_m, rm->sat_ecef_m, t - h, &im, &tm);
-          const double range_rate = (rp->range_m - rm->range_m) / (2.0 * h);
-          const double tropo_rate = (tp - tm) / (2.0 * h);
-          const double iono_l1_rate = (ip - im) / (2.0 * h);
-          io::SatObs so;
-          so.sat = sat;
-          // GLONASS FDMA: the broadcast frequency channel, listed in both
-          // headers (GLONASS SLOT / FRQ #) as a receiver would.
-          if (sys == io::GnssSystem::kGlonass) {
-            so.glonass_k = rs->state.glonass_k;
-            result.base_header.glonass_k[sat] = result.rover_header.glonass_k[sat] = so.glonass_k;
-          }
-          for (const auto& sig : sigs) {
-            const double f = *io::CarrierFrequency_hz(sys, sig.band, so.glonass_k);
-            const double lambda = kC / f;
-            const double iono = iono_l1 * (io::kFreqGpsL1_hz / f) * (io::kFreqGpsL1_hz / f);
-            const Key key{r, sat, sig};
-            auto amb = ambiguity.find(key);
-            if (amb == ambiguity.end()) {
-              auto krng = KeyedRng(s.seed, r, sat, sig);
-              std::uniform_int_distribution<int> u(-options_.max_ambiguity_cycles,
-                                                   options_.max_ambiguity_cycles);
-              amb = ambiguity.emplace(key, u(krng)).first;
-            }
-            std::uint8_t lli = 0;
-            int slip_cycles = 0;
-            const auto last = last_report_s.find(key);
-            for (const auto& sl : s.slips) {
-              if (!Applies(sl.receiver, r) || sl.sat != sat || (sl.signal && *sl.signal != sig))
-                continue;
-              if (sl.time_s <= offset_s + 1e-9) {
-                slip_cycles += sl.cycles;
-                const bool since_last =
-                    last == last_report_s.end() || sl.time_s > last->second + 1e-9;
-                if (sl.flagged && since_last) lli |= io::kLliSlip;
-              }
-            }
-            double half = 0.0;
-            for (const auto& hc : s.half_cycles)
-              if (Applies(hc.receiver, r) && hc.sat == sat && offset_s >= hc.start_s &&
-                  offset_s < hc.end_s) {
-                lli |= io::kLliHalfCycle;
-                half = 0.5;
-              }
-            const double e_code = n01(rng), e_phase = n01(rng), e_dopp = n01(rng);
-            const double m_code = mp_code.Next(key, offset_s, s.noise.multipath_code_sigma_m,
-                                               s.noise.multipath_correlation_s, rng) /
-                                  sin_el;
-            const double m_phase = mp_phase.Next(key, offset_s, s.noise.multipath_phase_sigma_m,
-                                                 s.noise.multipath_correlation_s, rng) /
-                                   sin_el;
-            if (out) continue;  // the noise streams advance through outages
-            io::SignalObs o;
-            o.signal = sig;
-            o.pseudorange_m =
-                rs->range_m +
-                kC * (dt_r - SppSolver::SatelliteClockForBand_s(sys, sig.band, rs->state)) + iono +
-                tropo + m_code + s.noise.code_sigma_m / sin_el * e_code;
-            o.phase_cycles = (rs->range_m + kC * (dt_r - rs->state.clock_bias_s) - iono + tropo +
-                              m_phase + s.noise.phase_sigma_m / sin_el * e_phase) /
-                                 lambda +
-                             amb->second + slip_cycles + half;
-            const double g = (io::kFreqGpsL1_hz / f) * (io::kFreqGpsL1_hz / f);
-            o.doppler_hz = -(range_rate + tropo_rate - g * iono_l1_rate +
-                             kC * (drift_r - rs->state.clock_drift_sps)) /
-                               lambda +
-                           s.noise.doppler_sigma_hz / sin_el * e_dopp;
-            o.snr_dbhz = options_.snr_horizon_dbhz +
-                         (options_.snr_zenith_dbhz - options_.snr_horizon_dbhz) * sin_el;
-            o.snr_dbhz = std::round(o.snr_dbhz * 1000.0) / 1000.0;
-            o.signal_strength =
-                static_cast<std::uint8_t>(std::clamp(static_cast<int>(o.snr_dbhz / 6.0), 1, 9));
-            o.phase_lli = lli;
-            so.signals.push_back(o);
-            last_report_s[key] = offset_s;
-            if (r == 0)
-              seen[0][{sat, sig}] = {ae.elevation_rad,
-                                     R_enu_ecef * (rs->sat_ecef_m - rx).normalized()};
-            else
-              seen[1][{sat, sig}] = {ae.elevation_rad, Eigen::Vector3d::Zero()};
-          }
-          if (!so.signals.empty()) epoch.sats.push_back(std::move(so));
-        }
-      }
-      if (out) continue;
-      reported[r] = true;
-      (r == 0 ? result.base : result.rover).push_back(std::move(epoch));
-    }
+    for (int r = 0; r < 2; ++r)
+      reported[r] = SimulateReceiverEpoch(s, options_, store_, sats_, r, offset_s, T, truth,
+                                          antenna, R_enu_ecef, &noise, &result, &seen[r]);
 
     AddTruthBound(s, seen, reported, &truth);
     result.truth.push_back(truth);
