@@ -46,6 +46,149 @@ double Median(std::vector<double> v) {
   return *mid;
 }
 
+// Position epochs kept for the calibration, with their middle-wheel ticks.
+// brk[i]: a data gap or an unmatched epoch lies between kept epochs i-1 and i.
+struct KeptEpochs {
+  std::vector<double> tk, ck;
+  std::vector<Eigen::Vector3d> pk;
+  std::vector<char> brk;
+};
+
+// Every matched epoch, or with min_chord_m the next one that has moved that
+// far from the last one kept (short chords are dominated by position noise).
+KeptEpochs KeepEpochs(const std::vector<io::PositionRecord>& positions,
+                      const std::vector<double>& ticks, const std::vector<char>& matched,
+                      const WheelCalibrationOptions& o) {
+  KeptEpochs e;
+  bool gap = true;
+  for (std::size_t k = 0; k < positions.size(); ++k) {
+    if (k > 0 && positions[k].time_s - positions[k - 1].time_s > o.max_position_gap_s) gap = true;
+    if (!matched[k]) {
+      gap = true;
+      continue;
+    }
+    if (!gap && o.min_chord_m > 0.0 && (positions[k].pos_m - e.pk.back()).norm() < o.min_chord_m)
+      continue;
+    e.tk.push_back(positions[k].time_s);
+    e.pk.push_back(positions[k].pos_m);
+    e.ck.push_back(ticks[k]);
+    e.brk.push_back(gap);
+    gap = false;
+  }
+  return e;
+}
+
+// Interval k joins kept epochs k-1 and k. turn[k]: direction change at epoch
+// k (between intervals k and k+1), -1 where a neighbouring interval is invalid.
+struct Intervals {
+  std::vector<char> valid;
+  std::vector<Eigen::Vector3d> chord;
+  std::vector<double> turn;
+};
+
+// Valid while moving forward; too sharp a turn invalidates both intervals.
+Intervals ClassifyIntervals(const KeptEpochs& e, const WheelCalibrationOptions& o) {
+  const std::size_t n = e.tk.size();
+  Intervals iv;
+  iv.valid.assign(n, 0);
+  iv.chord.assign(n, Eigen::Vector3d::Zero());
+  std::vector<char>& valid = iv.valid;
+  for (std::size_t k = 1; k < n; ++k) {
+    const double dt = e.tk[k] - e.tk[k - 1];
+    iv.chord[k] = e.pk[k] - e.pk[k - 1];
+    valid[k] = !e.brk[k] && dt > 0.0 && iv.chord[k].norm() >= o.min_speed_mps * dt &&
+               e.ck[k] > e.ck[k - 1];
+  }
+  const double max_turn = o.max_turn_per_epoch_deg * io::kDegToRad;
+  iv.turn.assign(n, -1.0);
+  std::vector<double>& turn = iv.turn;
+  for (std::size_t k = 1; k + 1 < n; ++k)
+    if (valid[k] && valid[k + 1]) turn[k] = Angle(iv.chord[k], iv.chord[k + 1]);
+  for (std::size_t k = 1; k + 1 < n; ++k)
+    if (turn[k] > max_turn) valid[k] = valid[k + 1] = 0;
+  for (std::size_t k = 1; k + 1 < n; ++k)
+    if (turn[k] >= 0.0 && !(valid[k] && valid[k + 1])) turn[k] = -1.0;
+  return iv;
+}
+
+// Chord -> arc of interval k with the mean turn at its ends (equal chords on a
+// circle turn by the central angle they subtend).
+double ArcLength_m(const Intervals& iv, std::size_t k, const WheelCalibrationOptions& o) {
+  const std::size_t n = iv.turn.size();
+  double theta = 0.0;
+  int m = 0;
+  if (iv.turn[k - 1] >= 0.0 && k >= 2) theta += iv.turn[k - 1], ++m;
+  if (k + 1 < n && iv.turn[k] >= 0.0) theta += iv.turn[k], ++m;
+  if (m > 0) theta /= m;
+  // Position noise lengthens a chord: E|c|^2 = |d|^2 + 6 sigma^2 (two epochs, 3 axes).
+  const double var = 6.0 * o.position_sigma_m * o.position_sigma_m;
+  const double len = std::sqrt(std::max(iv.chord[k].squaredNorm() - var, 0.0));
+  const double half = 0.5 * theta;
+  return half < 1e-6 ? len : len * half / std::sin(half);
+}
+
+// Runs of valid intervals cut into segments of about segment_length_m; those
+// shorter than min_segment_length_m are dropped.
+void CutSegments(const KeptEpochs& e, const Intervals& iv, const WheelCalibrationOptions& o,
+                 std::vector<WheelCalibration::Segment>* segs) {
+  const std::size_t n = e.tk.size();
+  WheelCalibration::Segment cur;
+  bool open = false;
+  std::size_t begin = 0;
+  const auto close = [&](std::size_t end) {
+    if (open && cur.gnss_distance_m >= o.min_segment_length_m) {
+      cur.t_begin_s = e.tk[begin];
+      cur.t_end_s = e.tk[end];
+      cur.revolutions = (e.ck[end] - e.ck[begin]) / o.ticks_per_revolution;
+      segs->push_back(cur);
+    }
+    open = false;
+    cur = WheelCalibration::Segment();
+  };
+  for (std::size_t k = 1; k < n; ++k) {
+    if (!iv.valid[k]) {
+      close(k - 1);
+      continue;
+    }
+    if (!open) {
+      open = true;
+      begin = k - 1;
+    }
+    cur.gnss_distance_m += ArcLength_m(iv, k, o);
+    if (cur.gnss_distance_m >= o.segment_length_m) close(k);
+  }
+  close(n - 1);
+}
+
+// Robust slope through the origin, d = c r: least squares, then re-fit
+// without segments beyond outlier_threshold robust (MAD) sigmas until the
+// used set settles. Sets used and residual_m of every segment.
+double RobustSlope(const WheelCalibrationOptions& o, std::vector<WheelCalibration::Segment>* segs) {
+  for (auto& s : *segs) s.used = true;
+  double c = 0.0;
+  for (int iter = 0; iter < 50; ++iter) {
+    double srd = 0.0, srr = 0.0;
+    for (const auto& s : *segs)
+      if (s.used) srd += s.revolutions * s.gnss_distance_m, srr += s.revolutions * s.revolutions;
+    if (!(srr > 0.0)) break;
+    c = srd / srr;
+    std::vector<double> abs_res;
+    for (auto& s : *segs) {
+      s.residual_m = s.gnss_distance_m - c * s.revolutions;
+      if (s.used) abs_res.push_back(std::abs(s.residual_m));
+    }
+    const double sigma = std::max(1.4826 * Median(abs_res), o.min_residual_sigma_m);
+    bool changed = false;
+    for (auto& s : *segs) {
+      const bool keep = std::abs(s.residual_m) <= o.outlier_threshold * sigma;
+      changed = changed || keep != s.used;
+      s.used = keep;
+    }
+    if (!changed) break;
+  }
+  return c;
+}
+
 }  // namespace
 
 bool WheelCalibrationOptions::IsValid(std::string* why) const {
@@ -107,123 +250,17 @@ WheelCalibration::Result WheelCalibration::Estimate(
     return result;
   }
 
-  // Epochs used: every matched one, or with min_chord_m the next one that has
-  // moved that far from the last one kept. brk[i]: a data gap or an
-  // unmatched epoch lies between kept epochs i-1 and i.
-  std::vector<double> tk, ck;
-  std::vector<Eigen::Vector3d> pk;
-  std::vector<char> brk;
-  bool gap = true;
-  for (std::size_t k = 0; k < n_all; ++k) {
-    if (k > 0 && positions[k].time_s - positions[k - 1].time_s > options_.max_position_gap_s)
-      gap = true;
-    if (!matched[k]) {
-      gap = true;
-      continue;
-    }
-    if (!gap && options_.min_chord_m > 0.0 &&
-        (positions[k].pos_m - pk.back()).norm() < options_.min_chord_m)
-      continue;
-    tk.push_back(positions[k].time_s);
-    pk.push_back(positions[k].pos_m);
-    ck.push_back(ticks[k]);
-    brk.push_back(gap);
-    gap = false;
-  }
-  const std::size_t n = tk.size();
-
-  // Interval k joins kept epochs k-1 and k; valid while moving forward.
-  std::vector<char> valid(n, 0);
-  std::vector<Eigen::Vector3d> chord(n, Eigen::Vector3d::Zero());
-  for (std::size_t k = 1; k < n; ++k) {
-    const double dt = tk[k] - tk[k - 1];
-    chord[k] = pk[k] - pk[k - 1];
-    valid[k] =
-        !brk[k] && dt > 0.0 && chord[k].norm() >= options_.min_speed_mps * dt && ck[k] > ck[k - 1];
-  }
-  // Direction change at epoch k (between intervals k and k+1); too sharp a
-  // turn invalidates both.
-  const double max_turn = options_.max_turn_per_epoch_deg * io::kDegToRad;
-  std::vector<double> turn(n, -1.0);  // -1: no neighbouring interval
-  for (std::size_t k = 1; k + 1 < n; ++k)
-    if (valid[k] && valid[k + 1]) turn[k] = Angle(chord[k], chord[k + 1]);
-  for (std::size_t k = 1; k + 1 < n; ++k)
-    if (turn[k] > max_turn) valid[k] = valid[k + 1] = 0;
-  for (std::size_t k = 1; k + 1 < n; ++k)
-    if (turn[k] >= 0.0 && !(valid[k] && valid[k + 1])) turn[k] = -1.0;
-
-  // Chord -> arc with the mean turn at its ends (equal chords on a circle
-  // turn by the central angle they subtend).
-  const auto arc = [&](std::size_t k) {
-    double theta = 0.0;
-    int m = 0;
-    if (turn[k - 1] >= 0.0 && k >= 2) theta += turn[k - 1], ++m;
-    if (k + 1 < n && turn[k] >= 0.0) theta += turn[k], ++m;
-    if (m > 0) theta /= m;
-    // Position noise lengthens a chord: E|c|^2 = |d|^2 + 6 sigma^2 (two epochs, 3 axes).
-    const double var = 6.0 * options_.position_sigma_m * options_.position_sigma_m;
-    const double len = std::sqrt(std::max(chord[k].squaredNorm() - var, 0.0));
-    const double half = 0.5 * theta;
-    return half < 1e-6 ? len : len * half / std::sin(half);
-  };
-
+  const KeptEpochs kept = KeepEpochs(positions, ticks, matched, options_);
+  const Intervals intervals = ClassifyIntervals(kept, options_);
   std::vector<Segment>& segs = result.segments;
-  Segment cur;
-  bool open = false;
-  std::size_t begin = 0;
-  const auto close = [&](std::size_t end) {
-    if (open && cur.gnss_distance_m >= options_.min_segment_length_m) {
-      cur.t_begin_s = tk[begin];
-      cur.t_end_s = tk[end];
-      cur.revolutions = (ck[end] - ck[begin]) / options_.ticks_per_revolution;
-      segs.push_back(cur);
-    }
-    open = false;
-    cur = Segment();
-  };
-  for (std::size_t k = 1; k < n; ++k) {
-    if (!valid[k]) {
-      close(k - 1);
-      continue;
-    }
-    if (!open) {
-      open = true;
-      begin = k - 1;
-    }
-    cur.gnss_distance_m += arc(k);
-    if (cur.gnss_distance_m >= options_.segment_length_m) close(k);
-  }
-  close(n - 1);
+  CutSegments(kept, intervals, options_, &segs);
   if (static_cast<int>(segs.size()) < options_.min_segments) {
     sum.message = "only " + std::to_string(segs.size()) + " segments while moving (need " +
                   std::to_string(options_.min_segments) + "): no motion, or no overlap";
     return result;
   }
 
-  // Robust slope through the origin: d = c r.
-  for (auto& s : segs) s.used = true;
-  double c = 0.0;
-  for (int iter = 0; iter < 50; ++iter) {
-    double srd = 0.0, srr = 0.0;
-    for (const auto& s : segs)
-      if (s.used) srd += s.revolutions * s.gnss_distance_m, srr += s.revolutions * s.revolutions;
-    if (!(srr > 0.0)) break;
-    c = srd / srr;
-    std::vector<double> abs_res;
-    for (auto& s : segs) {
-      s.residual_m = s.gnss_distance_m - c * s.revolutions;
-      if (s.used) abs_res.push_back(std::abs(s.residual_m));
-    }
-    const double sigma = std::max(1.4826 * Median(abs_res), options_.min_residual_sigma_m);
-    bool changed = false;
-    for (auto& s : segs) {
-      const bool keep = std::abs(s.residual_m) <= options_.outlier_threshold * sigma;
-      changed = changed || keep != s.used;
-      s.used = keep;
-    }
-    if (!changed) break;
-  }
-
+  const double c = RobustSlope(options_, &segs);
   double srr = 0.0, sres2 = 0.0;
   for (const auto& s : segs) {
     if (s.used) {
