@@ -194,26 +194,23 @@ class Reader : public JsonKeyReader {
     Bool(j, "wheels", "write", &out->write);
   }
 
-  Scenario Parse(const json& root) const {
-    Scenario s;
-    CheckKeys(root, "",
-              {"platform", "motion", "time", "receivers", "noise", "atmosphere",
-               "elevation_mask_deg", "blockages", "slips", "half_cycles", "outages", "signals",
-               "imu", "wheels", "seed", "description"});
+  void ParsePlatform(const json& root, Scenario* s) const {
     Require(root, "", "platform");
     const json& p = root.at("platform");
     CheckKeys(p, "platform",
               {"lat_deg", "lon_deg", "height_m", "baseline_length_m", "mounting_yaw_deg",
                "mounting_pitch_deg"});
     for (const char* k : {"lat_deg", "lon_deg", "height_m"}) Require(p, "platform", k);
-    Number(p, "platform", "lat_deg", &s.lat_deg);
-    Number(p, "platform", "lon_deg", &s.lon_deg);
-    Number(p, "platform", "height_m", &s.height_m);
-    if (std::fabs(s.lat_deg) > 90.0) Fail("platform.lat_deg", "must be in [-90, 90]");
-    Positive(p, "platform", "baseline_length_m", &s.baseline_length_m);
-    Number(p, "platform", "mounting_yaw_deg", &s.mounting_yaw_deg);
-    Number(p, "platform", "mounting_pitch_deg", &s.mounting_pitch_deg);
+    Number(p, "platform", "lat_deg", &s->lat_deg);
+    Number(p, "platform", "lon_deg", &s->lon_deg);
+    Number(p, "platform", "height_m", &s->height_m);
+    if (std::fabs(s->lat_deg) > 90.0) Fail("platform.lat_deg", "must be in [-90, 90]");
+    Positive(p, "platform", "baseline_length_m", &s->baseline_length_m);
+    Number(p, "platform", "mounting_yaw_deg", &s->mounting_yaw_deg);
+    Number(p, "platform", "mounting_pitch_deg", &s->mounting_pitch_deg);
+  }
 
+  void ParseMotion(const json& root, Scenario* s) const {
     if (root.contains("motion")) {
       const json& m = root.at("motion");
       CheckKeys(m, "motion",
@@ -222,31 +219,34 @@ class Reader : public JsonKeyReader {
       if (m.contains("kind")) {
         const std::string k = String(m, "motion", "kind");
         if (k == "static")
-          s.motion.kind = ScenarioMotion::Kind::kStatic;
+          s->motion.kind = ScenarioMotion::Kind::kStatic;
         else if (k == "turntable")
-          s.motion.kind = ScenarioMotion::Kind::kTurntable;
+          s->motion.kind = ScenarioMotion::Kind::kTurntable;
         else if (k == "sway")
-          s.motion.kind = ScenarioMotion::Kind::kSway;
+          s->motion.kind = ScenarioMotion::Kind::kSway;
         else if (k == "vehicle")
-          s.motion.kind = ScenarioMotion::Kind::kVehicle;
+          s->motion.kind = ScenarioMotion::Kind::kVehicle;
         else
           Fail("motion.kind", "must be static, turntable, sway or vehicle (got '" + k + "')");
       }
-      Number(m, "motion", "heading_deg", &s.motion.heading_deg);
-      Number(m, "motion", "pitch_deg", &s.motion.pitch_deg);
-      Number(m, "motion", "rate_dps", &s.motion.rate_dps);
-      Number(m, "motion", "heading_amplitude_deg", &s.motion.heading_amplitude_deg);
-      Number(m, "motion", "pitch_amplitude_deg", &s.motion.pitch_amplitude_deg);
-      Positive(m, "motion", "period_s", &s.motion.period_s);
-      if (std::fabs(s.motion.pitch_deg) + std::fabs(s.motion.pitch_amplitude_deg) >= 90.0)
+      Number(m, "motion", "heading_deg", &s->motion.heading_deg);
+      Number(m, "motion", "pitch_deg", &s->motion.pitch_deg);
+      Number(m, "motion", "rate_dps", &s->motion.rate_dps);
+      Number(m, "motion", "heading_amplitude_deg", &s->motion.heading_amplitude_deg);
+      Number(m, "motion", "pitch_amplitude_deg", &s->motion.pitch_amplitude_deg);
+      Positive(m, "motion", "period_s", &s->motion.period_s);
+      if (std::fabs(s->motion.pitch_deg) + std::fabs(s->motion.pitch_amplitude_deg) >= 90.0)
         Fail("motion.pitch_deg", "pitch must stay inside (-90, 90)");
       if (m.contains("vehicle")) {
-        if (s.motion.kind != ScenarioMotion::Kind::kVehicle)
+        if (s->motion.kind != ScenarioMotion::Kind::kVehicle)
           Fail("motion.vehicle", "only with kind \"vehicle\"");
-        ParseVehicle(m.at("vehicle"), &s.motion.vehicle);
+        ParseVehicle(m.at("vehicle"), &s->motion.vehicle);
       }
     }
+  }
 
+  // Either a calendar start or GPS week/TOW, then the epoch grid.
+  void ParseTime(const json& root, Scenario* s) const {
     Require(root, "", "time");
     const json& t = root.at("time");
     CheckKeys(t, "time", {"start", "gps_week", "tow_s", "duration_s", "rate_hz"});
@@ -262,7 +262,7 @@ class Reader : public JsonKeyReader {
           c.hour < 0 || c.hour > 23 || c.minute < 0 || c.minute > 59 || c.second < 0 ||
           c.second >= 60)
         Fail("time.start", "must be \"YYYY-MM-DD hh:mm:ss\" (GPST), got '" + text + "'");
-      s.start = GnssTime::FromCalendar(c, TimeScale::kGps);
+      s->start = GnssTime::FromCalendar(c, TimeScale::kGps);
     } else {
       Require(t, "time", "gps_week");
       Require(t, "time", "tow_s");
@@ -272,20 +272,22 @@ class Reader : public JsonKeyReader {
       if (week != std::floor(week) || week > 1e6)
         Fail("time.gps_week", "must be an integer <= 1e6");
       if (tow >= kSecondsPerWeek) Fail("time.tow_s", "must be < 604800");
-      s.start = GnssTime::FromWeekTow(static_cast<int>(week), tow);
+      s->start = GnssTime::FromWeekTow(static_cast<int>(week), tow);
     }
     Require(t, "time", "duration_s");
-    NonNegative(t, "time", "duration_s", &s.duration_s);
-    Positive(t, "time", "rate_hz", &s.rate_hz);
-    if (s.rate_hz > 100.0) Fail("time.rate_hz", "must be <= 100");
+    NonNegative(t, "time", "duration_s", &s->duration_s);
+    Positive(t, "time", "rate_hz", &s->rate_hz);
+    if (s->rate_hz > 100.0) Fail("time.rate_hz", "must be <= 100");
+  }
 
+  void ParseReceiverClocks(const json& root, Scenario* s) const {
     if (root.contains("receivers")) {
       const json& r = root.at("receivers");
       CheckKeys(r, "receivers", {"base", "rover"});
       for (const char* who : {"base", "rover"}) {
         if (!r.contains(who)) continue;
         const std::string path = std::string("receivers.") + who;
-        ScenarioClock& c = std::string(who) == "base" ? s.base_clock : s.rover_clock;
+        ScenarioClock& c = std::string(who) == "base" ? s->base_clock : s->rover_clock;
         CheckKeys(r.at(who), path, {"clock_offset_s", "clock_drift_sps"});
         Number(r.at(who), path, "clock_offset_s", &c.offset_s);
         Number(r.at(who), path, "clock_drift_sps", &c.drift_sps);
@@ -293,29 +295,34 @@ class Reader : public JsonKeyReader {
         if (std::fabs(c.drift_sps) > 1e-5) Fail(path + ".clock_drift_sps", "must be within +-1e-5");
       }
     }
+  }
 
+  void ParseNoiseAndAtmosphere(const json& root, Scenario* s) const {
     if (root.contains("noise")) {
       const json& n = root.at("noise");
       CheckKeys(n, "noise",
                 {"phase_sigma_m", "code_sigma_m", "doppler_sigma_hz", "multipath_code_sigma_m",
                  "multipath_phase_sigma_m", "multipath_correlation_s"});
-      NonNegative(n, "noise", "phase_sigma_m", &s.noise.phase_sigma_m);
-      NonNegative(n, "noise", "code_sigma_m", &s.noise.code_sigma_m);
-      NonNegative(n, "noise", "doppler_sigma_hz", &s.noise.doppler_sigma_hz);
-      NonNegative(n, "noise", "multipath_code_sigma_m", &s.noise.multipath_code_sigma_m);
-      NonNegative(n, "noise", "multipath_phase_sigma_m", &s.noise.multipath_phase_sigma_m);
-      Positive(n, "noise", "multipath_correlation_s", &s.noise.multipath_correlation_s);
+      NonNegative(n, "noise", "phase_sigma_m", &s->noise.phase_sigma_m);
+      NonNegative(n, "noise", "code_sigma_m", &s->noise.code_sigma_m);
+      NonNegative(n, "noise", "doppler_sigma_hz", &s->noise.doppler_sigma_hz);
+      NonNegative(n, "noise", "multipath_code_sigma_m", &s->noise.multipath_code_sigma_m);
+      NonNegative(n, "noise", "multipath_phase_sigma_m", &s->noise.multipath_phase_sigma_m);
+      Positive(n, "noise", "multipath_correlation_s", &s->noise.multipath_correlation_s);
     }
     if (root.contains("atmosphere")) {
       const json& a = root.at("atmosphere");
       CheckKeys(a, "atmosphere", {"ionosphere", "troposphere"});
-      Bool(a, "atmosphere", "ionosphere", &s.ionosphere);
-      Bool(a, "atmosphere", "troposphere", &s.troposphere);
+      Bool(a, "atmosphere", "ionosphere", &s->ionosphere);
+      Bool(a, "atmosphere", "troposphere", &s->troposphere);
     }
-    Number(root, "", "elevation_mask_deg", &s.elevation_mask_deg);
-    if (s.elevation_mask_deg < 0.0 || s.elevation_mask_deg >= 90.0)
+    Number(root, "", "elevation_mask_deg", &s->elevation_mask_deg);
+    if (s->elevation_mask_deg < 0.0 || s->elevation_mask_deg >= 90.0)
       Fail("elevation_mask_deg", "must be in [0, 90)");
+  }
 
+  // Blockages, slips, half-cycle spans and outages: the scripted events.
+  void ParseEvents(const json& root, Scenario* s) const {
     Array(root, "blockages", [&](const json& b, const std::string& path) {
       CheckKeys(b, path, {"azimuth_min_deg", "azimuth_max_deg", "elevation_max_deg"});
       ScenarioBlockage x;
@@ -323,7 +330,7 @@ class Reader : public JsonKeyReader {
       Number(b, path, "azimuth_min_deg", &x.azimuth_min_deg);
       Number(b, path, "azimuth_max_deg", &x.azimuth_max_deg);
       Number(b, path, "elevation_max_deg", &x.elevation_max_deg);
-      s.blockages.push_back(x);
+      s->blockages.push_back(x);
     });
     Array(root, "slips", [&](const json& b, const std::string& path) {
       CheckKeys(b, path, {"receiver", "sat", "signal", "time_s", "cycles", "flagged"});
@@ -351,7 +358,7 @@ class Reader : public JsonKeyReader {
         x.cycles = c.get<int>();
       }
       Bool(b, path, "flagged", &x.flagged);
-      s.slips.push_back(x);
+      s->slips.push_back(x);
     });
     Array(root, "half_cycles", [&](const json& b, const std::string& path) {
       CheckKeys(b, path, {"receiver", "sat", "start_s", "end_s"});
@@ -363,7 +370,7 @@ class Reader : public JsonKeyReader {
       NonNegative(b, path, "start_s", &x.start_s);
       NonNegative(b, path, "end_s", &x.end_s);
       if (x.end_s < x.start_s) Fail(Join(path, "end_s"), "must not be before start_s");
-      s.half_cycles.push_back(x);
+      s->half_cycles.push_back(x);
     });
     Array(root, "outages", [&](const json& b, const std::string& path) {
       CheckKeys(b, path, {"receiver", "start_s", "end_s"});
@@ -374,9 +381,11 @@ class Reader : public JsonKeyReader {
       NonNegative(b, path, "start_s", &x.start_s);
       NonNegative(b, path, "end_s", &x.end_s);
       if (x.end_s < x.start_s) Fail(Join(path, "end_s"), "must not be before start_s");
-      s.outages.push_back(x);
+      s->outages.push_back(x);
     });
+  }
 
+  void ParseSignals(const json& root, Scenario* s) const {
     if (root.contains("signals")) {
       const json& g = root.at("signals");
       if (!g.is_object()) Fail("signals", "must be an object of system letter -> signal list");
@@ -389,7 +398,7 @@ class Reader : public JsonKeyReader {
           Fail(path, "system must be one of G, E, C, J, R");
         if (!it.value().is_array() || it.value().empty())
           Fail(path, "must be a non-empty array of signals like \"1C\"");
-        std::vector<Signal>& list = s.signals[*sys];
+        std::vector<Signal>& list = s->signals[*sys];
         for (const auto& v : it.value()) {
           Signal sig;
           if (!v.is_string() || !SignalText(v.get<std::string>(), &sig) ||
@@ -399,6 +408,20 @@ class Reader : public JsonKeyReader {
         }
       }
     }
+  }
+  Scenario Parse(const json& root) const {
+    Scenario s;
+    CheckKeys(root, "",
+              {"platform", "motion", "time", "receivers", "noise", "atmosphere",
+               "elevation_mask_deg", "blockages", "slips", "half_cycles", "outages", "signals",
+               "imu", "wheels", "seed", "description"});
+    ParsePlatform(root, &s);
+    ParseMotion(root, &s);
+    ParseTime(root, &s);
+    ParseReceiverClocks(root, &s);
+    ParseNoiseAndAtmosphere(root, &s);
+    ParseEvents(root, &s);
+    ParseSignals(root, &s);
     if (root.contains("imu")) ParseImu(root.at("imu"), &s.imu);
     if (root.contains("wheels")) ParseWheels(root.at("wheels"), &s.wheels);
     if ((root.contains("imu") || root.contains("wheels")) &&
