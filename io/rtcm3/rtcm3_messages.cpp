@@ -263,6 +263,196 @@ std::optional<int> EphemerisWeek(const std::uint8_t* payload, std::size_t size, 
   return week;
 }
 
+namespace {
+
+constexpr double kRadPerSemicircle = kPi;
+
+// The epochs of a Keplerian ephemeris as broadcast (week number modulo the field width, times
+// of week in the constellation's own scale); resolved only after the whole message has been
+// read and checked for truncation.
+struct BroadcastEpochs {
+  TimeScale scale = TimeScale::kGps;
+  int week = 0;
+  double toc_s = 0, toe_s = 0;
+};
+
+// 1019 (GPS) and 1044 (QZSS) share the orbit block but order their clock, week and health
+// fields differently around it.
+void ReadGpsQzssEphemeris(int type, int ref_week, BitReader* r, KeplerEphemeris* e,
+                          BroadcastEpochs* t) {
+  if (type == 1019) {
+    e->sat = {GnssSystem::kGps, static_cast<int>(r->U(6))};                         // DF009
+    t->week = ResolveWeek(static_cast<int>(r->U(10)), 1024, ref_week);              // DF076
+    e->accuracy_m = GpsUraMetres(static_cast<int>(r->U(4)));                        // DF077
+    r->Skip(2);                                                                     // DF078
+    e->idot_radps = static_cast<double>(r->S(14)) * Pow2(-43) * kRadPerSemicircle;  // DF079
+    e->iode = static_cast<int>(r->U(8));                                            // DF071
+    t->toc_s = static_cast<double>(r->U(16)) * 16.0;                                // DF081
+    e->af2_sps2 = static_cast<double>(r->S(8)) * Pow2(-55);                         // DF082
+    e->af1_sps = static_cast<double>(r->S(16)) * Pow2(-43);                         // DF083
+    e->af0_s = static_cast<double>(r->S(22)) * Pow2(-31);                           // DF084
+    e->iodc = static_cast<int>(r->U(10));                                           // DF085
+  } else {
+    const int id = static_cast<int>(r->U(4));  // DF429: PRN - 192
+    e->sat = {GnssSystem::kQzss, id};
+    e->type = NavMessageType::kQzssLnav;
+    t->toc_s = static_cast<double>(r->U(16)) * 16.0;         // DF430
+    e->af2_sps2 = static_cast<double>(r->S(8)) * Pow2(-55);  // DF431
+    e->af1_sps = static_cast<double>(r->S(16)) * Pow2(-43);  // DF432
+    e->af0_s = static_cast<double>(r->S(22)) * Pow2(-31);    // DF433
+    e->iode = static_cast<int>(r->U(8));                     // DF434
+  }
+  e->crs_m = static_cast<double>(r->S(16)) * Pow2(-5);
+  e->delta_n_radps = static_cast<double>(r->S(16)) * Pow2(-43) * kRadPerSemicircle;
+  e->m0_rad = static_cast<double>(r->S(32)) * Pow2(-31) * kRadPerSemicircle;
+  e->cuc_rad = static_cast<double>(r->S(16)) * Pow2(-29);
+  e->e = static_cast<double>(r->U(32)) * Pow2(-33);
+  e->cus_rad = static_cast<double>(r->S(16)) * Pow2(-29);
+  e->sqrt_a_sqrtm = static_cast<double>(r->U(32)) * Pow2(-19);
+  t->toe_s = static_cast<double>(r->U(16)) * 16.0;
+  e->cic_rad = static_cast<double>(r->S(16)) * Pow2(-29);
+  e->omega0_rad = static_cast<double>(r->S(32)) * Pow2(-31) * kRadPerSemicircle;
+  e->cis_rad = static_cast<double>(r->S(16)) * Pow2(-29);
+  e->i0_rad = static_cast<double>(r->S(32)) * Pow2(-31) * kRadPerSemicircle;
+  e->crc_m = static_cast<double>(r->S(16)) * Pow2(-5);
+  e->omega_rad = static_cast<double>(r->S(32)) * Pow2(-31) * kRadPerSemicircle;
+  e->omega_dot_radps = static_cast<double>(r->S(24)) * Pow2(-43) * kRadPerSemicircle;
+  int fit_flag = 0;
+  if (type == 1019) {
+    e->group_delay_s[0] = static_cast<double>(r->S(8)) * Pow2(-31);  // DF101
+    e->health = static_cast<int>(r->U(6));                           // DF102
+    r->Skip(1);                                                      // DF103
+    fit_flag = static_cast<int>(r->U(1));                            // DF137
+  } else {
+    e->idot_radps = static_cast<double>(r->S(14)) * Pow2(-43) * kRadPerSemicircle;  // DF450
+    r->Skip(2);                                                                     // DF451
+    t->week = ResolveWeek(static_cast<int>(r->U(10)), 1024, ref_week);              // DF452
+    e->accuracy_m = GpsUraMetres(static_cast<int>(r->U(4)));                        // DF453
+    e->health = static_cast<int>(r->U(6));                                          // DF454
+    e->group_delay_s[0] = static_cast<double>(r->S(8)) * Pow2(-31);                 // DF455
+    e->iodc = static_cast<int>(r->U(10));                                           // DF456
+    fit_flag = static_cast<int>(r->U(1));                                           // DF457
+  }
+  // IS-GPS-200 20.3.4.4: flag 0 = 4 h; flag 1 = longer, 6 h for the
+  // usual IODC values. QZSS: 0 = 2 h, 1 = more than 2 h (IS-QZSS).
+  if (type == 1019)
+    e->fit_interval_h = fit_flag ? 6.0 : 4.0;
+  else
+    e->fit_interval_h = fit_flag ? 4.0 : 2.0;
+}
+
+// 1042: BeiDou D1/D2 ephemeris.
+void ReadBeidouEphemeris(BitReader* r, KeplerEphemeris* e, BroadcastEpochs* t) {
+  t->scale = TimeScale::kBeidou;
+  const int prn = static_cast<int>(r->U(6));  // DF488
+  e->sat = {GnssSystem::kBeidou, prn};
+  // GEO satellites (C01-C05, C59+) broadcast D2, the others D1.
+  e->type = (prn <= 5 || prn >= 59) ? NavMessageType::kBeidouD2 : NavMessageType::kBeidouD1;
+  t->week = static_cast<int>(r->U(13));                     // DF489 (BDT week)
+  e->accuracy_m = GpsUraMetres(static_cast<int>(r->U(4)));  // DF490
+  e->idot_radps = static_cast<double>(r->S(14)) * Pow2(-43) * kRadPerSemicircle;       // DF491
+  e->iode = static_cast<int>(r->U(5));                                                 // DF492 AODE
+  t->toc_s = static_cast<double>(r->U(17)) * 8.0;                                      // DF493
+  e->af2_sps2 = static_cast<double>(r->S(11)) * Pow2(-66);                             // DF494
+  e->af1_sps = static_cast<double>(r->S(22)) * Pow2(-50);                              // DF495
+  e->af0_s = static_cast<double>(r->S(24)) * Pow2(-33);                                // DF496
+  e->iodc = static_cast<int>(r->U(5));                                                 // DF497 AODC
+  e->crs_m = static_cast<double>(r->S(18)) * Pow2(-6);                                 // DF498
+  e->delta_n_radps = static_cast<double>(r->S(16)) * Pow2(-43) * kRadPerSemicircle;    // DF499
+  e->m0_rad = static_cast<double>(r->S(32)) * Pow2(-31) * kRadPerSemicircle;           // DF500
+  e->cuc_rad = static_cast<double>(r->S(18)) * Pow2(-31);                              // DF501
+  e->e = static_cast<double>(r->U(32)) * Pow2(-33);                                    // DF502
+  e->cus_rad = static_cast<double>(r->S(18)) * Pow2(-31);                              // DF503
+  e->sqrt_a_sqrtm = static_cast<double>(r->U(32)) * Pow2(-19);                         // DF504
+  t->toe_s = static_cast<double>(r->U(17)) * 8.0;                                      // DF505
+  e->cic_rad = static_cast<double>(r->S(18)) * Pow2(-31);                              // DF506
+  e->omega0_rad = static_cast<double>(r->S(32)) * Pow2(-31) * kRadPerSemicircle;       // DF507
+  e->cis_rad = static_cast<double>(r->S(18)) * Pow2(-31);                              // DF508
+  e->i0_rad = static_cast<double>(r->S(32)) * Pow2(-31) * kRadPerSemicircle;           // DF509
+  e->crc_m = static_cast<double>(r->S(18)) * Pow2(-6);                                 // DF510
+  e->omega_rad = static_cast<double>(r->S(32)) * Pow2(-31) * kRadPerSemicircle;        // DF511
+  e->omega_dot_radps = static_cast<double>(r->S(24)) * Pow2(-43) * kRadPerSemicircle;  // DF512
+  e->group_delay_s[0] = static_cast<double>(r->S(10)) * 1e-10;                         // DF513 TGD1
+  e->group_delay_s[1] = static_cast<double>(r->S(10)) * 1e-10;                         // DF514 TGD2
+  e->health = static_cast<int>(r->U(1));                                               // DF515
+  e->fit_interval_h = 0.0;
+}
+
+// 1045 (F/NAV) and 1046 (I/NAV): Galileo ephemeris; they differ only after the BGD E1/E5a.
+void ReadGalileoEphemeris(int type, BitReader* r, KeplerEphemeris* e, BroadcastEpochs* t) {
+  t->scale = TimeScale::kGalileo;
+  e->sat = {GnssSystem::kGalileo, static_cast<int>(r->U(6))};  // DF252
+  t->week = static_cast<int>(r->U(12));                        // DF289 (GST week)
+  e->iode = static_cast<int>(r->U(10));                        // DF290 IODnav
+  e->iodc = e->iode;
+  e->accuracy_m = GalileoSisaMetres(static_cast<int>(r->U(8)));                        // DF291
+  e->idot_radps = static_cast<double>(r->S(14)) * Pow2(-43) * kRadPerSemicircle;       // DF292
+  t->toc_s = static_cast<double>(r->U(14)) * 60.0;                                     // DF293
+  e->af2_sps2 = static_cast<double>(r->S(6)) * Pow2(-59);                              // DF294
+  e->af1_sps = static_cast<double>(r->S(21)) * Pow2(-46);                              // DF295
+  e->af0_s = static_cast<double>(r->S(31)) * Pow2(-34);                                // DF296
+  e->crs_m = static_cast<double>(r->S(16)) * Pow2(-5);                                 // DF297
+  e->delta_n_radps = static_cast<double>(r->S(16)) * Pow2(-43) * kRadPerSemicircle;    // DF298
+  e->m0_rad = static_cast<double>(r->S(32)) * Pow2(-31) * kRadPerSemicircle;           // DF299
+  e->cuc_rad = static_cast<double>(r->S(16)) * Pow2(-29);                              // DF300
+  e->e = static_cast<double>(r->U(32)) * Pow2(-33);                                    // DF301
+  e->cus_rad = static_cast<double>(r->S(16)) * Pow2(-29);                              // DF302
+  e->sqrt_a_sqrtm = static_cast<double>(r->U(32)) * Pow2(-19);                         // DF303
+  t->toe_s = static_cast<double>(r->U(14)) * 60.0;                                     // DF304
+  e->cic_rad = static_cast<double>(r->S(16)) * Pow2(-29);                              // DF305
+  e->omega0_rad = static_cast<double>(r->S(32)) * Pow2(-31) * kRadPerSemicircle;       // DF306
+  e->cis_rad = static_cast<double>(r->S(16)) * Pow2(-29);                              // DF307
+  e->i0_rad = static_cast<double>(r->S(32)) * Pow2(-31) * kRadPerSemicircle;           // DF308
+  e->crc_m = static_cast<double>(r->S(16)) * Pow2(-5);                                 // DF309
+  e->omega_rad = static_cast<double>(r->S(32)) * Pow2(-31) * kRadPerSemicircle;        // DF310
+  e->omega_dot_radps = static_cast<double>(r->S(24)) * Pow2(-43) * kRadPerSemicircle;  // DF311
+  e->group_delay_s[0] = static_cast<double>(r->S(10)) * Pow2(-32);  // DF312 BGD E1/E5a
+  if (type == 1045) {
+    e->type = NavMessageType::kGalileoFnav;
+    const int e5a_hs = static_cast<int>(r->U(2));   // DF314
+    const int e5a_dvs = static_cast<int>(r->U(1));  // DF315
+    // RINEX health bits: 3 E5a DVS, 4-5 E5a HS.
+    e->health = (e5a_dvs << 3) | (e5a_hs << 4);
+    e->data_sources = (1 << 1) | (1 << 8);  // F/NAV, clock for E5a,E1
+  } else {
+    e->type = NavMessageType::kGalileoInav;
+    e->group_delay_s[1] = static_cast<double>(r->S(10)) * Pow2(-32);  // DF313 BGD E1/E5b
+    const int e5b_hs = static_cast<int>(r->U(2));                     // DF316
+    const int e5b_dvs = static_cast<int>(r->U(1));                    // DF317
+    const int e1_hs = static_cast<int>(r->U(2));                      // DF287
+    const int e1_dvs = static_cast<int>(r->U(1));                     // DF288
+    // RINEX health bits: 0 E1-B DVS, 1-2 E1-B HS, 6 E5b DVS, 7-8 E5b HS.
+    e->health = e1_dvs | (e1_hs << 1) | (e5b_dvs << 6) | (e5b_hs << 7);
+    e->data_sources = (1 << 0) | (1 << 2) | (1 << 9);  // I/NAV E1-B + E5b, clock E5b,E1
+  }
+  e->fit_interval_h = 0.0;
+}
+
+// Resolves the broadcast week and times of week against the reference time.
+void ResolveEphemerisEpochs(const GnssTime& reference, const BroadcastEpochs& t,
+                            KeplerEphemeris* e) {
+  const int ref_week = reference.Week(TimeScale::kGps);
+  int week = t.week;
+  if (t.scale == TimeScale::kGalileo) {
+    // The 12-bit GST week rolls over every 4096 weeks (2078): resolve anyway.
+    week = ResolveWeek(week, 4096, ref_week - kGalileoWeekOffset);
+  } else if (t.scale == TimeScale::kBeidou) {
+    week = ResolveWeek(week, 8192, ref_week - kBeidouWeekOffset);
+  }
+  e->toe = GnssTime::FromWeekTow(week, t.toe_s, t.scale);
+  // The week field is that of transmission: a toe early in the next week,
+  // sent late in this one, belongs to the next week (and vice versa).
+  if (e->toe - reference < -0.5 * kSecondsPerWeek) e->toe += kSecondsPerWeek;
+  if (e->toe - reference > 0.5 * kSecondsPerWeek) e->toe -= kSecondsPerWeek;
+  // toc lies within a few hours of toe, possibly across the week boundary.
+  GnssTime toc = GnssTime::FromWeekTow(week, t.toc_s, t.scale);
+  if (toc - e->toe > 0.5 * kSecondsPerWeek) toc -= kSecondsPerWeek;
+  if (toc - e->toe < -0.5 * kSecondsPerWeek) toc += kSecondsPerWeek;
+  e->toc = toc;
+}
+
+}  // namespace
+
 std::optional<KeplerEphemeris> DecodeKeplerEphemeris(const std::uint8_t* payload, std::size_t size,
                                                      const GnssTime& reference,
                                                      std::string* error) {
@@ -270,152 +460,14 @@ std::optional<KeplerEphemeris> DecodeKeplerEphemeris(const std::uint8_t* payload
   const int type = static_cast<int>(r.U(12));
   KeplerEphemeris e;
   e.transmission_time = reference;
-  const double sc = kPi;  // semicircles to radians
-  int week = 0;
-  double toc_s = 0, toe_s = 0;
-  TimeScale scale = TimeScale::kGps;
+  BroadcastEpochs t;
   const int ref_week = reference.Week(TimeScale::kGps);
   if (type == 1019 || type == 1044) {
-    if (type == 1019) {
-      e.sat = {GnssSystem::kGps, static_cast<int>(r.U(6))};           // DF009
-      week = ResolveWeek(static_cast<int>(r.U(10)), 1024, ref_week);  // DF076
-      e.accuracy_m = GpsUraMetres(static_cast<int>(r.U(4)));          // DF077
-      r.Skip(2);                                                      // DF078
-      e.idot_radps = static_cast<double>(r.S(14)) * Pow2(-43) * sc;   // DF079
-      e.iode = static_cast<int>(r.U(8));                              // DF071
-      toc_s = static_cast<double>(r.U(16)) * 16.0;                    // DF081
-      e.af2_sps2 = static_cast<double>(r.S(8)) * Pow2(-55);           // DF082
-      e.af1_sps = static_cast<double>(r.S(16)) * Pow2(-43);           // DF083
-      e.af0_s = static_cast<double>(r.S(22)) * Pow2(-31);             // DF084
-      e.iodc = static_cast<int>(r.U(10));                             // DF085
-    } else {
-      const int id = static_cast<int>(r.U(4));  // DF429: PRN - 192
-      e.sat = {GnssSystem::kQzss, id};
-      e.type = NavMessageType::kQzssLnav;
-      toc_s = static_cast<double>(r.U(16)) * 16.0;           // DF430
-      e.af2_sps2 = static_cast<double>(r.S(8)) * Pow2(-55);  // DF431
-      e.af1_sps = static_cast<double>(r.S(16)) * Pow2(-43);  // DF432
-      e.af0_s = static_cast<double>(r.S(22)) * Pow2(-31);    // DF433
-      e.iode = static_cast<int>(r.U(8));                     // DF434
-    }
-    e.crs_m = static_cast<double>(r.S(16)) * Pow2(-5);
-    e.delta_n_radps = static_cast<double>(r.S(16)) * Pow2(-43) * sc;
-    e.m0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;
-    e.cuc_rad = static_cast<double>(r.S(16)) * Pow2(-29);
-    e.e = static_cast<double>(r.U(32)) * Pow2(-33);
-    e.cus_rad = static_cast<double>(r.S(16)) * Pow2(-29);
-    e.sqrt_a_sqrtm = static_cast<double>(r.U(32)) * Pow2(-19);
-    toe_s = static_cast<double>(r.U(16)) * 16.0;
-    e.cic_rad = static_cast<double>(r.S(16)) * Pow2(-29);
-    e.omega0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;
-    e.cis_rad = static_cast<double>(r.S(16)) * Pow2(-29);
-    e.i0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;
-    e.crc_m = static_cast<double>(r.S(16)) * Pow2(-5);
-    e.omega_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;
-    e.omega_dot_radps = static_cast<double>(r.S(24)) * Pow2(-43) * sc;
-    int fit_flag = 0;
-    if (type == 1019) {
-      e.group_delay_s[0] = static_cast<double>(r.S(8)) * Pow2(-31);  // DF101
-      e.health = static_cast<int>(r.U(6));                           // DF102
-      r.Skip(1);                                                     // DF103
-      fit_flag = static_cast<int>(r.U(1));                           // DF137
-    } else {
-      e.idot_radps = static_cast<double>(r.S(14)) * Pow2(-43) * sc;   // DF450
-      r.Skip(2);                                                      // DF451
-      week = ResolveWeek(static_cast<int>(r.U(10)), 1024, ref_week);  // DF452
-      e.accuracy_m = GpsUraMetres(static_cast<int>(r.U(4)));          // DF453
-      e.health = static_cast<int>(r.U(6));                            // DF454
-      e.group_delay_s[0] = static_cast<double>(r.S(8)) * Pow2(-31);   // DF455
-      e.iodc = static_cast<int>(r.U(10));                             // DF456
-      fit_flag = static_cast<int>(r.U(1));                            // DF457
-    }
-    // IS-GPS-200 20.3.4.4: flag 0 = 4 h; flag 1 = longer, 6 h for the
-    // usual IODC values. QZSS: 0 = 2 h, 1 = more than 2 h (IS-QZSS).
-    if (type == 1019)
-      e.fit_interval_h = fit_flag ? 6.0 : 4.0;
-    else
-      e.fit_interval_h = fit_flag ? 4.0 : 2.0;
+    ReadGpsQzssEphemeris(type, ref_week, &r, &e, &t);
   } else if (type == 1042) {
-    scale = TimeScale::kBeidou;
-    const int prn = static_cast<int>(r.U(6));  // DF488
-    e.sat = {GnssSystem::kBeidou, prn};
-    // GEO satellites (C01-C05, C59+) broadcast D2, the others D1.
-    e.type = (prn <= 5 || prn >= 59) ? NavMessageType::kBeidouD2 : NavMessageType::kBeidouD1;
-    week = static_cast<int>(r.U(13));                                   // DF489 (BDT week)
-    e.accuracy_m = GpsUraMetres(static_cast<int>(r.U(4)));              // DF490
-    e.idot_radps = static_cast<double>(r.S(14)) * Pow2(-43) * sc;       // DF491
-    e.iode = static_cast<int>(r.U(5));                                  // DF492 AODE
-    toc_s = static_cast<double>(r.U(17)) * 8.0;                         // DF493
-    e.af2_sps2 = static_cast<double>(r.S(11)) * Pow2(-66);              // DF494
-    e.af1_sps = static_cast<double>(r.S(22)) * Pow2(-50);               // DF495
-    e.af0_s = static_cast<double>(r.S(24)) * Pow2(-33);                 // DF496
-    e.iodc = static_cast<int>(r.U(5));                                  // DF497 AODC
-    e.crs_m = static_cast<double>(r.S(18)) * Pow2(-6);                  // DF498
-    e.delta_n_radps = static_cast<double>(r.S(16)) * Pow2(-43) * sc;    // DF499
-    e.m0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;           // DF500
-    e.cuc_rad = static_cast<double>(r.S(18)) * Pow2(-31);               // DF501
-    e.e = static_cast<double>(r.U(32)) * Pow2(-33);                     // DF502
-    e.cus_rad = static_cast<double>(r.S(18)) * Pow2(-31);               // DF503
-    e.sqrt_a_sqrtm = static_cast<double>(r.U(32)) * Pow2(-19);          // DF504
-    toe_s = static_cast<double>(r.U(17)) * 8.0;                         // DF505
-    e.cic_rad = static_cast<double>(r.S(18)) * Pow2(-31);               // DF506
-    e.omega0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;       // DF507
-    e.cis_rad = static_cast<double>(r.S(18)) * Pow2(-31);               // DF508
-    e.i0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;           // DF509
-    e.crc_m = static_cast<double>(r.S(18)) * Pow2(-6);                  // DF510
-    e.omega_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;        // DF511
-    e.omega_dot_radps = static_cast<double>(r.S(24)) * Pow2(-43) * sc;  // DF512
-    e.group_delay_s[0] = static_cast<double>(r.S(10)) * 1e-10;          // DF513 TGD1
-    e.group_delay_s[1] = static_cast<double>(r.S(10)) * 1e-10;          // DF514 TGD2
-    e.health = static_cast<int>(r.U(1));                                // DF515
-    e.fit_interval_h = 0.0;
+    ReadBeidouEphemeris(&r, &e, &t);
   } else if (type == 1045 || type == 1046) {
-    scale = TimeScale::kGalileo;
-    e.sat = {GnssSystem::kGalileo, static_cast<int>(r.U(6))};  // DF252
-    week = static_cast<int>(r.U(12));                          // DF289 (GST week)
-    e.iode = static_cast<int>(r.U(10));                        // DF290 IODnav
-    e.iodc = e.iode;
-    e.accuracy_m = GalileoSisaMetres(static_cast<int>(r.U(8)));         // DF291
-    e.idot_radps = static_cast<double>(r.S(14)) * Pow2(-43) * sc;       // DF292
-    toc_s = static_cast<double>(r.U(14)) * 60.0;                        // DF293
-    e.af2_sps2 = static_cast<double>(r.S(6)) * Pow2(-59);               // DF294
-    e.af1_sps = static_cast<double>(r.S(21)) * Pow2(-46);               // DF295
-    e.af0_s = static_cast<double>(r.S(31)) * Pow2(-34);                 // DF296
-    e.crs_m = static_cast<double>(r.S(16)) * Pow2(-5);                  // DF297
-    e.delta_n_radps = static_cast<double>(r.S(16)) * Pow2(-43) * sc;    // DF298
-    e.m0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;           // DF299
-    e.cuc_rad = static_cast<double>(r.S(16)) * Pow2(-29);               // DF300
-    e.e = static_cast<double>(r.U(32)) * Pow2(-33);                     // DF301
-    e.cus_rad = static_cast<double>(r.S(16)) * Pow2(-29);               // DF302
-    e.sqrt_a_sqrtm = static_cast<double>(r.U(32)) * Pow2(-19);          // DF303
-    toe_s = static_cast<double>(r.U(14)) * 60.0;                        // DF304
-    e.cic_rad = static_cast<double>(r.S(16)) * Pow2(-29);               // DF305
-    e.omega0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;       // DF306
-    e.cis_rad = static_cast<double>(r.S(16)) * Pow2(-29);               // DF307
-    e.i0_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;           // DF308
-    e.crc_m = static_cast<double>(r.S(16)) * Pow2(-5);                  // DF309
-    e.omega_rad = static_cast<double>(r.S(32)) * Pow2(-31) * sc;        // DF310
-    e.omega_dot_radps = static_cast<double>(r.S(24)) * Pow2(-43) * sc;  // DF311
-    e.group_delay_s[0] = static_cast<double>(r.S(10)) * Pow2(-32);      // DF312 BGD E1/E5a
-    if (type == 1045) {
-      e.type = NavMessageType::kGalileoFnav;
-      const int e5a_hs = static_cast<int>(r.U(2));   // DF314
-      const int e5a_dvs = static_cast<int>(r.U(1));  // DF315
-      // RINEX health bits: 3 E5a DVS, 4-5 E5a HS.
-      e.health = (e5a_dvs << 3) | (e5a_hs << 4);
-      e.data_sources = (1 << 1) | (1 << 8);  // F/NAV, clock for E5a,E1
-    } else {
-      e.type = NavMessageType::kGalileoInav;
-      e.group_delay_s[1] = static_cast<double>(r.S(10)) * Pow2(-32);  // DF313 BGD E1/E5b
-      const int e5b_hs = static_cast<int>(r.U(2));                    // DF316
-      const int e5b_dvs = static_cast<int>(r.U(1));                   // DF317
-      const int e1_hs = static_cast<int>(r.U(2));                     // DF287
-      const int e1_dvs = static_cast<int>(r.U(1));                    // DF288
-      // RINEX health bits: 0 E1-B DVS, 1-2 E1-B HS, 6 E5b DVS, 7-8 E5b HS.
-      e.health = e1_dvs | (e1_hs << 1) | (e5b_dvs << 6) | (e5b_hs << 7);
-      e.data_sources = (1 << 0) | (1 << 2) | (1 << 9);  // I/NAV E1-B + E5b, clock E5b,E1
-    }
-    e.fit_interval_h = 0.0;
+    ReadGalileoEphemeris(type, &r, &e, &t);
   } else {
     Fail(error, "message " + std::to_string(type) + " is not a Keplerian ephemeris");
     return std::nullopt;
@@ -429,22 +481,7 @@ std::optional<KeplerEphemeris> DecodeKeplerEphemeris(const std::uint8_t* payload
     Fail(error, "ephemeris " + std::to_string(type) + " with satellite id 0");
     return std::nullopt;
   }
-  if (scale == TimeScale::kGalileo) {
-    // The 12-bit GST week rolls over every 4096 weeks (2078): resolve anyway.
-    week = ResolveWeek(week, 4096, ref_week - kGalileoWeekOffset);
-  } else if (scale == TimeScale::kBeidou) {
-    week = ResolveWeek(week, 8192, ref_week - kBeidouWeekOffset);
-  }
-  e.toe = GnssTime::FromWeekTow(week, toe_s, scale);
-  // The week field is that of transmission: a toe early in the next week,
-  // sent late in this one, belongs to the next week (and vice versa).
-  if (e.toe - reference < -0.5 * kSecondsPerWeek) e.toe += kSecondsPerWeek;
-  if (e.toe - reference > 0.5 * kSecondsPerWeek) e.toe -= kSecondsPerWeek;
-  // toc lies within a few hours of toe, possibly across the week boundary.
-  GnssTime toc = GnssTime::FromWeekTow(week, toc_s, scale);
-  if (toc - e.toe > 0.5 * kSecondsPerWeek) toc -= kSecondsPerWeek;
-  if (toc - e.toe < -0.5 * kSecondsPerWeek) toc += kSecondsPerWeek;
-  e.toc = toc;
+  ResolveEphemerisEpochs(reference, t, &e);
   return e;
 }
 
