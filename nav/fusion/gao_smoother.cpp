@@ -213,23 +213,13 @@ void AddDiagonalPrior(const Prior& prior, int k0, ceres::Problem* problem, Estim
 // reads heading variances for [var_k0, var_k1] within [k0, k1] (none when
 // var_k0 > var_k1) and the marginal
 // of state `marginal_k` (if >= 0).
-WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, int marginal_k,
-                          int var_k0, int var_k1, Estimates* est) {
-  WindowOutcome out;
-  ceres::Problem::Options popt;
-  ceres::Problem problem(popt);
+// The prior on the oldest state of the window (joint when its covariance is usable) and on
+// the odometry scale.
+void AddWindowPriors(const Chain& pr, int k0, const Prior& prior, ceres::Problem* problem,
+                     Estimates* est) {
   const auto& o = pr.opt;
   auto* psi = est->psi.data();
   auto* bias = est->bias.data();
-  for (int k = k0; k <= k1; ++k) {
-    problem.AddParameterBlock(&psi[k], 1);
-    problem.AddParameterBlock(&bias[k], 1);
-    problem.AddParameterBlock(est->pos[static_cast<std::size_t>(k)].data(), 2);
-  }
-  problem.AddParameterBlock(&est->scale, 1);
-  if (!pr.estimate_scale) problem.SetParameterBlockConstant(&est->scale);
-
-  // Prior on the oldest state.
   Eigen::LLT<Eigen::Matrix4d> llt;
   if (prior.has_covariance) {
     // Jitter keeps the inverse finite when a direction is (nearly) exact.
@@ -240,39 +230,56 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
     auto* f = new JointPriorFactor;
     f->mean << prior.psi, prior.bias, prior.east, prior.north;
     f->sqrt_info = llt.matrixL().transpose();
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<JointPriorFactor, 4, 1, 1, 2>(f),
-                             nullptr, &psi[k0], &bias[k0],
-                             est->pos[static_cast<std::size_t>(k0)].data());
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<JointPriorFactor, 4, 1, 1, 2>(f),
+                              nullptr, &psi[k0], &bias[k0],
+                              est->pos[static_cast<std::size_t>(k0)].data());
   } else {
-    AddDiagonalPrior(prior, k0, &problem, est);
+    AddDiagonalPrior(prior, k0, problem, est);
   }
   if (pr.estimate_scale)
-    problem.AddResidualBlock(
+    problem->AddResidualBlock(
         new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
             new PriorFactor<1>{{o.odometry_scale}, {1.0 / o.odometry_scale_sigma}}),
         nullptr, &est->scale);
+}
 
+// Gyro, bias random-walk, zero-rate (at standstill) and odometry factors between the states
+// k0..k1.
+void AddChainFactors(const Chain& pr, int k0, int k1, ceres::Problem* problem, Estimates* est) {
+  const auto& o = pr.opt;
+  auto* psi = est->psi.data();
+  auto* bias = est->bias.data();
   for (int k = k0; k < k1; ++k) {
     const Step& s = pr.steps[static_cast<std::size_t>(k)];
     const double sg = pr.arw_rad_rts * std::sqrt(s.dt_s);
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<GyroFactor, 1, 1, 1, 1>(
-                                 new GyroFactor{s.dtheta_rad, s.dt_s, pr.sign, 1.0 / sg}),
-                             nullptr, &psi[k], &psi[k + 1], &bias[k]);
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<DifferenceFactor, 1, 1, 1>(
-                                 new DifferenceFactor{1.0 / std::sqrt(pr.q_bias * s.dt_s)}),
-                             nullptr, &bias[k], &bias[k + 1]);
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<GyroFactor, 1, 1, 1, 1>(
+                                  new GyroFactor{s.dtheta_rad, s.dt_s, pr.sign, 1.0 / sg}),
+                              nullptr, &psi[k], &psi[k + 1], &bias[k]);
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<DifferenceFactor, 1, 1, 1>(
+                                  new DifferenceFactor{1.0 / std::sqrt(pr.q_bias * s.dt_s)}),
+                              nullptr, &bias[k], &bias[k + 1]);
     if (s.standstill)
-      problem.AddResidualBlock(
+      problem->AddResidualBlock(
           new ceres::AutoDiffCostFunction<DifferenceFactor, 1, 1, 1>(
               new DifferenceFactor{1.0 / (o.zaru_sigma_dps * kDegToRad * s.dt_s)}),
           nullptr, &psi[k], &psi[k + 1]);
     const double so = std::hypot(o.odometry_sigma_per_m * s.distance_m, o.odometry_sigma_floor_m);
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<OdometryFactor, 2, 2, 2, 1, 1, 1>(
-                                 new OdometryFactor{s.distance_m, 1.0 / so}),
-                             nullptr, est->pos[static_cast<std::size_t>(k)].data(),
-                             est->pos[static_cast<std::size_t>(k + 1)].data(), &psi[k], &psi[k + 1],
-                             &est->scale);
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<OdometryFactor, 2, 2, 2, 1, 1, 1>(
+                                  new OdometryFactor{s.distance_m, 1.0 / so}),
+                              nullptr, est->pos[static_cast<std::size_t>(k)].data(),
+                              est->pos[static_cast<std::size_t>(k + 1)].data(), &psi[k],
+                              &psi[k + 1], &est->scale);
   }
+}
+
+// Heading fixes not yet marked bad and position fixes inside the window; returns the heading
+// fixes' residual blocks so that contradicted ones can be removed later.
+std::vector<std::pair<std::size_t, ceres::ResidualBlockId>> AddFixFactors(const Chain& pr, int k0,
+                                                                          int k1,
+                                                                          ceres::Problem* problem,
+                                                                          Estimates* est) {
+  const auto& o = pr.opt;
+  auto* psi = est->psi.data();
   std::vector<std::pair<std::size_t, ceres::ResidualBlockId>> fix_blocks;
   for (std::size_t j = 0; j < pr.headings.size(); ++j) {
     const Fix& f = pr.headings[j];
@@ -280,63 +287,65 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
     ceres::LossFunction* loss =
         o.heading_huber > 0.0 ? new ceres::HuberLoss(o.heading_huber) : nullptr;
     fix_blocks.emplace_back(
-        j, problem.AddResidualBlock(new HeadingFactor(f.alpha, f.value, f.sigma), loss, &psi[f.k],
-                                    &psi[f.k + 1]));
+        j, problem->AddResidualBlock(new HeadingFactor(f.alpha, f.value, f.sigma), loss, &psi[f.k],
+                                     &psi[f.k + 1]));
   }
   for (const Fix& f : pr.positions) {
     if (f.k < k0 || f.k + 1 > k1) continue;
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PositionFactor, 2, 2, 2>(
-                                 new PositionFactor{f.alpha, f.value, f.value2, 1.0 / f.sigma}),
-                             nullptr, est->pos[static_cast<std::size_t>(f.k)].data(),
-                             est->pos[static_cast<std::size_t>(f.k + 1)].data());
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<PositionFactor, 2, 2, 2>(
+                                  new PositionFactor{f.alpha, f.value, f.value2, 1.0 / f.sigma}),
+                              nullptr, est->pos[static_cast<std::size_t>(f.k)].data(),
+                              est->pos[static_cast<std::size_t>(f.k + 1)].data());
   }
+  return fix_blocks;
+}
 
+// Solves, then drops the heading fixes the solution contradicts and solves again, up to
+// fix_rejection_rounds times.
+void SolveRejectingFixes(const Chain& pr, ceres::Problem* problem,
+                         std::vector<std::pair<std::size_t, ceres::ResidualBlockId>>* fix_blocks,
+                         Estimates* est, WindowOutcome* out) {
+  const auto& o = pr.opt;
   ceres::Solver::Options sopt;
   sopt.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   sopt.logging_type = ceres::SILENT;
   sopt.max_num_iterations = o.max_iterations;
   sopt.num_threads = 1;
   ceres::Solver::Summary sum;
-  ceres::Solve(sopt, &problem, &sum);
-  out.initial_cost = sum.initial_cost;
-  out.iterations = static_cast<int>(sum.iterations.size());
+  ceres::Solve(sopt, problem, &sum);
+  out->initial_cost = sum.initial_cost;
+  out->iterations = static_cast<int>(sum.iterations.size());
   // Fixes the solution contradicts (the robust loss only limits their pull)
   // leave the problem, which is solved again without them.
   for (int round = 0; round < o.fix_rejection_rounds && sum.IsSolutionUsable(); ++round) {
     bool removed = false;
-    for (auto& [j, id] : fix_blocks) {
+    for (auto& [j, id] : *fix_blocks) {
       if (id == nullptr) continue;
       const Fix& f = pr.headings[j];
       const double r = FixResidual(f, *est);
       if (std::abs(r) <= FixGate(o, f.sigma)) continue;
       (*pr.fix_bad)[j] = 1;
       (*pr.fix_residual)[j] = r;
-      problem.RemoveResidualBlock(id);
+      problem->RemoveResidualBlock(id);
       id = nullptr;
       removed = true;
     }
     if (!removed) break;
-    ceres::Solve(sopt, &problem, &sum);
-    out.iterations += static_cast<int>(sum.iterations.size());
+    ceres::Solve(sopt, problem, &sum);
+    out->iterations += static_cast<int>(sum.iterations.size());
   }
-  out.converged = sum.IsSolutionUsable();
-  out.final_cost = sum.final_cost;
-  if (!out.converged) out.message = "ceres: " + sum.message;
+  out->converged = sum.IsSolutionUsable();
+  out->final_cost = sum.final_cost;
+  if (!out->converged) out->message = "ceres: " + sum.message;
+}
 
-  const int n = k1 - k0 + 1;
-  out.var_psi.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::quiet_NaN());
+// Heading variances of states var_k0..var_k1 and, with marginal_k >= 0, the marginal of that
+// state (the next window's prior); var_k0/var_k1 are already clipped to the window.
+void ComputeWindowCovariances(const Chain& pr, int k0, int marginal_k, int var_k0, int var_k1,
+                              ceres::Problem* problem, Estimates* est, WindowOutcome* out) {
+  auto* psi = est->psi.data();
+  auto* bias = est->bias.data();
   const bool marginal = marginal_k >= 0;
-  var_k0 = std::max(var_k0, k0);
-  var_k1 = std::min(var_k1, k1);
-  const bool psi_variances = var_k0 <= var_k1;
-  if (!psi_variances && !marginal) return out;
-  if (marginal) {
-    out.marginal.psi = psi[marginal_k];
-    out.marginal.bias = bias[marginal_k];
-    out.marginal.east = est->pos[static_cast<std::size_t>(marginal_k)][0];
-    out.marginal.north = est->pos[static_cast<std::size_t>(marginal_k)][1];
-  }
-
   ceres::Covariance::Options copt;
   copt.algorithm_type = ceres::SPARSE_QR;
   copt.num_threads = 1;
@@ -353,41 +362,78 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
     blocks.emplace_back(&psi[marginal_k], pm);
     blocks.emplace_back(&bias[marginal_k], pm);
   }
-  if (!cov.Compute(blocks, &problem)) {
-    out.message += (out.message.empty() ? "" : "; ") + std::string("covariance failed");
-    out.marginal.sigma_psi = 10.0 * kDegToRad;
-    out.marginal.sigma_bias = pr.opt.gyro.turn_on_bias_sigma_dps * kDegToRad;
-    out.marginal.sigma_pos = 10.0;
-    return out;
+  if (!cov.Compute(blocks, problem)) {
+    out->message += (out->message.empty() ? "" : "; ") + std::string("covariance failed");
+    out->marginal.sigma_psi = 10.0 * kDegToRad;
+    out->marginal.sigma_bias = pr.opt.gyro.turn_on_bias_sigma_dps * kDegToRad;
+    out->marginal.sigma_pos = 10.0;
+    return;
   }
-  out.covariance_ok = true;
+  out->covariance_ok = true;
   double v = 0.0;
   for (int k = var_k0; k <= var_k1; ++k) {
     cov.GetCovarianceBlock(&psi[k], &psi[k], &v);
-    out.var_psi[static_cast<std::size_t>(k - k0)] = v;
+    out->var_psi[static_cast<std::size_t>(k - k0)] = v;
   }
-  if (!marginal) return out;
+  if (!marginal) return;
   cov.GetCovarianceBlock(&psi[marginal_k], &psi[marginal_k], &v);
-  out.marginal.sigma_psi = std::sqrt(v);
+  out->marginal.sigma_psi = std::sqrt(v);
   cov.GetCovarianceBlock(&bias[marginal_k], &bias[marginal_k], &v);
-  out.marginal.sigma_bias = std::sqrt(v);
+  out->marginal.sigma_bias = std::sqrt(v);
   double p2[4];
   cov.GetCovarianceBlock(pm, pm, p2);
-  out.marginal.sigma_pos = std::sqrt(std::max(p2[0], p2[3]));
+  out->marginal.sigma_pos = std::sqrt(std::max(p2[0], p2[3]));
   double c_pb = 0.0, c_pp[2], c_bp[2];
   cov.GetCovarianceBlock(&psi[marginal_k], &bias[marginal_k], &c_pb);
   cov.GetCovarianceBlock(&psi[marginal_k], pm, c_pp);
   cov.GetCovarianceBlock(&bias[marginal_k], pm, c_bp);
-  Eigen::Matrix4d& C = out.marginal.covariance;
-  C(0, 0) = out.marginal.sigma_psi * out.marginal.sigma_psi;
-  C(1, 1) = out.marginal.sigma_bias * out.marginal.sigma_bias;
+  Eigen::Matrix4d& C = out->marginal.covariance;
+  C(0, 0) = out->marginal.sigma_psi * out->marginal.sigma_psi;
+  C(1, 1) = out->marginal.sigma_bias * out->marginal.sigma_bias;
   C(0, 1) = C(1, 0) = c_pb;
   for (int i = 0; i < 2; ++i) {
     C(0, 2 + i) = C(2 + i, 0) = c_pp[i];
     C(1, 2 + i) = C(2 + i, 1) = c_bp[i];
     for (int j = 0; j < 2; ++j) C(2 + i, 2 + j) = p2[2 * i + j];
   }
-  out.marginal.has_covariance = true;
+  out->marginal.has_covariance = true;
+}
+
+WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, int marginal_k,
+                          int var_k0, int var_k1, Estimates* est) {
+  WindowOutcome out;
+  ceres::Problem::Options popt;
+  ceres::Problem problem(popt);
+  auto* psi = est->psi.data();
+  auto* bias = est->bias.data();
+  for (int k = k0; k <= k1; ++k) {
+    problem.AddParameterBlock(&psi[k], 1);
+    problem.AddParameterBlock(&bias[k], 1);
+    problem.AddParameterBlock(est->pos[static_cast<std::size_t>(k)].data(), 2);
+  }
+  problem.AddParameterBlock(&est->scale, 1);
+  if (!pr.estimate_scale) problem.SetParameterBlockConstant(&est->scale);
+
+  AddWindowPriors(pr, k0, prior, &problem, est);
+  AddChainFactors(pr, k0, k1, &problem, est);
+  auto fix_blocks = AddFixFactors(pr, k0, k1, &problem, est);
+  SolveRejectingFixes(pr, &problem, &fix_blocks, est, &out);
+
+  const int n = k1 - k0 + 1;
+  out.var_psi.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::quiet_NaN());
+  const bool marginal = marginal_k >= 0;
+  var_k0 = std::max(var_k0, k0);
+  var_k1 = std::min(var_k1, k1);
+  const bool psi_variances = var_k0 <= var_k1;
+  if (!psi_variances && !marginal) return out;
+  if (marginal) {
+    out.marginal.psi = psi[marginal_k];
+    out.marginal.bias = bias[marginal_k];
+    out.marginal.east = est->pos[static_cast<std::size_t>(marginal_k)][0];
+    out.marginal.north = est->pos[static_cast<std::size_t>(marginal_k)][1];
+  }
+
+  ComputeWindowCovariances(pr, k0, marginal_k, var_k0, var_k1, &problem, est, &out);
   return out;
 }
 
