@@ -176,6 +176,67 @@ int RunSolveLive(const SolveArgs& a, solver::HeadingPipeline::Options options) {
   return RunLiveSolve(a.base, a.rover, options, &ephemeris, a.output, FormatOf(a.format), live);
 }
 
+// The gyro aid's options from the arguments; false (after saying why) when they are invalid.
+bool BuildGyroOptions(const SolveArgs& a, nav::GyroAidedHeading::Options* o) {
+  o->gyro.gyro = a.gyro_model;
+  o->gyro.mounting_yaw_deg = a.mounting_yaw_deg;
+  o->alignment_min_turn_deg = a.gyro_alignment_turn_deg;
+  o->alignment_min_span_s = a.gyro_alignment_span_s;
+  if (std::string why; !o->IsValid(&why)) {
+    std::cerr << "solve: gyro options: " << why << "\n";
+    return false;
+  }
+  return true;
+}
+
+// False (after saying so) when base or rover is a stream: without --live the
+// offline reader would block on it or read it to no end.
+bool AllRecordedLogs(const SolveArgs& a) {
+  for (const auto* path : {&a.base, &a.rover}) {
+    std::error_code ec;
+    if (path->rfind("tcp://", 0) == 0 || path->rfind("serial://", 0) == 0 ||
+        std::filesystem::is_fifo(*path, ec) || IsSerialPort(*path)) {
+      std::cerr << "solve: " << *path << ": TCP streams, serial ports and FIFOs need --live\n";
+      return false;
+    }
+  }
+  return true;
+}
+
+// The --imu samples (none without --imu); false (after saying why) when the
+// file cannot be read or holds fewer than 2 usable samples.
+bool ReadImu(const SolveArgs& a, io::WarningLog* warnings, std::vector<io::ImuSample>* imu) {
+  if (a.imu.empty()) return true;
+  try {
+    *imu = io::ImuCsv::Read(a.imu, warnings);
+  } catch (const io::ParseError& e) {
+    std::cerr << "solve: " << e.what() << "\n";
+    return false;
+  }
+  if (imu->size() < 2) {
+    std::cerr << "solve: --imu " << a.imu << ": fewer than 2 usable samples\n";
+    return false;
+  }
+  return true;
+}
+
+// The heading output with its extra columns; nullptr (after saying why) when
+// it cannot be opened.
+std::unique_ptr<io::HeadingWriter> OpenWriter(const SolveArgs& a, bool relposned) {
+  try {
+    // Batch: OUT.partial, renamed when the last epoch is written.
+    io::OutputFile::Options output;
+    output.inputs = InputsOf(a);
+    std::vector<io::ExtraColumn> columns =
+        relposned ? RelPosNedComparison::Columns() : std::vector<io::ExtraColumn>{};
+    for (const auto& c : TimeColumns(a.time_column)) columns.push_back(c);
+    return std::make_unique<io::HeadingWriter>(a.output, FormatOf(a.format), columns, output);
+  } catch (const io::OutputError& e) {
+    std::cerr << "solve: " << e.what() << "\n";
+    return nullptr;
+  }
+}
+
 int RunSolve(const SolveArgs& a) {
   solver::HeadingPipeline::Options options;
   if (!BuildOptions(a, &options)) return kExitUsage;
@@ -199,22 +260,7 @@ int RunSolve(const SolveArgs& a) {
   }
   if (a.live) return RunSolveLive(a, options);
   nav::GyroAidedHeading::Options gyro_options;
-  gyro_options.gyro.gyro = a.gyro_model;
-  gyro_options.gyro.mounting_yaw_deg = a.mounting_yaw_deg;
-  gyro_options.alignment_min_turn_deg = a.gyro_alignment_turn_deg;
-  gyro_options.alignment_min_span_s = a.gyro_alignment_span_s;
-  if (std::string why; !gyro_options.IsValid(&why)) {
-    std::cerr << "solve: gyro options: " << why << "\n";
-    return kExitUsage;
-  }
-  for (const auto* path : {&a.base, &a.rover}) {
-    std::error_code ec;
-    if (path->rfind("tcp://", 0) == 0 || path->rfind("serial://", 0) == 0 ||
-        std::filesystem::is_fifo(*path, ec) || IsSerialPort(*path)) {
-      std::cerr << "solve: " << *path << ": TCP streams, serial ports and FIFOs need --live\n";
-      return kExitUsage;
-    }
-  }
+  if (!BuildGyroOptions(a, &gyro_options) || !AllRecordedLogs(a)) return kExitUsage;
 
   io::WarningLog warnings;
   std::unique_ptr<PairInputs> in;
@@ -235,31 +281,9 @@ int RunSolve(const SolveArgs& a) {
     return kExitUsage;
   }
   std::vector<io::ImuSample> imu;
-  if (!a.imu.empty()) {
-    try {
-      imu = io::ImuCsv::Read(a.imu, &warnings);
-    } catch (const io::ParseError& e) {
-      std::cerr << "solve: " << e.what() << "\n";
-      return kExitUsage;
-    }
-    if (imu.size() < 2) {
-      std::cerr << "solve: --imu " << a.imu << ": fewer than 2 usable samples\n";
-      return kExitUsage;
-    }
-  }
-  std::unique_ptr<io::HeadingWriter> writer;
-  try {
-    // Batch: OUT.partial, renamed when the last epoch is written.
-    io::OutputFile::Options output;
-    output.inputs = InputsOf(a);
-    std::vector<io::ExtraColumn> columns =
-        relposned ? RelPosNedComparison::Columns() : std::vector<io::ExtraColumn>{};
-    for (const auto& c : TimeColumns(a.time_column)) columns.push_back(c);
-    writer = std::make_unique<io::HeadingWriter>(a.output, FormatOf(a.format), columns, output);
-  } catch (const io::OutputError& e) {
-    std::cerr << "solve: " << e.what() << "\n";
-    return kExitRuntime;
-  }
+  if (!ReadImu(a, &warnings, &imu)) return kExitUsage;
+  std::unique_ptr<io::HeadingWriter> writer = OpenWriter(a, relposned != nullptr);
+  if (!writer) return kExitRuntime;
   writer->set_flush_each_line(false);
   if (writer->server() && !a.quiet)
     std::fprintf(stderr, "solve: serving the output on %s\n", writer->server()->address().c_str());
