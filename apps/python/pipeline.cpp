@@ -72,7 +72,7 @@ void BindPipeline(py::module_& m) {
         return std::string(buf);
       });
 
-  using Result = solver::HeadingPipeline::EpochResult;
+  using Result = solver::HeadingPipeline::Result;
   py::class_<Result>(m, "EpochResult", "What Pipeline.process found for one epoch pair")
       .def_readonly("fix", &Result::fix)
       .def_readonly("message", &Result::message, "Why there is no solution, if there is none")
