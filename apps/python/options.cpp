@@ -114,8 +114,8 @@ void BindOptions(py::module_& m) {
       .def_readwrite("glonass_fdma", &Dd::glonass_fdma);
   AddCopy(dd);
 
-  using Grid = solver::GridSearch::Options;
-  py::class_<Grid> grid(m, "GridSearchOptions", "solver::GridSearch::Options");
+  using Grid = solver::GridSearch::Tuning;
+  py::class_<Grid> grid(m, "GridSearchOptions", "solver::GridSearch::Tuning");
   grid.def(py::init<>())
       .def_readwrite("max_seeds", &Grid::max_seeds)
       .def_readwrite("spacing_factor", &Grid::spacing_factor)
@@ -125,8 +125,8 @@ void BindOptions(py::module_& m) {
       .def_readwrite("polish_candidates", &Grid::polish_candidates);
   AddCopy(grid);
 
-  using Direct = solver::DirectSearch::Options;
-  py::class_<Direct> direct(m, "DirectSearchOptions", "solver::DirectSearch::Options");
+  using Direct = solver::DirectSearch::Tuning;
+  py::class_<Direct> direct(m, "DirectSearchOptions", "solver::DirectSearch::Tuning");
   direct.def(py::init<>())
       .def_readwrite("max_evaluations", &Direct::max_evaluations)
       .def_readwrite("max_time_s", &Direct::max_time_s)
@@ -136,19 +136,18 @@ void BindOptions(py::module_& m) {
       .def_readwrite("azimuth_sectors", &Direct::azimuth_sectors);
   AddCopy(direct);
 
-  using Refine = solver::SphereRefiner::Options;
-  py::class_<Refine> refine(m, "SphereRefinerOptions", "solver::SphereRefiner::Options");
+  using Refine = solver::SphereRefiner::Tuning;
+  py::class_<Refine> refine(m, "SphereRefinerOptions", "solver::SphereRefiner::Tuning");
   refine.def(py::init<>())
       .def_readwrite("max_iterations", &Refine::max_iterations)
       .def_readwrite("function_tolerance", &Refine::function_tolerance)
       .def_readwrite("gradient_tolerance", &Refine::gradient_tolerance)
       .def_readwrite("parameter_tolerance", &Refine::parameter_tolerance)
-      .def_readwrite("max_reroundings", &Refine::max_reroundings)
-      .def_readwrite("compute_covariance", &Refine::compute_covariance);
+      .def_readwrite("max_reroundings", &Refine::max_reroundings);
   AddCopy(refine);
 
-  using Validation = solver::AmbiguityValidation::Options;
-  py::class_<Validation> validation(m, "ValidationOptions", "solver::AmbiguityValidation::Options");
+  using Validation = solver::AmbiguityValidation::Tuning;
+  py::class_<Validation> validation(m, "ValidationOptions", "solver::AmbiguityValidation::Tuning");
   validation.def(py::init<>())
       .def_readwrite("difference_threshold", &Validation::difference_threshold)
       .def_readwrite("chi2_probability", &Validation::chi2_probability)
@@ -161,7 +160,7 @@ void BindOptions(py::module_& m) {
   using Heading = solver::HeadingSolver::Options;
   py::class_<Heading> heading(m, "HeadingSolverOptions",
                               "solver::HeadingSolver::Options (the pitch band, ratio threshold and "
-                              "length sigma here overwrite those of the nested searches)");
+                              "length sigma here are the one source for the nested stages)");
   heading.def(py::init<>())
       .def_readwrite("baseline_length_m", &Heading::baseline_length_m)
       .def_readwrite("baseline_sigma_m", &Heading::baseline_sigma_m)
@@ -179,9 +178,9 @@ void BindOptions(py::module_& m) {
       .def("check", &CheckValid<Heading>, "Raises ValueError when invalid");
   AddCopy(heading);
 
-  using Tracker = solver::AmbiguityTracker::Options;
+  using Tracker = solver::AmbiguityTracker::Tuning;
   py::class_<Tracker> tracker(m, "TrackerOptions",
-                              "solver::AmbiguityTracker::Options (its heading options are the "
+                              "solver::AmbiguityTracker::Tuning (its heading options are the "
                               "pipeline's)");
   tracker.def(py::init<>())
       .def_readwrite("nominal_interval_s", &Tracker::nominal_interval_s)

@@ -47,7 +47,6 @@ class HeadingSolver {
     double mounting_yaw_deg = 0.0;
     double mounting_pitch_deg = 0.0;
     SearchMethod search = SearchMethod::kGrid;
-    // Pitch bands inside these are overwritten from the fields above.
     // The stages' own parameters. What a stage shares with the fields above
     // (pitch band, ratio threshold, length prior) is not in its Tuning: the
     // fields above are the one source, and the *Options() below combine.
