@@ -33,17 +33,8 @@ class FuseBadFixesCli : public ::testing::Test {
     std::vector<io::HeadingRecord> recs;
     for (std::size_t i = 0; i < sim_->fixes.size(); ++i) {
       const auto& h = sim_->fixes[i];
-      io::HeadingRecord r;
-      r.gps_week = 2300;
-      r.tow_s = h.time_s;
-      r.status = io::HeadingStatus::kFixed;
-      r.heading_deg = i < 30 ? io::Wrap360_deg(h.heading_deg + 180.0) : h.heading_deg;
-      r.sigma_heading_deg = h.sigma_deg;
-      r.sigma_pitch_deg = 0.4;
-      r.length_m = 1.0;
-      r.num_sats = 10;
-      r.ratio = 5.0;
-      recs.push_back(r);
+      const double heading_deg = i < 30 ? io::Wrap360_deg(h.heading_deg + 180.0) : h.heading_deg;
+      recs.push_back(test::FixedHeadingRecord(2300, h.time_s, heading_deg, h.sigma_deg));
     }
     ASSERT_TRUE(io::HeadingCsv::Write(Heading(), recs));
   }

@@ -36,19 +36,8 @@ Files WriteInputs(const test::GaoSimulation& sim) {
   auto wheels = sim.wheels;
   for (auto& w : wheels) w.time_s += kTow0;
   std::vector<io::HeadingRecord> recs;
-  for (const auto& h : sim.fixes) {
-    io::HeadingRecord r;
-    r.gps_week = kWeek;
-    r.tow_s = h.time_s + kTow0;
-    r.status = io::HeadingStatus::kFixed;
-    r.heading_deg = h.heading_deg;
-    r.sigma_heading_deg = h.sigma_deg;
-    r.sigma_pitch_deg = 0.4;
-    r.length_m = 1.0;
-    r.num_sats = 10;
-    r.ratio = 5.0;
-    recs.push_back(r);
-  }
+  for (const auto& h : sim.fixes)
+    recs.push_back(test::FixedHeadingRecord(kWeek, h.time_s + kTow0, h.heading_deg, h.sigma_deg));
   io::HeadingRecord none;  // an epoch without a solution is ignored
   none.gps_week = kWeek;
   none.tow_s = kTow0 + 150.5;

@@ -82,16 +82,7 @@ class VocabularySim : public ::testing::Test {
     io::HeadingWriter csv(Path("heading.csv"), io::HeadingFormat::kCsv);
     io::HeadingWriter jsonl(Path("heading.jsonl"), io::HeadingFormat::kJsonLines);
     for (const auto& h : sim_->fixes) {
-      io::HeadingRecord r;
-      r.gps_week = 2300;
-      r.tow_s = h.time_s;
-      r.status = io::HeadingStatus::kFixed;
-      r.heading_deg = h.heading_deg;
-      r.sigma_heading_deg = h.sigma_deg;
-      r.sigma_pitch_deg = 0.4;
-      r.length_m = 1.0;
-      r.num_sats = 10;
-      r.ratio = 5.0;
+      const auto r = test::FixedHeadingRecord(2300, h.time_s, h.heading_deg, h.sigma_deg);
       csv.Write(r);
       jsonl.Write(r);
     }

@@ -11,11 +11,29 @@
 
 #include "dualheading/io/angles.h"
 #include "dualheading/io/constants.h"
+#include "dualheading/io/csv/heading_csv.h"
 #include "dualheading/io/csv/imu_csv.h"
 #include "dualheading/io/csv/wheel_csv.h"
 #include "dualheading/nav/fusion/gao_smoother.h"
 
 namespace dualheading::test {
+
+// A `fixed` heading row as the CLI tests write the simulated fixes for `fuse`
+// (pitch sigma, length, satellites and ratio are placeholders fuse ignores).
+inline io::HeadingRecord FixedHeadingRecord(int gps_week, double tow_s, double heading_deg,
+                                            double sigma_heading_deg) {
+  io::HeadingRecord r;
+  r.gps_week = gps_week;
+  r.tow_s = tow_s;
+  r.status = io::HeadingStatus::kFixed;
+  r.heading_deg = heading_deg;
+  r.sigma_heading_deg = sigma_heading_deg;
+  r.sigma_pitch_deg = 0.4;
+  r.length_m = 1.0;
+  r.num_sats = 10;
+  r.ratio = 5.0;
+  return r;
+}
 
 struct GaoSimulation {
   double imu_hz = 200.0;
