@@ -93,10 +93,13 @@ class BitReader {
 // The inverse of BitReader: appends fields MSB first, growing the buffer.
 class BitWriter {
  public:
+  // `bits` may exceed 64 (a run of spare or unused fields): the bits above
+  // the value's 64 are zeros (shifting a 64-bit value by >= 64 is undefined).
   void U(std::uint64_t value, int bits) {
     for (int i = bits - 1; i >= 0; --i) {
       if (pos_ / 8 >= bytes_.size()) bytes_.push_back(0);
-      if ((value >> i) & 1u) bytes_[pos_ / 8] |= static_cast<std::uint8_t>(0x80u >> (pos_ % 8));
+      if (i < 64 && (value >> i) & 1u)
+        bytes_[pos_ / 8] |= static_cast<std::uint8_t>(0x80u >> (pos_ % 8));
       ++pos_;
     }
   }

@@ -41,6 +41,11 @@ using namespace std::chrono_literals;
 constexpr double kTruthHeadingDeg = 193.028;
 const std::string kDir = test::DataPath("real/septentrio_static_1m/");
 const std::string kSolveArgs = "--nav " + kDir + "base.nav --baseline-length 0.9902";
+// For the tests that write whole logs unpaced (not at 1 Hz as receivers do):
+// which of the two streams the CLI has read further then depends on the
+// machine's load (under ASan at load 7 the rover fell more than 1 s behind),
+// so the default 1 s partner timeout would test the machine, not the pairing.
+const std::string kUnpacedArgs = kSolveArgs + " --live-timeout-s 30";
 
 // A RINEX 3 observation file as its header and one text block per epoch.
 struct RinexBlocks {
@@ -318,7 +323,7 @@ TEST(SolveLiveCli, TcpLoopbackEndsWhenTheServersClose) {
   Server base(FileText(kDir + "base.obs")), rover(FileText(kDir + "rover.obs"));
   std::string err;
   const auto lines = RunLive(
-      "solve --live --base " + base.spec() + " --rover " + rover.spec() + " " + kSolveArgs, &err);
+      "solve --live --base " + base.spec() + " --rover " + rover.spec() + " " + kUnpacedArgs, &err);
   ASSERT_EQ(lines.size(), 301u) << err;
   int fixed = 0;
   for (const auto& l : lines) {
@@ -353,7 +358,7 @@ TEST(SolveLiveCli, GrowingFilesAreFollowedUntilIdle) {
   });
   std::string err;
   const auto lines = RunLive("solve --live --live-idle-exit-s 1.5 --base " + base_path +
-                                 " --rover " + rover_path + " " + kSolveArgs,
+                                 " --rover " + rover_path + " " + kUnpacedArgs,
                              &err);
   appender.join();
   ASSERT_EQ(lines.size(), 301u) << err;
@@ -517,7 +522,7 @@ TEST(SolveLiveCli, SerialPortsFromPtyPairs) {
   }
   std::string err;
   const auto lines = RunLive("solve --live --live-idle-exit-s 1.5 --base serial://" + slaves[0] +
-                                 "?baud=115200 --rover " + slaves[1] + " " + kSolveArgs,
+                                 "?baud=115200 --rover " + slaves[1] + " " + kUnpacedArgs,
                              &err);
   for (int k = 0; k < 2; ++k) {
     writers[k].join();

@@ -53,6 +53,23 @@ TEST(BitFields, ReaderAndWriterAreInverse) {
   EXPECT_EQ(GetSignMagnitudeBits(w.bytes().data(), 19, 5), -9);
 }
 
+// A run of spare bits longer than 64 (RTCM 1020's tail) is written as zeros
+// after the value's own bits; the undefined >= 64 shift it once did was
+// caught by UBSan in CI.
+TEST(BitFields, WriterPadsFieldsWiderThan64BitsWithZeros) {
+  BitWriter w;
+  w.U(0xFF, 8);
+  w.U(5, 107);
+  w.U(1, 1);
+  EXPECT_EQ(w.position_bits(), 116u);
+  BitReader r(w.bytes().data(), w.bytes().size());
+  EXPECT_EQ(r.U(8), 0xFFu);
+  EXPECT_EQ(r.U(43), 0u);  // the 43 bits above the value's 64
+  EXPECT_EQ(r.U(64), 5u);
+  EXPECT_EQ(r.U(1), 1u);
+  EXPECT_FALSE(r.overrun());
+}
+
 TEST(BitFields, Pow2IsExact) {
   EXPECT_EQ(Pow2(-31), 1.0 / 2147483648.0);
   EXPECT_EQ(Pow2(0), 1.0);
