@@ -9,6 +9,7 @@
 
 #include "apps/command_config.h"
 #include "dualheading/io/output/output_file.h"
+#include "dualheading/io/sha256.h"
 
 #ifndef DUALHEADING_GIT_DESCRIBE
 #define DUALHEADING_GIT_DESCRIBE ""
@@ -52,7 +53,7 @@ void AddTo(CLI::App* app) {
     if (sub->get_option_no_throw("--output") == nullptr) continue;
     const std::string help =
         "Also write OUTPUT.json beside --output: version, command line, options, input files "
-        "(size, modification time), start and end of the run";
+        "(size, modification time, SHA-256), start and end of the run";
     sub->add_flag(std::string("--provenance"), help)->configurable(false);
   }
 }
@@ -91,11 +92,21 @@ std::string ProvenanceJson(const CLI::App& command, const RunStart& run, int exi
   for (const std::string& path : InputFilesOf(command, {"--output"})) {
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0) continue;
-    j["inputs"].push_back({{"path", path},
-                           {"size_bytes", static_cast<long long>(st.st_size)},
-                           {"modified_utc", IsoUtc(ModifiedAt(st))}});
+    nlohmann::json input = {{"path", path},
+                            {"size_bytes", static_cast<long long>(st.st_size)},
+                            {"modified_utc", IsoUtc(ModifiedAt(st))}};
+    // Only regular files: a FIFO or a device would be read (and drained).
+    if (S_ISREG(st.st_mode))
+      if (const auto sha = io::Sha256OfFile(path)) input["sha256"] = *sha;
+    j["inputs"].push_back(input);
   }
-  if (const CLI::Option* output = GivenOutput(command)) j["output"] = output->as<std::string>();
+  if (const CLI::Option* output = GivenOutput(command)) {
+    const std::string path = output->as<std::string>();
+    j["output"] = path;
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode))
+      if (const auto sha = io::Sha256OfFile(path)) j["output_sha256"] = *sha;
+  }
   const auto finished = std::chrono::system_clock::now();
   j["started_utc"] = IsoUtc(run.started);
   j["finished_utc"] = IsoUtc(finished);

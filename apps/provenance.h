@@ -2,8 +2,9 @@
 // OUTPUT.json records what produced it, so that a result found later can be
 // traced and reproduced: program version and `git describe` of the build
 // (at configure time), the command line, the options given and the
-// defaults of the others, every input file with its size and modification
-// time, the start and end of the run (UTC) and its exit code. Opt-in: plain
+// defaults of the others, every input file with its size, modification
+// time and SHA-256 (regular files only: a FIFO is not drained), the
+// output's SHA-256, the start and end of the run (UTC) and its exit code. Opt-in: plain
 // CSV readers see the output unchanged.
 #pragma once
 

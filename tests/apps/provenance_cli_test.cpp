@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "dualheading/io/sha256.h"
 #include "popen_cli.h"
 #include "test_lines.h"
 #include "test_paths.h"
@@ -42,7 +43,10 @@ TEST(ProvenanceCli, SidecarRecordsVersionOptionsAndInputs) {
     ASSERT_EQ(::stat(input["path"].get<std::string>().c_str(), &st), 0) << input;
     EXPECT_EQ(input["size_bytes"].get<long long>(), st.st_size);
     EXPECT_EQ(input["modified_utc"].get<std::string>().size(), 24u) << input;
+    EXPECT_EQ(input["sha256"], io::Sha256OfFile(input["path"].get<std::string>())) << input;
   }
+  EXPECT_EQ(j["output_sha256"], io::Sha256OfFile(out));
+  EXPECT_EQ(j["output_sha256"].get<std::string>().size(), 64u);
   EXPECT_LE(j["started_utc"].get<std::string>(), j["finished_utc"].get<std::string>());
   EXPECT_GE(j["duration_s"].get<double>(), 0.0);
   // The output itself is what a run without --provenance writes, but for the systems.
