@@ -683,39 +683,59 @@ bool RinexObsReader::Next(ObsEpoch* epoch) {
   }
 }
 
+RinexObsReader::EpochLine RinexObsReader::ReadEpochLine(const EpochLineLayout& layout,
+                                                        EpochHead* head) {
+  std::string& line = line_buf_;
+  if (!ReadLine(&line)) return EpochLine::kEnd;
+  if (!layout.is_epoch_line(line)) {
+    if (!resyncing_ && !IsBlank(line.data(), line.size()))
+      Warn(std::string("expected an ") + layout.name + ", skipping to the next one");
+    resyncing_ = true;
+    return EpochLine::kSkip;
+  }
+  resyncing_ = false;
+  if (IntAt(line, layout.flag_col, 1, &head->flag) != Field::kOk ||
+      IntAt(line, layout.flag_col + 1, 3, &head->nsat) != Field::kOk || head->nsat < 0 ||
+      head->flag > 6) {
+    Warn(std::string("malformed ") + layout.name);
+    resyncing_ = true;
+    return EpochLine::kSkip;
+  }
+  if (head->flag >= 2 && head->flag <= 5)
+    return ConsumeEventLines(head->flag, head->nsat) ? EpochLine::kSkip : EpochLine::kEnd;
+  CalendarTime cal;
+  if (!EpochCalendarAt(line, layout.year_col, layout.year_digits, &cal)) {
+    Warn("malformed epoch time");
+    resyncing_ = true;
+    return EpochLine::kSkip;
+  }
+  if (layout.year_digits == 2) cal.year += cal.year >= 80 ? 1900 : 2000;
+  head->time = GnssTime::FromCalendar(cal, header_.time_system);
+  epoch_line_ = line_;
+  ++epoch_serial_;
+  head->clock_s = kMissing;
+  if (RealAt(line, layout.clock_col, layout.clock_width, &head->clock_s) == Field::kBad)
+    head->clock_s = kMissing;
+  return EpochLine::kEpoch;
+}
+
 bool RinexObsReader::NextV3(ObsEpoch* epoch) {
+  static const EpochLineLayout kV3{"epoch record '>'",
+                                   [](const std::string& l) { return !l.empty() && l[0] == '>'; },
+                                   31,
+                                   2,
+                                   4,
+                                   41,
+                                   15};
   std::string& line = line_buf_;
   while (true) {
-    if (!ReadLine(&line)) return false;
-    if (line.empty() || line[0] != '>') {
-      if (!resyncing_ && !IsBlank(line.data(), line.size()))
-        Warn("expected an epoch record '>', skipping to the next one");
-      resyncing_ = true;
-      continue;
-    }
-    resyncing_ = false;
-    int flag = 0, nsat = 0;
-    if (IntAt(line, 31, 1, &flag) != Field::kOk || IntAt(line, 32, 3, &nsat) != Field::kOk ||
-        nsat < 0 || flag > 6) {
-      Warn("malformed epoch record");
-      resyncing_ = true;
-      continue;
-    }
-    if (flag >= 2 && flag <= 5) {
-      if (!ConsumeEventLines(flag, nsat)) return false;
-      continue;
-    }
-    CalendarTime cal;
-    if (!EpochCalendarAt(line, 2, 4, &cal)) {
-      Warn("malformed epoch time");
-      resyncing_ = true;
-      continue;
-    }
-    const GnssTime t = GnssTime::FromCalendar(cal, header_.time_system);
-    epoch_line_ = line_;
-    ++epoch_serial_;
-    double clock = kMissing;
-    if (RealAt(line, 41, 15, &clock) == Field::kBad) clock = kMissing;
+    EpochHead head;
+    const EpochLine read = ReadEpochLine(kV3, &head);
+    if (read == EpochLine::kEnd) return false;
+    if (read == EpochLine::kSkip) continue;
+    const GnssTime t = head.time;
+    const int flag = head.flag, nsat = head.nsat;
+    const double clock = head.clock_s;
 
     epoch->time = t;
     epoch->flag = flag;
@@ -771,38 +791,15 @@ bool RinexObsReader::NextV3(ObsEpoch* epoch) {
 bool RinexObsReader::NextV2(ObsEpoch* epoch) {
   std::string& line = line_buf_;
   std::vector<SatId>& ids = v2_ids_;
+  static const EpochLineLayout kV2{"epoch line", IsV2EpochLine, 28, 1, 2, 68, 12};
   while (true) {
-    if (!ReadLine(&line)) return false;
-    if (!IsV2EpochLine(line)) {
-      if (!resyncing_ && !IsBlank(line.data(), line.size()))
-        Warn("expected an epoch line, skipping to the next one");
-      resyncing_ = true;
-      continue;
-    }
-    resyncing_ = false;
-    int flag = 0, nsat = 0;
-    if (IntAt(line, 28, 1, &flag) != Field::kOk || IntAt(line, 29, 3, &nsat) != Field::kOk ||
-        nsat < 0 || flag > 6) {
-      Warn("malformed epoch line");
-      resyncing_ = true;
-      continue;
-    }
-    if (flag >= 2 && flag <= 5) {
-      if (!ConsumeEventLines(flag, nsat)) return false;
-      continue;
-    }
-    CalendarTime cal;
-    if (!EpochCalendarAt(line, 1, 2, &cal)) {
-      Warn("malformed epoch time");
-      resyncing_ = true;
-      continue;
-    }
-    cal.year += cal.year >= 80 ? 1900 : 2000;
-    const GnssTime t = GnssTime::FromCalendar(cal, header_.time_system);
-    epoch_line_ = line_;
-    ++epoch_serial_;
-    double clock = kMissing;
-    if (RealAt(line, 68, 12, &clock) == Field::kBad) clock = kMissing;
+    EpochHead head;
+    const EpochLine read = ReadEpochLine(kV2, &head);
+    if (read == EpochLine::kEnd) return false;
+    if (read == EpochLine::kSkip) continue;
+    const GnssTime t = head.time;
+    const int flag = head.flag, nsat = head.nsat;
+    const double clock = head.clock_s;
 
     // Satellite list: 12 per line, continued on following lines.
     ids.clear();

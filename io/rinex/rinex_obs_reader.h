@@ -125,6 +125,25 @@ class RinexObsReader : public ObsSource {
   bool ReadEpoch(ObsEpoch* epoch, long* line);
   bool NextV2(ObsEpoch* epoch);
   bool NextV3(ObsEpoch* epoch);
+  // Where a version's epoch line keeps its fields (0-based columns): the
+  // event flag (the satellite count follows it in 3 columns), the year,
+  // the receiver clock offset.
+  struct EpochLineLayout {
+    const char* name;  // for the warnings: "epoch record '>'", "epoch line"
+    bool (*is_epoch_line)(const std::string& line);
+    std::size_t flag_col, year_col, year_digits, clock_col, clock_width;
+  };
+  struct EpochHead {
+    GnssTime time;
+    int flag = 0, nsat = 0;
+    double clock_s = 0;
+  };
+  enum class EpochLine { kEpoch, kSkip, kEnd };
+  // Reads one line as the epoch line of `layout`: kEpoch with `head` filled;
+  // kSkip for a line that is not one, a malformed one (with the warning,
+  // resynchronising at the next epoch line) or an event record consumed
+  // with its lines; kEnd at the end of the file.
+  EpochLine ReadEpochLine(const EpochLineLayout& layout, EpochHead* head);
   // True (with a warning) when `id` was already listed in the current epoch.
   bool IsRepeated(const SatId& id, const GnssTime& t);
   // True when `t` lies more than kEpochJumpSteps epoch intervals after the

@@ -53,7 +53,7 @@ void ExpectParseError(const std::string& path, long line, const std::string& fra
     EXPECT_EQ(e.file(), path);
     EXPECT_EQ(e.line(), line) << e.what();
     const std::string what = e.what();
-    EXPECT_NE(what.find(path + ":" + std::to_string(line) + ":"), std::string::npos) << what;
+    EXPECT_EQ(what.find(LineLocation(path, line)), 0u) << what;  // "file: " for line 0
     EXPECT_NE(what.find(fragment), std::string::npos) << what;
   }
 }
