@@ -24,10 +24,16 @@ inline std::string OffsetLocation(const std::string& file, std::uint64_t offset)
   return file + ": byte offset " + std::to_string(offset) + ": ";
 }
 
+// "file:line: ", or "file: " for line 0 (the whole file, or not line
+// oriented).
+inline std::string LineLocation(const std::string& file, long line) {
+  return line > 0 ? file + ":" + std::to_string(line) + ": " : file + ": ";
+}
+
 class ParseError : public std::runtime_error {
  public:
   ParseError(std::string file, long line, const std::string& message)
-      : std::runtime_error(file + ":" + std::to_string(line) + ": " + message),
+      : std::runtime_error(LineLocation(file, line) + message),
         file_(std::move(file)),
         line_(line) {}
   // For binary inputs: "file: byte offset N: message", line() 0.
@@ -58,8 +64,10 @@ class ParseError : public std::runtime_error {
 class WarningLog {
  public:
   explicit WarningLog(std::size_t max_kept = 100) : max_kept_(max_kept) {}
+  // `line` 0: a warning about the whole file ("file: message"; a ":0:"
+  // would point editors and users at a line that does not exist).
   void Add(const std::string& file, long line, const std::string& message) {
-    AddFormatted(file + ":" + std::to_string(line) + ": " + message);
+    AddFormatted(LineLocation(file, line) + message);
   }
   // A warning about a binary input, located by byte offset.
   void AddAtOffset(const std::string& file, std::uint64_t offset, const std::string& message) {

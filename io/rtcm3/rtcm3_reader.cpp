@@ -246,6 +246,7 @@ void Rtcm3Reader::HandleMsm(const MsmMessage& m, std::uint64_t offset) {
   if (!pending_) {
     pending_.emplace();
     pending_->time = *time;
+    pending_offset_ = offset;
   }
   for (const auto& s : m.sats) {
     SatId id{m.system, s.sat_id};
@@ -318,8 +319,9 @@ void Rtcm3Reader::FinishPending() {
   if (last_emitted_ && epoch.time <= *last_emitted_) {
     ++dropped_epochs_;
     if (warnings_)
-      warnings_->Add(path_, 0,
-                     "epoch " + epoch.time.ToString() + " not after the previous one; dropped");
+      warnings_->AddAtOffset(
+          path_, pending_offset_,
+          "epoch " + epoch.time.ToString() + " not after the previous one; dropped");
     return;
   }
   std::sort(epoch.sats.begin(), epoch.sats.end(),

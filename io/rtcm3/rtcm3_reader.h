@@ -158,6 +158,7 @@ class Rtcm3Reader : public ObsSource {
 
   std::optional<GnssTime> reference_;
   std::optional<ObsEpoch> pending_;
+  std::uint64_t pending_offset_ = 0;  // of the pending epoch's first MSM frame
   std::deque<ObsEpoch> ready_;
   std::optional<GnssTime> last_emitted_;
   std::optional<GnssTime> first_time_;  // of the first dated MSM

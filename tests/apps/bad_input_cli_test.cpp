@@ -613,9 +613,11 @@ TEST(BadInputCli, UnhealthySatelliteIsExcludedAndCounted) {
   // One warning per nav file lists every flagged satellite: the real file
   // already has some (BeiDou, Galileo E18, QZSS J02), now one more.
   EXPECT_TRUE(Contains(s.run.err, " " + sat + " (1 record(s), health 63 at toe ")) << s.run.err;
-  EXPECT_TRUE(Contains(s.run.err, nav_path + ":0: ")) << s.run.err;
-  EXPECT_EQ(SummaryCount(s.run.err, "warning: .*:0:"),
-            SummaryCount(clean.run.err, "warning: .*:0:") + 1)
+  // A whole-file warning: "FILE: ", no ":0:" line.
+  EXPECT_TRUE(Contains(s.run.err, nav_path + ": ")) << s.run.err;
+  EXPECT_FALSE(Contains(s.run.err, ":0:")) << s.run.err;
+  EXPECT_EQ(SummaryCount(s.run.err, "warning: .*\\.nav:"),
+            SummaryCount(clean.run.err, "warning: .*\\.nav:") + 1)
       << s.run.err;
   ASSERT_EQ(s.records.size(), clean.records.size());
   int fewer = 0;

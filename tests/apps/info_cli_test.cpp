@@ -68,7 +68,7 @@ TEST(InfoCli, MissingFileExits2) {
   const std::string missing = test::TmpPath("no_such_file.obs");
   const CliRun r = RunCli("info " + missing + " 2>&1");
   EXPECT_EQ(r.exit_code, 2) << r.out;
-  EXPECT_NE(r.out.find(missing + ":0:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(missing + ": cannot open"), std::string::npos) << r.out;
 }
 
 TEST(InfoCli, ReadableAndMissingFileStillReportsTheReadableOne) {
