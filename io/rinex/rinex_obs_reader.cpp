@@ -639,6 +639,30 @@ bool RinexObsReader::IsForwardJump(const GnssTime& t) const {
   return step_s > 0 && t - *last_time_ > kEpochJumpSteps * step_s;
 }
 
+bool RinexObsReader::IsDamagedFirstEpoch(const GnssTime& t, long line) {
+  // With nothing before it, a typo in the first epoch's time (2042 for 2024)
+  // would otherwise become the reference that every later epoch is "out of
+  // order" against. TIME OF FIRST OBS and the next epoch decide: the first
+  // goes only when it is out of sequence with the next one (before it, or
+  // jumping far behind it) and the next one is closer to the header's time.
+  // A header that is merely stale (a cut file) keeps every epoch.
+  // An epoch that agrees with the header needs no look-ahead (a live stream
+  // would wait one epoch for it).
+  const double step_s = header_.interval_s > 0 ? header_.interval_s : 1.0;
+  if (!header_.first_obs || std::abs(t - *header_.first_obs) <= kEpochJumpSteps * step_s ||
+      !ReadEpoch(&ahead_, &ahead_line_))
+    return false;
+  has_ahead_ = true;
+  const GnssTime& next = ahead_.time;
+  const bool out_of_sequence = next < t || next - t > kEpochJumpSteps * step_s;
+  if (!out_of_sequence || std::abs(next - *header_.first_obs) >= std::abs(t - *header_.first_obs))
+    return false;
+  WarnAt(line, "first epoch " + t.ToString() + " is out of sequence with the next one (" +
+                   next.ToString() + ") and TIME OF FIRST OBS (" + header_.first_obs->ToString() +
+                   "): damaged time, skipped");
+  return true;
+}
+
 void RinexObsReader::WarnAt(long line, const std::string& message) {
   if (warnings_) warnings_->Add(path_, line, message);
 }
@@ -654,6 +678,7 @@ bool RinexObsReader::Next(ObsEpoch* epoch) {
       return false;
     }
     const GnssTime t = epoch->time;
+    if (!last_time_ && IsDamagedFirstEpoch(t, line)) continue;
     if (last_time_ && (t < *last_time_ || (t == *last_time_ && epoch->flag != 6))) {
       WarnAt(line, std::string(t == *last_time_ ? "duplicate" : "out-of-order") + " epoch " +
                        t.ToString() + ", skipped");

@@ -149,6 +149,9 @@ class RinexObsReader : public ObsSource {
   // True when `t` lies more than kEpochJumpSteps epoch intervals after the
   // last epoch returned.
   bool IsForwardJump(const GnssTime& t) const;
+  // True (with a warning) when the first epoch's time `t` is damaged; reads
+  // the next epoch ahead to decide.
+  bool IsDamagedFirstEpoch(const GnssTime& t, long line);
   void WarnAt(long line, const std::string& message);
   // Reads `count` event lines after an event epoch (flags 2-5), parsing
   // recognised header lines. False at end of file.

@@ -594,6 +594,38 @@ TEST(RinexObsReader, EpochWithTypoInItsTimeCostsOneEpoch) {
   }
 }
 
+// The same typos in the very first epoch, which has no previous epoch to be
+// checked against: TIME OF FIRST OBS and the next epoch show it is the
+// damaged one (before, a 2042 first epoch made all 300 others "out of order").
+TEST(RinexObsReader, FirstEpochWithTypoInItsTimeCostsOneEpoch) {
+  const std::vector<std::pair<std::string, std::function<void(std::string*)>>> typos = {
+      {"year_ahead", [](std::string* l) { l->replace(2, 4, "2042"); }},
+      {"year_behind", [](std::string* l) { l->replace(2, 4, "2004"); }},
+      {"hour", [](std::string* l) { l->replace(13, 2, "09"); }},
+  };
+  for (const auto& [name, edit] : typos) {
+    long line = 0;
+    WarningLog log;
+    const auto epochs = ReadAll(WithEditedEpoch("first_" + name + ".obs", 0, &line, edit), &log);
+    ASSERT_EQ(epochs.size(), 300u) << name;
+    ASSERT_EQ(log.count(), 1u) << name;
+    EXPECT_EQ(log.messages()[0].rfind(test::TmpPath("first_" + name + ".obs") + ":" +
+                                          std::to_string(line) + ": first epoch",
+                                      0),
+              0u)
+        << log.messages()[0];
+    EXPECT_DOUBLE_EQ(epochs[0].time - ReadAll(kBase, nullptr)[1].time, 0.0) << name;
+  }
+  // A stale TIME OF FIRST OBS (the file was cut after it was written) with
+  // epochs in sequence: every epoch kept, nothing warned.
+  auto lines = ReadLines(kBase);
+  const std::size_t from = FindNth(lines, ">", 0), to = FindNth(lines, ">", 50);
+  lines.erase(lines.begin() + static_cast<long>(from), lines.begin() + static_cast<long>(to));
+  WarningLog log;
+  EXPECT_EQ(ReadAll(WriteLines("cut.obs", lines), &log).size(), 251u);
+  EXPECT_EQ(log.count(), 0u);
+}
+
 // A real jump forward (a data gap, a receiver restart) followed by epochs
 // that continue from it is kept: nothing is lost and nothing is warned.
 TEST(RinexObsReader, RealTimeJumpIsKept) {
