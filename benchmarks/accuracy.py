@@ -49,6 +49,7 @@ SIGNALS = {
     "gps_l1l2": {"G": ["1C", "2W"]},
     "multi": None,
     "multi_l1": {"G": ["1C"], "E": ["1C"], "C": ["2I"], "J": ["1C"]},
+    "ge": {"G": ["1C", "2W", "5Q"], "E": ["1C", "5Q", "7Q"]},
 }
 
 DH_METHODS = ["grid", "direct", "lambda"]
@@ -57,10 +58,11 @@ RTK_METHODS = ["rtklib", "rtklib_baselen"]
 
 def scenario(name, sky="multi", signals="multi", mask=10.0, length=1.0, sigma=0.003,
              motion=None, slips=None, multipath=0.0, blockages=None, duration=120.0, rate=1.0,
-             seed=1):
+             seed=1, multipath_tau=20.0, tell_sigma=True):
     return {"name": name, "sky": sky, "signals": signals, "mask": mask, "length": length,
             "sigma": sigma, "motion": motion or {"kind": "static", "heading_deg": 37.0},
-            "slips": slips or [], "multipath": multipath, "blockages": blockages or [],
+            "slips": slips or [], "multipath": multipath, "multipath_tau": multipath_tau, "tell_sigma": tell_sigma,
+            "blockages": blockages or [],
             "duration": duration, "rate": rate, "seed": seed}
 
 
@@ -97,6 +99,18 @@ def default_matrix():
     m.append(scenario("vehicle_gps_l1l2_L1", sky="gps", signals="gps_l1l2", motion=VEHICLE,
                       seed=21))
     m.append(scenario("static_multi_L1_multipath", multipath=0.003, seed=22))
+    # Time-correlated multipath on short baselines, G+E above 30 deg (issue 14): few rows,
+    # each biased for tens of seconds. dualheading keeps its default 3 mm phase model ("dflt"
+    # in the name): the user knows the receiver, not the site's multipath.
+    for name, L, mp, tau, motion, seed in (
+            ("static_ge_mask30_L0.32_gm4mm_tau40_dflt", 0.32, 0.004, 40.0, None, 23),
+            ("static_ge_mask30_L0.5_gm3mm_tau20_dflt", 0.5, 0.003, 20.0, None, 24),
+            ("turntable_ge_mask30_L0.5_gm4mm_tau30_dflt", 0.5, 0.004, 30.0, TURNTABLE, 25)):
+        m.append(scenario(name, signals="ge", mask=30.0, length=L, sigma=0.001, multipath=mp,
+                          multipath_tau=tau, motion=motion, seed=seed, duration=600.0,
+                          tell_sigma=False))
+    # A quiet 1 mm receiver under the default 3 mm model: sigma must shrink 3x.
+    m.append(scenario("static_multi_L1_s1mm_dflt", sigma=0.001, seed=26, tell_sigma=False))
     return m
 
 
@@ -127,7 +141,7 @@ def scenario_json(sc):
          "noise": {"phase_sigma_m": sc["sigma"], "code_sigma_m": 0.3, "doppler_sigma_hz": 0.05,
                    "multipath_phase_sigma_m": sc["multipath"],
                    "multipath_code_sigma_m": 0.5 if sc["multipath"] > 0 else 0.0,
-                   "multipath_correlation_s": 20.0},
+                   "multipath_correlation_s": sc.get("multipath_tau", 20.0)},
          "elevation_mask_deg": sc["mask"],
          "seed": sc["seed"]}
     if SIGNALS[sc["signals"]] is not None:
@@ -303,7 +317,9 @@ def run_scenario(sc, args):
             cmd = [args.cli, "solve", "--base", base, "--rover", rover, "--nav", nav,
                    "--baseline-length", f"{sc['length']}", "--search", m, "--output", out,
                    "--systems", systems_of(sc), "--elevation-mask-deg", f"{sc['mask']}",
-                   "--phase-sigma-m", f"{total_sigma(sc):.6f}", "--quiet"]
+                   "--quiet"]
+            if sc.get("tell_sigma", True):
+                cmd += ["--phase-sigma-m", f"{total_sigma(sc):.6f}"]
             p, dt = run(cmd, env=env, log=log)
             results[m] = score(truth, read_dualheading(out), dt) if p.returncode == 0 else None
         elif m in RTK_METHODS and args.rtklib:
@@ -440,7 +456,8 @@ def write_report(args, done, total_s):
          "integers, known length) of those epochs; **TTFF** first fix after the first epoch; "
          "**2σ** share of correct fixes within twice the reported σ; **time** wall time of "
          "the run. dualheading gets the scenario's true zenith phase σ as --phase-sigma-m (white "
-         "noise and multipath combined, √(σ² + σ_mp²)); the CRB is scaled to that σ.", ""]
+         "noise and multipath combined, √(σ² + σ_mp²)), except in the `_dflt` scenarios, where "
+         "it keeps its default 3 mm model; the CRB is scaled to the true σ.", ""]
     L.append("| scenario | sats (min) | method | avail | wrong | RMSE [°] | CRB [°] | /CRB | "
              "TTFF [s] | 2σ | time [s] |")
     L.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")

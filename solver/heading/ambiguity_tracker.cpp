@@ -33,6 +33,9 @@ struct Combo {
   double dd = 0.0;
   bool known = false;
   double integer = 0.0;  // a_sat - a_pivot when known (or once resolved)
+  // Variance multiplier of this epoch: the learned noise of `sat` times the
+  // Huber weight, if any.
+  double scale = 1.0;
 };
 
 // min ||W (y - H b)||^2 over |b| = L (or with the length prior), the same
@@ -49,7 +52,7 @@ struct Fit {
   Eigen::Vector3d g = Eigen::Vector3d::Zero();       // H^T Q^-1 y
   double c = 0.0;                                    // y^T Q^-1 y
   Eigen::VectorXd residual;                          // y - h.b per chosen combo
-  Eigen::VectorXd sigma;                             // sqrt of the combo variances
+  Eigen::VectorXd sigma;                             // sqrt of the scaled combo variances
 };
 
 }  // namespace tracker_detail
@@ -95,8 +98,10 @@ Fit FitWithIntegers(const DdSystem& system, const std::vector<Combo>& combos,
     Eigen::VectorXd y(k);
     for (int u = 0; u < k; ++u) {
       const Combo& cu = combos[chosen[pos[u]]];
-      for (int v = 0; v < k; ++v)
-        cov(u, v) = ComboCov(system.covariance_cycles2, cu, combos[chosen[pos[v]]]);
+      for (int v = 0; v < k; ++v) {
+        const Combo& cv = combos[chosen[pos[v]]];
+        cov(u, v) = ComboCov(system.covariance_cycles2, cu, cv) * std::sqrt(cu.scale * cv.scale);
+      }
       h.row(u) = cu.h.transpose();
       y(u) = cu.dd - cu.integer;
       fit.sigma(pos[u]) = std::sqrt(cov(u, u));
@@ -185,11 +190,17 @@ bool AmbiguityTracker::Options::IsValid(std::string* error) const {
   if (!(max_heading_rate_dps > 0.0) || !(temporal_sigma_factor > 0.0) ||
       !(min_temporal_sigma_deg >= 0.0))
     return fail("temporal limits must be > 0");
+  if (!noise.IsValid(&sub)) return fail("noise: " + sub);
+  if (!(huber_sigma_factor == 0.0 || (huber_sigma_factor >= 1.0 && huber_sigma_factor <= 10.0)))
+    return fail("huber_sigma_factor must be 0 (off) or in [1, 10]");
+  if (!(integer_doubt_cycles >= 0.0 && integer_doubt_cycles < 0.5))
+    return fail("integer_doubt_cycles must be in [0, 0.5)");
+  if (max_set_aside_rows < 0) return fail("max_set_aside_rows must be >= 0");
   return true;
 }
 
 AmbiguityTracker::AmbiguityTracker(const Options& options)
-    : options_(options), solver_(options.heading) {}
+    : options_(options), solver_(options.heading), noise_(options.noise) {}
 
 void AmbiguityTracker::SetHeadingPrior(double heading_deg, double sigma_deg) {
   if (std::isfinite(heading_deg) && sigma_deg > 0.0) prior_ = {heading_deg, sigma_deg};
@@ -198,6 +209,7 @@ void AmbiguityTracker::SetHeadingPrior(double heading_deg, double sigma_deg) {
 void AmbiguityTracker::Reset() {
   state_ = State::kSearch;
   integers_.clear();
+  noise_.Clear();
   last_rows_.clear();
   last_refs_.clear();
   last_time_.reset();
@@ -454,15 +466,17 @@ std::vector<tracker_detail::Combo> AmbiguityTracker::PivotCombos(const DdSystem&
   return combos;
 }
 
-// 3. Fit with the held integers; drop outliers while chi^2 fails. Empty, or
-// why tracking is lost.
+// 3. Fit with the held integers; while chi^2 fails: Huber re-weighting once,
+// then set aside or re-resolve the worst row. Empty, or why tracking is lost.
 std::string AmbiguityTracker::FitHeld(const DdSystem& system, const Eigen::Vector3d& b_start,
                                       std::vector<tracker_detail::Combo>* combos,
-                                      std::vector<int>* held, tracker_detail::Fit* fit,
-                                      Summary* summary) {
+                                      std::vector<int>* held, std::vector<int>* set_aside,
+                                      tracker_detail::Fit* fit, Summary* summary) {
   const double length = options_.heading.baseline_length_m;
   const double length_sigma = options_.heading.baseline_sigma_m;
+  const double huber = options_.huber_sigma_factor;
   int removed = 0;
+  bool reweighted = huber <= 0.0;
   for (;;) {
     if (static_cast<int>(held->size()) < options_.min_held_rows)
       return "only " + std::to_string(held->size()) + " rows with held integers";
@@ -471,6 +485,19 @@ std::string AmbiguityTracker::FitHeld(const DdSystem& system, const Eigen::Vecto
     const int m = static_cast<int>(held->size());
     const double thr = AmbiguityValidation::Chi2Quantile(options_.chi2_probability, m - 2);
     if (fit->ssr <= thr) break;
+    if (!reweighted) {
+      // Rows whose integer is not in doubt are down-weighted, not dropped:
+      // a multipath excursion of a few sigma is still information.
+      reweighted = true;
+      for (int j = 0; j < m; ++j) {
+        const double z = std::abs(fit->residual(j)) / fit->sigma(j);
+        if (z > huber && std::abs(fit->residual(j)) <= options_.integer_doubt_cycles) {
+          (*combos)[(*held)[j]].scale *= z / huber;
+          summary->reweighted = true;
+        }
+      }
+      if (summary->reweighted) continue;
+    }
     int worst = -1;
     double worst_z = 0.0;
     for (int j = 0; j < m; ++j) {
@@ -480,18 +507,49 @@ std::string AmbiguityTracker::FitHeld(const DdSystem& system, const Eigen::Vecto
         worst = j;
       }
     }
+    const int worst_combo = (*held)[worst];
+    Combo& c = (*combos)[worst_combo];
+    held->erase(held->begin() + worst);
+    // Judged by the fit without it: a wrong integer tilts the fit that holds
+    // it towards itself and hides part of its cycle.
+    if (static_cast<int>(held->size()) >= options_.min_held_rows &&
+        static_cast<int>(set_aside->size()) < options_.max_set_aside_rows) {
+      const Fit without = FitWithIntegers(system, *combos, *held, length, length_sigma, fit->b);
+      if (without.ok &&
+          std::abs(c.dd - c.integer - c.h.dot(without.b)) <= options_.integer_doubt_cycles) {
+        set_aside->push_back(worst_combo);
+        ++summary->set_aside_rows;
+        continue;
+      }
+    }
     if (worst_z <= options_.outlier_sigma_factor)
       return "chi^2 of the tracked fit " + std::to_string(fit->ssr) + " > " + std::to_string(thr) +
              " without a single outlier";
     if (++removed > options_.max_outlier_rows)
       return "more than " + std::to_string(options_.max_outlier_rows) + " rows jumped at once";
-    Combo& c = (*combos)[(*held)[worst]];
     c.known = false;
     integers_.erase({c.sat, c.signal});
     ++summary->residual_slips;
-    held->erase(held->begin() + worst);
   }
   return {};
+}
+
+void AmbiguityTracker::LearnNoise(const DdSystem& system, const std::vector<Combo>& combos,
+                                  const std::vector<int>& used, const std::vector<int>& set_aside,
+                                  const Fit& fit) {
+  const int m = static_cast<int>(used.size());
+  if (m <= 2) return;
+  // E[r^2] of a fitted row is (1 - leverage) sigma^2; the mean leverage is 2 / m.
+  const double dof_correction = static_cast<double>(m) / (m - 2);
+  auto add = [&](const Combo& c, double r, double correction) {
+    const double var = ComboCov(system.covariance_cycles2, c, c);
+    if (var > 0.0) noise_.Add({c.sat, c.signal}, system.time, r * r / var * correction);
+  };
+  for (int j = 0; j < m; ++j) add(combos[used[j]], fit.residual(j), dof_correction);
+  for (int j : set_aside) {
+    const Combo& c = combos[j];
+    add(c, c.dd - c.integer - c.h.dot(fit.b), 1.0);
+  }
 }
 
 // 4. Resolve the unknown integers with the held ones; the rows now known.
@@ -509,7 +567,7 @@ std::vector<int> AmbiguityTracker::ResolveNew(const DdSystem& system,
     if (c.known) continue;
     const double f = c.dd - c.h.dot(fit.b);
     const double sigma =
-        std::sqrt(ComboCov(system.covariance_cycles2, c, c) + c.h.dot(cov_b * c.h));
+        std::sqrt(ComboCov(system.covariance_cycles2, c, c) * c.scale + c.h.dot(cov_b * c.h));
     const double n1 = std::round(f);
     const double n2 = f > n1 ? n1 + 1.0 : n1 - 1.0;
     const double d1 = (f - n1) * (f - n1) / (sigma * sigma);
@@ -554,11 +612,18 @@ HeadingFix AmbiguityTracker::Track(const DdSystem& system, Summary* summary, boo
       last_b_enu_m_.norm() > 0.0 ? last_b_enu_m_ : Eigen::Vector3d(0.0, length, 0.0);
 
   std::vector<int> held;
-  for (int j = 0; j < static_cast<int>(combos.size()); ++j)
+  noise_.Prune(system.time);
+  const double typical_scale = noise_.TypicalScale();
+  summary->noise_scale = typical_scale;
+  for (int j = 0; j < static_cast<int>(combos.size()); ++j) {
+    combos[j].scale = noise_.Scale({combos[j].sat, combos[j].signal}, typical_scale);
     if (combos[j].known) held.push_back(j);
+  }
 
   Fit fit;
-  if (const std::string why = FitHeld(system, b_start, &combos, &held, &fit, summary); !why.empty())
+  std::vector<int> set_aside;
+  if (const std::string why = FitHeld(system, b_start, &combos, &held, &set_aside, &fit, summary);
+      !why.empty())
     return lost(why);
   summary->held_rows = static_cast<int>(held.size());
 
@@ -631,6 +696,7 @@ HeadingFix AmbiguityTracker::Track(const DdSystem& system, Summary* summary, boo
   if (HeadingPlausible(fix, dt_fix) != FixReason::kNone)
     return lost("heading jumped beyond the rate limit or the prior");
   fix.status = FixStatus::kFixed;
+  LearnNoise(system, combos, used, set_aside, fit);
   return fix;
 }
 

@@ -17,10 +17,16 @@
 //      absence from the previous epoch (half-cycle windows, loss of lock):
 //      those satellites' integers are forgotten;
 //   2. fit of the rows whose integers are held (SphereRefiner::
-//      RefineWithIntegers, no search); the worst row beyond
-//      outlier_sigma_factor * sigma, while the fit fails its chi^2 test, is
-//      dropped and its satellite re-resolved (unflagged slips); more than
-//      max_outlier_rows such rows -> back to SEARCH;
+//      RefineWithIntegers, no search), each row's variance scaled by what
+//      its satellite showed lately (SatelliteNoiseModel: slow multipath).
+//      While the fit fails its chi^2 test: once, Huber re-weighting of the
+//      rows beyond huber_sigma_factor * sigma; then the worst row is taken
+//      out, and if the fit without it predicts it within
+//      integer_doubt_cycles of its integer it is only set aside for the
+//      epoch (integer kept, at most max_set_aside_rows), otherwise its
+//      integer is in doubt: forgotten and re-resolved (unflagged slips;
+//      beyond outlier_sigma_factor * sigma, at most max_outlier_rows);
+//      anything else -> back to SEARCH;
 //   3. satellites without an integer (new, slipped) are resolved with the
 //      others held: f = dd - h.b-hat with sigma_f^2 = Q + h Sigma_b h^T, taken
 //      when sigma_f < max_resolve_sigma_cycles and the nearest integer beats
@@ -49,6 +55,7 @@
 #include "dualheading/solver/dd/dd_system.h"
 #include "dualheading/solver/heading/heading_fix.h"
 #include "dualheading/solver/heading/heading_solver.h"
+#include "dualheading/solver/heading/satellite_noise_model.h"
 
 namespace dualheading::solver {
 
@@ -91,6 +98,19 @@ class AmbiguityTracker {
     // Floor of the heading sigma [deg] used in the temporal checks (the
     // formal sigma of a good fix is optimistic at the 0.1 deg level).
     double min_temporal_sigma_deg = 0.2;
+    // Per-(satellite, signal) variance scales learned from the residuals of
+    // accepted tracked fits (time-correlated multipath).
+    SatelliteNoiseModel::Options noise;
+    // Huber re-weighting of a fit failing chi^2: a row at |z| > this many
+    // sigma gets its variance scaled by |z| / factor; 0 disables.
+    double huber_sigma_factor = 2.5;
+    // |predicted residual| [cycles] of a row taken out of a failing fit up to
+    // which its integer is kept (the row only set aside for the epoch);
+    // beyond it the integer is re-resolved. Multipath of 4 mm at 30 deg
+    // elevation is ~0.1 cycle of L1 DD; a wrong integer is ~1 cycle.
+    double integer_doubt_cycles = 0.3;
+    // Rows set aside per epoch before giving up and searching.
+    int max_set_aside_rows = 3;
   };
   struct Options : Tuning {
     // The search (and baseline length, mounting, pitch band) used in SEARCH.
@@ -114,6 +134,9 @@ class AmbiguityTracker {
     // residual outlier; (satellite, signal)s new or back since the last epoch.
     int lli_slips = 0, doppler_slips = 0, residual_slips = 0, returned_sats = 0;
     std::vector<io::SatId> reresolved;  // satellites given a new integer (tracking)
+    int set_aside_rows = 0;             // rows left out this epoch, integers kept
+    bool reweighted = false;            // the Huber re-weighting ran
+    double noise_scale = 1.0;           // median learned variance scale
     bool temporal_ok = true;            // a searched fix agreed with the previous heading / prior
     double ssr = 0.0;
     double chi2_threshold = 0.0;
@@ -158,7 +181,12 @@ class AmbiguityTracker {
   std::vector<tracker_detail::Combo> PivotCombos(const DdSystem& system);
   std::string FitHeld(const DdSystem& system, const Eigen::Vector3d& b_start,
                       std::vector<tracker_detail::Combo>* combos, std::vector<int>* held,
-                      tracker_detail::Fit* fit, Summary* summary);
+                      std::vector<int>* set_aside, tracker_detail::Fit* fit, Summary* summary);
+  // Feeds the residuals of an accepted fit (rows `used`, set-aside rows
+  // predicted) to noise_.
+  void LearnNoise(const DdSystem& system, const std::vector<tracker_detail::Combo>& combos,
+                  const std::vector<int>& used, const std::vector<int>& set_aside,
+                  const tracker_detail::Fit& fit);
   std::vector<int> ResolveNew(const DdSystem& system, const tracker_detail::Fit& fit,
                               const std::vector<int>& held,
                               std::vector<tracker_detail::Combo>* combos, Summary* summary);
@@ -173,6 +201,7 @@ class AmbiguityTracker {
   HeadingSolver solver_;
   State state_ = State::kSearch;
   std::map<Key, double> integers_;  // a_k, integral values
+  SatelliteNoiseModel noise_;
   std::map<std::tuple<io::SatId, io::SatId, io::Signal>, RowMemory> last_rows_;
   std::map<GroupKey, io::SatId> last_refs_;
   std::optional<io::GnssTime> last_time_;

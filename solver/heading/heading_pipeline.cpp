@@ -65,6 +65,7 @@ bool HeadingPipeline::Options::IsValid(std::string* error) const {
     return fail("dd", "elevation_mask_deg must lie in [0, 90)");
   if (!(dd.phase_sigma_m > 0.0) || !(dd.code_sigma_m > 0.0))
     return fail("dd", "phase_sigma_m and code_sigma_m must be > 0");
+  if (!variance_factor.IsValid(&why)) return fail("variance_factor", why);
   return true;
 }
 
@@ -80,8 +81,7 @@ HeadingPipeline::Result HeadingPipeline::Process(const io::ObsEpoch& base,
   Result out = Resolve(base, rover);
   // Sphere: heading and pitch; free length: the length too.
   const int parameters = options_.heading.baseline_sigma_m > 0.0 ? 3 : 2;
-  variance_factor_.AddAndScale(&out.fix, parameters);
-  out.variance_factor = variance_factor_.factor();
+  out.variance_factor = variance_factor_.AddAndScale(&out.fix, parameters);
   return out;
 }
 

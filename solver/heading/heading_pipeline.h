@@ -69,7 +69,7 @@ class HeadingPipeline {
     // A validated fix that the heading prior (SetHeadingPrior) contradicted:
     // reported as float.
     bool prior_rejected = false;
-    double variance_factor = 1.0;  // applied to fix.covariance_deg2
+    double variance_factor = 1.0;  // applied to fix.covariance_deg2 (1: not scaled)
   };
 
   HeadingPipeline(const Options& options, const EphemerisStore& ephemeris);

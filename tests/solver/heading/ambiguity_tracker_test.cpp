@@ -66,6 +66,11 @@ class Scenario {
   int num_epochs = 300;
   bool doppler = true;
   double length_m = 1.0;
+  // Time-correlated phase error per satellite (first-order Gauss-Markov,
+  // zenith sigma in cycles of its single difference, scaled by 1 / sin(el)),
+  // on top of the nominal white noise the DD covariance describes.
+  double multipath_cycles = 0.0;
+  double multipath_tau_s = 30.0;
 
   static double HeadingAt(double t) { return io::Wrap360_deg(40.0 + 6.0 * t); }
   static double PitchAt(double t) { return 3.0 * std::sin(t / 20.0); }
@@ -75,7 +80,10 @@ class Scenario {
     std::uniform_int_distribution<int> amb(-40, 40);
     std::normal_distribution<double> gauss(0.0, 1.0);
     std::map<SatId, int> a;
+    std::map<SatId, double> mp;  // unit Gauss-Markov state
     for (const auto& tr : tracks) a[tr.sat] = amb(rng);
+    for (const auto& tr : tracks) mp[tr.sat] = gauss(rng);
+    const double mp_keep = std::exp(-1.0 / multipath_tau_s);
     DdSimulator::Options opt;
     std::vector<Epoch> out;
     for (int k = 0; k < num_epochs; ++k) {
@@ -89,6 +97,7 @@ class Scenario {
       }
       for (const auto& [sat, from, to, jump] : outages)
         if (t == to) a[sat] += jump;
+      for (auto& [sat, u] : mp) u = mp_keep * u + std::sqrt(1.0 - mp_keep * mp_keep) * gauss(rng);
       if (t >= gap.first && t <= gap.second) continue;
       std::vector<SimSatellite> sky;
       for (const auto& tr : tracks) {
@@ -119,6 +128,9 @@ class Scenario {
         DdRow& r = e.system.rows[i];
         const double n = a[r.sat] - a[r.ref];
         r.dd_cycles += n - sim.true_integers(i);
+        if (multipath_cycles > 0.0)
+          r.dd_cycles += multipath_cycles * (mp[r.sat] / std::sin(r.elevation_rad) -
+                                             mp[r.ref] / std::sin(r.ref_elevation_rad));
         r.slip = flagged.count(r.sat) > 0;
         r.ref_slip = flagged.count(r.ref) > 0;
         r.dd_doppler_hz = doppler ? -r.h_enu_cpm.dot(b_after - b_before) + 0.05 * gauss(rng)
@@ -404,6 +416,89 @@ TEST(AmbiguityTrackerTest, WrongFixDoesNotPropagate) {
   EXPECT_GE(correct_late, 190);
 }
 
+// Slowly varying multipath several times the nominal noise: the held fit
+// learns each satellite's variance and sets rows aside instead of dropping
+// the fix; no wrong integer is ever reported.
+TEST(AmbiguityTrackerTest, CorrelatedMultipathKeepsTheFix) {
+  Scenario sc = BaseScenario();
+  sc.multipath_cycles = 0.03;
+  sc.multipath_tau_s = 30.0;
+  const auto epochs = sc.Build(21);
+  const RunStats st = RunTracker(epochs, TrackerOptions(sc.length_m));
+  int searches = 0, set_aside = 0;
+  for (const auto& s : st.summaries) {
+    searches += s.searched;
+    set_aside += s.set_aside_rows;
+  }
+  const double availability = static_cast<double>(st.fixed_after_first) / (st.epochs - 1);
+  std::printf("multipath: availability %.4f, searches %d, rows set aside %d, RMSE %.3f deg\n",
+              availability, searches, set_aside, st.Rmse());
+  EXPECT_GE(availability, 0.99);
+  // This much multipath moves the heading by more than RunTracker's 1 deg at
+  // times; a wrong integer set would be several degrees off.
+  int far_off = 0;
+  for (std::size_t k = 0; k < epochs.size(); ++k)
+    far_off += st.fixes[k].status == FixStatus::kFixed &&
+               std::abs(io::AngleDiff_deg(st.fixes[k].heading_deg, epochs[k].heading_deg)) > 3.0;
+  EXPECT_EQ(far_off, 0);
+  EXPECT_EQ(st.wrong_integers, 0);
+  EXPECT_LE(searches, 3);
+  // The learned variances are above the nominal model by the end.
+  EXPECT_GT(st.summaries.back().noise_scale, 1.0);
+
+  // Without learning and re-weighting the same data drops the fix repeatedly.
+  AmbiguityTracker::Options plain = TrackerOptions(sc.length_m);
+  plain.noise.max_scale = 1.0;
+  plain.huber_sigma_factor = 0.0;
+  plain.max_set_aside_rows = 0;
+  const RunStats base = RunTracker(epochs, plain);
+  EXPECT_LT(base.fixed_after_first, st.fixed_after_first);
+}
+
+// A wrong integer forced into the tracked set under multipath (one
+// satellite off by one cycle, or two off in opposite directions) is not set
+// aside as "multipath": the fit without it predicts it a cycle away, so it is
+// re-resolved; no wrong heading or integer is reported.
+TEST(AmbiguityTrackerTest, ForcedWrongIntegerUnderMultipathIsCaught) {
+  Scenario sc = BaseScenario();
+  sc.multipath_cycles = 0.03;
+  const auto epochs = sc.Build(22);
+  for (const int offsets : {1, 2}) {
+    SCOPED_TRACE(std::to_string(offsets) + " wrong integers");
+    AmbiguityTracker tracker(TrackerOptions(sc.length_m));
+    HeadingFix last;
+    for (int k = 0; k < 60; ++k) last = tracker.Process(epochs[k].system);
+    ASSERT_EQ(last.status, FixStatus::kFixed);
+    const DdSystem& sys = epochs[59].system;
+    HeadingFix forced = last;
+    for (int i = 0, done = 0; i < sys.NumRows() && done < offsets; ++i) {
+      if (sys.rows[i].sat.system != GnssSystem::kGps) continue;
+      forced.ambiguities(i) += done == 0 ? 1.0 : -1.0;
+      ++done;
+    }
+    tracker.Adopt(sys, forced);
+    int wrong_heading = 0, wrong_integers = 0, fixed = 0, residual_slips = 0;
+    for (std::size_t k = 60; k < epochs.size(); ++k) {
+      AmbiguityTracker::Summary s;
+      const HeadingFix fix = tracker.Process(epochs[k].system, &s);
+      residual_slips += s.residual_slips;
+      if (fix.status != FixStatus::kFixed) continue;
+      ++fixed;
+      wrong_heading += std::abs(io::AngleDiff_deg(fix.heading_deg, epochs[k].heading_deg)) > 3.0;
+      for (int i = 0; i < epochs[k].system.NumRows(); ++i) {
+        const DdRow& r = epochs[k].system.rows[i];
+        if (std::isfinite(fix.ambiguities(i)) &&
+            fix.ambiguities(i) != epochs[k].truth.at({r.sat, r.ref}))
+          ++wrong_integers;
+      }
+    }
+    EXPECT_EQ(wrong_heading, 0);
+    EXPECT_EQ(wrong_integers, 0);
+    EXPECT_GE(residual_slips, offsets);
+    EXPECT_GE(fixed, 0.98 * (epochs.size() - 60));
+  }
+}
+
 TEST(AmbiguityTrackerTest, HeadingPriorRejectsADisagreeingSearch) {
   const Scenario sc = BaseScenario();
   const auto epochs = sc.Build(17);
@@ -433,6 +528,20 @@ TEST(AmbiguityTrackerTest, InvalidOptionsAreReported) {
   EXPECT_FALSE(opt.IsValid(&error));
   opt = TrackerOptions(0.0);
   EXPECT_FALSE(opt.IsValid(&error));
+  opt = TrackerOptions(1.0);
+  opt.integer_doubt_cycles = 0.5;
+  EXPECT_FALSE(opt.IsValid(&error));
+  EXPECT_NE(error.find("integer_doubt_cycles"), std::string::npos);
+  opt = TrackerOptions(1.0);
+  opt.huber_sigma_factor = 0.5;
+  EXPECT_FALSE(opt.IsValid(&error));
+  opt = TrackerOptions(1.0);
+  opt.max_set_aside_rows = -1;
+  EXPECT_FALSE(opt.IsValid(&error));
+  opt = TrackerOptions(1.0);
+  opt.noise.max_scale = 0.0;
+  EXPECT_FALSE(opt.IsValid(&error));
+  EXPECT_NE(error.find("noise: max_scale"), std::string::npos);
 }
 
 // The real sample through HeadingPipeline: continuous vs instantaneous.
