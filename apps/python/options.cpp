@@ -49,6 +49,56 @@ void CheckValid(const T& options) {
   if (!options.IsValid(&error)) throw py::value_error(error);
 }
 
+// The tracker's and the variance factor's options (continuous mode).
+void BindTrackingOptions(py::module_& m) {
+  using Noise = solver::SatelliteNoiseModel::Options;
+  py::class_<Noise> noise(m, "SatelliteNoiseOptions", "solver::SatelliteNoiseModel::Options");
+  noise.def(py::init<>())
+      .def_readwrite("memory_s", &Noise::memory_s)
+      .def_readwrite("min_weight", &Noise::min_weight)
+      .def_readwrite("max_scale", &Noise::max_scale)
+      .def_readwrite("significance_sigma", &Noise::significance_sigma);
+  AddCopy(noise);
+
+  using Tracker = solver::AmbiguityTracker::Tuning;
+  py::class_<Tracker> tracker(m, "TrackerOptions",
+                              "solver::AmbiguityTracker::Tuning (its heading options are the "
+                              "pipeline's)");
+  tracker.def(py::init<>())
+      .def_readwrite("nominal_interval_s", &Tracker::nominal_interval_s)
+      .def_readwrite("max_gap_factor", &Tracker::max_gap_factor)
+      .def_readwrite("outlier_sigma_factor", &Tracker::outlier_sigma_factor)
+      .def_readwrite("max_outlier_rows", &Tracker::max_outlier_rows)
+      .def_readwrite("chi2_probability", &Tracker::chi2_probability)
+      .def_readwrite("min_held_rows", &Tracker::min_held_rows)
+      .def_readwrite("max_resolve_sigma_cycles", &Tracker::max_resolve_sigma_cycles)
+      .def_readwrite("resolve_max_offset_sigma", &Tracker::resolve_max_offset_sigma)
+      .def_readwrite("resolve_difference", &Tracker::resolve_difference)
+      .def_readwrite("doppler_slip_cycles", &Tracker::doppler_slip_cycles)
+      .def_readwrite("max_heading_rate_dps", &Tracker::max_heading_rate_dps)
+      .def_readwrite("temporal_sigma_factor", &Tracker::temporal_sigma_factor)
+      .def_readwrite("min_temporal_sigma_deg", &Tracker::min_temporal_sigma_deg)
+      .def_readwrite("noise", &Tracker::noise)
+      .def_readwrite("huber_sigma_factor", &Tracker::huber_sigma_factor)
+      .def_readwrite("integer_doubt_cycles", &Tracker::integer_doubt_cycles)
+      .def_readwrite("max_set_aside_rows", &Tracker::max_set_aside_rows);
+  AddCopy(tracker);
+
+  using Variance = solver::VarianceFactorEstimator::Options;
+  py::class_<Variance> variance(m, "VarianceFactorOptions",
+                                "solver::VarianceFactorEstimator::Options");
+  variance.def(py::init<>())
+      .def_readwrite("enabled", &Variance::enabled)
+      .def_readwrite("memory_epochs", &Variance::memory_epochs)
+      .def_readwrite("min_dof", &Variance::min_dof)
+      .def_readwrite("confidence_quantile", &Variance::confidence_quantile)
+      .def_readwrite("min_effective_dof", &Variance::min_effective_dof)
+      .def_readwrite("min_factor", &Variance::min_factor)
+      .def_readwrite("min_factor_rows", &Variance::min_factor_rows)
+      .def_readwrite("max_factor", &Variance::max_factor);
+  AddCopy(variance);
+}
+
 }  // namespace
 
 void BindOptions(py::module_& m) {
@@ -178,52 +228,7 @@ void BindOptions(py::module_& m) {
       .def("check", &CheckValid<Heading>, "Raises ValueError when invalid");
   AddCopy(heading);
 
-  using Noise = solver::SatelliteNoiseModel::Options;
-  py::class_<Noise> noise(m, "SatelliteNoiseOptions", "solver::SatelliteNoiseModel::Options");
-  noise.def(py::init<>())
-      .def_readwrite("memory_s", &Noise::memory_s)
-      .def_readwrite("min_weight", &Noise::min_weight)
-      .def_readwrite("max_scale", &Noise::max_scale)
-      .def_readwrite("significance_sigma", &Noise::significance_sigma);
-  AddCopy(noise);
-
-  using Tracker = solver::AmbiguityTracker::Tuning;
-  py::class_<Tracker> tracker(m, "TrackerOptions",
-                              "solver::AmbiguityTracker::Tuning (its heading options are the "
-                              "pipeline's)");
-  tracker.def(py::init<>())
-      .def_readwrite("nominal_interval_s", &Tracker::nominal_interval_s)
-      .def_readwrite("max_gap_factor", &Tracker::max_gap_factor)
-      .def_readwrite("outlier_sigma_factor", &Tracker::outlier_sigma_factor)
-      .def_readwrite("max_outlier_rows", &Tracker::max_outlier_rows)
-      .def_readwrite("chi2_probability", &Tracker::chi2_probability)
-      .def_readwrite("min_held_rows", &Tracker::min_held_rows)
-      .def_readwrite("max_resolve_sigma_cycles", &Tracker::max_resolve_sigma_cycles)
-      .def_readwrite("resolve_max_offset_sigma", &Tracker::resolve_max_offset_sigma)
-      .def_readwrite("resolve_difference", &Tracker::resolve_difference)
-      .def_readwrite("doppler_slip_cycles", &Tracker::doppler_slip_cycles)
-      .def_readwrite("max_heading_rate_dps", &Tracker::max_heading_rate_dps)
-      .def_readwrite("temporal_sigma_factor", &Tracker::temporal_sigma_factor)
-      .def_readwrite("min_temporal_sigma_deg", &Tracker::min_temporal_sigma_deg)
-      .def_readwrite("noise", &Tracker::noise)
-      .def_readwrite("huber_sigma_factor", &Tracker::huber_sigma_factor)
-      .def_readwrite("integer_doubt_cycles", &Tracker::integer_doubt_cycles)
-      .def_readwrite("max_set_aside_rows", &Tracker::max_set_aside_rows);
-  AddCopy(tracker);
-
-  using Variance = solver::VarianceFactorEstimator::Options;
-  py::class_<Variance> variance(m, "VarianceFactorOptions",
-                                "solver::VarianceFactorEstimator::Options");
-  variance.def(py::init<>())
-      .def_readwrite("enabled", &Variance::enabled)
-      .def_readwrite("memory_epochs", &Variance::memory_epochs)
-      .def_readwrite("min_dof", &Variance::min_dof)
-      .def_readwrite("confidence_quantile", &Variance::confidence_quantile)
-      .def_readwrite("min_effective_dof", &Variance::min_effective_dof)
-      .def_readwrite("min_factor", &Variance::min_factor)
-      .def_readwrite("min_factor_rows", &Variance::min_factor_rows)
-      .def_readwrite("max_factor", &Variance::max_factor);
-  AddCopy(variance);
+  BindTrackingOptions(m);
 
   using Pipeline = HeadingPipeline::Options;
   py::class_<Pipeline> pipeline(m, "PipelineOptions",

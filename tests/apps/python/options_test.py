@@ -59,6 +59,14 @@ class OptionsTest(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, "^tracker: min_held_rows must be >= 3$"):
             o.check()
         o.tracker.min_held_rows = 4
+        o.tracker.noise.max_scale = 0.5
+        with self.assertRaisesRegex(ValueError, "^tracker: noise: max_scale must be in"):
+            o.check()
+        o.tracker.noise.max_scale = 9.0
+        o.variance_factor.confidence_quantile = 0.7
+        with self.assertRaisesRegex(ValueError, "^variance_factor: confidence_quantile"):
+            o.check()
+        o.variance_factor.confidence_quantile = 0.1
         o.heading.pitch_min_deg = 40.0
         with self.assertRaisesRegex(ValueError, "^heading: need -90 <= pitch_min_deg"):
             o.check()
