@@ -142,6 +142,12 @@ Outcome RunBoth(const io::NavData& nav, const solver::Scenario& s, const Config&
   if (c.ratio_threshold > 0.0) {
     po.heading.ratio_threshold = c.ratio_threshold;
     po.heading.validation.difference_threshold = 0.0;
+    // The tracker's multipath handling (learned noise, re-weighting, rows
+    // set aside) re-resolves most injected wrong sets on its own; off, so
+    // that the wrong fixes reach the gyro check this test is about.
+    po.tracker.noise.max_scale = 1.0;
+    po.tracker.huber_sigma_factor = 0.0;
+    po.tracker.max_set_aside_rows = 0;
   }
   HeadingPipeline alone(po, sim.ephemeris());
   HeadingPipeline aided_pipeline(po, sim.ephemeris());
