@@ -71,6 +71,10 @@ SWAY = {"kind": "sway", "heading_deg": 120.0, "pitch_deg": 1.0, "heading_amplitu
 VEHICLE = {"kind": "vehicle", "heading_deg": 80.0,
            "vehicle": {"start_wait_s": 5.0, "stops": [{"at_m": 150.0, "duration_s": 6.0},
                                                       {"at_m": 500.0, "duration_s": 8.0}]}}
+# A ship: slow yaw and roll sway (the baseline's pitch follows the roll of an
+# athwartship mount), 12 s period.
+SHIP = {"kind": "sway", "heading_deg": 250.0, "pitch_deg": 0.5, "heading_amplitude_deg": 3.0,
+        "pitch_amplitude_deg": 4.0, "period_s": 12.0}
 # Half the sky behind buildings: low satellites in the west are gone.
 URBAN = [{"azimuth_min_deg": 180.0, "azimuth_max_deg": 360.0, "elevation_max_deg": 45.0}]
 
@@ -97,6 +101,11 @@ def default_matrix():
     m.append(scenario("vehicle_gps_l1l2_L1", sky="gps", signals="gps_l1l2", motion=VEHICLE,
                       seed=21))
     m.append(scenario("static_multi_L1_multipath", multipath=0.003, seed=22))
+    # Long baselines (ships): the cold search's code region (GridSearch).
+    m.append(scenario("ship_multi_L5", length=5.0, motion=SHIP, seed=23))
+    m.append(scenario("ship_gps_l1l2_L5", sky="gps", signals="gps_l1l2", length=5.0, motion=SHIP,
+                      seed=24))
+    m.append(scenario("ship_multi_L10", length=10.0, motion=SHIP, seed=25))
     return m
 
 

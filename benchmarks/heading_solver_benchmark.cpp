@@ -31,7 +31,10 @@ void BM_Solve(benchmark::State& state) {
   state.counters["grid_points"] = summary.num_grid_points;
   state.counters["fixed"] = summary.status == FixStatus::kFixed;
 }
-BENCHMARK(BM_Solve)->ArgsProduct({{32, 100, 200}, {10, 20}})->Unit(benchmark::kMicrosecond);
+// 500 and 1000 cm: the long baselines that the code region keeps fast.
+BENCHMARK(BM_Solve)
+    ->ArgsProduct({{32, 100, 200, 500, 1000}, {10, 20}})
+    ->Unit(benchmark::kMicrosecond);
 
 // args: baseline [cm], satellites, parallel
 void BM_Grid(benchmark::State& state) {
@@ -43,7 +46,9 @@ void BM_Grid(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(r = GridSearch::Run(sim.system, length, opt));
   state.counters["points"] = r.num_points;
 }
-BENCHMARK(BM_Grid)->ArgsProduct({{32, 200}, {20}, {0, 1}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Grid)
+    ->ArgsProduct({{32, 200, 500, 1000}, {20}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
 
 // The dense lattice (spacing 0.25 period) that the polish replaces; with
 // threads, since it is large enough to use them.

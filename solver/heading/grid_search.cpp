@@ -5,10 +5,12 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "dualheading/io/constants.h"
 #include "dualheading/solver/dd/wrapped_phase_cost.h"
+#include "dualheading/solver/heading/code_baseline.h"
 
 namespace dualheading::solver {
 namespace {
@@ -221,6 +223,9 @@ bool GridSearch::Options::IsValid(std::string* error) const {
   if (max_points < 16) return fail("max_points must be >= 16");
   if (!(min_separation_spacings >= 0.0)) return fail("min_separation_spacings must be >= 0");
   if (polish_candidates < 0) return fail("polish_candidates must be >= 0");
+  if (!(code_region_sigmas >= 0.0 && code_region_sigmas <= 1e3))
+    return fail("code_region_sigmas in [0, 1000]");
+  if (!(code_region_min_length_m >= 0.0)) return fail("code_region_min_length_m must be >= 0");
   return true;
 }
 
@@ -241,6 +246,139 @@ void GridSearch::LatticePoint(long long i, long long total_points, double* azimu
   *azimuth_rad = az;
 }
 
+namespace {
+
+// Directions of lattice points [i0, i0 + m) into out (3 x m, column major).
+// Azimuth i * golden angle: exact at i0, then turned by the golden angle per
+// point (a rotation recurrence; 256 steps add ~1e-14 rad, against
+// sin/cos/fmod per point).
+void BlockDirections(long long i0, int m, long long total, double* out) {
+  const double az0 = std::fmod(static_cast<double>(i0) * kGoldenAngle_rad, 2.0 * io::kPi);
+  double sin_az = std::sin(az0), cos_az = std::cos(az0);
+  for (int j = 0; j < m; ++j) {
+    const long long i = i0 + j;
+    const double z = 1.0 - (2.0 * static_cast<double>(i) + 1.0) / static_cast<double>(total);
+    const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+    double* d = out + 3 * j;
+    d[0] = rho * sin_az;
+    d[1] = rho * cos_az;
+    d[2] = z;
+    const double s = sin_az * kCosGolden + cos_az * kSinGolden;
+    cos_az = cos_az * kCosGolden - sin_az * kSinGolden;
+    sin_az = s;
+  }
+}
+
+constexpr long long kBlock = 256;
+
+// The wrapped cost of blocks of directions: H B and W R as matrix products
+// (without the grouped covariance the n x n triangular whitening dominates).
+struct CostKernel {
+  const GroupedCovariance& grouped;
+  const Eigen::MatrixXd& w;
+  Eigen::Matrix<double, Eigen::Dynamic, 3> h_l;
+  Eigen::VectorXd dd;
+
+  struct Scratch {
+    Eigen::MatrixXd r, wr;
+    Scratch(int n, bool grouped) : r(n, kBlock), wr(grouped ? 0 : n, kBlock) {}
+  };
+
+  // Costs of the m <= kBlock directions at dirs (3 x m) into costs.
+  void Evaluate(const double* dirs, int m, double* costs, Scratch* s) const {
+    const Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>> u(dirs, 3, m);
+    auto rb = s->r.leftCols(m);
+    rb.noalias() = -h_l * u;
+    rb.colwise() += dd;
+    rb.array() -= (rb.array() + kRoundMagic) - kRoundMagic;
+    if (grouped.valid) {
+      for (int j = 0; j < m; ++j) costs[j] = grouped.Cost(rb.col(j).data());
+    } else {
+      auto wrb = s->wr.leftCols(m);
+      wrb.noalias() = w.triangularView<Eigen::Lower>() * rb;
+      for (int j = 0; j < m; ++j) costs[j] = wrb.col(j).squaredNorm();
+    }
+  }
+};
+
+// Threads only pay off on big lattices: below this a thread team's start-up
+// and, on a loaded machine, its spin-waiting cost more than the work.
+constexpr long long kMinParallelPoints = 16384;
+
+// Local minima of costs over lattice points [0, count) of one index range.
+// Neighbours in a Fibonacci lattice sit at Fibonacci index offsets (its
+// parastichies), so only those offsets need checking; a neighbour is one
+// within 1.5 spacings. Points with an infinite cost (outside the code region)
+// are never minima. Returns the minima sorted by cost.
+std::vector<long long> LocalMinima(const std::vector<double>& costs,
+                                   const Eigen::Matrix<double, 3, Eigen::Dynamic>& dirs,
+                                   long long count, long long total, double spacing, double z_min,
+                                   double z_max, bool parallel, std::vector<char>* is_min) {
+  // Offset f moves z by 2 f / total and the azimuth by f * golden angle, so
+  // the chord^2 between points f apart is at least dz^2 + 2 rho_min^2
+  // (1 - cos daz) with rho_min the band's smallest cos(pitch): offsets whose
+  // bound exceeds the neighbour distance are never neighbours and are not
+  // tried (most of them: typically 3-4 of ~13 remain).
+  const double neighbour_chord2 = std::pow(1.5 * spacing, 2);
+  const std::vector<long long> fib =
+      NeighbourOffsets(total, spacing, z_min, z_max, neighbour_chord2);
+  if (static_cast<long long>(is_min->size()) < count) is_min->resize(count);
+  char* flags = is_min->data();
+#pragma omp parallel for schedule(static) if (parallel)
+  for (long long k = 0; k < count; ++k) {
+    bool minimum = std::isfinite(costs[k]);
+    for (long long f : fib) {
+      if (!minimum) break;
+      for (long long j : {k - f, k + f}) {
+        if (j < 0 || j >= count) continue;
+        if (costs[j] >= costs[k]) continue;
+        if ((dirs.col(j) - dirs.col(k)).squaredNorm() <= neighbour_chord2) {
+          minimum = false;
+          break;
+        }
+      }
+    }
+    flags[k] = minimum;
+  }
+  std::vector<long long> minima;
+  for (long long k = 0; k < count; ++k)
+    if (flags[k]) minima.push_back(k);
+  std::sort(minima.begin(), minima.end(),
+            [&](long long a, long long b) { return costs[a] < costs[b]; });
+  return minima;
+}
+
+// The part of the sphere the DD code allows: directions u with
+// (L u - b_code)^T info (L u - b_code) <= 1, info the code information
+// matrix over (k^2 max(1, variance factor)); and the z range that holds it.
+struct CodeRegion {
+  bool valid = false;
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
+  double z_lo = -1.0, z_hi = 1.0;
+
+  CodeRegion(const DdSystem& system, double length_m, double sigmas) {
+    if (!(sigmas > 0.0)) return;
+    const CodeBaseline::Result code = CodeBaseline::Compute(system);
+    // Four rows at least: the variance factor needs a degree of freedom.
+    if (!code.ok || code.num_rows < 4 || !code.b_enu_m.allFinite()) return;
+    const double factor = std::max(1.0, code.ssr / (code.num_rows - 3));
+    const double scale = sigmas * sigmas * factor;
+    b = code.b_enu_m;
+    info = code.information_per_m2 / scale;
+    const double half_z = std::sqrt(code.covariance_m2(2, 2) * scale);
+    z_lo = (b.z() - half_z) / length_m;
+    z_hi = (b.z() + half_z) / length_m;
+    valid = std::isfinite(half_z) && z_lo <= 1.0 && z_hi >= -1.0;
+  }
+  bool Contains(const double* u, double length_m) const {
+    const Eigen::Vector3d d = length_m * Eigen::Map<const Eigen::Vector3d>(u) - b;
+    return d.dot(info * d) <= 1.0;
+  }
+};
+
+}  // namespace
+
 GridSearch::Result GridSearch::Run(const DdSystem& system, double length_m,
                                    const Options& options) {
   Result result;
@@ -258,8 +396,8 @@ GridSearch::Result GridSearch::Run(const DdSystem& system, double length_m,
   result.period_rad = CostPeriod_rad(system, length_m);
 
   // Lattice size: area per point = spacing^2, whole sphere 4 pi.
-  const double z_min = std::sin(options.pitch_min_deg * io::kDegToRad);
-  const double z_max = std::sin(options.pitch_max_deg * io::kDegToRad);
+  double z_min = std::sin(options.pitch_min_deg * io::kDegToRad);
+  double z_max = std::sin(options.pitch_max_deg * io::kDegToRad);
   double spacing = options.spacing_factor * result.period_rad;
   long long total = static_cast<long long>(std::ceil(4.0 * io::kPi / (spacing * spacing)));
   const double band_fraction = (z_max - z_min) / 2.0;
@@ -271,115 +409,100 @@ GridSearch::Result GridSearch::Run(const DdSystem& system, double length_m,
   result.spacing_rad = spacing;
   long long first = 0, last = -1;
   BandIndices(z_min, z_max, total, &first, &last);
-  const long long count = last - first + 1;
+  long long count = last - first + 1;
   if (count <= 0) {
     result.message = "pitch band holds no lattice point";
     return result;
   }
   result.num_points = static_cast<int>(count);
+  result.num_band_points = static_cast<int>(count);
 
-  // Cost of every lattice point, in blocks so that H B and W R are matrix
-  // products (the dominant cost is the n x n triangular whitening).
-  // Unit vectors of the band's points, kept for the neighbour tests.
   // Lattices up to kReusedPoints reuse this thread's buffers: allocating and
   // first touching fresh pages cost about a third of a 2 m search.
   constexpr long long kReusedPoints = 1 << 17;
   thread_local std::vector<double> reused_costs;
   thread_local Eigen::Matrix<double, 3, Eigen::Dynamic> reused_dirs;
+  thread_local std::vector<char> reused_is_min;
   std::vector<double> local_costs;
   Eigen::Matrix<double, 3, Eigen::Dynamic> local_dirs;
+  std::vector<char> local_is_min;
   const bool reuse = count <= kReusedPoints;
   std::vector<double>& costs = reuse ? reused_costs : local_costs;
   Eigen::Matrix<double, 3, Eigen::Dynamic>& dirs = reuse ? reused_dirs : local_dirs;
-  if (static_cast<long long>(costs.size()) < count) costs.resize(count);
-  if (dirs.cols() < count) dirs.resize(3, count);
-  const Eigen::MatrixXd w = cost.whitening();
-  const GroupedCovariance grouped(system);
-  const Eigen::Matrix<double, Eigen::Dynamic, 3> h_l = cost.h() * length_m;
-  const Eigen::VectorXd dd = cost.dd();
-  constexpr long long kBlock = 256;
-  // Threads only pay off on big lattices: below this a thread team's start-up
-  // and, on a loaded machine, its spin-waiting cost more than the work.
-  constexpr long long kMinParallelPoints = 16384;
-  const bool parallel = options.parallel && count >= kMinParallelPoints;
-  const long long num_blocks = (count + kBlock - 1) / kBlock;
-#pragma omp parallel if (parallel)
-  {
-    Eigen::MatrixXd r(n, kBlock);
-    Eigen::MatrixXd wr(grouped.valid ? 0 : n, kBlock);
-#pragma omp for schedule(static)
-    for (long long blk = 0; blk < num_blocks; ++blk) {
-      const long long i0 = first + blk * kBlock;
-      const int m = static_cast<int>(std::min(kBlock, last + 1 - i0));
-      // Azimuth i * golden angle: exact at the block's start, then turned by
-      // the golden angle per point (a rotation recurrence; 256 steps add
-      // ~1e-14 rad, against sin/cos/fmod per point).
-      const double az0 = std::fmod(static_cast<double>(i0) * kGoldenAngle_rad, 2.0 * io::kPi);
-      double sin_az = std::sin(az0), cos_az = std::cos(az0);
-      for (int j = 0; j < m; ++j) {
-        const long long i = i0 + j;
-        const double z = 1.0 - (2.0 * static_cast<double>(i) + 1.0) / static_cast<double>(total);
-        const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
-        double* d = dirs.col(i - first).data();
-        d[0] = rho * sin_az;
-        d[1] = rho * cos_az;
-        d[2] = z;
-        const double s = sin_az * kCosGolden + cos_az * kSinGolden;
-        cos_az = cos_az * kCosGolden - sin_az * kSinGolden;
-        sin_az = s;
-      }
-      auto rb = r.leftCols(m);
-      rb.noalias() = -h_l * dirs.middleCols(i0 - first, m);
-      rb.colwise() += dd;
-      rb.array() -= (rb.array() + kRoundMagic) - kRoundMagic;
-      if (grouped.valid) {
-        for (int j = 0; j < m; ++j) costs[i0 - first + j] = grouped.Cost(rb.col(j).data());
-      } else {
-        auto wrb = wr.leftCols(m);
-        wrb.noalias() = w.triangularView<Eigen::Lower>() * rb;
-        for (int j = 0; j < m; ++j) costs[i0 - first + j] = wrb.col(j).squaredNorm();
-      }
-    }
-  }
-
-  // Local minima. Neighbours in a Fibonacci lattice sit at Fibonacci index
-  // offsets (its parastichies), so only those offsets need checking; a
-  // neighbour is one within 1.5 spacings.
-  // Offset f moves z by 2 f / total and the azimuth by f * golden angle, so
-  // the chord^2 between points f apart is at least dz^2 + 2 rho_min^2
-  // (1 - cos daz) with rho_min the band's smallest cos(pitch): offsets whose
-  // bound exceeds the neighbour distance are never neighbours and are not
-  // tried (most of them: typically 3-4 of ~13 remain).
-  const double neighbour_chord2 = std::pow(1.5 * spacing, 2);
-  const std::vector<long long> fib =
-      NeighbourOffsets(total, spacing, z_min, z_max, neighbour_chord2);
-  thread_local std::vector<char> reused_is_min;
-  std::vector<char> local_is_min;
   std::vector<char>& is_min = reuse ? reused_is_min : local_is_min;
-  if (static_cast<long long>(is_min.size()) < count) is_min.resize(count);
-#pragma omp parallel for schedule(static) if (parallel)
-  for (long long k = 0; k < count; ++k) {
-    bool minimum = true;
-    for (long long f : fib) {
-      for (long long j : {k - f, k + f}) {
-        if (j < 0 || j >= count) continue;
-        if (costs[j] >= costs[k]) continue;
-        if ((dirs.col(j) - dirs.col(k)).squaredNorm() <= neighbour_chord2) {
-          minimum = false;
-          break;
+
+  const GroupedCovariance grouped(system);
+  const CostKernel kernel{grouped, cost.whitening(), cost.h() * length_m, cost.dd()};
+  bool parallel = options.parallel && count >= kMinParallelPoints;
+
+  // Long baselines: the z range of the code region, its points' directions,
+  // and the costs of the points inside only (outside: +inf, never a minimum).
+  const CodeRegion region(
+      system, length_m,
+      length_m >= options.code_region_min_length_m ? options.code_region_sigmas : 0.0);
+  if (region.valid) {
+    long long r_first = 0, r_last = -1;
+    const double r_z_min = std::max(z_min, region.z_lo), r_z_max = std::min(z_max, region.z_hi);
+    BandIndices(r_z_min, r_z_max, total, &r_first, &r_last);
+    const long long r_count = std::max(0LL, r_last - r_first + 1);
+    if (dirs.cols() < r_count) dirs.resize(3, r_count);
+    for (long long i0 = r_first; i0 <= r_last; i0 += kBlock)
+      BlockDirections(i0, static_cast<int>(std::min(kBlock, r_last + 1 - i0)), total,
+                      dirs.col(i0 - r_first).data());
+    std::vector<long long> inside;
+    for (long long k = 0; k < r_count; ++k)
+      if (region.Contains(dirs.col(k).data(), length_m)) inside.push_back(k);
+    // Worth it only when it leaves out most of the band; else the plain path.
+    if (2 * static_cast<long long>(inside.size()) < count) {
+      result.code_region_used = true;
+      first = r_first;
+      count = r_count;
+      z_min = r_z_min;
+      z_max = r_z_max;
+      result.num_points = static_cast<int>(inside.size());
+      const long long num_in = static_cast<long long>(inside.size());
+      Eigen::Matrix<double, 3, Eigen::Dynamic> in_dirs(3, num_in);
+      for (long long a = 0; a < num_in; ++a) in_dirs.col(a) = dirs.col(inside[a]);
+      std::vector<double> in_costs(num_in);
+      parallel = options.parallel && num_in >= kMinParallelPoints;
+      const long long num_blocks = (num_in + kBlock - 1) / kBlock;
+#pragma omp parallel if (parallel)
+      {
+        CostKernel::Scratch scratch(n, grouped.valid);
+#pragma omp for schedule(static)
+        for (long long blk = 0; blk < num_blocks; ++blk) {
+          const long long a0 = blk * kBlock;
+          kernel.Evaluate(in_dirs.col(a0).data(), static_cast<int>(std::min(kBlock, num_in - a0)),
+                          in_costs.data() + a0, &scratch);
         }
       }
-      if (!minimum) break;
+      costs.assign(std::max<long long>(count, static_cast<long long>(costs.size())),
+                   std::numeric_limits<double>::infinity());
+      for (long long a = 0; a < num_in; ++a) costs[inside[a]] = in_costs[a];
     }
-    is_min[k] = minimum;
   }
-  std::vector<long long> minima;
-  for (long long k = 0; k < count; ++k)
-    if (is_min[k]) minima.push_back(k);
-  result.num_local_minima = static_cast<int>(minima.size());
-  std::sort(minima.begin(), minima.end(),
-            [&](long long a, long long b) { return costs[a] < costs[b]; });
 
+  if (!result.code_region_used) {
+    if (static_cast<long long>(costs.size()) < count) costs.resize(count);
+    if (dirs.cols() < count) dirs.resize(3, count);
+    const long long num_blocks = (count + kBlock - 1) / kBlock;
+#pragma omp parallel if (parallel)
+    {
+      CostKernel::Scratch scratch(n, grouped.valid);
+#pragma omp for schedule(static)
+      for (long long blk = 0; blk < num_blocks; ++blk) {
+        const long long i0 = first + blk * kBlock;
+        const int m = static_cast<int>(std::min(kBlock, last + 1 - i0));
+        double* d = dirs.col(i0 - first).data();
+        BlockDirections(i0, m, total, d);
+        kernel.Evaluate(d, m, costs.data() + (i0 - first), &scratch);
+      }
+    }
+  }
+
+  const std::vector<long long> minima =
+      LocalMinima(costs, dirs, count, total, spacing, z_min, z_max, parallel, &is_min);
+  result.num_local_minima = static_cast<int>(minima.size());
   PolishAndPick(cost, length_m, options, spacing, dirs, costs, minima, &result);
   if (result.seeds.empty()) result.message = "no local minimum in the pitch band";
   return result;

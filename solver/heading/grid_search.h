@@ -11,6 +11,11 @@
 // lattice spacing is spacing_factor * period; a lattice point then lies within
 // ~0.6 spacing of every basin's minimum, close enough that rounding the
 // integers there gives that basin's integer vector for factors up to ~0.6.
+//
+// Long baselines. The number of basins grows with L^2 (10 m: ~10^5 lattice
+// points). The DD code alone puts the baseline within ~0.5 m: beyond ~2 m
+// that is a small part of the sphere, and only its lattice points are
+// evaluated (Tuning::code_region_sigmas).
 #pragma once
 
 #include <string>
@@ -41,6 +46,18 @@ class GridSearch {
     double min_separation_spacings = 2.0;
     // Best lattice minima polished on the sphere (0: return raw lattice minima).
     int polish_candidates = 32;
+    // Code region (long baselines): only lattice points whose baseline L u
+    // lies within this many sigmas (Mahalanobis) of the DD-code baseline are
+    // evaluated; the code covariance is scaled up by the code fit's variance
+    // factor when that exceeds 1. Taken from code_region_min_length_m on and
+    // only when it leaves out more than half of the band (the code's ~0.5 m
+    // sigma covers most of the band up to ~2 m). 0: off. The second best
+    // candidate is then the best one the code allows (see DESIGN.md, "Long
+    // baselines"). 6 sigma: chi^2(3) tail 1e-7.
+    double code_region_sigmas = 6.0;
+    // Shorter baselines search the whole band: their search is fast anyway
+    // and their ratio keeps its meaning against every candidate.
+    double code_region_min_length_m = 2.5;
   };
   struct Options : Tuning {
     // Pitch prior of the baseline [deg]: only this band of the sphere is searched.
@@ -53,11 +70,13 @@ class GridSearch {
   struct Result {
     // Best first; azimuth/elevation of the (polished) minimum and its cost.
     std::vector<SearchSeed> seeds;
-    int num_points = 0;        // lattice points evaluated
-    int num_local_minima = 0;  // lattice points no worse than all neighbours
-    double spacing_rad = 0.0;  // lattice spacing used
-    double period_rad = 0.0;   // 1 / (max|h| L)
-    std::string message;       // empty on success, else why no seeds
+    int num_points = 0;             // lattice points evaluated
+    int num_local_minima = 0;       // lattice points no worse than all neighbours
+    double spacing_rad = 0.0;       // lattice spacing used
+    double period_rad = 0.0;        // 1 / (max|h| L)
+    int num_band_points = 0;        // lattice points in the pitch band
+    bool code_region_used = false;  // only the code region's points evaluated
+    std::string message;            // empty on success, else why no seeds
   };
 
   static Result Run(const DdSystem& system, double length_m, const Options& options);

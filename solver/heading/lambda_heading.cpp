@@ -12,23 +12,11 @@
 #include "dualheading/io/angles.h"
 #include "dualheading/io/constants.h"
 #include "dualheading/solver/dd/wrapped_phase_cost.h"
+#include "dualheading/solver/heading/code_baseline.h"
 #include "dualheading/solver/heading/integer_least_squares.h"
 
 namespace dualheading::solver {
 namespace {
-
-// Inverse of a symmetric positive definite matrix, or false if it is not
-// (numerically) positive definite.
-bool InvertSpd(const Eigen::MatrixXd& m, Eigen::MatrixXd* inverse) {
-  if (m.rows() == 0 || !m.allFinite()) return false;
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(m);
-  if (eig.info() != Eigen::Success) return false;
-  const double max_ev = eig.eigenvalues().maxCoeff();
-  if (!(eig.eigenvalues().minCoeff() > 1e-12 * max_ev)) return false;
-  *inverse = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() *
-             eig.eigenvectors().transpose();
-  return true;
-}
 
 // Heading/pitch of b and their sigmas from covariance c by the Jacobian of
 // psi = atan2(E, N), theta = atan2(U, sqrt(E^2 + N^2)).
@@ -104,7 +92,7 @@ LambdaHeading::Result LambdaHeading::Solve(const DdSystem& system, const Options
   }
   const Eigen::MatrixXd& q = system.covariance_cycles2;
   Eigen::MatrixXd q_inv;
-  if (q.rows() != n || q.cols() != n || !InvertSpd(q, &q_inv)) {
+  if (q.rows() != n || q.cols() != n || !CodeBaseline::InvertSpd(q, &q_inv)) {
     r.message = "phase DD covariance missing or not positive definite";
     return r;
   }
@@ -119,30 +107,9 @@ LambdaHeading::Result LambdaHeading::Solve(const DdSystem& system, const Options
     return r;
   }
 
-  // Code rows: the model is rho_i = lambda_i h_i . b (no ambiguity).
-  std::vector<int> code_rows;
-  const Eigen::MatrixXd& qc = system.code_covariance_m2;
-  if (qc.rows() == n && qc.cols() == n) {
-    for (int i = 0; i < n; ++i) {
-      if (std::isfinite(system.rows[i].dd_code_m)) code_rows.push_back(i);
-    }
-  }
-  const int m = static_cast<int>(code_rows.size());
-  if (m < 3) {
-    r.message = "the float solution needs DD code rows (have " + std::to_string(m) + ", need 3)";
-    return r;
-  }
-  Eigen::MatrixXd g(m, 3), qc_sub(m, m);
-  Eigen::VectorXd rho(m);
-  for (int a = 0; a < m; ++a) {
-    const DdRow& row = system.rows[code_rows[a]];
-    g.row(a) = row.wavelength_m * row.h_enu_cpm.transpose();
-    rho(a) = row.dd_code_m;
-    for (int b = 0; b < m; ++b) qc_sub(a, b) = qc(code_rows[a], code_rows[b]);
-  }
-  Eigen::MatrixXd qc_inv;
-  if (!InvertSpd(qc_sub, &qc_inv)) {
-    r.message = "code DD covariance not positive definite";
+  const CodeBaseline::Result code = CodeBaseline::Compute(system);
+  if (!code.ok) {
+    r.message = code.message;
     return r;
   }
 
@@ -150,14 +117,8 @@ LambdaHeading::Result LambdaHeading::Solve(const DdSystem& system, const Options
   // ambiguity and so says nothing about b: b comes from the code alone, and
   // N = dd - H b with Q_N = Q + H Q_b H^T. (This is exactly the joint least
   // squares over [b, N], eliminated in closed form.)
-  const Eigen::Matrix3d code_normal = g.transpose() * qc_inv * g;
-  Eigen::MatrixXd q_b;
-  if (!InvertSpd(code_normal, &q_b)) {
-    r.message = "code rows do not determine the baseline (geometry rank < 3)";
-    return r;
-  }
-  r.float_covariance_m2 = q_b;
-  r.float_baseline_enu_m = q_b * g.transpose() * qc_inv * rho;
+  r.float_covariance_m2 = code.covariance_m2;
+  r.float_baseline_enu_m = code.b_enu_m;
   r.float_ambiguities = dd - h * r.float_baseline_enu_m;
   r.float_ambiguity_covariance_cycles2 = q + h * r.float_covariance_m2 * h.transpose();
   r.float_ambiguity_covariance_cycles2 =
@@ -178,14 +139,14 @@ LambdaHeading::Result LambdaHeading::Solve(const DdSystem& system, const Options
   r.ratio = r.ssr_best > 0.0 ? r.ssr_second / r.ssr_best : std::numeric_limits<double>::infinity();
 
   // Fixed baseline: phase rows with N held, plus the code rows.
-  const Eigen::Matrix3d fixed_normal = h.transpose() * q_inv * h + code_normal;
+  const Eigen::Matrix3d fixed_normal = h.transpose() * q_inv * h + code.information_per_m2;
   Eigen::MatrixXd q_fixed;
-  if (!InvertSpd(fixed_normal, &q_fixed)) {
+  if (!CodeBaseline::InvertSpd(fixed_normal, &q_fixed)) {
     r.message = "fixed normal equations singular";
     return r;
   }
   const Eigen::Vector3d b_fixed =
-      q_fixed * (h.transpose() * q_inv * (dd - r.integers) + g.transpose() * qc_inv * rho);
+      q_fixed * (h.transpose() * q_inv * (dd - r.integers) + code.rhs_per_m);
   r.fixed_length_m = b_fixed.norm();
   r.fixed_baseline_enu_m = b_fixed;
   r.fixed_covariance_m2 = q_fixed;

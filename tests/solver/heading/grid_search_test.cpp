@@ -11,6 +11,7 @@
 
 #include "dualheading/io/constants.h"
 #include "dualheading/solver/dd/wrapped_phase_cost.h"
+#include "dualheading/solver/heading/code_baseline.h"
 #include "dualheading/solver/sim/dd_simulation.h"
 
 namespace dualheading::solver {
@@ -232,6 +233,78 @@ TEST(GridSearchTest, LocalMinimaMatchTheUnprunedDefinition) {
       EXPECT_LT(AngleBetween(SeedDirection(r.seeds[0]), dir[best]), 1e-9);
     }
   }
+}
+
+// Long baselines: the code region leaves out most of the band, and inside it
+// the search finds what the full search finds there: the same best and no
+// worse a second best (the full search's best two seeds of those inside the
+// region, with a margin for minima whose basin straddles its edge).
+TEST(GridSearchTest, CodeRegionFindsTheFullSearchsMinimaInsideIt) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> heading(0, 360), pitch(-20, 20);
+  for (const double length : {5.0, 10.0}) {
+    for (int t = 0; t < 4; ++t) {
+      const auto sky = DdSimulator::RandomSky(10 + 2 * t, 10.0, rng);
+      const Eigen::Vector3d b = DdSimulator::Baseline(length, heading(rng), pitch(rng));
+      const auto sim = DdSimulator::Simulate(sky, b, DdSimulator::Options{}, rng);
+      GridSearch::Options full_opt;
+      full_opt.code_region_sigmas = 0.0;
+      const auto full = GridSearch::Run(sim.system, length, full_opt);
+      const auto fast = GridSearch::Run(sim.system, length, GridSearch::Options{});
+      ASSERT_FALSE(full.code_region_used);
+      ASSERT_TRUE(fast.code_region_used) << length;
+      EXPECT_EQ(fast.num_band_points, full.num_points);
+      EXPECT_LT(fast.num_points, full.num_points / (length > 6.0 ? 8 : 2)) << length;
+      ASSERT_GE(fast.seeds.size(), 2u);
+      // The region of GridSearch (6 sigma, variance factor >= 1), shrunk to 5.
+      const CodeBaseline::Result code = CodeBaseline::Compute(sim.system);
+      ASSERT_TRUE(code.ok);
+      const double scale = 25.0 * std::max(1.0, code.ssr / (code.num_rows - 3));
+      auto inside = [&](const SearchSeed& s) {
+        const Eigen::Vector3d d = length * SeedDirection(s) - code.b_enu_m;
+        return d.dot(code.information_per_m2 * d) <= scale;
+      };
+      std::vector<double> full_inside;
+      for (const auto& s : full.seeds)
+        if (inside(s)) full_inside.push_back(s.cost);
+      ASSERT_FALSE(full_inside.empty()) << "the truth's basin is inside";
+      EXPECT_LE(fast.seeds[0].cost, full_inside[0] + 1e-9) << length << " " << t;
+      if (full_inside.size() > 1) {
+        EXPECT_LE(fast.seeds[1].cost, full_inside[1] + 1e-9);
+      }
+      const WrappedPhaseCost cost(sim.system);
+      EXPECT_EQ(cost.NearestIntegers(length * SeedDirection(fast.seeds[0])), sim.true_integers)
+          << length << " " << t;
+    }
+  }
+}
+
+// Short baselines: the code's sigma covers the whole band, the region is not
+// taken and the search is the plain one; without code rows there is no region.
+TEST(GridSearchTest, CodeRegionIsNotUsedWhereItCannotHelp) {
+  std::mt19937 rng(33);
+  const auto sky = DdSimulator::RandomSky(12, 10.0, rng);
+  for (const double length : {0.2, 1.0, 2.0}) {
+    auto sim = DdSimulator::Simulate(sky, DdSimulator::Baseline(length, 300, -4),
+                                     DdSimulator::Options{}, rng);
+    GridSearch::Options off;
+    off.code_region_sigmas = 0.0;
+    const auto a = GridSearch::Run(sim.system, length, GridSearch::Options{});
+    const auto b = GridSearch::Run(sim.system, length, off);
+    EXPECT_FALSE(a.code_region_used) << length;
+    EXPECT_EQ(a.num_points, b.num_points);
+    ASSERT_EQ(a.seeds.size(), b.seeds.size());
+    for (std::size_t k = 0; k < a.seeds.size(); ++k) EXPECT_EQ(a.seeds[k].cost, b.seeds[k].cost);
+  }
+  auto sim =
+      DdSimulator::Simulate(sky, DdSimulator::Baseline(10.0, 300, -4), DdSimulator::Options{}, rng);
+  sim.system.code_covariance_m2.resize(0, 0);
+  const auto no_code = GridSearch::Run(sim.system, 10.0, GridSearch::Options{});
+  EXPECT_FALSE(no_code.code_region_used);
+  EXPECT_EQ(no_code.num_points, no_code.num_band_points);
+  GridSearch::Options bad;
+  bad.code_region_sigmas = -1.0;
+  EXPECT_FALSE(bad.IsValid(nullptr));
 }
 
 // GLONASS FDMA rows (one wavelength per channel, the reference's noise scaled

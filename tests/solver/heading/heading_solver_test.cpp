@@ -74,6 +74,16 @@ TEST(HeadingSolverTest, ShortAndLongBaselines) {
   }
 }
 
+// 5 and 10 m (ships): the code region keeps the cold search fast and the
+// fixes right.
+TEST(HeadingSolverTest, FiveAndTenMetreBaselinesFixRight) {
+  for (double length : {5.0, 10.0}) {
+    const Stats s = RunEpochs(length, 10, 16, 30, 314);
+    EXPECT_GE(s.fixed, 24) << length;
+    EXPECT_EQ(s.wrong_fixed, 0) << length;
+  }
+}
+
 TEST(HeadingSolverTest, WeakGeometryGivesFloatOrNoneNotAWrongFix) {
   const Stats s = RunEpochs(1.0, 4, 5, 100, 77);
   EXPECT_EQ(s.wrong_fixed, 0);
