@@ -50,6 +50,20 @@ BENCHMARK(BM_Grid)
     ->ArgsProduct({{32, 200, 500, 1000}, {20}, {0, 1}})
     ->Unit(benchmark::kMicrosecond);
 
+// The whole band without the code region: the search as it was before it,
+// what the region saves at 5 and 10 m.
+void BM_GridNoCodeRegion(benchmark::State& state) {
+  const double length = state.range(0) / 100.0;
+  const auto sim = Epoch(length, 20);
+  GridSearch::Options opt;
+  opt.parallel = false;
+  opt.code_region_sigmas = 0.0;
+  GridSearch::Result r;
+  for (auto _ : state) benchmark::DoNotOptimize(r = GridSearch::Run(sim.system, length, opt));
+  state.counters["points"] = r.num_points;
+}
+BENCHMARK(BM_GridNoCodeRegion)->Arg(500)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
 // The dense lattice (spacing 0.25 period) that the polish replaces; with
 // threads, since it is large enough to use them.
 void BM_GridDense(benchmark::State& state) {
