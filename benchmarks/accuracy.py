@@ -5,8 +5,9 @@ heading and its Cramer-Rao bound, and against RTKLIB moving-base.
 For every scenario of a matrix (baseline length, phase noise, sky / satellite
 count, motion, slips, multipath) the script writes a scenario JSON, runs
 `dualheading simulate`, then on the same RINEX files:
-  dualheading solve --search grid | direct | lambda   (the scenario's true
-      zenith phase sigma passed as --phase-sigma-m, so that RMSE / CRB is fair)
+  dualheading solve --mode continuous --search grid | direct | lambda   (the
+      scenario's true zenith phase sigma passed as --phase-sigma-m, so that
+      RMSE / CRB is fair)
   rnx2rtkp moving-base without and with its baseline-length constraint
 and scores each run against truth.csv. Standard library only (python3).
 See benchmarks/ACCURACY.md.
@@ -86,6 +87,9 @@ def default_matrix():
     m.append(scenario("static_gps_l1l2_mask30_L1", sky="gps", signals="gps_l1l2", mask=30.0,
                       seed=15))
     m.append(scenario("static_multi_urban_L0.5", length=0.5, blockages=URBAN, seed=16))
+    # Weak geometry (issue 14): 5 GPS L1 satellites (mask 30), a turning 0.32 m pair.
+    m.append(scenario("turntable_gps_l1_mask30_L0.32", sky="gps", signals="gps_l1", mask=30.0,
+                      length=0.32, motion=TURNTABLE, seed=23))
     m.append(scenario("turntable_gps_l1l2_L0.5", sky="gps", signals="gps_l1l2", length=0.5,
                       motion=TURNTABLE, seed=17))
     m.append(scenario("turntable_multi_L0.32_slips", length=0.32, motion=TURNTABLE, seed=18,
@@ -302,6 +306,7 @@ def run_scenario(sc, args):
             out = os.path.join(d, f"dh_{m}.csv")
             cmd = [args.cli, "solve", "--base", base, "--rover", rover, "--nav", nav,
                    "--baseline-length", f"{sc['length']}", "--search", m, "--output", out,
+                   "--mode", "continuous",
                    "--systems", systems_of(sc), "--elevation-mask-deg", f"{sc['mask']}",
                    "--phase-sigma-m", f"{total_sigma(sc):.6f}", "--quiet"]
             p, dt = run(cmd, env=env, log=log)

@@ -28,6 +28,13 @@ AmbiguityTracker::Options TrackerOptions(const HeadingPipeline::Options& o) {
   return t;
 }
 
+MultiEpochResolver::Options ResolverOptions(const HeadingPipeline::Options& o) {
+  MultiEpochResolver::Options m;
+  static_cast<MultiEpochResolver::Tuning&>(m) = o.multi_epoch;
+  m.heading = o.heading;
+  return m;
+}
+
 // The tracker's prior test (AmbiguityTracker::HeadingPlausible), for both modes.
 bool AgreesWithPrior(const HeadingFix& fix, const std::pair<double, double>& prior,
                      const AmbiguityTracker::Tuning& t) {
@@ -60,6 +67,7 @@ bool HeadingPipeline::Options::IsValid(std::string* error) const {
   if (!heading.IsValid(&why)) return fail("heading", why);
   // The tracker searches with the pipeline's heading options (TrackerOptions).
   if (!TrackerOptions(*this).IsValid(&why)) return fail("tracker", why);
+  if (!ResolverOptions(*this).IsValid(&why)) return fail("multi_epoch", why);
   if (dd.systems.empty()) return fail("dd", "systems is empty");
   if (!(dd.elevation_mask_deg >= 0.0 && dd.elevation_mask_deg < 90.0))
     return fail("dd", "elevation_mask_deg must lie in [0, 90)");
@@ -73,6 +81,7 @@ HeadingPipeline::HeadingPipeline(const Options& options, const EphemerisStore& e
       differencer_(DifferencingOptions(options), ephemeris),
       heading_solver_(options.heading),
       tracker_(TrackerOptions(options)),
+      resolver_(ResolverOptions(options)),
       variance_factor_(options.variance_factor) {}
 
 HeadingPipeline::Result HeadingPipeline::Process(const io::ObsEpoch& base,
@@ -116,8 +125,12 @@ HeadingPipeline::Result HeadingPipeline::Resolve(const io::ObsEpoch& base,
     out.fix.time = base.time;
     if (out.fix.status != FixStatus::kFixed) {
       out.message = out.tracker_summary.message;
-      ProbeLength(diff.dd, &out.fix);
+      ResolveOverEpochs(diff.dd, prior, &out);
+      out.fix.time = base.time;
+    } else {
+      resolver_.Reset();
     }
+    if (out.fix.status != FixStatus::kFixed) ProbeLength(diff.dd, &out.fix);
     return out;
   }
   out.fix = heading_solver_.Solve(diff.dd, &out.solver_summary);
@@ -135,6 +148,32 @@ HeadingPipeline::Result HeadingPipeline::Resolve(const io::ObsEpoch& base,
     ProbeLength(diff.dd, &out.fix);
   }
   return out;
+}
+
+void HeadingPipeline::ResolveOverEpochs(const DdSystem& system,
+                                        const std::optional<std::pair<double, double>>& prior,
+                                        Result* out) {
+  const HeadingSolver::Summary& search = out->tracker_summary.search;
+  if (!options_.multi_epoch.enabled || !out->tracker_summary.searched) return;
+  // A search that passed but was refused by the temporal checks: not a weak
+  // geometry, and its integers contradict the previous heading.
+  if (search.status == FixStatus::kFixed) {
+    resolver_.Reset();
+    return;
+  }
+  std::vector<Eigen::VectorXd> candidates;
+  for (const HeadingSolver::Candidate& c : search.candidates) candidates.push_back(c.integers);
+  out->multi_epoch = resolver_.Add(system, candidates, search.validation.ssr_second);
+  if (!out->multi_epoch->fixed) return;
+  if (prior && !AgreesWithPrior(out->multi_epoch->fix, *prior, options_.tracker)) {
+    out->prior_rejected = true;
+    out->message = "multi-epoch fix disagrees with the heading prior";
+    return;
+  }
+  out->fix = out->multi_epoch->fix;
+  out->message.clear();
+  tracker_.Adopt(system, out->fix);
+  resolver_.Reset();
 }
 
 void HeadingPipeline::ProbeLength(const DdSystem& system, HeadingFix* fix) const {

@@ -18,6 +18,7 @@
 #include "dualheading/solver/heading/ambiguity_tracker.h"
 #include "dualheading/solver/heading/heading_fix.h"
 #include "dualheading/solver/heading/heading_solver.h"
+#include "dualheading/solver/heading/multi_epoch_resolver.h"
 
 namespace dualheading::solver {
 
@@ -38,6 +39,10 @@ class HeadingPipeline {
     // Tracking thresholds for kContinuous (the tracker searches with
     // `heading` above); slip-flagged phases are kept (marked) for it.
     AmbiguityTracker::Tuning tracker;
+    // kContinuous: an epoch the search cannot fix alone is pooled with the
+    // epochs since the last loss (MultiEpochResolver, weak geometry); its
+    // fix is handed to the tracker.
+    MultiEpochResolver::Tuning multi_epoch;
     // A surveyed base position [ECEF m] to difference around instead of the
     // per-epoch SPP (an SPP error of metres changes nothing at short baselines).
     std::optional<Eigen::Vector3d> base_position_ecef_m;
@@ -63,6 +68,8 @@ class HeadingPipeline {
     HeadingFix fix;
     HeadingSolver::Summary solver_summary;      // when a search ran
     AmbiguityTracker::Summary tracker_summary;  // kContinuous only
+    // kContinuous, an epoch not fixed by the tracker: the window's state.
+    std::optional<MultiEpochResolver::Result> multi_epoch;
     DoubleDifferencer::Summary dd_summary;
     SppSolution base_spp, rover_spp;
     std::string message;  // why there is no solution, if there is none
@@ -91,8 +98,12 @@ class HeadingPipeline {
   PairDifferencer differencer_;
   HeadingSolver heading_solver_;
   AmbiguityTracker tracker_;
+  MultiEpochResolver resolver_;
 
   Result Resolve(const io::ObsEpoch& base, const io::ObsEpoch* rover);
+  // kContinuous: the epoch the tracker did not fix, through resolver_.
+  void ResolveOverEpochs(const DdSystem& system,
+                         const std::optional<std::pair<double, double>>& prior, Result* out);
   // The probe_length diagnostic on an epoch's DD system.
   void ProbeLength(const DdSystem& system, HeadingFix* fix) const;
 

@@ -132,6 +132,7 @@ AmbiguityValidation::Input ValidationInput(const HeadingSolver::Options& o, cons
     c.pitch_deg = r.pitch_deg - o.mounting_pitch_deg;
     c.ssr = r.ssr;
     c.converged = r.converged;
+    c.integers = r.integers;
     candidates->push_back(c);
   }
   // The length test needs the free fit of the best candidate only (the
@@ -214,11 +215,13 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
   }
   const SphereRefiner::Options ropt = options_.RefineOptions();  // covariance: winner only
 
-  // 1. Global search -> seeds (or, for LAMBDA, integer vectors).
+  // 1. Global search -> seeds (for LAMBDA too: its second best vector, chosen
+  // in the float metric, is not the sphere's runner-up, and a ratio against
+  // it let wrong fixes through; the grid's seeds supply that runner-up).
   std::vector<SearchSeed> seeds;
   std::vector<SphereRefiner::Result> refined;
   const auto t_search = Clock::now();
-  if (options_.search == SearchMethod::kGrid) {
+  if (options_.search == SearchMethod::kGrid || options_.search == SearchMethod::kLambda) {
     const auto g = GridSearch::Run(system, length, options_.GridOptions());
     seeds = g.seeds;
     summary.num_grid_points = g.num_points;
@@ -251,7 +254,7 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
     LambdaHeading::Options lopt;
     lopt.ratio_threshold = options_.ratio_threshold;
     const auto lam = LambdaHeading::Solve(system, lopt);
-    summary.num_seeds = lam.float_ok ? 2 : 0;
+    summary.num_seeds += lam.float_ok ? 2 : 0;
     if (!lam.float_ok) {
       error = "LAMBDA float solution failed: " + lam.message;
     } else {
@@ -263,14 +266,13 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
         add_candidate(
             SphereRefiner::RefineWithIntegers(system, length, start, lam.second_integers, ropt));
     }
-  } else {
-    for (std::size_t k = 0; k < seeds.size(); ++k) {
-      if (static_cast<int>(k) >= options_.num_refine && refined.size() >= 2) break;
-      SphereRefiner::Result r = SphereRefiner::Refine(system, length, seeds[k], ropt);
-      // A seed that does not refine still bounds a separate minimum's cost.
-      if (!r.converged) fallback_second = std::min(fallback_second, seeds[k].cost);
-      add_candidate(std::move(r));
-    }
+  }
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    if (static_cast<int>(k) >= options_.num_refine && refined.size() >= 2) break;
+    SphereRefiner::Result r = SphereRefiner::Refine(system, length, seeds[k], ropt);
+    // A seed that does not refine still bounds a separate minimum's cost.
+    if (!r.converged) fallback_second = std::min(fallback_second, seeds[k].cost);
+    add_candidate(std::move(r));
   }
   summary.refine_time_s = Seconds(t_refine, Clock::now());
   if (refined.empty()) {

@@ -7,8 +7,12 @@
 //   3. AmbiguityValidation of the best against the second -> fixed / float;
 //   4. covariance (Ceres) and Cramer-Rao bound of the winner; mounting offset.
 // With SearchMethod::kLambda the integers come from float + LAMBDA instead
-// and are then refined and validated the same way. No global state; Solve is
-// const and may run on several threads at once.
+// and are then refined and validated the same way, against the grid
+// search's candidates as well: LAMBDA's second best vector (float metric) is
+// not the sphere's runner-up, and a ratio against it alone let wrong fixes
+// through (accuracy.py static_gps_l1_L0.5: 7 wrong, ratio +inf where both
+// vectors refined into one). No global state; Solve is const and may run on
+// several threads at once.
 #pragma once
 
 #include <string>
@@ -74,6 +78,7 @@ class HeadingSolver {
     double pitch_deg = 0.0;
     double ssr = 0.0;
     bool converged = false;
+    Eigen::VectorXd integers;  // N per row (MultiEpochResolver pools them)
   };
 
   struct Summary {
