@@ -198,6 +198,19 @@ void BindOptions(py::module_& m) {
       .def_readwrite("min_temporal_sigma_deg", &Tracker::min_temporal_sigma_deg);
   AddCopy(tracker);
 
+  using MultiEpoch = solver::MultiEpochResolver::Tuning;
+  py::class_<MultiEpoch> multi_epoch(m, "MultiEpochOptions",
+                                     "solver::MultiEpochResolver::Tuning (continuous mode: "
+                                     "epochs no single search fixes, resolved over the window)");
+  multi_epoch.def(py::init<>())
+      .def_readwrite("enabled", &MultiEpoch::enabled)
+      .def_readwrite("max_epochs", &MultiEpoch::max_epochs)
+      .def_readwrite("max_candidates", &MultiEpoch::max_candidates)
+      .def_readwrite("min_epochs", &MultiEpoch::min_epochs)
+      .def_readwrite("max_gap_s", &MultiEpoch::max_gap_s)
+      .def_readwrite("doppler_slip_cycles", &MultiEpoch::doppler_slip_cycles);
+  AddCopy(multi_epoch);
+
   using Variance = solver::VarianceFactorEstimator::Options;
   py::class_<Variance> variance(m, "VarianceFactorOptions",
                                 "solver::VarianceFactorEstimator::Options");
@@ -219,6 +232,7 @@ void BindOptions(py::module_& m) {
       .def_readwrite("dd", &Pipeline::dd)
       .def_readwrite("heading", &Pipeline::heading)
       .def_readwrite("tracker", &Pipeline::tracker)
+      .def_readwrite("multi_epoch", &Pipeline::multi_epoch)
       .def_readwrite("base_position_ecef_m", &Pipeline::base_position_ecef_m,
                      "A surveyed base position [ECEF m] (3 numbers) instead of the per-epoch SPP, "
                      "or None")

@@ -221,7 +221,8 @@ HeadingFix HeadingSolver::Solve(const DdSystem& system, Summary* summary_out) co
   std::vector<SearchSeed> seeds;
   std::vector<SphereRefiner::Result> refined;
   const auto t_search = Clock::now();
-  if (options_.search == SearchMethod::kGrid || options_.search == SearchMethod::kLambda) {
+  if (options_.search == SearchMethod::kGrid ||
+      (options_.search == SearchMethod::kLambda && options_.lambda_grid_runner_up)) {
     const auto g = GridSearch::Run(system, length, options_.GridOptions());
     seeds = g.seeds;
     summary.num_grid_points = g.num_points;

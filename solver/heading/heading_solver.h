@@ -60,6 +60,10 @@ class HeadingSolver {
     AmbiguityValidation::Tuning validation;
     // Seeds refined (at least; more when they give < 2 distinct candidates).
     int num_refine = 4;
+    // kLambda: refine the grid's seeds as well, so that the ratio is against
+    // the sphere's runner-up. false: LAMBDA's two vectors only, which lets
+    // wrong fixes through (tests inject wrong fixes with it).
+    bool lambda_grid_runner_up = true;
 
     bool IsValid(std::string* error) const;
 

@@ -102,7 +102,9 @@ TEST_F(SolveImuCli, GyroValidationRemovesTheWrongFixes) {
   ASSERT_EQ(code, 0);
   EXPECT_EQ(alone.epochs, 285);
   EXPECT_EQ(gyro.epochs, 285);
-  EXPECT_GE(alone.wrong, 5);
+  // 2 since --search lambda is validated against the sphere's runner-up too
+  // (issue 14; 5 and more before).
+  EXPECT_GE(alone.wrong, 2);
   EXPECT_EQ(gyro.wrong, 0);
   EXPECT_GE(gyro.fixed, 0.7 * (alone.fixed - alone.wrong));
   // The wrong axis convention: turns go the wrong way, nothing aligns.

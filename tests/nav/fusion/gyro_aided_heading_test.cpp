@@ -107,6 +107,10 @@ struct Config {
   // > 0: a permissive validation (this ratio, no difference test) that
   // lets the solver accept wrong fixes ("injected" wrong fixes).
   double ratio_threshold = 0.0;
+  // With ratio_threshold: LAMBDA's two vectors only, without the grid's
+  // runner-up (HeadingSolver::Options::lambda_grid_runner_up = false), the
+  // validation that let wrong fixes through before issue 14.
+  bool lambda_alone = false;
   // IMU samples left out [s after the start), none if begin >= end.
   double imu_gap_begin_s = 0.0, imu_gap_end_s = 0.0;
   // A z-gyro bias change [deg/s] from this time on [s after the start].
@@ -142,6 +146,7 @@ Outcome RunBoth(const io::NavData& nav, const solver::Scenario& s, const Config&
   if (c.ratio_threshold > 0.0) {
     po.heading.ratio_threshold = c.ratio_threshold;
     po.heading.validation.difference_threshold = 0.0;
+    po.heading.lambda_grid_runner_up = !c.lambda_alone;
   }
   HeadingPipeline alone(po, sim.ephemeris());
   HeadingPipeline aided_pipeline(po, sim.ephemeris());
@@ -229,7 +234,9 @@ TEST(GyroAidedHeadingTest, PipelinePriorDowngradesDisagreeingFixesForOneEpoch) {
 // except those before the first turn confirms the alignment.
 TEST(GyroAidedHeadingTest, RemovesTheWrongFixesTheSolverAloneAccepts) {
   const Outcome r = RunBoth(GpsNav(), CarScenario(true, 0.5, 1), Config{});
-  EXPECT_GE(r.alone.wrong, 5);
+  // 2 since LAMBDA is validated against the sphere's runner-up too (issue 14;
+  // 5 and more before).
+  EXPECT_GE(r.alone.wrong, 2);
   EXPECT_EQ(r.gyro.wrong, 0);
   EXPECT_EQ(r.rejected_right, 0);
   EXPECT_GE(r.rejected_wrong, r.alone.wrong / 2);
@@ -246,6 +253,7 @@ TEST(GyroAidedHeadingTest, RemovesInjectedWrongFixesAndKeepsAvailability) {
   Config c;
   c.mode = HeadingMode::kContinuous;
   c.ratio_threshold = 1.01;
+  c.lambda_alone = true;
   const Outcome r = RunBoth(GpsNav(), CarScenario(true, 0.5, 1), c);
   EXPECT_GE(r.alone.wrong, 8);
   EXPECT_GE(r.alone.fixed, 0.85 * r.alone.epochs);
@@ -317,6 +325,7 @@ TEST(GyroAidedHeadingTest, WithoutStandstillTheFixesRevealTheBias) {
   Config c;
   c.mode = HeadingMode::kContinuous;
   c.ratio_threshold = 1.01;
+  c.lambda_alone = true;
   c.standstill_bias = false;
   c.bias_step_dps = 0.1;
   const Outcome r = RunBoth(GpsNav(), CarScenario(true, 0.5, 1), c);

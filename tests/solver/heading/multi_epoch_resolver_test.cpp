@@ -244,7 +244,8 @@ struct PipelineScore {
   double first_fix_s = -1.0;
 };
 
-PipelineScore RunPipeline(const io::Scenario& s, bool multi_epoch) {
+PipelineScore RunPipeline(const io::Scenario& s, bool multi_epoch,
+                          SearchMethod search = SearchMethod::kGrid) {
   static const io::NavData nav = io::ReadRinexNav(test::DataPath("nav/brdc3050.12n"));
   const GnssSimulator sim(nav);
   const GnssSimulator::Result sr = sim.Run(s);
@@ -256,6 +257,7 @@ PipelineScore RunPipeline(const io::Scenario& s, bool multi_epoch) {
   o.dd.elevation_mask_deg = s.elevation_mask_deg;
   o.heading.baseline_length_m = s.baseline_length_m;
   o.multi_epoch.enabled = multi_epoch;
+  o.heading.search = search;
   HeadingPipeline pipeline(o, sim.ephemeris());
   PipelineScore score;
   const double t0 = sr.base.front().time.Tow();
@@ -296,6 +298,16 @@ TEST(MultiEpochPipelineTest, SixSatelliteStaticFixesAlmostEveryEpoch) {
   EXPECT_GE(with.fixed, 0.9 * with.epochs);
   EXPECT_GT(with.fixed, without.fixed);
   EXPECT_GE(with.multi_epoch_fixes, 1);
+}
+
+// The same data with --search lambda and the tracker alone: LAMBDA's best
+// validated against its own second best (float metric) fixed epochs 2-8
+// wrong (138 deg off, ratio +inf: both refined into one sphere candidate);
+// against the grid's candidates too it does not.
+TEST(MultiEpochPipelineTest, LambdaSearchIsValidatedAgainstTheSpheresRunnerUp) {
+  const io::Scenario s = GpsL1Scenario(0.5, 10.0, false, 14, 20.0);
+  EXPECT_EQ(RunPipeline(s, false, SearchMethod::kLambda).wrong, 0);
+  EXPECT_EQ(RunPipeline(s, true, SearchMethod::kLambda).wrong, 0);
 }
 
 }  // namespace
