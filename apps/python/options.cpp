@@ -97,6 +97,19 @@ void BindTrackingOptions(py::module_& m) {
       .def_readwrite("min_factor_rows", &Variance::min_factor_rows)
       .def_readwrite("max_factor", &Variance::max_factor);
   AddCopy(variance);
+
+  using MultiEpoch = solver::MultiEpochResolver::Tuning;
+  py::class_<MultiEpoch> multi_epoch(m, "MultiEpochOptions",
+                                     "solver::MultiEpochResolver::Tuning (continuous mode: "
+                                     "epochs no single search fixes, resolved over the window)");
+  multi_epoch.def(py::init<>())
+      .def_readwrite("enabled", &MultiEpoch::enabled)
+      .def_readwrite("max_epochs", &MultiEpoch::max_epochs)
+      .def_readwrite("max_candidates", &MultiEpoch::max_candidates)
+      .def_readwrite("min_epochs", &MultiEpoch::min_epochs)
+      .def_readwrite("max_gap_s", &MultiEpoch::max_gap_s)
+      .def_readwrite("doppler_slip_cycles", &MultiEpoch::doppler_slip_cycles);
+  AddCopy(multi_epoch);
 }
 
 }  // namespace
@@ -240,6 +253,7 @@ void BindOptions(py::module_& m) {
       .def_readwrite("dd", &Pipeline::dd)
       .def_readwrite("heading", &Pipeline::heading)
       .def_readwrite("tracker", &Pipeline::tracker)
+      .def_readwrite("multi_epoch", &Pipeline::multi_epoch)
       .def_readwrite("base_position_ecef_m", &Pipeline::base_position_ecef_m,
                      "A surveyed base position [ECEF m] (3 numbers) instead of the per-epoch SPP, "
                      "or None")
