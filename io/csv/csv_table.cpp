@@ -39,11 +39,21 @@ bool Skippable(const std::string& line) {
 }  // namespace
 
 CsvTable::CsvTable(const std::string& path, WarningLog* warnings)
-    : path_(path), in_(path, std::ios::binary), lines_(&in_, path, warnings) {
+    : path_(path), file_(path, std::ios::binary), lines_(&file_, path, warnings) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw ParseError(path, 0, "is a directory, not a CSV file");
-  if (!in_) throw ParseError(path, 0, "cannot open file");
+  if (!file_) throw ParseError(path, 0, "cannot open file");
+  ReadHeader();
+}
+
+CsvTable::CsvTable(std::istream* in, const std::string& name, WarningLog* warnings)
+    : path_(name), lines_(in, name, warnings) {
+  ReadHeader();
+}
+
+void CsvTable::ReadHeader() {
+  const std::string& path = path_;
   std::string line;
   while (lines_.Next(&line)) {
     line_ = lines_.line();

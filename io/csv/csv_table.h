@@ -33,6 +33,9 @@ class CsvTable {
   // the header must come within kMaxHeaderLines lines and be text (a binary
   // or random file is refused at its first line).
   explicit CsvTable(const std::string& path, WarningLog* warnings = nullptr);
+  // The same over a stream that may still be arriving (io::ByteStream: a
+  // FIFO, a followed file, TCP), not owned; `name` goes into the errors.
+  CsvTable(std::istream* in, const std::string& name, WarningLog* warnings = nullptr);
 
   const std::string& path() const { return path_; }
   const std::vector<std::string>& columns() const { return columns_; }
@@ -52,8 +55,10 @@ class CsvTable {
   bool Next(CsvRow* row);
 
  private:
+  void ReadHeader();
+
   std::string path_;
-  std::ifstream in_;
+  std::ifstream file_;
   TextLineReader lines_;
   std::vector<std::string> columns_;
   long line_ = 0;
@@ -140,5 +145,47 @@ std::vector<Sample> ReadRows(CsvTable& table, std::size_t window, WarningLog* wa
   reorder.Flush(&out);
   return out;
 }
+
+// Samples one at a time from a CsvTable over a stream (the live readers of
+// the sensor formats): the row checks of ReadRows, without its reorder window
+// (a held row is a delayed row): a row not later than the previous sample is
+// skipped with ReorderWindow's warning.
+template <typename Sample>
+class CsvSampleStream {
+ public:
+  using ParseRow = std::function<const char*(const CsvRow&, Sample*)>;
+  CsvSampleStream(CsvTable* table, ParseRow parse, WarningLog* warnings)
+      : table_(table), parse_(std::move(parse)), warnings_(warnings) {}
+  // Next good sample; false at the end of the stream.
+  bool Next(Sample* sample) {
+    CsvRow row;
+    while (table_->Next(&row)) {
+      const char* problem = row.fields.size() != table_->columns().size()
+                                ? "wrong number of fields, row skipped"
+                                : nullptr;
+      Sample s;
+      if (problem == nullptr) problem = parse_(row, &s);
+      if (problem == nullptr && any_ && !(s.time_s > last_time_s_))
+        problem = s.time_s == last_time_s_ ? "duplicate time, row skipped"
+                                           : "row too far out of time order, skipped";
+      if (problem != nullptr) {
+        if (warnings_ != nullptr) warnings_->Add(table_->path(), row.line, problem);
+        continue;
+      }
+      any_ = true;
+      last_time_s_ = s.time_s;
+      *sample = std::move(s);
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  CsvTable* table_;
+  ParseRow parse_;
+  WarningLog* warnings_;
+  bool any_ = false;
+  double last_time_s_ = 0.0;
+};
 
 }  // namespace dualheading::io

@@ -11,8 +11,8 @@
 
 namespace dualheading::io {
 
-std::vector<ImuSample> ImuCsv::Read(const std::string& path, WarningLog* warnings) {
-  CsvTable table(path, warnings);
+std::function<const char*(const CsvRow&, ImuSample*)> ImuCsv::RowParser(const CsvTable& table) {
+  const std::string& path = table.path();
   const bool dps = table.Find("gyro_x_dps") >= 0 || table.Find("gyro_y_dps") >= 0 ||
                    table.Find("gyro_z_dps") >= 0;
   const bool radps = table.Find("gyro_x_radps") >= 0 || table.Find("gyro_y_radps") >= 0 ||
@@ -23,7 +23,7 @@ std::vector<ImuSample> ImuCsv::Read(const std::string& path, WarningLog* warning
   const auto col = table.RequireColumns({"time_s", "gyro_x" + g, "gyro_y" + g, "gyro_z" + g,
                                          "accel_x_mps2", "accel_y_mps2", "accel_z_mps2"});
   const double to_radps = radps ? 1.0 : kDegToRad;
-  const auto parse = [&](const CsvRow& row, ImuSample* s) -> const char* {
+  return [col, radps, to_radps](const CsvRow& row, ImuSample* s) -> const char* {
     std::array<double, 7> v{};
     for (std::size_t i = 0; i < v.size(); ++i)
       if (!ParseFiniteDouble(row.fields[col[i]], &v[i]))
@@ -41,7 +41,11 @@ std::vector<ImuSample> ImuCsv::Read(const std::string& path, WarningLog* warning
     s->accel_mps2 = Eigen::Vector3d(v[4], v[5], v[6]);
     return nullptr;
   };
-  return ReadRows<ImuSample>(table, kReorderWindow, warnings, parse);
+}
+
+std::vector<ImuSample> ImuCsv::Read(const std::string& path, WarningLog* warnings) {
+  CsvTable table(path, warnings);
+  return ReadRows<ImuSample>(table, kReorderWindow, warnings, RowParser(table));
 }
 
 bool ImuCsv::Write(const std::string& path, const std::vector<ImuSample>& samples, GyroUnit unit) {

@@ -16,9 +16,11 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "dualheading/io/csv/csv_table.h"
 #include "dualheading/io/diagnostics.h"
 
 namespace dualheading::io {
@@ -45,6 +47,10 @@ class ImuCsv {
   // be opened, the header is missing, a required column is missing or an
   // unknown column is present.
   static std::vector<ImuSample> Read(const std::string& path, WarningLog* warnings = nullptr);
+  // The row parser of `table`'s header (the checks above; nullptr for a good
+  // row, else the warning), for reading a stream row by row
+  // (io::CsvSampleStream). Throws ParseError as Read does for the header.
+  static std::function<const char*(const CsvRow&, ImuSample*)> RowParser(const CsvTable& table);
   // Writes samples with the given gyro unit; returns false if the file cannot
   // be written.
   static bool Write(const std::string& path, const std::vector<ImuSample>& samples,

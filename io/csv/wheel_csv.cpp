@@ -9,10 +9,9 @@
 
 namespace dualheading::io {
 
-std::vector<WheelSample> WheelCsv::Read(const std::string& path, WarningLog* warnings) {
-  CsvTable table(path, warnings);
+std::function<const char*(const CsvRow&, WheelSample*)> WheelCsv::RowParser(const CsvTable& table) {
   const auto col = table.RequireColumns({"time_s", "left_ticks", "right_ticks"});
-  const auto parse = [&col](const CsvRow& row, WheelSample* s) -> const char* {
+  return [col](const CsvRow& row, WheelSample* s) -> const char* {
     if (!ParseFiniteDouble(row.fields[col[0]], &s->time_s) ||
         !ParseInt64(row.fields[col[1]], &s->left_ticks) ||
         !ParseInt64(row.fields[col[2]], &s->right_ticks))
@@ -23,7 +22,11 @@ std::vector<WheelSample> WheelCsv::Read(const std::string& path, WarningLog* war
       return "tick count beyond 2^53 (a damaged value), row skipped";
     return nullptr;
   };
-  return ReadRows<WheelSample>(table, kReorderWindow, warnings, parse);
+}
+
+std::vector<WheelSample> WheelCsv::Read(const std::string& path, WarningLog* warnings) {
+  CsvTable table(path, warnings);
+  return ReadRows<WheelSample>(table, kReorderWindow, warnings, RowParser(table));
 }
 
 bool WheelCsv::Write(const std::string& path, const std::vector<WheelSample>& samples) {

@@ -7,9 +7,11 @@
 // wrong field count are skipped with a warning.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "dualheading/io/csv/csv_table.h"
 #include "dualheading/io/diagnostics.h"
 
 namespace dualheading::io {
@@ -31,6 +33,8 @@ class WheelCsv {
   // Throws ParseError on an unreadable file, missing header, missing or
   // unknown column.
   static std::vector<WheelSample> Read(const std::string& path, WarningLog* warnings = nullptr);
+  // The row parser of `table`'s header (see ImuCsv::RowParser).
+  static std::function<const char*(const CsvRow&, WheelSample*)> RowParser(const CsvTable& table);
   static bool Write(const std::string& path, const std::vector<WheelSample>& samples);
 };
 

@@ -151,8 +151,16 @@ std::string HeadingWriter::Format(const HeadingRecord& r, HeadingFormat format,
 
 void HeadingWriter::Write(const HeadingRecord& record, const std::vector<double>& extras,
                           const std::optional<NmeaPosition>& position) {
+  Write(record, extras, position,
+        record.status == HeadingStatus::kFixed ? NmeaWriter::HeadingMode::kValid
+                                               : NmeaWriter::HeadingMode::kInvalid);
+}
+
+void HeadingWriter::Write(const HeadingRecord& record, const std::vector<double>& extras,
+                          const std::optional<NmeaPosition>& position,
+                          NmeaWriter::HeadingMode mode) {
   std::string text = format_ == HeadingFormat::kNmea
-                         ? nmea_.FormatEpoch(record, position)
+                         ? nmea_.FormatEpoch(record, mode, position)
                          : Format(record, format_, extra_columns_, extras) + "\n";
   if (server_) {
     server_->Write(text);

@@ -64,6 +64,10 @@ class HeadingWriter {
   // Throws OutputError naming the file when the write fails.
   void Write(const HeadingRecord& record, const std::vector<double>& extras = {},
              const std::optional<NmeaPosition>& position = std::nullopt);
+  // The same with NMEA's heading mode given, not taken from the status (a
+  // gyro-propagated heading is kEstimated: THS E, no HDT).
+  void Write(const HeadingRecord& record, const std::vector<double>& extras,
+             const std::optional<NmeaPosition>& position, NmeaWriter::HeadingMode mode);
   // The TCP server when `path` was tcp://, else nullptr.
   const TcpOutputServer* server() const { return server_.get(); }
   // NMEA talker and the like (Options::IsValid is the caller's to check).

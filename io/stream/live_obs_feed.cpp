@@ -3,6 +3,7 @@
 
 #include <chrono>
 
+#include "dualheading/io/csv/csv_table.h"
 #include "dualheading/io/rinex/rinex_obs_reader.h"
 #include "dualheading/io/rtcm3/rtcm3_reader.h"
 #include "dualheading/io/ubx/ubx_reader.h"
@@ -40,7 +41,7 @@ void LiveObsFeed::Push(Item item) {
     std::unique_lock<std::mutex> lock(mutex_);
     const auto k = static_cast<std::size_t>(item.source);
     space_.wait(lock, [&] {
-      return stopping_ || item.kind != Item::Kind::kEpoch ||
+      return stopping_ || item.kind == Item::Kind::kEnd || item.kind == Item::Kind::kError ||
              queued_[k] < options_.max_queued_per_source;
     });
     ++queued_[k];
@@ -89,6 +90,15 @@ void LiveObsFeed::Run(int index) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (stopping_) s.stream->Cancel();  // Stop() ran before the stream was known
+    }
+    const auto k = static_cast<std::size_t>(index);
+    const SourceKind kind =
+        k < options_.kinds.size() ? options_.kinds[k] : SourceKind::kObservations;
+    if (kind != SourceKind::kObservations) {
+      RunCsv(index, kind);
+      end.arrival = Clock::now();
+      Push(std::move(end));
+      return;
     }
     // Read only as much as the format needs: a 1 Hz stream delivers slowly.
     ObsFormat format = ObsFormat::kUnknown;
@@ -142,6 +152,27 @@ void LiveObsFeed::Run(int index) {
   }
   end.arrival = Clock::now();
   Push(std::move(end));
+}
+
+void LiveObsFeed::RunCsv(int index, SourceKind kind) {
+  Source& s = *sources_[index];
+  s.format = ObsFormat::kUnknown;
+  std::istream in(s.stream.get());
+  CsvTable table(&in, s.spec, &s.warnings);
+  Item item;
+  item.source = index;
+  const auto push = [&](Item::Kind k) {
+    item.kind = k;
+    item.arrival = Clock::now();
+    Push(item);
+  };
+  if (kind == SourceKind::kImuCsv) {
+    CsvSampleStream<ImuSample> rows(&table, ImuCsv::RowParser(table), &s.warnings);
+    while (rows.Next(&item.imu)) push(Item::Kind::kImu);
+  } else {
+    CsvSampleStream<WheelSample> rows(&table, WheelCsv::RowParser(table), &s.warnings);
+    while (rows.Next(&item.wheel)) push(Item::Kind::kWheel);
+  }
 }
 
 }  // namespace dualheading::io

@@ -3,7 +3,9 @@
 // thread opens its source (ByteStream: followed file, FIFO or TCP), detects
 // the format from the first bytes (RINEX 2/3, UBX, RTCM 3), runs the matching
 // reader and queues every epoch with its arrival time and the ephemerides
-// decoded on the way. The consumer pops items in arrival order.
+// decoded on the way. The consumer pops items in arrival order. Sources of
+// kind kImuCsv / kWheelCsv are sensor CSV streams instead (io/csv/imu_csv.h,
+// wheel_csv.h, read row by row: `solve --live --imu`), queued as samples.
 #pragma once
 
 #include <chrono>
@@ -17,6 +19,8 @@
 #include <thread>
 #include <vector>
 
+#include "dualheading/io/csv/imu_csv.h"
+#include "dualheading/io/csv/wheel_csv.h"
 #include "dualheading/io/diagnostics.h"
 #include "dualheading/io/nav_data.h"
 #include "dualheading/io/obs_epoch.h"
@@ -30,7 +34,10 @@ namespace dualheading::io {
 class LiveObsFeed {
  public:
   using Clock = std::chrono::steady_clock;
+  enum class SourceKind { kObservations, kImuCsv, kWheelCsv };
   struct Options {
+    // Per spec; specs beyond its size are observation streams.
+    std::vector<SourceKind> kinds;
     ByteStream::Options stream;
     // RTCM 3 streams cannot be scanned ahead for the week: the time used to
     // date their epochs (see Rtcm3Reader); unset = the wall clock now.
@@ -45,11 +52,13 @@ class LiveObsFeed {
     std::size_t max_queued_per_source = 256;
   };
   struct Item {
-    enum class Kind { kEpoch, kEnd, kError };
+    enum class Kind { kEpoch, kImu, kWheel, kEnd, kError };
     Kind kind = Kind::kEpoch;
     int source = 0;  // index into the specs
     ObsEpoch epoch;
-    NavData nav;  // ephemerides decoded since this source's previous item
+    NavData nav;        // ephemerides decoded since this source's previous item
+    ImuSample imu;      // kImu
+    WheelSample wheel;  // kWheel
     Clock::time_point arrival;
     std::string error;  // kError: what failed (the stream then ends)
   };
@@ -81,6 +90,8 @@ class LiveObsFeed {
     std::thread thread;
   };
   void Run(int index);
+  // A sensor CSV source's rows, until its end.
+  void RunCsv(int index, SourceKind kind);
   void Push(Item item);
 
   Options options_;

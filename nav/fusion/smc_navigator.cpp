@@ -162,12 +162,33 @@ struct Strapdown {
   double interval_dt = 0.0, ins_forward_m = 0.0;
 };
 
+// The mean body rate over (prev, cur] for each axis' stamp convention: the
+// later sample for end stamps, the earlier for start stamps, their mean for
+// middle stamps (the trapezoid, as CumulativeZAngle_rad integrates it).
+Eigen::Vector3d IntervalRate(const io::ImuSample& prev, const io::ImuSample& cur,
+                             const SmcNavigatorOptions& o) {
+  Eigen::Vector3d w;
+  for (int j = 0; j < 3; ++j) {
+    switch (o.gyro[static_cast<std::size_t>(j)].stamp) {
+      case GyroModel::Stamp::kEnd:
+        w[j] = cur.gyro_radps[j];
+        break;
+      case GyroModel::Stamp::kStart:
+        w[j] = prev.gyro_radps[j];
+        break;
+      case GyroModel::Stamp::kMiddle:
+        w[j] = 0.5 * (prev.gyro_radps[j] + cur.gyro_radps[j]);
+        break;
+    }
+  }
+  return w;
+}
+
 // One mechanisation step from `prev` to `cur` over dt, at mid-interval attitude.
 void Mechanise(const io::ImuSample& prev, const io::ImuSample& cur, double dt,
                const SmcNavigatorOptions& o, const Eigen::Vector3d& g_enu,
                const Eigen::Vector3d& decay_per_s, Strapdown* s) {
-  const Eigen::Vector3d w =
-      (o.gyro_rate_is_preceding_mean ? cur.gyro_radps : prev.gyro_radps) - s->bg;
+  const Eigen::Vector3d w = IntervalRate(prev, cur, o) - s->bg;
   const Eigen::Vector3d f =
       (o.accel_is_preceding_mean ? cur.accel_mps2
                                  : Eigen::Vector3d(0.5 * (prev.accel_mps2 + cur.accel_mps2))) -

@@ -33,16 +33,15 @@ struct SmcNavigatorOptions {
   // bias_correlation_time_s are used: the bias is first-order Gauss-Markov
   // with that correlation time and a stationary sigma of BIS / 0.6174 (the
   // Allan maximum of such a process), the way solver::SimulateImu draws it.
-  // Axis direction and time stamps are body_flu / gyro_rate_is_preceding_mean.
+  // Each axis' stamp convention says which interval a gyro sample averages
+  // (GyroModel::Stamp, as GaoSmoother and GyroHeadingPredictor read it).
+  // Axis direction is body_flu.
   std::array<GyroModel, 3> gyro = TableIGyroAxes();
   double accel_noise_mps2_rthz = 1e-3;  // white specific-force noise
   double accel_bias_sigma_mps2 = 0.0;   // prior 1-sigma of a constant accel bias (0: none)
   // Body frame x forward, y left, z up; false for x forward, y right, z down
   // (the samples are then rotated into FLU on input).
   bool body_flu = true;
-  // true: a gyro sample at t_k is the mean rate over (t_{k-1}, t_k] (an
-  // integrating gyro, solver::SimulateImu); false: over [t_k, t_{k+1}).
-  bool gyro_rate_is_preceding_mean = true;
   // true: an accelerometer sample at t_k is the mean specific force over
   // (t_{k-1}, t_k] (delta-velocity output, nav::SimulateIntegratingImu);
   // false: the specific force at t_k (solver::SimulateImu), integrated with

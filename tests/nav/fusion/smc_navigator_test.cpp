@@ -99,6 +99,34 @@ TEST(SmcNavigator, NoiseFreeDataReproduceTheLoop) {
   }
 }
 
+// The gyro stamp convention is GyroModel's (no flag of its own): the same
+// rates stamped at the start of their intervals (each sample's time moved to
+// its predecessor's) with Stamp::kStart give the end-stamped run's headings;
+// read as end stamps they lag one sample through the corners.
+TEST(SmcNavigator, GyroStampConventionIsTheGyroModels) {
+  const Drive d(Loop(), NoiseFree(), 1);
+  ASSERT_TRUE(d.traj.ok());
+  std::vector<io::ImuSample> start_stamped = d.imu;
+  for (std::size_t i = 0; i + 1 < d.imu.size(); ++i)
+    start_stamped[i].gyro_radps = d.imu[i + 1].gyro_radps;
+  const auto end = SmcNavigator(Integrating()).Run(d.imu, d.wheels, 30.0);
+  auto o = Integrating();
+  for (auto& axis : o.gyro) axis.stamp = GyroModel::Stamp::kStart;
+  const auto start = SmcNavigator(o).Run(start_stamped, d.wheels, 30.0);
+  const auto misread = SmcNavigator(Integrating()).Run(start_stamped, d.wheels, 30.0);
+  ASSERT_TRUE(end.summary.usable && start.summary.usable && misread.summary.usable);
+  ASSERT_EQ(end.states.size(), start.states.size());
+  double max_same = 0.0, max_misread = 0.0;
+  for (std::size_t k = 0; k + 1 < end.states.size(); ++k) {
+    max_same = std::max(max_same, std::abs(io::AngleDiff_deg(end.states[k].heading_deg,
+                                                             start.states[k].heading_deg)));
+    max_misread = std::max(max_misread, std::abs(io::AngleDiff_deg(end.states[k].heading_deg,
+                                                                   misread.states[k].heading_deg)));
+  }
+  EXPECT_LT(max_same, 1e-3);
+  EXPECT_GT(max_misread, 10.0 * max_same);
+}
+
 // solver::SimulateImu samples the specific force at the instant; the
 // trapezoid over the loop's acceleration steps drifts along track, but the
 // end point still lands within 0.5 m.

@@ -1,0 +1,204 @@
+// OnlineHeadingFilter: the causal heading estimator that runs on the vehicle
+// (issue 15): samples are pushed as they arrive (IMU, optional wheel ticks,
+// dual-GNSS heading fixes) and a fused state comes out per IMU sample (or at
+// a chosen output interval), using only data up to its time.
+//
+// A Kalman filter on x = (psi, b): vehicle heading [deg, clockwise from north]
+// and z-gyro bias [deg/s], the model of nav::GaoSmoother's chain without the
+// smoothing: the gyro increment propagates psi (F = [1, -s dt; 0, 1],
+// Q = diag(N^2 dt, q dt), s = GyroModel::HeadingSign), a heading fix updates
+// it (H = [1 0]) after the same gate GaoSmoother uses, and a standstill the
+// wheels and the gyro agree on holds psi and measures the bias from the mean
+// rate (the zero-angular-rate update). Position east/north is dead reckoned
+// from the rear-axle middle-wheel distance at the mean heading of each step.
+//
+// Deterministic and causal: an IMU interval (t_{i-1}, t_i] is processed once
+// the wheels are known past t_i (when wheels are used) and every heading fix
+// with time <= t_i - fix_delay_s is in (the heading stream has reached that
+// time or ended). The output at t_i therefore depends only on the data, never
+// on when it arrived: a batch run over recorded files (`fuse --causal`) and a
+// live run over streams (`solve --live --imu`) give the same rows. A fix at T
+// enters the state at T exactly (the filter replays the IMU intervals since T
+// from a short history), so fix_delay_s trades output latency (the live chain
+// need not wait for the GNSS solution of an epoch) against when a fix is
+// first seen in the output, not accuracy afterwards.
+//
+// Alignment: the first usable fix sets the heading. Rejected fixes in a row
+// that agree with each other (carried by the gyro) restart the heading from
+// the newest once they are at least realign_fixes and outnumber the fixes
+// accepted in the realign_window_s before the run began: a causal filter
+// cannot tell wrong first fixes (30 flipped by 180 deg) from wrong later ones
+// until the later ones outnumber them, while a short burst of wrong fixes
+// after a long agreeing history never outnumbers it.
+#pragma once
+
+#include <Eigen/Core>
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "dualheading/io/csv/imu_csv.h"
+#include "dualheading/io/csv/wheel_csv.h"
+#include "dualheading/nav/fusion/gao_smoother.h"
+#include "dualheading/nav/sensors/gyro_model.h"
+
+namespace dualheading::nav {
+
+// Outside the class so that it can be a default argument (see GaoSmoother).
+struct OnlineHeadingFilterOptions {
+  // The z gyro: noise, turn-on bias sigma (the first bias's 1-sigma), axis and
+  // time-stamp convention, as GaoSmoother and GyroHeadingPredictor read it.
+  GyroModel gyro;
+  // A row every output_interval_s [s] (at the first IMU sample at or after
+  // each multiple from the first sample); 0 = a row per IMU sample.
+  double output_interval_s = 0.0;
+  // A heading fix at T enters the output from the row at T + fix_delay_s on
+  // (see above) [s]. 0 = at once: the live chain then waits for each GNSS
+  // epoch's solution before writing the rows after it (up to a GNSS interval
+  // plus the solve). The default covers 1 Hz GNSS and its solve, so that the
+  // rows go out as the IMU samples come in.
+  double fix_delay_s = 2.0;
+
+  // --- Wheels (used when `use_wheels`; the filter then waits for them) ---
+  bool use_wheels = false;
+  double wheel_circumference_m = 2.0;
+  double ticks_per_revolution = 1000.0;
+
+  // --- Standstill (needs wheels): the middle-wheel speed over the last
+  // standstill_window_s below standstill_speed_mps and the z rate's standard
+  // deviation over it below standstill_gyro_std_dps (<= 0: 4 x the white-noise
+  // standard deviation N sqrt(f_imu)). Heading held with zaru_sigma_dps per
+  // second, bias measured from the rate.
+  double standstill_speed_mps = 0.01;
+  double standstill_window_s = 1.0;
+  double standstill_gyro_std_dps = 0.0;
+  double zaru_sigma_dps = 1e-4;
+
+  // --- Heading fixes (the meaning of GaoSmoother's options of these names) ---
+  bool use_float_fixes = false;
+  double baseline_yaw_offset_deg = 0.0;  // vehicle heading = fix - offset
+  double heading_sigma_floor_deg = 0.01;
+  // The n usable fixes of the past fix_error_correlation_s (this one
+  // included) share one error: each counts with sigma x sqrt(n).
+  double fix_error_correlation_s = 0.0;
+  double fix_gate_sigma = 6.0;     // reject beyond max(min_deg, sigma x sqrt(S))
+  double fix_gate_min_deg = 1.0;   // S: innovation variance
+  int realign_fixes = 5;           // rejected fixes in a row that agree: restart, if they
+  double realign_window_s = 60.0;  // outnumber the fixes accepted this long before them
+
+  bool IsValid(std::string* why) const;
+  // The filter options matching a GaoSmoother run (gyro, wheels, standstill,
+  // fix handling), for `fuse --causal`.
+  static OnlineHeadingFilterOptions FromSmoother(const GaoSmootherOptions& o);
+};
+
+class OnlineHeadingFilter {
+ public:
+  using Options = OnlineHeadingFilterOptions;
+
+  struct State {
+    double time_s = 0.0;             // the IMU sample's time
+    bool aligned = false;            // false: no heading yet (heading and sigma NaN)
+    double heading_deg = 0.0;        // vehicle, [0, 360)
+    double sigma_heading_deg = 0.0;  // 1-sigma from the filter covariance
+    double east_m = 0.0;             // dead reckoned from the alignment
+    double north_m = 0.0;
+    double gyro_bias_dps = 0.0;
+    bool standstill = false;
+    double since_fix_s = 0.0;  // since the last accepted fix (NaN: none yet)
+  };
+
+  struct Summary {
+    long imu_samples = 0;
+    long imu_dropped = 0;  // not later than their predecessor
+    long wheel_samples = 0;
+    long outputs = 0;
+    int heading_fixes_used = 0;
+    int heading_fixes_unusable = 0;  // status, sigma, before the first IMU sample, out of order
+    // Fixes rejected by the gate, and the first kMaxNamed of them.
+    int heading_fixes_rejected = 0;
+    std::vector<GaoSmoother::Summary::RejectedFix> rejected_fixes;
+    static constexpr int kMaxNamed = 20;
+    int realignments = 0;
+    double standstill_duration_s = 0.0;
+    double aligned_at_s = 0.0;  // time of the first accepted fix (NaN: never)
+    std::string BriefReport() const;
+  };
+
+  explicit OnlineHeadingFilter(const Options& options = Options());
+
+  // In time order per kind (a sample not later than the previous one of its
+  // kind is dropped and counted).
+  void AddImu(const io::ImuSample& sample);
+  void AddWheel(const io::WheelSample& sample);
+  void AddHeading(const HeadingMeasurement& fix);
+  // A stream that ended: nothing more of its kind is waited for.
+  void EndImu() { imu_ended_ = true; }
+  void EndWheels() { wheels_ended_ = true; }
+  void EndHeadings() { headings_ended_ = true; }
+  void EndAll() { imu_ended_ = wheels_ended_ = headings_ended_ = true; }
+
+  // Processes what the data allow and appends the new rows to `out`.
+  void Pop(std::vector<State>* out);
+
+  const Summary& summary() const { return summary_; }
+  const Options& options() const { return options_; }
+
+  // The whole run over recorded data: pushes everything, ends, pops.
+  static std::vector<State> Run(const Options& options, const std::vector<io::ImuSample>& imu,
+                                const std::vector<io::WheelSample>& wheels,
+                                const std::vector<HeadingMeasurement>& headings,
+                                Summary* summary = nullptr);
+
+ private:
+  struct Snapshot {
+    Eigen::Vector2d x = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d p = Eigen::Matrix2d::Zero();
+    double east_m = 0.0, north_m = 0.0;
+    bool aligned = false;
+  };
+  struct Interval {  // (t0, t1]
+    double t0 = 0.0, t1 = 0.0;
+    double dtheta_deg = 0.0;  // integrated z rate
+    double distance_m = 0.0;  // middle wheel
+    bool standstill = false;
+    Snapshot before;
+  };
+
+  bool Ready(double t1) const;
+  Interval MakeInterval(const io::ImuSample& prev, const io::ImuSample& cur);
+  double WheelDistance_m(double t) const;  // cumulative middle-wheel distance
+  bool Standing(double t1) const;
+  // Propagates `s` over the fraction [f0, f1] of `iv`.
+  void Propagate(const Interval& iv, double f0, double f1, Snapshot* s) const;
+  // Applies a due fix at its time: back to the interval holding it, update,
+  // forward again through the history.
+  void ApplyFix(const HeadingMeasurement& fix);
+  void Update(double time_s, double heading_deg, double sigma_deg);
+  State Output(double time_s, bool standstill) const;
+
+  Options options_;
+  Summary summary_;
+  double sign_ = -1.0;
+  double arw_dps_rts_ = 0.0, q_bias_ = 0.0, still_std_dps_ = 0.0;
+  bool imu_ended_ = false, wheels_ended_ = false, headings_ended_ = false;
+  std::deque<io::ImuSample> imu_;  // front: the last processed sample
+  bool have_prev_ = false;
+  io::ImuSample prev_;
+  std::deque<io::WheelSample> wheels_;
+  std::deque<HeadingMeasurement> fixes_;  // usable, not yet applied
+  double heading_known_until_s_;
+  std::deque<double> fix_times_;                 // usable fixes of the past correlation time
+  std::deque<Interval> history_;                 // processed intervals of the past fix_delay_s
+  std::deque<std::pair<double, double>> rates_;  // (t, z rate [deg/s]) of the standstill window
+  Snapshot now_;
+  double next_output_s_ = 0.0;
+  double last_fix_s_;
+  // Consecutive rejected fixes: time and innovation [deg]; the fixes
+  // accepted in the realign window before the run's first.
+  std::vector<std::pair<double, double>> rejected_run_;
+  int accepted_before_run_ = 0;
+  std::deque<double> accepted_times_;  // of the past realign window
+};
+
+}  // namespace dualheading::nav

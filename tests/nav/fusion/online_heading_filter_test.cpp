@@ -1,0 +1,259 @@
+// OnlineHeadingFilter on the simulated drive (gao_simulation_fixture.h): it
+// tracks the true heading with fixes and through the 60 s outage, its output
+// at t does not change when data after t change, pushing the samples in any
+// interleaving (as streams deliver them) gives the rows of the batch run bit
+// for bit, bad fixes are rejected (a flipped start is realigned), and the
+// gyro stamp convention is GyroModel's.
+#include "dualheading/nav/fusion/online_heading_filter.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "dualheading/io/angles.h"
+#include "nav/fusion/gao_simulation_fixture.h"
+
+namespace dualheading::nav {
+namespace {
+
+using State = OnlineHeadingFilter::State;
+
+OnlineHeadingFilter::Options FilterOptions(const test::GaoSimulation& sim) {
+  return OnlineHeadingFilter::Options::FromSmoother(sim.SmootherOptions());
+}
+
+// Equal, or both NaN (the rows before the first fix have no heading).
+::testing::AssertionResult Same(double a, double b) {
+  if (a == b || (std::isnan(a) && std::isnan(b))) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << a << " != " << b;
+}
+
+double Error(const test::GaoSimulation& sim, const State& s) {
+  return io::AngleDiff_deg(s.heading_deg, sim.TrueHeadingDeg(s.time_s));
+}
+
+TEST(OnlineHeadingFilter, TracksTheTruthWithFixesAndThroughTheOutage) {
+  test::GaoSimulation sim;
+  sim.Generate();
+  OnlineHeadingFilter::Summary sm;
+  const auto rows =
+      OnlineHeadingFilter::Run(FilterOptions(sim), sim.imu, sim.wheels, sim.fixes, &sm);
+  std::printf("%s\n", sm.BriefReport().c_str());
+  ASSERT_EQ(rows.size(), sim.imu.size() - 1);  // a row per IMU sample after the first
+  double sum2 = 0.0, max_outage = 0.0, sum_sigma = 0.0;
+  int n = 0, inside2 = 0, outage_inside2 = 0, outage_n = 0;
+  for (const auto& s : rows) {
+    if (s.time_s < 5.0) continue;  // fix delay: the first fix (1 s) is in from 3 s
+    ASSERT_TRUE(s.aligned) << s.time_s;
+    const double e = Error(sim, s);
+    const bool in2 = std::abs(e) <= 2.0 * s.sigma_heading_deg;
+    if (s.time_s > sim.gap_begin_s + 2.0 && s.time_s < sim.gap_end_s + 2.0) {
+      max_outage = std::max(max_outage, std::abs(e));
+      outage_inside2 += in2;
+      ++outage_n;
+    } else {
+      sum2 += e * e;
+      sum_sigma += s.sigma_heading_deg;
+      inside2 += in2;
+      ++n;
+    }
+  }
+  const double rmse = std::sqrt(sum2 / n);
+  std::printf(
+      "heading RMSE %.4f deg (mean sigma %.4f, fix sigma %.2f), max in outage %.4f deg, "
+      "2-sigma %.3f / %.3f (outage)\n",
+      rmse, sum_sigma / n, sim.fix_sigma_deg, max_outage, static_cast<double>(inside2) / n,
+      static_cast<double>(outage_inside2) / outage_n);
+  EXPECT_LT(rmse, 0.5 * sim.fix_sigma_deg);
+  EXPECT_LT(max_outage, 0.5);
+  EXPECT_GT(static_cast<double>(inside2) / n, 0.9);
+  EXPECT_GT(static_cast<double>(outage_inside2) / outage_n, 0.9);
+  EXPECT_GT(sm.standstill_duration_s, 15.0);  // the stops at 0, 220 and 285 s
+  EXPECT_EQ(sm.heading_fixes_rejected, 0);
+  EXPECT_NEAR(rows.back().gyro_bias_dps, sim.gyro_bias_dps, 0.005);
+  // Dead reckoning from the alignment at the first fix (1 s, still standing).
+  const auto& last = rows.back();
+  EXPECT_LT(std::hypot(last.east_m - sim.TrueEast(last.time_s),
+                       last.north_m - sim.TrueNorth(last.time_s)),
+            15.0);
+}
+
+TEST(OnlineHeadingFilter, OutputAtTUsesOnlyDataUpToT) {
+  test::GaoSimulation sim;
+  sim.Generate();
+  const double t_change = 60.0;
+  std::vector<HeadingMeasurement> changed;
+  for (auto h : sim.fixes) {
+    if (h.time_s > t_change) h.heading_deg = io::Wrap360_deg(h.heading_deg + 0.7);
+    changed.push_back(h);
+  }
+  std::vector<io::ImuSample> imu = sim.imu;
+  for (auto& s : imu)
+    if (s.time_s > t_change) s.gyro_radps.z() += 0.01;
+  auto o = FilterOptions(sim);
+  for (const double delay : {0.0, 2.0}) {
+    o.fix_delay_s = delay;
+    const auto a = OnlineHeadingFilter::Run(o, sim.imu, sim.wheels, sim.fixes);
+    const auto b = OnlineHeadingFilter::Run(o, imu, sim.wheels, changed);
+    ASSERT_EQ(a.size(), b.size());
+    int same = 0, differ = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      if (a[k].time_s <= t_change) {
+        EXPECT_TRUE(Same(a[k].heading_deg, b[k].heading_deg)) << a[k].time_s;
+        EXPECT_TRUE(Same(a[k].sigma_heading_deg, b[k].sigma_heading_deg)) << a[k].time_s;
+        ++same;
+      } else if (std::abs(a[k].heading_deg - b[k].heading_deg) > 1e-3) {
+        ++differ;
+      }
+    }
+    EXPECT_GT(same, 10000);
+    EXPECT_GT(differ, 10000);
+  }
+}
+
+// Streams deliver the three kinds interleaved at random; the rows must not
+// depend on it (the live chain against `fuse --causal`).
+TEST(OnlineHeadingFilter, AnyInterleavingGivesTheBatchRows) {
+  test::GaoSimulation sim;
+  sim.duration_s = 100.0;
+  sim.Generate();
+  for (const double delay : {0.0, 2.0}) {
+    auto o = FilterOptions(sim);
+    o.fix_delay_s = delay;
+    o.output_interval_s = 0.1;
+    const auto batch = OnlineHeadingFilter::Run(o, sim.imu, sim.wheels, sim.fixes);
+    OnlineHeadingFilter live(o);
+    std::mt19937 rng(7);
+    std::size_t i = 0, w = 0, h = 0;
+    std::vector<State> rows;
+    while (i < sim.imu.size() || w < sim.wheels.size() || h < sim.fixes.size()) {
+      const int kind = static_cast<int>(rng() % 3);
+      const int burst = 1 + static_cast<int>(rng() % 40);
+      for (int b = 0; b < burst; ++b) {
+        if (kind == 0 && i < sim.imu.size()) live.AddImu(sim.imu[i++]);
+        if (kind == 1 && w < sim.wheels.size()) live.AddWheel(sim.wheels[w++]);
+        if (kind == 2 && h < sim.fixes.size()) live.AddHeading(sim.fixes[h++]);
+      }
+      live.Pop(&rows);
+    }
+    live.EndAll();
+    live.Pop(&rows);
+    ASSERT_EQ(rows.size(), batch.size());
+    EXPECT_GT(rows.size(), 900u);  // 10 Hz output over 100 s
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      ASSERT_EQ(rows[k].time_s, batch[k].time_s) << k;
+      EXPECT_TRUE(Same(rows[k].heading_deg, batch[k].heading_deg)) << rows[k].time_s;
+      EXPECT_TRUE(Same(rows[k].sigma_heading_deg, batch[k].sigma_heading_deg)) << rows[k].time_s;
+      EXPECT_TRUE(Same(rows[k].east_m, batch[k].east_m)) << rows[k].time_s;
+    }
+  }
+}
+
+TEST(OnlineHeadingFilter, WaitsForTheStreamsItNeeds) {
+  test::GaoSimulation sim;
+  sim.duration_s = 20.0;
+  sim.Generate();
+  auto o = FilterOptions(sim);
+  o.fix_delay_s = 1.5;
+  OnlineHeadingFilter f(o);
+  for (const auto& s : sim.imu) f.AddImu(s);
+  std::vector<State> rows;
+  f.Pop(&rows);
+  EXPECT_TRUE(rows.empty());  // no wheels yet
+  for (const auto& w : sim.wheels) f.AddWheel(w);
+  f.Pop(&rows);
+  EXPECT_TRUE(rows.empty());   // no heading stream yet
+  f.AddHeading(sim.fixes[0]);  // 1 s: rows up to 2.5 s can go
+  f.Pop(&rows);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_NEAR(rows.back().time_s, 1.0 + o.fix_delay_s, 1e-9);
+  EXPECT_TRUE(rows.back().aligned);
+  f.EndHeadings();
+  f.Pop(&rows);
+  EXPECT_NEAR(rows.back().time_s, sim.imu.back().time_s, 1e-9);
+}
+
+TEST(OnlineHeadingFilter, RejectsBadFixesAndRealignsAFlippedStart) {
+  test::GaoSimulation sim;
+  sim.Generate();
+  std::vector<HeadingMeasurement> bad = sim.fixes;
+  int flipped_start = 0;
+  for (auto& h : bad) {
+    const bool start = h.time_s <= 30.0;
+    const bool middle = h.time_s >= 200.0 && h.time_s < 205.0;
+    const bool burst = h.time_s >= 250.0 && h.time_s < 253.0;
+    if (start || middle) h.heading_deg = io::Wrap360_deg(h.heading_deg + 180.0);
+    if (burst) h.heading_deg = io::Wrap360_deg(h.heading_deg + 7.0);  // a wrong integer set
+    flipped_start += start;
+  }
+  OnlineHeadingFilter::Summary sm;
+  const auto rows = OnlineHeadingFilter::Run(FilterOptions(sim), sim.imu, sim.wheels, bad, &sm);
+  std::printf("%s\n", sm.BriefReport().c_str());
+  EXPECT_EQ(sm.realignments, 1);
+  // Causal: the 30 flipped fixes at the start are believed until 31 right
+  // ones outnumber them (rejected meanwhile); the 5 flipped and the 3 wrong
+  // ones later are rejected and change nothing.
+  EXPECT_EQ(sm.heading_fixes_rejected, flipped_start + 5 + 3);
+  EXPECT_EQ(sm.heading_fixes_used,
+            static_cast<int>(bad.size()) - sm.heading_fixes_rejected - sm.heading_fixes_unusable);
+  EXPECT_EQ(sm.heading_fixes_unusable, 1);  // the last fix, 294 s: its row (296 s) is past the end
+  ASSERT_FALSE(sm.rejected_fixes.empty());
+  EXPECT_NEAR(std::abs(sm.rejected_fixes.front().residual_deg), 180.0, 2.0);
+  const double realigned_s = 2.0 * flipped_start + 1.0;  // the 31st right fix
+  double max_after = 0.0;
+  for (const auto& s : rows)
+    if (s.time_s > realigned_s + 3.0) max_after = std::max(max_after, std::abs(Error(sim, s)));
+  EXPECT_LT(max_after, 0.3);
+  const auto clean = OnlineHeadingFilter::Run(FilterOptions(sim), sim.imu, sim.wheels, sim.fixes);
+  double max_diff = 0.0;
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    if (rows[k].time_s > 215.0)
+      max_diff = std::max(max_diff,
+                          std::abs(io::AngleDiff_deg(rows[k].heading_deg, clean[k].heading_deg)));
+  EXPECT_LT(max_diff, 0.05);  // after the bad fixes the run is that of the clean fixes
+  EXPECT_GT(flipped_start, 20);
+}
+
+TEST(OnlineHeadingFilter, GyroStampConventionIsTheGyroModels) {
+  test::GaoSimulation sim;
+  sim.duration_s = 60.0;
+  sim.Generate();
+  std::vector<io::ImuSample> start_stamped = sim.imu;
+  for (std::size_t i = 0; i + 1 < sim.imu.size(); ++i)
+    start_stamped[i].gyro_radps = sim.imu[i + 1].gyro_radps;
+  auto o = FilterOptions(sim);
+  const auto end = OnlineHeadingFilter::Run(o, sim.imu, sim.wheels, sim.fixes);
+  o.gyro.stamp = GyroModel::Stamp::kStart;
+  const auto start = OnlineHeadingFilter::Run(o, start_stamped, sim.wheels, sim.fixes);
+  ASSERT_EQ(end.size(), start.size());
+  int compared = 0;
+  for (std::size_t k = 0; k + 1 < end.size(); ++k) {
+    ASSERT_EQ(end[k].aligned, start[k].aligned) << end[k].time_s;
+    if (!end[k].aligned) continue;
+    EXPECT_NEAR(end[k].heading_deg, start[k].heading_deg, 1e-6) << end[k].time_s;
+    ++compared;
+  }
+  EXPECT_GT(compared, 10000);
+}
+
+TEST(OnlineHeadingFilter, OptionsAreChecked) {
+  std::string why;
+  EXPECT_TRUE(OnlineHeadingFilter::Options().IsValid(&why)) << why;
+  auto o = OnlineHeadingFilter::Options();
+  o.fix_delay_s = -1.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("fix_delay_s"), std::string::npos);
+  o = OnlineHeadingFilter::Options();
+  o.output_interval_s = std::nan("");
+  EXPECT_FALSE(o.IsValid(&why));
+  o = OnlineHeadingFilter::Options();
+  o.realign_fixes = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+}
+
+}  // namespace
+}  // namespace dualheading::nav
