@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/fuse_live.h"
 #include "apps/gyro_model_options.h"
 #include "apps/option_checks.h"
 #include "dualheading/io/constants.h"
@@ -22,8 +23,10 @@
 #include "dualheading/io/diagnostics.h"
 #include "dualheading/io/json/heading_jsonl.h"
 #include "dualheading/io/json/imu_calibration_file.h"
+#include "dualheading/io/output/heading_writer.h"
 #include "dualheading/io/output/output_file.h"
 #include "dualheading/nav/fusion/gao_smoother.h"
+#include "dualheading/nav/fusion/online_heading_filter.h"
 #include "dualheading/nav/sensors/imu_array.h"
 #include "dualheading/nav/sensors/imu_preprocessor.h"
 
@@ -40,6 +43,7 @@ struct FuseArgs {
   bool batch = false;
   bool causal = false;
   double lag_s = -1.0;
+  nav::OnlineHeadingFilter::Options online;  // --causal: output interval, fix delay
 };
 
 // Smoother states at most: each costs memory and solve time (a step of
@@ -78,6 +82,50 @@ void PrintWarnings(const io::WarningLog& w) {
   for (const auto& m : w.messages()) std::cerr << "warning: " << m << "\n";
   if (w.count() > w.messages().size())
     std::cerr << "warning: " << (w.count() - w.messages().size()) << " more warnings\n";
+}
+
+void PrintRejected(const std::string& path,
+                   const std::vector<nav::GaoSmoother::Summary::RejectedFix>& named, int count) {
+  for (const auto& r : named)
+    std::fprintf(stderr,
+                 "warning: %s: heading fix at %.3f s rejected: %.2f deg from the heading the "
+                 "gyro and the other fixes give\n",
+                 path.c_str(), r.time_s, r.residual_deg);
+  if (count > static_cast<int>(named.size()))
+    std::cerr << "warning: " << path << ": " << count - static_cast<int>(named.size())
+              << " more heading fixes rejected\n";
+}
+
+// --causal: the live chain's estimator (nav::OnlineHeadingFilter) over the
+// recorded data; its rows are those `solve --live --imu` writes (without the
+// latency column).
+int RunCausal(const FuseArgs& args, const std::vector<io::ImuSample>& imu,
+              const std::vector<io::WheelSample>& wheels,
+              const std::vector<nav::HeadingMeasurement>& headings, int gps_week) {
+  nav::OnlineHeadingFilter::Options o =
+      nav::OnlineHeadingFilter::Options::FromSmoother(args.options);
+  o.output_interval_s = args.online.output_interval_s;
+  o.fix_delay_s = args.online.fix_delay_s;
+  std::string why;
+  if (!o.IsValid(&why)) {
+    std::cerr << "dualheading fuse: " << why << "\n";
+    return kExitUsage;
+  }
+  nav::OnlineHeadingFilter::Summary sm;
+  const auto rows = nav::OnlineHeadingFilter::Run(o, imu, wheels, headings, &sm);
+  PrintRejected(args.heading_path, sm.rejected_fixes, sm.heading_fixes_rejected);
+  std::cerr << sm.BriefReport() << "\n";
+  if (rows.empty()) {
+    std::cerr << "dualheading fuse: no IMU interval to output\n";
+    return kExitRuntime;
+  }
+  io::OutputFile::Options output;
+  output.inputs = InputsOf(args);
+  io::HeadingWriter writer(args.output_path, io::HeadingFormat::kCsv, FusedColumns(), output);
+  writer.set_flush_each_line(false);
+  for (const auto& s : rows) WriteFusedRow(s, gps_week, {}, std::nullopt, &writer);
+  writer.Close();
+  return kExitOk;
 }
 
 int RunFuse(FuseArgs args) {
@@ -136,23 +184,14 @@ int RunFuse(FuseArgs args) {
   std::vector<nav::HeadingMeasurement> headings;
   headings.reserve(records.size());
   const int week0 = records.empty() ? 0 : records.front().gps_week;
-  for (const auto& r : records) {
-    nav::HeadingMeasurement h;
-    h.time_s = args.heading_time == "gps" ? r.time_s
-                                          : r.tow_s + (r.gps_week - week0) * io::kSecondsPerWeek;
-    h.heading_deg = r.heading_deg;
-    h.sigma_deg = r.sigma_heading_deg;
-    h.status = r.status == io::HeadingStatus::kFixed   ? nav::HeadingMeasurement::Status::kFixed
-               : r.status == io::HeadingStatus::kFloat ? nav::HeadingMeasurement::Status::kFloat
-                                                       : nav::HeadingMeasurement::Status::kNone;
-    headings.push_back(h);
-  }
+  for (const auto& r : records)
+    headings.push_back(ToMeasurement(
+        r, args.heading_time == "gps" ? r.time_s
+                                      : r.tow_s + (r.gps_week - week0) * io::kSecondsPerWeek));
 
+  if (args.causal) return RunCausal(args, imu, wheels, headings, week0);
   args.options.batch = args.batch;
-  if (args.causal) {
-    args.options.output_lag_steps = 0;
-    args.options.window_advance_steps = 1;
-  } else if (args.lag_s >= 0.0) {
+  if (args.lag_s >= 0.0) {
     args.options.output_lag_steps = static_cast<int>(std::lround(args.lag_s / args.options.step_s));
   }
   std::string why;
@@ -163,15 +202,7 @@ int RunFuse(FuseArgs args) {
   if (!StepsWithinLimit(imu, wheels, args.options.step_s, args.batch)) return kExitUsage;
   const auto result = nav::GaoSmoother(args.options).Run(imu, wheels, headings);
   const auto& sm = result.summary;
-  for (const auto& r : sm.inconsistent_fixes)
-    std::fprintf(stderr,
-                 "warning: %s: heading fix at %.3f s rejected: %.2f deg from the heading the "
-                 "gyro and the other fixes give\n",
-                 args.heading_path.c_str(), r.time_s, r.residual_deg);
-  if (sm.heading_fixes_inconsistent > static_cast<int>(sm.inconsistent_fixes.size()))
-    std::cerr << "warning: " << args.heading_path << ": "
-              << sm.heading_fixes_inconsistent - static_cast<int>(sm.inconsistent_fixes.size())
-              << " more heading fixes rejected\n";
+  PrintRejected(args.heading_path, sm.inconsistent_fixes, sm.heading_fixes_inconsistent);
   std::cerr << sm.BriefReport() << "\n";
   if (!sm.consistent) {
     std::cerr << "dualheading fuse: inconsistent solution, no output written: " << sm.inconsistency
@@ -255,10 +286,14 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
                               "Fixed lag [s]: each output uses data up to lag .. lag + (advance "
                               "- 1) steps after it (default: states leave the window)")
                   ->check(FiniteRange(0, 1e6, "s"));
-  cmd->add_flag("--causal", args->causal,
-                "Causal estimator: lag 0, window advancing one step (output at t uses only data "
-                "up to t; one solve per step)")
-      ->excludes(lag);
+  auto* causal = cmd->add_flag(
+      "--causal", args->causal,
+      "Causal estimator, the one `solve --live --imu` runs on the vehicle "
+      "(nav::OnlineHeadingFilter): the output at t uses only data up to t; rows as the live "
+      "chain writes them (solve's columns + east_m, north_m, gyro_bias_dps, since_fix_s), per IMU "
+      "sample or --output-interval-s. The smoother at lag 0 is --lag-s 0 --window-advance-steps 1");
+  causal->excludes(lag);
+  AddOnlineFilterOptions(cmd, &args->online, "--causal: ");
   cmd->add_flag("--use-float", o.use_float_fixes, "Also use float heading solutions");
   cmd->add_option("--fix-correlation-s", o.fix_error_correlation_s,
                   "Heading-fix errors are shared over this time [s]: n fixes within it count as "

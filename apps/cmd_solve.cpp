@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "apps/commands.h"
+#include "apps/fuse_live.h"
 #include "apps/gyro_model_options.h"
 #include "apps/log_inputs.h"
 #include "apps/option_checks.h"
@@ -63,6 +64,7 @@ struct SolveArgs {
   bool quiet = false;
   // Gyro-validated fixing (--imu): the z gyro's noise and axis direction.
   std::string imu;
+  std::string wheels;         // --live --imu: the wheel tick stream of the fused chain
   nav::GyroModel gyro_model;  // the same options and defaults as `fuse`
   double gyro_alignment_turn_deg = 30.0, gyro_alignment_span_s = 300.0;
   bool compare_relposned = false;
@@ -74,7 +76,7 @@ struct SolveArgs {
 
 // Every file the run reads: the output must be none of them.
 std::vector<std::string> InputsOf(const SolveArgs& a) {
-  std::vector<std::string> inputs = {a.base, a.rover, a.imu};
+  std::vector<std::string> inputs = {a.base, a.rover, a.imu, a.wheels};
   inputs.insert(inputs.end(), a.nav.begin(), a.nav.end());
   return inputs;
 }
@@ -169,6 +171,14 @@ int RunSolveLive(const SolveArgs& a, solver::HeadingPipeline::Options options) {
   live.extra_columns = TimeColumns(a.time_column);
   live.nmea = a.nmea;
   live.inputs = InputsOf(a);
+  live.imu = a.imu;
+  live.wheels = a.wheels;
+  live.fusion.gyro = a.gyro_model;
+  live.fusion.use_wheels = !a.wheels.empty();
+  if (std::string why; !live.fusion.IsValid(&why)) {
+    std::cerr << "solve: --live --imu: " << why << "\n";
+    return kExitUsage;
+  }
   if (live.reconnect_max_s < live.reconnect_initial_s) {
     std::cerr << "solve: --live-reconnect-max-s must be >= --live-reconnect-initial-s\n";
     return kExitUsage;
@@ -246,8 +256,9 @@ int RunSolve(const SolveArgs& a) {
     std::cerr << "solve: --output " << why << "\n";
     return kExitUsage;
   }
-  if (a.live && !a.imu.empty()) {
-    std::cerr << "solve: --imu validates fixes of recorded logs and cannot be used with --live\n";
+  if (!a.wheels.empty() && !a.live) {
+    std::cerr << "solve: --wheels is for the fused live chain (--live --imu); `fuse` reads "
+                 "recorded wheel logs\n";
     return kExitUsage;
   }
   io::TimeWindow::Options window_options;
@@ -510,11 +521,19 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
                   "instantaneous: every epoch on its own")
       ->check(CLI::IsMember({"continuous", "instantaneous"}))
       ->capture_default_str();
-  auto* imu = cmd->add_option("--imu", args->imu,
-                              "IMU CSV (time = GPS seconds of week): gyro-validated fixing, a "
-                              "fix the gyro-propagated heading contradicts is reported as float")
-                  ->check(CLI::ExistingFile);
+  auto* imu = cmd->add_option(
+      "--imu", args->imu,
+      "IMU CSV (time = GPS seconds of week): gyro-validated fixing, a fix the gyro-propagated "
+      "heading contradicts is reported as float. With --live an IMU stream (file, FIFO, "
+      "tcp://): the output is then the fused heading per IMU sample (nav::OnlineHeadingFilter, "
+      "as `fuse --causal`), continuous through GNSS outages");
   AddGyroModelOptions(cmd, &args->gyro_model, "--imu: ", imu);
+  cmd->add_option("--wheels", args->wheels,
+                  "--live --imu: wheel tick stream (file, FIFO, tcp://) for odometry and "
+                  "standstill detection")
+      ->needs(imu);
+  AddOnlineFilterOptions(cmd, &args->live_options.fusion, "--live --imu: ");
+  AddOnlineFixOptions(cmd, &args->live_options.fusion, "--live --imu: ");
   // A wrong fix repeated while the vehicle stands still agrees with the gyro,
   // so the gyro can confirm the first fixes only through a turn or satellite
   // motion; until then fixes are float.

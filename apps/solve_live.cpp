@@ -1,6 +1,7 @@
 // The live loop: LiveObsFeed (reader threads) -> LiveEpochPairer (decides
 // each base epoch) -> HeadingPipeline -> HeadingWriter, one flushed line per
-// base epoch.
+// base epoch; with --imu the pipeline's fixes and the sensor streams go
+// through LiveFusion instead, one flushed line per fused row.
 #include "apps/solve_live.h"
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/fuse_live.h"
 #include "apps/solve_output.h"
 #include "dualheading/io/stream/live_obs_feed.h"
 #include "dualheading/solver/gnss/live_epoch_pairer.h"
@@ -26,6 +28,17 @@ double Percentile(std::vector<double> v, double p) {
   return v[k];
 }
 
+void PrintLatency(const char* what, const std::vector<double>& latencies_ms) {
+  if (latencies_ms.empty()) return;
+  double sum = 0;
+  for (double l : latencies_ms) sum += l;
+  std::fprintf(
+      stderr, "latency per %s [ms]: mean %.2f  median %.2f  p95 %.2f  max %.2f (%zu %ss)\n", what,
+      sum / static_cast<double>(latencies_ms.size()), Percentile(latencies_ms, 0.5),
+      Percentile(latencies_ms, 0.95), *std::max_element(latencies_ms.begin(), latencies_ms.end()),
+      latencies_ms.size(), what);
+}
+
 }  // namespace
 
 int RunLiveSolve(const std::string& base, const std::string& rover,
@@ -35,8 +48,10 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
   std::unique_ptr<io::HeadingWriter> writer;
   io::OutputFile::Options output_options = io::HeadingWriter::DirectOutput();
   output_options.inputs = live.inputs;
+  const bool fused = !live.imu.empty();
   try {
-    std::vector<io::ExtraColumn> columns = {{"latency_ms", 2}};
+    std::vector<io::ExtraColumn> columns =
+        fused ? LiveFusion::Columns() : std::vector<io::ExtraColumn>{{"latency_ms", 2}};
     columns.insert(columns.end(), live.extra_columns.begin(), live.extra_columns.end());
     writer = std::make_unique<io::HeadingWriter>(output, format, columns, output_options);
   } catch (const io::OutputError& e) {
@@ -59,7 +74,20 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
   feed_options.stream.reconnect_initial_s = live.reconnect_initial_s;
   feed_options.stream.reconnect_max_s = live.reconnect_max_s;
   feed_options.rinex_filter = solver::PairDifferencer::ObservationsUsed(options.spp, options.dd);
-  io::LiveObsFeed feed({base, rover}, feed_options);
+  std::vector<std::string> specs = {base, rover};
+  if (fused) {
+    using Kind = io::LiveObsFeed::SourceKind;
+    feed_options.kinds = {Kind::kObservations, Kind::kObservations, Kind::kImuCsv};
+    specs.push_back(live.imu);
+    if (!live.wheels.empty()) {
+      feed_options.kinds.push_back(Kind::kWheelCsv);
+      specs.push_back(live.wheels);
+    }
+  }
+  const int num_sources = static_cast<int>(specs.size());
+  io::LiveObsFeed feed(specs, feed_options);
+  LiveFusion fusion(live.fusion, writer.get());
+  bool imu_ended = !fused;
   solver::LiveEpochPairer::Options pair_options;
   pair_options.partner_timeout_s = live.partner_timeout_s;
   solver::LiveEpochPairer pairer(pair_options);
@@ -67,18 +95,25 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
 
   SolveTally tally;
   std::vector<double> latencies_ms;
-  long epochs_from[2] = {0, 0};
-  bool failed[2] = {false, false};
+  std::vector<long> epochs_from(specs.size(), 0);
+  std::vector<bool> failed(specs.size(), false);
   auto flush = [&] {
     solver::LiveEpochPairer::Decision d;
     while (pairer.Pop(seconds(Clock::now()), &d)) {
       const auto result = pipeline.Process(d.base, d.rover ? &*d.rover : nullptr);
-      const double latency_ms = 1e3 * (seconds(Clock::now()) - d.ready_s);
-      writer->Write(ToRecord(result.fix), {latency_ms},
-                    nmea ? NmeaPositionOf(result.base_spp) : std::nullopt);
-      latencies_ms.push_back(latency_ms);
+      const auto position = nmea ? NmeaPositionOf(result.base_spp) : std::nullopt;
       tally.Add(result.fix, result.message);
+      if (fused) {
+        fusion.AddFix(result.fix, position);
+        continue;
+      }
+      const double latency_ms = 1e3 * (seconds(Clock::now()) - d.ready_s);
+      writer->Write(ToRecord(result.fix), {latency_ms}, position);
+      latencies_ms.push_back(latency_ms);
     }
+    if (!fused) return;
+    if (pairer.Finished()) fusion.EndHeadings();
+    fusion.Flush(seconds(Clock::now()));
   };
 
   auto last_item = Clock::now();
@@ -86,9 +121,12 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
     return t + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
   };
   const char* ended_by = nullptr;  // why the loop ended early, for the summary
-  while (!pairer.Finished()) {
+  // The fused chain goes on through the end of the GNSS streams: the IMU
+  // carries the heading.
+  const auto running = [&] { return !pairer.Finished() || !imu_ended; };
+  while (running()) {
     flush();
-    if (pairer.Finished()) break;
+    if (!running()) break;
     auto deadline = Clock::now() + std::chrono::milliseconds(200);
     if (const auto due = pairer.NextDeadline()) deadline = std::min(deadline, after(t0, *due));
     deadline = std::min(deadline, after(last_item, live.idle_exit_s));
@@ -98,6 +136,14 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
       last_item = Clock::now();
       const int k = item.source;
       switch (item.kind) {
+        case io::LiveObsFeed::Item::Kind::kImu:
+          ++epochs_from[k];
+          fusion.AddImu(item.imu, seconds(item.arrival));
+          break;
+        case io::LiveObsFeed::Item::Kind::kWheel:
+          ++epochs_from[k];
+          fusion.AddWheel(item.wheel);
+          break;
         case io::LiveObsFeed::Item::Kind::kEpoch:
           if (!item.nav.kepler.empty() || !item.nav.glonass.empty()) ephemeris->Add(item.nav);
           ++epochs_from[k];
@@ -111,10 +157,13 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
           failed[k] = true;
           break;
         case io::LiveObsFeed::Item::Kind::kEnd:
-          if (k == 0)
-            pairer.EndBase();
-          else
-            pairer.EndRover();
+          if (k == 0) pairer.EndBase();
+          if (k == 1) pairer.EndRover();
+          if (k == 2) {
+            fusion.EndImu();
+            imu_ended = true;
+          }
+          if (k == 3) fusion.EndWheels();
           break;
       }
       continue;
@@ -127,6 +176,9 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
     if (ended_by) {
       pairer.EndBase();
       pairer.EndRover();
+      fusion.EndImu();
+      fusion.EndWheels();
+      imu_ended = true;
     }
   }
   flush();
@@ -146,35 +198,36 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
                  "only %ld, rover late %ld%s\n",
                  c.paired, c.base_only, c.timed_out, live.partner_timeout_s, c.rover_only,
                  c.rover_late, ended_by ? (std::string("; ") + ended_by).c_str() : "");
-    if (!latencies_ms.empty()) {
-      double sum = 0;
-      for (double l : latencies_ms) sum += l;
-      std::fprintf(stderr,
-                   "latency per epoch [ms]: mean %.2f  median %.2f  p95 %.2f  max %.2f (%zu "
-                   "epochs)\n",
-                   sum / static_cast<double>(latencies_ms.size()), Percentile(latencies_ms, 0.5),
-                   Percentile(latencies_ms, 0.95),
-                   *std::max_element(latencies_ms.begin(), latencies_ms.end()),
-                   latencies_ms.size());
-    }
-    for (int k = 0; k < 2; ++k) {
+    PrintLatency("epoch", latencies_ms);
+    static const char* const kNames[] = {"base", "rover", "imu", "wheels"};
+    for (int k = 0; k < num_sources; ++k) {
       const auto& w = feed.warnings(k);
-      std::fprintf(stderr, "%s: %s, %ld epochs, warnings %zu\n", k == 0 ? "base" : "rover",
-                   io::ObsFormatName(feed.format(k)), epochs_from[k], w.count());
+      std::fprintf(stderr, "%s: %s, %ld %s, warnings %zu\n", kNames[k],
+                   k < 2 ? io::ObsFormatName(feed.format(k)) : "CSV", epochs_from[k],
+                   k < 2 ? "epochs" : "samples", w.count());
       for (std::size_t i = 0; i < w.messages().size() && i < 3; ++i)
         std::fprintf(stderr, "  warning: %s\n", w.messages()[i].c_str());
+    }
+    if (fused) {
+      const auto& fs = fusion.summary();
+      for (const auto& r : fs.rejected_fixes)
+        std::fprintf(stderr,
+                     "warning: heading fix at %.3f s rejected: %.2f deg from the heading "
+                     "the gyro gives\n",
+                     r.time_s, r.residual_deg);
+      std::fprintf(stderr, "%s\n", fs.BriefReport().c_str());
+      PrintLatency("row", fusion.latencies_ms());
     }
   }
   writer->Close();
   if (writer->server() && !live.quiet)
     std::fprintf(stderr, "tcp output: %s\n", writer->server()->summary().BriefReport().c_str());
-  const std::string specs[2] = {base, rover};
-  for (int k = 0; k < 2; ++k) {
+  for (int k = 0; k < num_sources; ++k) {
     if (failed[k]) return epochs_from[k] == 0 ? kExitUsage : kExitRuntime;
     // A FIFO nobody wrote to, a silent server, an empty file: nothing came.
     if (epochs_from[k] == 0) {
-      std::fprintf(stderr, "solve: %s: no epoch received (%s)\n", specs[k].c_str(),
-                   ended_by ? ended_by : "the stream ended");
+      std::fprintf(stderr, "solve: %s: no %s received (%s)\n", specs[k].c_str(),
+                   k < 2 ? "epoch" : "sample", ended_by ? ended_by : "the stream ended");
       return kExitUsage;
     }
   }

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "dualheading/io/output/heading_writer.h"
+#include "dualheading/nav/fusion/online_heading_filter.h"
 #include "dualheading/solver/gnss/ephemeris_store.h"
 #include "dualheading/solver/heading/heading_pipeline.h"
 
@@ -47,6 +48,11 @@ struct LiveSolveOptions {
   std::vector<io::ExtraColumn> extra_columns;
   // --format nmea: talker and the like.
   io::NmeaWriter::Options nmea;
+  // The fused chain (`--imu`): an IMU CSV stream and optionally a wheel tick
+  // stream; the output is then the fused heading (apps/fuse_live.h), and the
+  // run goes on after the GNSS streams end, until the IMU stream ends.
+  std::string imu, wheels;
+  nav::OnlineHeadingFilter::Options fusion;
 };
 
 // Runs until the base stream ends (or idles out) and returns the exit code.

@@ -295,7 +295,7 @@ void OnlineHeadingFilter::ApplyFix(const HeadingMeasurement& fix) {
   // The interval holding the fix, searched from the newest.
   auto it = history_.end();
   while (it != history_.begin() && (it - 1)->t1 >= fix.time_s) --it;
-  if (it == history_.end() || !(it->t0 < fix.time_s)) {
+  if (it == history_.end() || !(it->t0 <= fix.time_s)) {
     ++summary_.heading_fixes_unusable;  // before the first IMU sample
     return;
   }
