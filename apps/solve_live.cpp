@@ -39,6 +39,69 @@ void PrintLatency(const char* what, const std::vector<double>& latencies_ms) {
       latencies_ms.size(), what);
 }
 
+// The feed's options; the fused chain's sensor streams appended to `specs`.
+io::LiveObsFeed::Options FeedOptions(const solver::HeadingPipeline::Options& options,
+                                     const LiveSolveOptions& live,
+                                     std::vector<std::string>* specs) {
+  io::LiveObsFeed::Options feed_options;
+  feed_options.stream.follow = true;
+  feed_options.stream.poll_interval_s = live.poll_interval_s;
+  feed_options.stream.connect_timeout_s = live.connect_timeout_s;
+  feed_options.stream.reconnect = live.reconnect;
+  feed_options.stream.reconnect_initial_s = live.reconnect_initial_s;
+  feed_options.stream.reconnect_max_s = live.reconnect_max_s;
+  feed_options.rinex_filter = solver::PairDifferencer::ObservationsUsed(options.spp, options.dd);
+  if (!live.imu.empty()) {
+    using Kind = io::LiveObsFeed::SourceKind;
+    feed_options.kinds = {Kind::kObservations, Kind::kObservations, Kind::kImuCsv};
+    specs->push_back(live.imu);
+    if (!live.wheels.empty()) {
+      feed_options.kinds.push_back(Kind::kWheelCsv);
+      specs->push_back(live.wheels);
+    }
+  }
+  return feed_options;
+}
+
+// Per stream: format, items and the first warnings; the fused chain's summary.
+void PrintStreams(const io::LiveObsFeed& feed, const std::vector<long>& items_from,
+                  const LiveFusion* fusion) {
+  static const char* const kNames[] = {"base", "rover", "imu", "wheels"};
+  for (std::size_t k = 0; k < items_from.size(); ++k) {
+    const int i = static_cast<int>(k);
+    const auto& w = feed.warnings(i);
+    std::fprintf(stderr, "%s: %s, %ld %s, warnings %zu\n", kNames[k],
+                 k < 2 ? io::ObsFormatName(feed.format(i)) : "CSV", items_from[k],
+                 k < 2 ? "epochs" : "samples", w.count());
+    for (std::size_t j = 0; j < w.messages().size() && j < 3; ++j)
+      std::fprintf(stderr, "  warning: %s\n", w.messages()[j].c_str());
+  }
+  if (fusion == nullptr) return;
+  const auto& fs = fusion->summary();
+  for (const auto& r : fs.rejected_fixes)
+    std::fprintf(stderr,
+                 "warning: heading fix at %.3f s rejected: %.2f deg from the heading the gyro "
+                 "gives\n",
+                 r.time_s, r.residual_deg);
+  std::fprintf(stderr, "%s\n", fs.BriefReport().c_str());
+  PrintLatency("row", fusion->latencies_ms());
+}
+
+// A stream that failed or delivered nothing (a FIFO nobody wrote to, a silent
+// server, an empty file) makes the exit code.
+int ExitCode(const std::vector<std::string>& specs, const std::vector<bool>& failed,
+             const std::vector<long>& items_from, const char* ended_by) {
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    if (failed[k]) return items_from[k] == 0 ? kExitUsage : kExitRuntime;
+    if (items_from[k] == 0) {
+      std::fprintf(stderr, "solve: %s: no %s received (%s)\n", specs[k].c_str(),
+                   k < 2 ? "epoch" : "sample", ended_by ? ended_by : "the stream ended");
+      return kExitUsage;
+    }
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int RunLiveSolve(const std::string& base, const std::string& rover,
@@ -66,25 +129,8 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
   auto seconds = [t0](Clock::time_point t) {
     return std::chrono::duration<double>(t - t0).count();
   };
-  io::LiveObsFeed::Options feed_options;
-  feed_options.stream.follow = true;
-  feed_options.stream.poll_interval_s = live.poll_interval_s;
-  feed_options.stream.connect_timeout_s = live.connect_timeout_s;
-  feed_options.stream.reconnect = live.reconnect;
-  feed_options.stream.reconnect_initial_s = live.reconnect_initial_s;
-  feed_options.stream.reconnect_max_s = live.reconnect_max_s;
-  feed_options.rinex_filter = solver::PairDifferencer::ObservationsUsed(options.spp, options.dd);
   std::vector<std::string> specs = {base, rover};
-  if (fused) {
-    using Kind = io::LiveObsFeed::SourceKind;
-    feed_options.kinds = {Kind::kObservations, Kind::kObservations, Kind::kImuCsv};
-    specs.push_back(live.imu);
-    if (!live.wheels.empty()) {
-      feed_options.kinds.push_back(Kind::kWheelCsv);
-      specs.push_back(live.wheels);
-    }
-  }
-  const int num_sources = static_cast<int>(specs.size());
+  io::LiveObsFeed::Options feed_options = FeedOptions(options, live, &specs);
   io::LiveObsFeed feed(specs, feed_options);
   LiveFusion fusion(live.fusion, writer.get());
   bool imu_ended = !fused;
@@ -199,39 +245,12 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
                  c.paired, c.base_only, c.timed_out, live.partner_timeout_s, c.rover_only,
                  c.rover_late, ended_by ? (std::string("; ") + ended_by).c_str() : "");
     PrintLatency("epoch", latencies_ms);
-    static const char* const kNames[] = {"base", "rover", "imu", "wheels"};
-    for (int k = 0; k < num_sources; ++k) {
-      const auto& w = feed.warnings(k);
-      std::fprintf(stderr, "%s: %s, %ld %s, warnings %zu\n", kNames[k],
-                   k < 2 ? io::ObsFormatName(feed.format(k)) : "CSV", epochs_from[k],
-                   k < 2 ? "epochs" : "samples", w.count());
-      for (std::size_t i = 0; i < w.messages().size() && i < 3; ++i)
-        std::fprintf(stderr, "  warning: %s\n", w.messages()[i].c_str());
-    }
-    if (fused) {
-      const auto& fs = fusion.summary();
-      for (const auto& r : fs.rejected_fixes)
-        std::fprintf(stderr,
-                     "warning: heading fix at %.3f s rejected: %.2f deg from the heading "
-                     "the gyro gives\n",
-                     r.time_s, r.residual_deg);
-      std::fprintf(stderr, "%s\n", fs.BriefReport().c_str());
-      PrintLatency("row", fusion.latencies_ms());
-    }
+    PrintStreams(feed, epochs_from, fused ? &fusion : nullptr);
   }
   writer->Close();
   if (writer->server() && !live.quiet)
     std::fprintf(stderr, "tcp output: %s\n", writer->server()->summary().BriefReport().c_str());
-  for (int k = 0; k < num_sources; ++k) {
-    if (failed[k]) return epochs_from[k] == 0 ? kExitUsage : kExitRuntime;
-    // A FIFO nobody wrote to, a silent server, an empty file: nothing came.
-    if (epochs_from[k] == 0) {
-      std::fprintf(stderr, "solve: %s: no %s received (%s)\n", specs[k].c_str(),
-                   k < 2 ? "epoch" : "sample", ended_by ? ended_by : "the stream ended");
-      return kExitUsage;
-    }
-  }
-  return kExitOk;
+  return ExitCode(specs, failed, epochs_from, ended_by);
 }
 
 }  // namespace dualheading::apps
