@@ -186,9 +186,7 @@ OnlineHeadingFilter::Interval OnlineHeadingFilter::MakeInterval(const io::ImuSam
   iv.t0 = prev.time_s;
   iv.t1 = cur.time_s;
   const double w0 = prev.gyro_radps.z() * io::kRadToDeg, w1 = cur.gyro_radps.z() * io::kRadToDeg;
-  double rate_dps = w1;
-  if (options_.gyro.stamp == GyroModel::Stamp::kStart) rate_dps = w0;
-  if (options_.gyro.stamp == GyroModel::Stamp::kMiddle) rate_dps = 0.5 * (w0 + w1);
+  const double rate_dps = IntervalMeanRate(options_.gyro.stamp, w0, w1);
   iv.dtheta_deg = rate_dps * (iv.t1 - iv.t0);
   if (options_.use_wheels) iv.distance_m = WheelDistance_m(iv.t1) - WheelDistance_m(iv.t0);
   // The standstill window: the rates of (t1 - w, t1] and the sample before.

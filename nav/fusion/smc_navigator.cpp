@@ -162,25 +162,13 @@ struct Strapdown {
   double interval_dt = 0.0, ins_forward_m = 0.0;
 };
 
-// The mean body rate over (prev, cur] for each axis' stamp convention: the
-// later sample for end stamps, the earlier for start stamps, their mean for
-// middle stamps (the trapezoid, as CumulativeZAngle_rad integrates it).
+// The mean body rate over (prev, cur] for each axis' stamp convention.
 Eigen::Vector3d IntervalRate(const io::ImuSample& prev, const io::ImuSample& cur,
                              const SmcNavigatorOptions& o) {
   Eigen::Vector3d w;
-  for (int j = 0; j < 3; ++j) {
-    switch (o.gyro[static_cast<std::size_t>(j)].stamp) {
-      case GyroModel::Stamp::kEnd:
-        w[j] = cur.gyro_radps[j];
-        break;
-      case GyroModel::Stamp::kStart:
-        w[j] = prev.gyro_radps[j];
-        break;
-      case GyroModel::Stamp::kMiddle:
-        w[j] = 0.5 * (prev.gyro_radps[j] + cur.gyro_radps[j]);
-        break;
-    }
-  }
+  for (int j = 0; j < 3; ++j)
+    w[j] = IntervalMeanRate(o.gyro[static_cast<std::size_t>(j)].stamp, prev.gyro_radps[j],
+                            cur.gyro_radps[j]);
   return w;
 }
 

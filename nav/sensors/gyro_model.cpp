@@ -57,16 +57,19 @@ const char* GyroStampName(GyroModel::Stamp stamp) {
   return "end";
 }
 
+double IntervalMeanRate(GyroModel::Stamp stamp, double rate_prev, double rate_cur) {
+  if (stamp == GyroModel::Stamp::kStart) return rate_prev;
+  if (stamp == GyroModel::Stamp::kMiddle) return 0.5 * (rate_prev + rate_cur);
+  return rate_cur;
+}
+
 std::vector<double> CumulativeZAngle_rad(const std::vector<double>& t_s,
                                          const std::vector<double>& wz_radps,
                                          GyroModel::Stamp stamp) {
   std::vector<double> theta(t_s.size(), 0.0);
   for (std::size_t i = 1; i < t_s.size(); ++i) {
     const double dt = t_s[i] - t_s[i - 1];
-    double w = wz_radps[i];
-    if (stamp == GyroModel::Stamp::kStart) w = wz_radps[i - 1];
-    if (stamp == GyroModel::Stamp::kMiddle) w = 0.5 * (wz_radps[i - 1] + wz_radps[i]);
-    theta[i] = theta[i - 1] + w * dt;
+    theta[i] = theta[i - 1] + IntervalMeanRate(stamp, wz_radps[i - 1], wz_radps[i]) * dt;
   }
   return theta;
 }

@@ -59,6 +59,12 @@ inline std::array<GyroModel, 3> TableIGyroAxes() {
 bool ParseGyroStamp(const std::string& name, GyroModel::Stamp* stamp);
 const char* GyroStampName(GyroModel::Stamp stamp);
 
+// The mean rate over (t_{i-1}, t_i] from the samples at its two ends for the
+// stamp convention: the later (kEnd), the earlier (kStart), their mean
+// (kMiddle, the trapezoid); the one rule of every integration below and of
+// the estimators that step sample by sample (OnlineHeadingFilter, SmcNavigator).
+double IntervalMeanRate(GyroModel::Stamp stamp, double rate_prev, double rate_cur);
+
 // Cumulative z angle theta_i [rad] at the sample times t_s (theta_0 = 0) for
 // rates wz_radps with the given stamp convention: exact for a rate constant
 // over each sample's interval (kEnd: theta_i = theta_{i-1} + w_i dt, kStart:
