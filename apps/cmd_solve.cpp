@@ -12,6 +12,7 @@
 
 #include "apps/commands.h"
 #include "apps/gyro_model_options.h"
+#include "apps/length_from_logs.h"
 #include "apps/log_inputs.h"
 #include "apps/option_checks.h"
 #include "apps/progress_line.h"
@@ -40,26 +41,22 @@ const solver::HeadingPipeline::Options& LibraryDefaults() {
   return defaults;
 }
 
-std::string SystemLetters(const std::vector<io::GnssSystem>& systems) {
-  std::string letters;
-  for (const auto s : systems) letters += io::SystemLetter(s);
-  return letters;
-}
-
 struct SolveArgs {
   std::string base, rover, output = "-", format = "csv";
-  std::string systems = SystemLetters(LibraryDefaults().dd.systems), frequencies = "all";
+  SignalArgs signal;  // --systems, --frequencies, --elevation-mask-deg, --phase-sigma-m
   std::string search = solver::ToString(LibraryDefaults().heading.search);
   std::string mode = solver::ToString(LibraryDefaults().mode);
   io::NmeaWriter::Options nmea;  // --nmea-talker
   std::vector<std::string> nav;
+  // --baseline-length: a number [m] or "auto": estimated from the first
+  // length_epochs paired epochs before the solve (BaselineLengthEstimator).
+  std::string baseline_length;
+  int length_epochs = 300;
   double baseline_length_m = 0.0, baseline_sigma_m = LibraryDefaults().heading.baseline_sigma_m;
-  double elevation_mask_deg = LibraryDefaults().dd.elevation_mask_deg;
   double ratio_threshold = LibraryDefaults().heading.ratio_threshold;
   double pitch_range_deg = LibraryDefaults().heading.pitch_max_deg;
   double mounting_yaw_deg = LibraryDefaults().heading.mounting_yaw_deg;
   double mounting_pitch_deg = LibraryDefaults().heading.mounting_pitch_deg;
-  double phase_sigma_m = LibraryDefaults().dd.phase_sigma_m;
   bool quiet = false;
   // Gyro-validated fixing (--imu): the z gyro's noise and axis direction.
   std::string imu;
@@ -107,20 +104,7 @@ bool IsSerialPort(const std::string& path) {
 // The pipeline options from the arguments; false (after a message) when they
 // are inconsistent.
 bool BuildOptions(const SolveArgs& a, solver::HeadingPipeline::Options* options) {
-  if (!ParseSystems(a.systems, &options->dd.systems)) {
-    std::cerr << "solve: --systems must be letters of G E C J R (e.g. GEC), got '" << a.systems
-              << "'\n";
-    return false;
-  }
-  options->spp.systems = options->dd.systems;
-  options->spp.elevation_mask_deg = a.elevation_mask_deg;
-  options->dd.elevation_mask_deg = a.elevation_mask_deg;
-  options->dd.phase_sigma_m = a.phase_sigma_m;
-  if (a.frequencies == "single") {
-    // The first civil band of each system: L1, E1, B1I, G1.
-    for (auto s : options->dd.systems)
-      options->dd.bands[s] = s == io::GnssSystem::kBeidou ? "2" : "1";
-  }
+  if (!ApplySignalOptions(a.signal, "solve", options)) return false;
   options->mode = a.mode == "instantaneous" ? solver::HeadingMode::kInstantaneous
                                             : solver::HeadingMode::kContinuous;
   auto& h = options->heading;
@@ -237,7 +221,35 @@ std::unique_ptr<io::HeadingWriter> OpenWriter(const SolveArgs& a, bool relposned
   }
 }
 
-int RunSolve(const SolveArgs& a) {
+// --baseline-length auto: the length from the logs' first --length-epochs
+// paired epochs into `a` and `options`; an exit code other than kExitOk
+// (after saying why) when the data give none: nothing is solved then, since
+// a guessed length would bend every heading.
+int LengthFromData(SolveArgs* a, const io::TimeWindow::Options& window,
+                   solver::HeadingPipeline::Options* options,
+                   solver::BaselineLengthEstimator::Result* result) {
+  const LengthFromLogsArgs args{a->base, a->rover, a->nav, *options, window, a->length_epochs};
+  io::WarningLog warnings;  // the solve reads the logs again and counts its own
+  try {
+    *result = EstimateLengthFromLogs(args, &warnings);
+  } catch (const io::ParseError& e) {
+    std::cerr << "solve: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  if (!result->ok) {
+    std::cerr << "solve: --baseline-length auto: no length from the data: " << result->message
+              << "; give --baseline-length in metres (or a longer span, --length-epochs)\n";
+    return kExitRuntime;
+  }
+  a->baseline_length_m = result->length_m;
+  options->heading.baseline_length_m = result->length_m;
+  return kExitOk;
+}
+
+int RunSolve(SolveArgs a) {
+  const bool auto_length = a.baseline_length == "auto";
+  // The option's check accepted the text; auto: a placeholder until estimated.
+  a.baseline_length_m = auto_length ? 1.0 : std::stod(a.baseline_length);
   solver::HeadingPipeline::Options options;
   if (!BuildOptions(a, &options)) return kExitUsage;
   // Before anything is opened for writing (a rover log became 18 kB of CSV).
@@ -256,6 +268,11 @@ int RunSolve(const SolveArgs& a) {
   if (a.live && !window.All()) {
     std::cerr << "solve: --start, --end and --interval-s select epochs of recorded logs and cannot "
                  "be used with --live\n";
+    return kExitUsage;
+  }
+  if (a.live && auto_length) {
+    std::cerr << "solve: --baseline-length auto reads the logs twice and cannot be used with "
+                 "--live (measure the mount once with calibrate-baseline)\n";
     return kExitUsage;
   }
   if (a.live) return RunSolveLive(a, options);
@@ -279,6 +296,13 @@ int RunSolve(const SolveArgs& a) {
   if (!a.nav.empty() && in->ephemeris.size() == 0) {
     std::cerr << "solve: no usable ephemeris in the --nav files\n";
     return kExitUsage;
+  }
+  std::optional<solver::BaselineLengthEstimator::Result> estimated_length;
+  if (auto_length) {
+    estimated_length.emplace();
+    if (const int code = LengthFromData(&a, window_options, &options, &*estimated_length);
+        code != kExitOk)
+      return code;
   }
   std::vector<io::ImuSample> imu;
   if (!ReadImu(a, &warnings, &imu)) return kExitUsage;
@@ -340,6 +364,9 @@ int RunSolve(const SolveArgs& a) {
   progress.Finish();
   if (!a.quiet) {
     tally.Print(stderr);
+    if (estimated_length)
+      std::fprintf(stderr, "baseline length from the data (auto): %s\n",
+                   estimated_length->Brief().c_str());
     if (gyro) std::fprintf(stderr, "%s\n", gyro->summary().BriefReport().c_str());
     if (relposned) relposned->PrintSummary(stderr);
     if (writer->server())
@@ -431,9 +458,20 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
                   "Navigation file(s), RINEX 2/3 (repeatable; optional when the logs carry "
                   "ephemerides)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--baseline-length", args->baseline_length_m, "Antenna separation [m]")
+  cmd->add_option("--baseline-length", args->baseline_length,
+                  "Antenna separation [m], or auto: estimated from length-free fixes (float + "
+                  "LAMBDA) of the first --length-epochs paired epochs, then held")
       ->required()
-      ->check(FiniteRange(0, 100, "m", LowerBound::kExclusive));
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            if (text == "auto") return std::string();
+            return CheckNumber(text, 0, 100, false, LowerBound::kExclusive, "m");
+          },
+          "auto or in (0, 100] m"));
+  cmd->add_option("--length-epochs", args->length_epochs,
+                  "--baseline-length auto: paired epochs the estimate uses")
+      ->check(IntegerRange(10, 1000000))
+      ->capture_default_str();
   cmd->add_option("--output", args->output,
                   "Output file, - for stdout, or tcp://:PORT (tcp://HOST:PORT) to serve it to "
                   "any number of TCP clients; a file is written as OUTPUT.partial and renamed at "
@@ -470,17 +508,7 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
       "Read growing files, FIFOs, tcp://host:port streams or serial ports; one flushed line per "
       "base epoch as soon as both epochs are in, with a latency_ms column");
   AddLiveOptions(cmd, &args->live_options);
-  cmd->add_option("--systems", args->systems,
-                  "Systems to difference: letters of G E C J R (R: GLONASS G1/G2, FDMA; used "
-                  "when both RINEX headers name one receiver type, else left out with a warning)")
-      ->capture_default_str();
-  cmd->add_option("--frequencies", args->frequencies,
-                  "all (every band both logs carry) or single (L1/E1/B1I/G1 only)")
-      ->check(CLI::IsMember({"all", "single"}))
-      ->capture_default_str();
-  cmd->add_option("--elevation-mask-deg", args->elevation_mask_deg, "Elevation mask [deg]")
-      ->check(FiniteRange(0, 60, "deg"))
-      ->capture_default_str();
+  AddSignalOptions(cmd, &args->signal);
   cmd->add_option("--ratio-threshold", args->ratio_threshold, "Ambiguity ratio test threshold")
       ->check(FiniteRange(1, 1000))
       ->capture_default_str();
@@ -501,9 +529,6 @@ void RegisterSolve(CLI::App& app, int& exit_code) {
   cmd->add_option("--mounting-pitch-deg", args->mounting_pitch_deg,
                   "Antenna axis pitch relative to the vehicle axis [deg]")
       ->check(FiniteRange(-90, 90, "deg"))
-      ->capture_default_str();
-  cmd->add_option("--phase-sigma-m", args->phase_sigma_m, "Zenith carrier-phase noise [m]")
-      ->check(FiniteRange(0, 0.1, "m", LowerBound::kExclusive))
       ->capture_default_str();
   cmd->add_option("--mode", args->mode,
                   "continuous: integers kept across epochs (slips re-resolved); "

@@ -19,6 +19,8 @@ void RegisterBudget(CLI::App& app, int& exit_code);
 void RegisterAllan(CLI::App& app, int& exit_code);
 void RegisterFuse(CLI::App& app, int& exit_code);
 void RegisterCalibrateWheels(CLI::App& app, int& exit_code);
+void RegisterCalibrateBaseline(CLI::App& app, int& exit_code);
+void RegisterCalibrateMount(CLI::App& app, int& exit_code);
 void RegisterSimulate(CLI::App& app, int& exit_code);
 // The figures; lives in the dualheading-plot program (cmd_plot.cpp).
 void RegisterPlot(CLI::App& app, int& exit_code);

@@ -6,5 +6,6 @@ int main(int argc, char** argv) {
   return RunCommandLine(
       argc, argv,
       {RegisterInfo, RegisterSolve, RegisterZeroBaseline, RegisterBudget, RegisterAllan,
-       RegisterFuse, RegisterCalibrateWheels, RegisterSimulate, RegisterPlotForward});
+       RegisterFuse, RegisterCalibrateWheels, RegisterCalibrateBaseline, RegisterCalibrateMount,
+       RegisterSimulate, RegisterPlotForward});
 }

@@ -13,24 +13,11 @@
 namespace dualheading::apps {
 namespace {
 
-std::string Printf(const char* format, double a, double b, double c) {
-  char buf[256];
-  std::snprintf(buf, sizeof(buf), format, a, b, c);
-  return buf;
-}
-
 // "2024-06-24 08:20–08:25" style span of two time tags (whole seconds).
 std::string Span(const std::optional<io::GnssTime>& first,
                  const std::optional<io::GnssTime>& last) {
   if (!first || !last) return "no epochs";
   return first->ToString(io::TimeScale::kGps, 0) + " to " + last->ToString(io::TimeScale::kGps, 0);
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
 }
 
 long Count(const SolveTally& t, solver::FixReason r) {
@@ -123,10 +110,8 @@ void SolveTally::Add(const solver::HeadingFix& fix, const std::string& message) 
   if (!first_time) first_time = fix.time;
   last_time = fix.time;
   if (std::isfinite(fix.free_length_m) && std::isfinite(fix.free_length_sigma_m) &&
-      free_lengths_m.size() < kMaxFreeLengths) {
-    free_lengths_m.push_back(fix.free_length_m);
-    free_length_sigmas_m.push_back(fix.free_length_sigma_m);
-  }
+      free_lengths.size() < kMaxFreeLengths)
+    free_lengths.push_back({fix.free_length_m, fix.free_length_sigma_m});
   if (fix.status == solver::FixStatus::kFixed) {
     ++fixed;
     sats_sum += fix.num_sats;
@@ -138,15 +123,9 @@ void SolveTally::Add(const solver::HeadingFix& fix, const std::string& message) 
   if (++reasons[fix.reason] == 1) example[fix.reason] = message;
 }
 
-double SolveTally::FreeLength_m() const { return Median(free_lengths_m); }
-
-double SolveTally::FreeLengthSpread_m() const {
-  if (free_lengths_m.empty()) return NAN;
-  const double median = FreeLength_m();
-  std::vector<double> deviations;
-  deviations.reserve(free_lengths_m.size());
-  for (double l : free_lengths_m) deviations.push_back(std::abs(l - median));
-  return std::max(1.4826 * Median(deviations), Median(free_length_sigmas_m));
+solver::BaselineLengthEstimator::Result SolveTally::FreeLength() const {
+  return solver::BaselineLengthEstimator::FromSamples(
+      free_lengths, solver::BaselineLengthEstimator::Options{}, static_cast<int>(epochs));
 }
 
 void SolveTally::Print(std::FILE* out) const {
@@ -170,10 +149,10 @@ void SolveTally::Print(std::FILE* out) const {
 }
 
 bool LengthContradicted(const SolveTally& tally, const SolveContext& context) {
-  if (tally.free_lengths_m.empty()) return false;
-  const double tolerance =
-      std::max(0.002, 5.0 * std::hypot(tally.FreeLengthSpread_m(), context.baseline_sigma_m));
-  return std::abs(tally.FreeLength_m() - context.baseline_length_m) > tolerance;
+  const auto fit = tally.FreeLength();
+  if (!fit.ok) return false;
+  const double tolerance = std::max(0.002, 3.0 * std::hypot(fit.sigma_m, context.baseline_sigma_m));
+  return std::abs(fit.length_m - context.baseline_length_m) > tolerance;
 }
 
 std::vector<std::string> ExplainRun(const SolveTally& t, const SolveContext& c) {
@@ -199,8 +178,13 @@ std::vector<std::string> ExplainRun(const SolveTally& t, const SolveContext& c) 
                                : "no --nav given and the logs carry none"));
   }
   if (LengthContradicted(t, c)) {
-    out.push_back(Printf("the data fit a baseline of %.3f +- %.3f m, not --baseline-length %g",
-                         t.FreeLength_m(), t.FreeLengthSpread_m(), c.baseline_length_m));
+    const auto fit = t.FreeLength();
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "warning: the data fit a baseline of %.4f +- %.4f m (%d epochs), not "
+                  "--baseline-length %g",
+                  fit.length_m, fit.sigma_m, fit.epochs_used, c.baseline_length_m);
+    out.push_back(text);
   }
   if (!t.AnySolution() && t.epochs > 0)
     out.push_back("no epoch got a solution: " + DominantReason(t));

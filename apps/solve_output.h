@@ -15,6 +15,7 @@
 #include "dualheading/io/output/nmea_writer.h"
 #include "dualheading/nav/fusion/gyro_aided_heading.h"
 #include "dualheading/solver/gnss/epoch_pairer.h"
+#include "dualheading/solver/heading/baseline_length_estimator.h"
 #include "dualheading/solver/heading/heading_fix.h"
 #include "dualheading/solver/heading/heading_pipeline.h"
 
@@ -39,19 +40,18 @@ struct SolveTally {
   std::map<solver::FixReason, long> reasons;          // non-fixed epochs
   std::map<solver::FixReason, std::string> example;   // first message per reason
   std::optional<io::GnssTime> first_time, last_time;  // base epochs
-  // Free-length fits of the epochs (their lengths and sigmas [m]), the first
-  // kMaxFreeLengths of them: robust statistics over a bounded sample.
+  // Free-length fits of the epochs in time order, the first kMaxFreeLengths
+  // of them: robust statistics over a bounded sample.
   static constexpr std::size_t kMaxFreeLengths = 100000;
-  std::vector<double> free_lengths_m, free_length_sigmas_m;
+  std::vector<solver::BaselineLengthEstimator::Sample> free_lengths;
 
   // `message`: the pipeline's words for why the epoch is not fixed.
   void Add(const solver::HeadingFix& fix, const std::string& message = "");
   bool AnySolution() const { return fixed + floats > 0; }
-  // Median of the free lengths [m] (NaN without any).
-  double FreeLength_m() const;
-  // Their spread: 1.4826 x the median absolute deviation, at least the
-  // median formal sigma (fixes seconds apart share their multipath) [m].
-  double FreeLengthSpread_m() const;
+  // The length the free-length fits give, with the sigma of that mean
+  // (BaselineLengthEstimator: outliers set aside, epochs' correlation in the
+  // sigma); ok false without enough fits.
+  solver::BaselineLengthEstimator::Result FreeLength() const;
   // "epochs .. fixed .. float .. none .." and the mean heading of fixed
   // epochs, then "not fixed: reason count, ..." when there are such epochs.
   void Print(std::FILE* out) const;
@@ -71,8 +71,10 @@ struct SolveContext {
 // dominant reason when no epoch got a solution. Empty for a clean run.
 std::vector<std::string> ExplainRun(const SolveTally& tally, const SolveContext& context);
 
-// Whether the free-length fits contradict the given length: their median is
-// farther from it than 5 x hypot(spread, baseline sigma) and 2 mm.
+// Whether the free-length fits contradict the given length: their estimate
+// is farther from it than 3 x hypot(its sigma, baseline sigma) and 2 mm (a
+// tape-measured mount is good to a few mm; antenna phase centres differ by
+// about 1 mm).
 bool LengthContradicted(const SolveTally& tally, const SolveContext& context);
 
 }  // namespace dualheading::apps

@@ -10,8 +10,7 @@
 
 namespace dualheading::solver {
 
-namespace {
-PairDifferencer::Options DifferencingOptions(const HeadingPipeline::Options& o) {
+PairDifferencer::Options HeadingPipeline::DifferencingOptions(const Options& o) {
   PairDifferencer::Options d;
   d.spp = o.spp;
   d.dd = o.dd;
@@ -20,6 +19,8 @@ PairDifferencer::Options DifferencingOptions(const HeadingPipeline::Options& o) 
   d.base_position_ecef_m = o.base_position_ecef_m;
   return d;
 }
+
+namespace {
 
 AmbiguityTracker::Options TrackerOptions(const HeadingPipeline::Options& o) {
   AmbiguityTracker::Options t;

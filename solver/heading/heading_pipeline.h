@@ -85,6 +85,10 @@ class HeadingPipeline {
   // prior never turns a float into a fix.
   void SetHeadingPrior(double heading_deg, double sigma_deg);
   const Options& options() const { return options_; }
+  // The differencing of `options` (slip-flagged phases kept for the tracker
+  // in kContinuous), for programs that difference epochs beside a pipeline
+  // (BaselineLengthEstimator).
+  static PairDifferencer::Options DifferencingOptions(const Options& options);
 
  private:
   Options options_;

@@ -126,8 +126,9 @@ TEST(ConfigCli, WriteConfigNeverReplacesAnInput) {
 }
 
 TEST(ConfigCli, EveryRunnableSubcommandTakesConfig) {
-  for (const char* command : {"info", "solve", "zerobaseline", "budget", "allan", "fuse",
-                              "calibrate-wheels", "simulate", "plot heading", "plot allan"}) {
+  for (const char* command :
+       {"info", "solve", "zerobaseline", "budget", "allan", "fuse", "calibrate-wheels",
+        "calibrate-baseline", "simulate", "plot heading", "plot allan"}) {
     const auto help = test::RunCli(std::string(command) + " --help");
     EXPECT_NE(help.out.find("--config"), std::string::npos) << command;
     EXPECT_NE(help.out.find("--write-config"), std::string::npos) << command;
