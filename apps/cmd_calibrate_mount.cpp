@@ -121,7 +121,7 @@ void RegisterCalibrateMount(CLI::App& app, int& exit_code) {
       ->check(FiniteRange(0, 1000, "m/s", LowerBound::kExclusive))
       ->capture_default_str();
   cmd->add_option("--max-course-rate-dps", o.max_course_rate_dps,
-                  "Straight: course change to both neighbouring epochs below this [deg/s]")
+                  "Straight: course change to the epochs two before and after below this [deg/s]")
       ->check(FiniteRange(0, 90, "deg/s", LowerBound::kExclusive))
       ->capture_default_str();
   cmd->add_option("--velocity-sigma-mps", o.velocity_sigma_mps,

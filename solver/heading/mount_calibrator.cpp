@@ -68,13 +68,17 @@ void MountCalibrator::Add(const HeadingFix& fix, const SppSolution& base_spp) {
 }
 
 bool MountCalibrator::Straight(std::size_t i) const {
-  if (i == 0 || i + 1 >= moving_.size()) return false;
-  for (const std::size_t j : {i - 1, i + 1}) {
+  // The course two epochs before and after: over 2 s a Doppler course noise
+  // of 0.3 deg per epoch reads as 0.2 deg/s, a turn as its own rate.
+  constexpr std::size_t kReach = 2;
+  if (i < kReach || i + kReach >= moving_.size()) return false;
+  for (std::size_t j = i - kReach; j < i + kReach; ++j)
+    if (moving_[j + 1].time_s - moving_[j].time_s > options_.max_gap_s) return false;
+  for (const std::size_t j : {i - kReach, i + kReach}) {
     const double dt = std::abs(moving_[j].time_s - moving_[i].time_s);
-    if (!(dt > 0.0) || dt > options_.max_gap_s) return false;
     const double turn = io::AngleDiff_deg(CourseDeg(moving_[j].velocity_enu_mps),
                                           CourseDeg(moving_[i].velocity_enu_mps));
-    if (std::abs(turn) / dt > options_.max_course_rate_dps) return false;
+    if (!(dt > 0.0) || std::abs(turn) / dt > options_.max_course_rate_dps) return false;
   }
   return true;
 }

@@ -29,10 +29,11 @@ class MountCalibrator {
   struct Options {
     // Slower epochs have no usable course over ground [m/s].
     double min_speed_mps = 3.0;
-    // Straight: the course changes by at most this rate to both neighbouring
-    // epochs [deg/s] (in a turn the antenna's velocity leaves the vehicle axis).
-    double max_course_rate_dps = 0.5;
-    // Neighbours farther apart than this break a straight run [s].
+    // Straight: the course changes by at most this rate to the epochs two
+    // before and two after [deg/s] (in a turn the antenna's velocity leaves
+    // the vehicle axis).
+    double max_course_rate_dps = 1.0;
+    // Consecutive epochs farther apart than this break a straight run [s].
     double max_gap_s = 2.5;
     // Doppler velocity noise per horizontal axis [m/s]; sets the course sigma.
     double velocity_sigma_mps = 0.05;

@@ -63,7 +63,7 @@ TEST(BaselineLengthCli, CalibrateBaselineOnTheRealPairIsWithinTwoMillimetres) {
   EXPECT_NEAR(length, kRealLength_m, 0.002);
   EXPECT_GT(sigma, 0.0);
   EXPECT_LT(sigma, 0.002);
-  EXPECT_EQ(j["epochs"], 301);
+  EXPECT_EQ(j["epochs"], 300);  // --length-epochs 300 of 301
   EXPECT_GE(j["epochs_used"].get<int>(), 250);
 }
 

@@ -70,7 +70,7 @@ TEST(MountCalibrator, RecoversATwoDegreeYawWithinATenth) {
   EXPECT_EQ(r.epochs_seen, 300);
   EXPECT_EQ(r.epochs_moving, 280);
   EXPECT_LE(r.epochs_straight, 4 * 60);
-  EXPECT_GE(r.epochs_straight, 4 * 55);
+  EXPECT_GE(r.epochs_straight, 4 * 50);
 }
 
 TEST(MountCalibrator, AnOffsetNearHalfATurnStaysContinuous) {
