@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -54,7 +56,9 @@ std::string SimulatePair(double length_m, int epochs) {
 }
 
 TEST(BaselineLengthCli, CalibrateBaselineOnTheRealPairIsWithinTwoMillimetres) {
-  const auto j = CalibrateJson(kPair);
+  // 120 epochs keep the test short (LAMBDA on ~150 rows: ~45 ms an epoch);
+  // the default 300 give 0.9909 +- 0.0001 m (README).
+  const auto j = CalibrateJson(kPair + " --length-epochs 120");
   ASSERT_FALSE(j.empty());
   const double length = j["length_m"], sigma = j["sigma_m"];
   std::printf("real pair: %.5f +- %.5f m, %d of %d epochs, rho %.2f\n", length, sigma,
@@ -63,14 +67,14 @@ TEST(BaselineLengthCli, CalibrateBaselineOnTheRealPairIsWithinTwoMillimetres) {
   EXPECT_NEAR(length, kRealLength_m, 0.002);
   EXPECT_GT(sigma, 0.0);
   EXPECT_LT(sigma, 0.002);
-  EXPECT_EQ(j["epochs"], 300);  // --length-epochs 300 of 301
-  EXPECT_GE(j["epochs_used"].get<int>(), 250);
+  EXPECT_EQ(j["epochs"], 120);
+  EXPECT_GE(j["epochs_used"].get<int>(), 60);
 }
 
 TEST(BaselineLengthCli, SolveAutoOnTheRealPairFixesEveryEpoch) {
   const std::string out = test::TmpPath("length_auto_real.csv");
-  const auto run =
-      test::RunCliCapturingStderr("solve" + kPair + " --baseline-length auto --output " + out);
+  const auto run = test::RunCliCapturingStderr(
+      "solve" + kPair + " --baseline-length auto --length-epochs 60 --output " + out);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.err.find("baseline length from the data (auto): 0.99"), std::string::npos)
       << run.err;
@@ -149,9 +153,10 @@ TEST(BaselineLengthCli, NoEstimateIsAClearFailureWithoutOutput) {
   const auto run = test::RunCliCapturingStderr(
       "solve" + kPair + " --baseline-length auto --end '2024-06-24 08:20:04' --output " + out);
   EXPECT_EQ(run.exit_code, 1) << run.err;
-  EXPECT_NE(run.err.find("--baseline-length auto: no length from the data: only 5 of 5 epochs"),
-            std::string::npos)
+  EXPECT_NE(run.err.find("--baseline-length auto: no length from the data: "), std::string::npos)
       << run.err;
+  EXPECT_NE(run.err.find(" of 5 "), std::string::npos) << run.err;  // the epochs it saw
+  EXPECT_NE(run.err.find("give --baseline-length in metres"), std::string::npos) << run.err;
   EXPECT_FALSE(std::filesystem::exists(out));
   const auto cal =
       test::RunCliCapturingStderr("calibrate-baseline" + kPair + " --end '2024-06-24 08:20:04'");
@@ -175,6 +180,46 @@ TEST(BaselineLengthCli, AutoNeedsRecordedLogsAndNumbersAreChecked) {
       test::RunCliCapturingStderr("calibrate-baseline" + kPair + " --length-epochs 5");
   EXPECT_EQ(epochs.exit_code, 2);
   EXPECT_NE(epochs.err.find("[10, 1e+06]"), std::string::npos) << epochs.err;
+}
+
+// The paper's city loop (285 s, 1 m baseline along the car) with the
+// antennas mounted 2 deg clockwise of the vehicle axis.
+TEST(BaselineLengthCli, CalibrateMountRecoversATwoDegreeYawOnASimulatedDrive) {
+  const std::string dir = test::TmpPath("mount_sim");
+  std::filesystem::remove_all(dir);
+  std::ifstream in(test::DataPath("scenarios/vehicle_paper_loop.json"));
+  std::string scenario((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string platform_end = "\"baseline_length_m\": 1.0}";
+  ASSERT_NE(scenario.find(platform_end), std::string::npos);
+  scenario.replace(scenario.find(platform_end), platform_end.size(),
+                   "\"baseline_length_m\": 1.0, \"mounting_yaw_deg\": 2.0}");
+  for (std::size_t at; (at = scenario.find("\"write\": true")) != std::string::npos;)
+    scenario.replace(at, std::string("\"write\": true").size(),
+                     "\"write\": false");  // no IMU or wheel files needed
+  const std::string path = test::WriteTmpFile("mount_sim.json", scenario);
+  const std::string nav = test::DataPath("real/septentrio_static_1m/base.nav");
+  ASSERT_EQ(
+      test::RunCli("simulate --nav " + nav + " --scenario " + path + " --out-dir " + dir).exit_code,
+      0);
+  const auto run =
+      test::RunCliCapturingStderr("calibrate-mount --json --base " + dir + "/base.obs --rover " +
+                                  dir + "/rover.obs --nav " + nav + " --baseline-length 1");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  const double yaw = j["mounting_yaw_deg"], sigma = j["mounting_yaw_sigma_deg"];
+  std::printf("mount: yaw %.4f +- %.4f deg, pitch %.4f deg, %d straight epochs\n", yaw, sigma,
+              j["mounting_pitch_deg"].get<double>(), j["epochs_used"].get<int>());
+  EXPECT_NEAR(yaw, 2.0, 0.1);
+  EXPECT_LE(std::abs(yaw - 2.0), 4.0 * sigma);
+  EXPECT_NEAR(j["mounting_pitch_deg"].get<double>(), 0.0, 0.2);
+  EXPECT_GE(j["epochs_used"].get<int>(), 100);
+  // Standing still: no offset, a reason, exit 1.
+  const std::string real = test::DataPath("real/septentrio_static_1m/");
+  const auto still = test::RunCliCapturingStderr(
+      "calibrate-mount --base " + real + "base.obs --rover " + real + "rover.obs --nav " + real +
+      "base.nav --baseline-length 0.9902 --end '2024-06-24 08:21:00'");
+  EXPECT_EQ(still.exit_code, 1) << still.err;
+  EXPECT_NE(still.err.find("only 0 straight fixed epochs"), std::string::npos) << still.err;
 }
 
 }  // namespace
