@@ -12,6 +12,7 @@
 #include "apps/length_from_logs.h"
 #include "apps/log_inputs.h"
 #include "apps/option_checks.h"
+#include "apps/signal_options.h"
 #include "apps/time_window_options.h"
 
 namespace dualheading::apps {

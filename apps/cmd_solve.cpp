@@ -17,6 +17,7 @@
 #include "apps/option_checks.h"
 #include "apps/progress_line.h"
 #include "apps/relposned_compare.h"
+#include "apps/signal_options.h"
 #include "apps/solve_live.h"
 #include "apps/solve_output.h"
 #include "apps/time_window_options.h"

@@ -3,11 +3,9 @@
 
 #include <algorithm>
 #include <cctype>
-#include <iostream>
 #include <map>
 #include <utility>
 
-#include "apps/option_checks.h"
 #include "dualheading/io/obs_source_factory.h"
 #include "dualheading/io/prefetch_obs_source.h"
 #include "dualheading/io/rinex/rinex_nav_reader.h"
@@ -61,49 +59,6 @@ bool ParseSystems(const std::string& text, std::vector<io::GnssSystem>* out) {
     out->push_back(*s);
   }
   return !out->empty();
-}
-
-SignalArgs::SignalArgs() {
-  const solver::HeadingPipeline::Options defaults;
-  for (const auto s : defaults.dd.systems) systems += io::SystemLetter(s);
-  elevation_mask_deg = defaults.dd.elevation_mask_deg;
-  phase_sigma_m = defaults.dd.phase_sigma_m;
-}
-
-void AddSignalOptions(CLI::App* cmd, SignalArgs* args) {
-  cmd->add_option("--systems", args->systems,
-                  "Systems to difference: letters of G E C J R (R: GLONASS G1/G2, FDMA; used "
-                  "when both RINEX headers name one receiver type, else left out with a warning)")
-      ->capture_default_str();
-  cmd->add_option("--frequencies", args->frequencies,
-                  "all (every band both logs carry) or single (L1/E1/B1I/G1 only)")
-      ->check(CLI::IsMember({"all", "single"}))
-      ->capture_default_str();
-  cmd->add_option("--elevation-mask-deg", args->elevation_mask_deg, "Elevation mask [deg]")
-      ->check(FiniteRange(0, 60, "deg"))
-      ->capture_default_str();
-  cmd->add_option("--phase-sigma-m", args->phase_sigma_m, "Zenith carrier-phase noise [m]")
-      ->check(FiniteRange(0, 0.1, "m", LowerBound::kExclusive))
-      ->capture_default_str();
-}
-
-bool ApplySignalOptions(const SignalArgs& a, const std::string& command,
-                        solver::HeadingPipeline::Options* options) {
-  if (!ParseSystems(a.systems, &options->dd.systems)) {
-    std::cerr << command << ": --systems must be letters of G E C J R (e.g. GEC), got '"
-              << a.systems << "'\n";
-    return false;
-  }
-  options->spp.systems = options->dd.systems;
-  options->spp.elevation_mask_deg = a.elevation_mask_deg;
-  options->dd.elevation_mask_deg = a.elevation_mask_deg;
-  options->dd.phase_sigma_m = a.phase_sigma_m;
-  if (a.frequencies == "single") {
-    // The first civil band of each system: L1, E1, B1I, G1.
-    for (auto s : options->dd.systems)
-      options->dd.bands[s] = s == io::GnssSystem::kBeidou ? "2" : "1";
-  }
-  return true;
 }
 
 PairInputs::PairInputs(const std::string& base_path, const std::string& rover_path,

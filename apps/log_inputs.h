@@ -3,7 +3,6 @@
 // that the logs carry themselves (UBX SFRBX, RTCM) into the store.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,28 +13,11 @@
 #include "dualheading/io/sat_id.h"
 #include "dualheading/solver/dd/double_difference.h"
 #include "dualheading/solver/gnss/ephemeris_store.h"
-#include "dualheading/solver/heading/heading_pipeline.h"
 
 namespace dualheading::apps {
 
 // "GEC", "G,E" -> systems; false for an unknown letter or an empty list.
 bool ParseSystems(const std::string& text, std::vector<io::GnssSystem>* out);
-
-// What is differenced, as `solve` and `calibrate-baseline` take it; the
-// defaults are the library's (solver::HeadingPipeline::Options).
-struct SignalArgs {
-  SignalArgs();
-  std::string systems;              // --systems letters
-  std::string frequencies = "all";  // --frequencies: all or single
-  double elevation_mask_deg = 0.0;  // --elevation-mask-deg
-  double phase_sigma_m = 0.0;       // --phase-sigma-m
-};
-// Registers the four options on `cmd`.
-void AddSignalOptions(CLI::App* cmd, SignalArgs* args);
-// Sets the SPP and DD options of `options`; false (after a message starting
-// with `command`) for bad --systems letters.
-bool ApplySignalOptions(const SignalArgs& args, const std::string& command,
-                        solver::HeadingPipeline::Options* options);
 
 struct PairInputs {
   solver::EphemerisStore ephemeris;
