@@ -12,3 +12,5 @@ endforeach()
 # Plain programs (no Google Benchmark): whole-experiment Monte-Carlo runs.
 add_executable(gao_monte_carlo gao_monte_carlo.cpp)
 target_link_libraries(gao_monte_carlo PRIVATE dualheading::nav_experiment dualheading::nav dualheading::sim dualheading::solver dualheading::io)
+add_executable(gao_fused_sigma gao_fused_sigma.cpp)
+target_link_libraries(gao_fused_sigma PRIVATE dualheading::nav_experiment dualheading::nav dualheading::sim dualheading::solver dualheading::io)

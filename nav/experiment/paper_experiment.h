@@ -74,6 +74,7 @@ class PaperExperiment {
   explicit PaperExperiment(const Options& options = Options());
 
   bool ok() const { return trajectory_.ok(); }
+  const Options& options() const { return options_; }
   const solver::VehicleTrajectory& trajectory() const { return trajectory_; }
   // Drive time (excluding the opening standstill) to the farthest point, and
   // the eq. 1-3 budgets for the farthest point and for the loop's end (each

@@ -88,24 +88,41 @@ struct PositionFactor {
   }
 };
 
-// Angle-wrapped heading residual at a fix between steps k and k+1; analytic
-// because the wrap has no useful autodiff.
-class HeadingFactor : public ceres::SizedCostFunction<1, 1, 1> {
+// Angle-wrapped heading residual at a fix between steps k and k+1, plus the
+// fix's Gauss-Markov error state when it has one (a third parameter block);
+// analytic because the wrap has no useful autodiff.
+class HeadingFactor : public ceres::CostFunction {
  public:
-  HeadingFactor(double alpha, double heading_rad, double sigma_rad)
-      : alpha_(alpha), z_(heading_rad), inv_sigma_(1.0 / sigma_rad) {}
+  HeadingFactor(double alpha, double heading_rad, double sigma_rad, bool with_error_state)
+      : alpha_(alpha), z_(heading_rad), inv_sigma_(1.0 / sigma_rad), gm_(with_error_state) {
+    set_num_residuals(1);
+    mutable_parameter_block_sizes()->assign(gm_ ? 3 : 2, 1);
+  }
   bool Evaluate(double const* const* p, double* r, double** j) const override {
-    const double psi = (1.0 - alpha_) * p[0][0] + alpha_ * p[1][0];
+    const double psi = (1.0 - alpha_) * p[0][0] + alpha_ * p[1][0] + (gm_ ? p[2][0] : 0.0);
     r[0] = WrapPi(psi - z_) * inv_sigma_;
     if (j != nullptr) {
       if (j[0] != nullptr) j[0][0] = (1.0 - alpha_) * inv_sigma_;
       if (j[1] != nullptr) j[1][0] = alpha_ * inv_sigma_;
+      if (gm_ && j[2] != nullptr) j[2][0] = inv_sigma_;
     }
     return true;
   }
 
  private:
   double alpha_, z_, inv_sigma_;
+  bool gm_;
+};
+
+// First-order Gauss-Markov step of a fix error: e1 - phi e0, sigma^2 =
+// sigma_gm^2 (1 - phi^2).
+struct GaussMarkovFactor {
+  double phi, inv_sigma;
+  template <typename T>
+  bool operator()(const T* e0, const T* e1, T* r) const {
+    r[0] = (e1[0] - phi * e0[0]) * inv_sigma;
+    return true;
+  }
 };
 
 // ---- Preprocessed data.
@@ -122,39 +139,74 @@ struct Fix {
   int k = 0;
   double alpha = 0.0;
   double value = 0.0, value2 = 0.0;  // heading [rad], or east/north [m]
-  double sigma = 0.0;
+  double sigma = 0.0;                // total (gates, screening, consistency)
+  // Heading fixes with a Gauss-Markov error state (gm_stream >= 0): the white
+  // part's sigma, the previous fix of the stream (-1: none) and the step
+  // from its error to this one.
+  double sigma_white = 0.0;
+  int gm_stream = -1;
+  int gm_prev = -1;
+  double gm_phi = 0.0, gm_inv_sigma = 0.0;
 };
 
 struct Prior {
   double psi = 0.0, sigma_psi = 0.0;  // sigma_psi <= 0: no heading prior
   double bias = 0.0, sigma_bias = 1.0;
   double east = 0.0, north = 0.0, sigma_pos = 1e-3;
-  // Joint covariance of (psi, b, east, north) when known (a window's
-  // marginal); the sigmas above are then its diagonal.
+  // The fix error states carried into the window: per stream the last fix
+  // before k0 (its index and mean), which the window's first fixes link to.
+  std::vector<int> gm_fix;
+  std::vector<double> gm_mean;
+  // Joint covariance of (psi, b, east, north, the carried errors) when known
+  // (a window's marginal); the sigmas above are then its diagonal.
   bool has_covariance = false;
-  Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();
+  Eigen::MatrixXd covariance;
 };
 
-// Joint Gaussian prior on (psi, b, p): r = L^T (x - mean) with L L^T the
-// information matrix, so the correlations between heading, bias and position
-// that the chain before the window built up are kept.
-struct JointPriorFactor {
-  Eigen::Vector4d mean;
-  Eigen::Matrix4d sqrt_info;  // L^T
-  template <typename T>
-  bool operator()(const T* psi, const T* b, const T* p, T* r) const {
-    const T d[4] = {psi[0] - mean[0], b[0] - mean[1], p[0] - mean[2], p[1] - mean[3]};
-    for (int i = 0; i < 4; ++i) {
-      r[i] = T(0.0);
-      for (int j = 0; j < 4; ++j) r[i] += sqrt_info(i, j) * d[j];
+// Joint Gaussian prior on (psi, b, p, carried fix errors): r = L^T (x - mean)
+// with L L^T the information matrix, so the correlations that the chain
+// before the window built up are kept. Parameter blocks psi, b, p (2), then
+// one per carried error.
+class JointPriorFactor : public ceres::CostFunction {
+ public:
+  JointPriorFactor(Eigen::VectorXd mean, Eigen::MatrixXd sqrt_info)
+      : mean_(std::move(mean)), sqrt_info_(std::move(sqrt_info)) {
+    set_num_residuals(static_cast<int>(mean_.size()));
+    auto* sizes = mutable_parameter_block_sizes();
+    *sizes = {1, 1, 2};
+    sizes->resize(mean_.size() - 1, 1);
+  }
+  bool Evaluate(double const* const* p, double* r, double** j) const override {
+    const Eigen::Index n = mean_.size();
+    Eigen::VectorXd d(n);
+    d.head<4>() << p[0][0], p[1][0], p[2][0], p[2][1];
+    for (Eigen::Index i = 4; i < n; ++i) d[i] = p[i - 1][0];
+    Eigen::Map<Eigen::VectorXd>(r, n) = sqrt_info_ * (d - mean_);
+    if (j == nullptr) return true;
+    for (Eigen::Index b = 0; b + 1 < n; ++b) {
+      if (j[b] == nullptr) continue;
+      if (b == 2) {  // row-major n x 2
+        for (Eigen::Index i = 0; i < n; ++i) {
+          j[2][2 * i] = sqrt_info_(i, 2);
+          j[2][2 * i + 1] = sqrt_info_(i, 3);
+        }
+      } else {
+        const Eigen::Index col = b < 2 ? b : b + 1;
+        for (Eigen::Index i = 0; i < n; ++i) j[b][i] = sqrt_info_(i, col);
+      }
     }
     return true;
   }
+
+ private:
+  Eigen::VectorXd mean_;
+  Eigen::MatrixXd sqrt_info_;  // L^T
 };
 
 struct Estimates {
   std::vector<double> psi, bias;
   std::vector<std::array<double, 2>> pos;
+  std::vector<double> gm;  // per heading fix: its Gauss-Markov error [rad]
   double scale = 1.0;
 };
 
@@ -195,7 +247,9 @@ struct WindowOutcome {
 };
 
 // Independent priors on psi (if sigma_psi > 0), b and p of state k0.
-void AddDiagonalPrior(const Prior& prior, int k0, ceres::Problem* problem, Estimates* est) {
+// The carried fix errors get their stationary sigma gm_sigma_rad.
+void AddDiagonalPrior(const Prior& prior, int k0, double gm_sigma_rad, ceres::Problem* problem,
+                      Estimates* est) {
   if (prior.sigma_psi > 0.0)
     problem->AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
                                   new PriorFactor<1>{{prior.psi}, {1.0 / prior.sigma_psi}}),
@@ -207,6 +261,10 @@ void AddDiagonalPrior(const Prior& prior, int k0, ceres::Problem* problem, Estim
       new ceres::AutoDiffCostFunction<PriorFactor<2>, 2, 2>(new PriorFactor<2>{
           {prior.east, prior.north}, {1.0 / prior.sigma_pos, 1.0 / prior.sigma_pos}}),
       nullptr, est->pos[static_cast<std::size_t>(k0)].data());
+  for (std::size_t i = 0; i < prior.gm_fix.size(); ++i)
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
+                                  new PriorFactor<1>{{prior.gm_mean[i]}, {1.0 / gm_sigma_rad}}),
+                              nullptr, &est->gm[static_cast<std::size_t>(prior.gm_fix[i])]);
 }
 
 // Builds and solves the chain over states [k0, k1] with `prior` on k0, then
@@ -220,21 +278,26 @@ void AddWindowPriors(const Chain& pr, int k0, const Prior& prior, ceres::Problem
   const auto& o = pr.opt;
   auto* psi = est->psi.data();
   auto* bias = est->bias.data();
-  Eigen::LLT<Eigen::Matrix4d> llt;
-  if (prior.has_covariance) {
+  const auto n = static_cast<Eigen::Index>(4 + prior.gm_fix.size());
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  if (prior.has_covariance && prior.covariance.rows() == n) {
     // Jitter keeps the inverse finite when a direction is (nearly) exact.
-    const Eigen::Matrix4d c = prior.covariance + 1e-18 * Eigen::Matrix4d::Identity();
+    const Eigen::MatrixXd c = prior.covariance + 1e-18 * Eigen::MatrixXd::Identity(n, n);
     llt.compute(c.inverse());
   }
-  if (prior.has_covariance && llt.info() == Eigen::Success) {
-    auto* f = new JointPriorFactor;
-    f->mean << prior.psi, prior.bias, prior.east, prior.north;
-    f->sqrt_info = llt.matrixL().transpose();
-    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<JointPriorFactor, 4, 1, 1, 2>(f),
-                              nullptr, &psi[k0], &bias[k0],
-                              est->pos[static_cast<std::size_t>(k0)].data());
+  if (prior.has_covariance && prior.covariance.rows() == n && llt.info() == Eigen::Success) {
+    Eigen::VectorXd mean(n);
+    mean.head<4>() << prior.psi, prior.bias, prior.east, prior.north;
+    std::vector<double*> blocks = {&psi[k0], &bias[k0],
+                                   est->pos[static_cast<std::size_t>(k0)].data()};
+    for (std::size_t i = 0; i < prior.gm_fix.size(); ++i) {
+      mean[static_cast<Eigen::Index>(4 + i)] = prior.gm_mean[i];
+      blocks.push_back(&est->gm[static_cast<std::size_t>(prior.gm_fix[i])]);
+    }
+    problem->AddResidualBlock(new JointPriorFactor(mean, llt.matrixL().transpose()), nullptr,
+                              blocks);
   } else {
-    AddDiagonalPrior(prior, k0, problem, est);
+    AddDiagonalPrior(prior, k0, o.fix_error_gm_sigma_deg * kDegToRad, problem, est);
   }
   if (pr.estimate_scale)
     problem->AddResidualBlock(
@@ -274,21 +337,42 @@ void AddChainFactors(const Chain& pr, int k0, int k1, ceres::Problem* problem, E
 
 // Heading fixes not yet marked bad and position fixes inside the window; returns the heading
 // fixes' residual blocks so that contradicted ones can be removed later.
-std::vector<std::pair<std::size_t, ceres::ResidualBlockId>> AddFixFactors(const Chain& pr, int k0,
-                                                                          int k1,
-                                                                          ceres::Problem* problem,
-                                                                          Estimates* est) {
+std::vector<std::pair<std::size_t, ceres::ResidualBlockId>> AddFixFactors(
+    const Chain& pr, int k0, int k1, const Prior& prior, ceres::Problem* problem, Estimates* est) {
   const auto& o = pr.opt;
   auto* psi = est->psi.data();
   std::vector<std::pair<std::size_t, ceres::ResidualBlockId>> fix_blocks;
+  const auto in_window = [&](const Fix& f) { return f.k >= k0 && f.k + 1 <= k1; };
   for (std::size_t j = 0; j < pr.headings.size(); ++j) {
     const Fix& f = pr.headings[j];
-    if (f.k < k0 || f.k + 1 > k1 || (*pr.fix_bad)[j]) continue;
+    if (!in_window(f)) continue;
+    const bool gm = f.gm_stream >= 0;
+    double* e = &est->gm[j];
+    if (gm) {
+      // The error process runs on through rejected fixes; it links to the
+      // previous fix of the stream when the window holds it or carries it in
+      // its prior, else it starts stationary.
+      const int prev = f.gm_prev;
+      const bool linked = prev >= 0 && (in_window(pr.headings[static_cast<std::size_t>(prev)]) ||
+                                        std::find(prior.gm_fix.begin(), prior.gm_fix.end(), prev) !=
+                                            prior.gm_fix.end());
+      if (linked)
+        problem->AddResidualBlock(new ceres::AutoDiffCostFunction<GaussMarkovFactor, 1, 1, 1>(
+                                      new GaussMarkovFactor{f.gm_phi, f.gm_inv_sigma}),
+                                  nullptr, &est->gm[static_cast<std::size_t>(prev)], e);
+      else
+        problem->AddResidualBlock(
+            new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
+                new PriorFactor<1>{{0.0}, {1.0 / (o.fix_error_gm_sigma_deg * kDegToRad)}}),
+            nullptr, e);
+    }
+    if ((*pr.fix_bad)[j]) continue;
     ceres::LossFunction* loss =
         o.heading_huber > 0.0 ? new ceres::HuberLoss(o.heading_huber) : nullptr;
+    auto* factor = new HeadingFactor(f.alpha, f.value, gm ? f.sigma_white : f.sigma, gm);
     fix_blocks.emplace_back(
-        j, problem->AddResidualBlock(new HeadingFactor(f.alpha, f.value, f.sigma), loss, &psi[f.k],
-                                     &psi[f.k + 1]));
+        j, gm ? problem->AddResidualBlock(factor, loss, &psi[f.k], &psi[f.k + 1], e)
+              : problem->AddResidualBlock(factor, loss, &psi[f.k], &psi[f.k + 1]));
   }
   for (const Fix& f : pr.positions) {
     if (f.k < k0 || f.k + 1 > k1) continue;
@@ -339,12 +423,12 @@ void SolveRejectingFixes(const Chain& pr, ceres::Problem* problem,
   if (!out->converged) out->message = "ceres: " + sum.message;
 }
 
-// Heading variances of states var_k0..var_k1 and, with marginal_k >= 0, the marginal of that
-// state (the next window's prior); var_k0/var_k1 are already clipped to the window.
+// Heading variances of states var_k0..var_k1 and, with marginal_k >= 0, the joint marginal of
+// that state and of the fix errors out->marginal.gm_fix (the next window's prior); var_k0/var_k1
+// are already clipped to the window.
 void ComputeWindowCovariances(const Chain& pr, int k0, int marginal_k, int var_k0, int var_k1,
                               ceres::Problem* problem, Estimates* est, WindowOutcome* out) {
   auto* psi = est->psi.data();
-  auto* bias = est->bias.data();
   const bool marginal = marginal_k >= 0;
   ceres::Covariance::Options copt;
   copt.algorithm_type = ceres::SPARSE_QR;
@@ -352,15 +436,19 @@ void ComputeWindowCovariances(const Chain& pr, int k0, int marginal_k, int var_k
   ceres::Covariance cov(copt);
   std::vector<std::pair<const double*, const double*>> blocks;
   for (int k = var_k0; k <= var_k1; ++k) blocks.emplace_back(&psi[k], &psi[k]);
-  double* pm = marginal ? est->pos[static_cast<std::size_t>(marginal_k)].data() : nullptr;
+  // The marginal's blocks in the order of its vector: psi, b, p (2), errors.
+  std::vector<std::pair<double*, int>> mb;
   if (marginal) {
-    if (marginal_k < var_k0 || marginal_k > var_k1)
-      blocks.emplace_back(&psi[marginal_k], &psi[marginal_k]);
-    blocks.emplace_back(&bias[marginal_k], &bias[marginal_k]);
-    blocks.emplace_back(pm, pm);
-    blocks.emplace_back(&psi[marginal_k], &bias[marginal_k]);
-    blocks.emplace_back(&psi[marginal_k], pm);
-    blocks.emplace_back(&bias[marginal_k], pm);
+    const auto um = static_cast<std::size_t>(marginal_k);
+    mb = {{&psi[marginal_k], 1}, {&est->bias[um], 1}, {est->pos[um].data(), 2}};
+    for (const int j : out->marginal.gm_fix)
+      mb.emplace_back(&est->gm[static_cast<std::size_t>(j)], 1);
+    for (std::size_t i = 0; i < mb.size(); ++i)
+      for (std::size_t j = i; j < mb.size(); ++j) {
+        const bool psi_var_listed =
+            i == 0 && j == 0 && marginal_k >= var_k0 && marginal_k <= var_k1;
+        if (!psi_var_listed) blocks.emplace_back(mb[i].first, mb[j].first);
+      }
   }
   if (!cov.Compute(blocks, problem)) {
     out->message += (out->message.empty() ? "" : "; ") + std::string("covariance failed");
@@ -376,26 +464,23 @@ void ComputeWindowCovariances(const Chain& pr, int k0, int marginal_k, int var_k
     out->var_psi[static_cast<std::size_t>(k - k0)] = v;
   }
   if (!marginal) return;
-  cov.GetCovarianceBlock(&psi[marginal_k], &psi[marginal_k], &v);
-  out->marginal.sigma_psi = std::sqrt(v);
-  cov.GetCovarianceBlock(&bias[marginal_k], &bias[marginal_k], &v);
-  out->marginal.sigma_bias = std::sqrt(v);
-  double p2[4];
-  cov.GetCovarianceBlock(pm, pm, p2);
-  out->marginal.sigma_pos = std::sqrt(std::max(p2[0], p2[3]));
-  double c_pb = 0.0, c_pp[2], c_bp[2];
-  cov.GetCovarianceBlock(&psi[marginal_k], &bias[marginal_k], &c_pb);
-  cov.GetCovarianceBlock(&psi[marginal_k], pm, c_pp);
-  cov.GetCovarianceBlock(&bias[marginal_k], pm, c_bp);
-  Eigen::Matrix4d& C = out->marginal.covariance;
-  C(0, 0) = out->marginal.sigma_psi * out->marginal.sigma_psi;
-  C(1, 1) = out->marginal.sigma_bias * out->marginal.sigma_bias;
-  C(0, 1) = C(1, 0) = c_pb;
-  for (int i = 0; i < 2; ++i) {
-    C(0, 2 + i) = C(2 + i, 0) = c_pp[i];
-    C(1, 2 + i) = C(2 + i, 1) = c_bp[i];
-    for (int j = 0; j < 2; ++j) C(2 + i, 2 + j) = p2[2 * i + j];
-  }
+  const int n = 2 + static_cast<int>(mb.size());
+  Eigen::MatrixXd& C = out->marginal.covariance;
+  C.setZero(n, n);
+  std::vector<int> offset(mb.size(), 0);
+  for (std::size_t i = 1; i < mb.size(); ++i) offset[i] = offset[i - 1] + mb[i - 1].second;
+  for (std::size_t i = 0; i < mb.size(); ++i)
+    for (std::size_t j = i; j < mb.size(); ++j) {
+      double c[4];  // row-major size_i x size_j
+      cov.GetCovarianceBlock(mb[i].first, mb[j].first, c);
+      for (int a = 0; a < mb[i].second; ++a)
+        for (int b = 0; b < mb[j].second; ++b)
+          C(offset[i] + a, offset[j] + b) = C(offset[j] + b, offset[i] + a) =
+              c[a * mb[j].second + b];
+    }
+  out->marginal.sigma_psi = std::sqrt(C(0, 0));
+  out->marginal.sigma_bias = std::sqrt(C(1, 1));
+  out->marginal.sigma_pos = std::sqrt(std::max(C(2, 2), C(3, 3)));
   out->marginal.has_covariance = true;
 }
 
@@ -416,7 +501,7 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
 
   AddWindowPriors(pr, k0, prior, &problem, est);
   AddChainFactors(pr, k0, k1, &problem, est);
-  auto fix_blocks = AddFixFactors(pr, k0, k1, &problem, est);
+  auto fix_blocks = AddFixFactors(pr, k0, k1, prior, &problem, est);
   SolveRejectingFixes(pr, &problem, &fix_blocks, est, &out);
 
   const int n = k1 - k0 + 1;
@@ -431,6 +516,21 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
     out.marginal.bias = bias[marginal_k];
     out.marginal.east = est->pos[static_cast<std::size_t>(marginal_k)][0];
     out.marginal.north = est->pos[static_cast<std::size_t>(marginal_k)][1];
+    // Per stream the last fix before marginal_k: the next window's first
+    // fixes link to its error (it is in this window or carried by its prior).
+    std::vector<int> last;
+    for (std::size_t j = 0; j < pr.headings.size(); ++j) {
+      const Fix& f = pr.headings[j];
+      if (f.gm_stream < 0 || f.k >= marginal_k) continue;
+      if (f.gm_stream >= static_cast<int>(last.size()))
+        last.resize(static_cast<std::size_t>(f.gm_stream) + 1, -1);
+      last[static_cast<std::size_t>(f.gm_stream)] = static_cast<int>(j);
+    }
+    for (const int j : last) {
+      if (j < 0) continue;
+      out.marginal.gm_fix.push_back(j);
+      out.marginal.gm_mean.push_back(est->gm[static_cast<std::size_t>(j)]);
+    }
   }
 
   ComputeWindowCovariances(pr, k0, marginal_k, var_k0, var_k1, &problem, est, &out);
@@ -641,6 +741,34 @@ int MarkStandstills(const GaoSmootherOptions& o, const std::vector<double>& time
   return first_still_end;
 }
 
+// The Gauss-Markov chain of each stream's fix errors (hfix in time order):
+// the white part of each fix's sigma, the link to the stream's previous fix.
+void LinkFixErrors(const GaoSmootherOptions& o, const std::vector<int>& stream,
+                   const std::vector<double>& fix_t, std::vector<Fix>* hfix) {
+  const double s_gm = o.fix_error_gm_sigma_deg * kDegToRad;
+  const double floor = o.heading_sigma_floor_deg * kDegToRad;
+  std::vector<int> streams = stream;
+  std::sort(streams.begin(), streams.end());
+  streams.erase(std::unique(streams.begin(), streams.end()), streams.end());
+  std::vector<int> last(streams.size(), -1);
+  for (std::size_t j = 0; j < hfix->size(); ++j) {
+    Fix& f = (*hfix)[j];
+    const auto si = static_cast<std::size_t>(
+        std::lower_bound(streams.begin(), streams.end(), stream[j]) - streams.begin());
+    f.gm_stream = static_cast<int>(si);
+    f.sigma_white = std::max(std::sqrt(std::max(0.0, f.sigma * f.sigma - s_gm * s_gm)), floor);
+    f.sigma = std::hypot(f.sigma_white, s_gm);  // a fix below sigma_gm still carries the error
+    f.gm_prev = last[si];
+    if (f.gm_prev >= 0) {
+      const double dt = fix_t[j] - fix_t[static_cast<std::size_t>(f.gm_prev)];
+      f.gm_phi = std::exp(-dt / o.fix_error_gm_time_s);
+      // Fixes at one instant share the error up to a tiny jitter.
+      f.gm_inv_sigma = 1.0 / (s_gm * std::max(std::sqrt(1.0 - f.gm_phi * f.gm_phi), 1e-4));
+    }
+    last[si] = static_cast<int>(j);
+  }
+}
+
 // 3. Heading and position fixes onto the step grid (rejected ones counted);
 // heading sigmas inflated for fix errors shared over fix_error_correlation_s.
 void PlaceFixes(const GaoSmootherOptions& o, const std::vector<HeadingMeasurement>& headings,
@@ -662,6 +790,7 @@ void PlaceFixes(const GaoSmootherOptions& o, const std::vector<HeadingMeasuremen
     return true;
   };
   std::vector<HeadingMeasurement> hs = headings;
+  std::vector<int> headings_stream;  // per placed fix
   std::sort(hs.begin(), hs.end(), [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
   for (const auto& h : hs) {
     const bool status_ok = h.status == HeadingMeasurement::Status::kFixed ||
@@ -676,6 +805,7 @@ void PlaceFixes(const GaoSmootherOptions& o, const std::vector<HeadingMeasuremen
     f.sigma = std::max(h.sigma_deg, o.heading_sigma_floor_deg) * kDegToRad;
     hfix.push_back(f);
     hfix_time.push_back(h.time_s);
+    headings_stream.push_back(h.stream);
   }
   for (const auto& p : positions) {
     Fix f;
@@ -703,6 +833,7 @@ void PlaceFixes(const GaoSmootherOptions& o, const std::vector<HeadingMeasuremen
     for (std::size_t j = 0; j < hfix.size(); ++j) hfix[j].sigma = sigma[j];
   }
   sm.position_fixes_used = static_cast<int>(pfix.size());
+  if (o.fix_error_gm_sigma_deg > 0.0) LinkFixErrors(o, headings_stream, hfix_time, &hfix);
 }
 
 // 4. Alignment at the opening standstill: gyro offset from the mean rate,
@@ -763,6 +894,7 @@ Estimates InitialValues(const GaoSmootherOptions& o, const Chain& pr,
   est.psi.assign(static_cast<std::size_t>(num_states), 0.0);
   est.bias.assign(static_cast<std::size_t>(num_states), prior.bias);
   est.pos.assign(static_cast<std::size_t>(num_states), {prior.east, prior.north});
+  est.gm.assign(hfix.size(), 0.0);
   est.scale = o.odometry_scale;
   Propagate(pr, 0, num_states - 1, &est);
   if (!hfix.empty() && causal) {
@@ -899,6 +1031,11 @@ bool GaoSmootherOptions::IsValid(std::string* why) const {
   if (!(heading_sigma_floor_deg > 0.0)) return fail("heading_sigma_floor_deg must be > 0");
   if (!(fix_error_correlation_s >= 0.0) || !std::isfinite(fix_error_correlation_s))
     return fail("fix_error_correlation_s must be finite and >= 0");
+  if (!(fix_error_gm_sigma_deg >= 0.0) || !std::isfinite(fix_error_gm_sigma_deg) ||
+      !(fix_error_gm_time_s > 0.0) || !std::isfinite(fix_error_gm_time_s))
+    return fail("fix errors: fix_error_gm_sigma_deg finite and >= 0, fix_error_gm_time_s > 0");
+  if (fix_error_gm_sigma_deg > 0.0 && fix_error_correlation_s > 0.0)
+    return fail("fix_error_gm_sigma_deg and fix_error_correlation_s exclude each other");
   if (!(zaru_sigma_dps > 0.0)) return fail("zaru_sigma_dps must be > 0");
   if (!batch &&
       (window_steps < 2 || window_advance_steps < 1 || window_advance_steps >= window_steps))

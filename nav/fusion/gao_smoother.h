@@ -23,6 +23,10 @@ struct HeadingMeasurement {
   double heading_deg = 0.0;  // of the antenna baseline, from north clockwise
   double sigma_deg = 0.0;    // 1-sigma, > 0
   Status status = Status::kNone;
+  // Fixes of one stream (one antenna pair / receiver) share the Gauss-Markov
+  // error state of GaoSmootherOptions::fix_error_gm_sigma_deg; streams are
+  // independent.
+  int stream = 0;
 };
 
 // An optional GNSS position in the smoother's local east/north frame, whose
@@ -71,6 +75,20 @@ struct GaoSmootherOptions {
   // Without it a standstill of fixes with a 0.4 deg common error reported a
   // ~0.1 deg sigma.
   double fix_error_correlation_s = 0.0;
+  // Time-correlated fix errors as a state: each stream's fix error is a
+  // first-order Gauss-Markov process e (sigma fix_error_gm_sigma_deg,
+  // correlation time fix_error_gm_time_s) plus a white rest, and the fix's
+  // sigma is the total: the white part is sqrt(sigma^2 - sigma_gm^2), at
+  // least heading_sigma_floor_deg. One state e_j per fix, e_{j+1} = phi e_j
+  // + w, phi = exp(-dt / tau), var w = sigma_gm^2 (1 - phi^2); the fix
+  // measures heading + e_j. Fixes seconds apart then carry one error between
+  // them (a standstill's fixes count as about one), fixes tau apart are
+  // nearly independent, and the sliding window carries each stream's last e
+  // in its joint prior. 0 = white fixes (default: our dual-GNSS sigma is per
+  // epoch; set it when fixes repeat multipath, e.g. 0.4 deg / 300 s standing,
+  // benchmarks/results/gao_fused_sigma.md). Excludes fix_error_correlation_s.
+  double fix_error_gm_sigma_deg = 0.0;
+  double fix_error_gm_time_s = 60.0;
   // Huber loss width on the whitened heading residual; <= 0 disables.
   double heading_huber = 3.0;
 
