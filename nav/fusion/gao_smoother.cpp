@@ -464,11 +464,11 @@ void ComputeWindowCovariances(const Chain& pr, int k0, int marginal_k, int var_k
     out->var_psi[static_cast<std::size_t>(k - k0)] = v;
   }
   if (!marginal) return;
-  const int n = 2 + static_cast<int>(mb.size());
-  Eigen::MatrixXd& C = out->marginal.covariance;
-  C.setZero(n, n);
   std::vector<int> offset(mb.size(), 0);
   for (std::size_t i = 1; i < mb.size(); ++i) offset[i] = offset[i - 1] + mb[i - 1].second;
+  const int n = offset.back() + mb.back().second;  // 4 + the carried errors
+  Eigen::MatrixXd& C = out->marginal.covariance;
+  C.setZero(n, n);
   for (std::size_t i = 0; i < mb.size(); ++i)
     for (std::size_t j = i; j < mb.size(); ++j) {
       double c[4];  // row-major size_i x size_j
