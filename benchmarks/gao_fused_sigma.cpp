@@ -13,7 +13,7 @@
 // Also the smoother with white fixes assumed (fix_error_gm_sigma_deg = 0),
 // to show what the Gauss-Markov state changes. Prints a Markdown report.
 //
-//   gao_fused_sigma [--runs-dr N] [--runs-fix N] [--seed S] [--no-causal]
+//   gao_fused_sigma [--runs-dr N] [--runs-fix N] [--seed S] [--no-causal | --causal-only]
 //                   [--causal-window-steps W]
 // Exit code 0 if every criterion holds for both estimators, 1 if not, 2 on
 // bad usage.
@@ -126,9 +126,9 @@ bool InCoverageBand(double c) { return c >= 0.90 && c <= 0.98; }
 }  // namespace
 
 int main(int argc, char** argv) {
-  int runs_dr = 100, runs_fix = 50, window = 100;
+  int runs_dr = 100, runs_fix = 50, window = 30;
   unsigned long long seed = 1;
-  bool with_causal = true;
+  bool with_causal = true, causal_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--runs-dr" && i + 1 < argc) {
@@ -139,14 +139,20 @@ int main(int argc, char** argv) {
       seed = std::strtoull(argv[++i], nullptr, 10);
     } else if (a == "--no-causal") {
       with_causal = false;
+    } else if (a == "--causal-only") {
+      causal_only = true;
     } else if (a == "--causal-window-steps" && i + 1 < argc) {
       window = std::atoi(argv[++i]);
     } else {
       std::fprintf(stderr,
-                   "usage: gao_fused_sigma [--runs-dr N] [--runs-fix N] [--seed S] [--no-causal] "
-                   "[--causal-window-steps W]\n");
+                   "usage: gao_fused_sigma [--runs-dr N] [--runs-fix N] [--seed S] [--no-causal | "
+                   "--causal-only] [--causal-window-steps W]\n");
       return 2;
     }
+  }
+  if (causal_only && !with_causal) {
+    std::fprintf(stderr, "--no-causal and --causal-only exclude each other\n");
+    return 2;
   }
   if (runs_dr < 2 || runs_fix < 2 || window < 2 || window > 100000) {
     std::fprintf(stderr,
@@ -165,8 +171,10 @@ int main(int argc, char** argv) {
   const double pred = dr.GyroOnlyGrowthSigmaDeg(outage_s);
   const double eq3 = dr.paper().FarBudget().sigma_pos_m;
 
-  std::printf("## Fused heading sigma: %d dead-reckoning runs, %d runs with fixes, seed %llu\n\n",
-              runs_dr, runs_fix, seed);
+  std::printf(
+      "## Fused heading sigma: %d dead-reckoning runs, %d runs with fixes, seed %llu, causal "
+      "window %d steps\n\n",
+      runs_dr, runs_fix, seed, window);
   std::printf(
       "Dead reckoning: standstill fixes at 1 Hz for t < %.1f s with a Gauss-Markov error "
       "(%.2f deg, tau %.0f s, stratified start) plus %.2f deg white, then none. Fixes "
@@ -188,9 +196,10 @@ int main(int argc, char** argv) {
     const char* name;
     bool causal, model, judged;
   };
-  std::vector<Config> configs = {{"smoother (batch)", false, true, true}};
+  std::vector<Config> configs;
+  if (!causal_only) configs.push_back({"smoother (batch)", false, true, true});
   if (with_causal) configs.push_back({"causal (lag 0)", true, true, true});
-  configs.push_back({"smoother, fixes taken as white", false, false, false});
+  if (!causal_only) configs.push_back({"smoother, fixes taken as white", false, false, false});
   for (const Config& c : configs) {
     const DrFigures d = RunDeadReckoning(dr, runs_dr, seed, c.causal, c.model, window);
     const FixFigures f = RunFixesThroughout(fx, runs_fix, seed, c.causal, c.model, window);

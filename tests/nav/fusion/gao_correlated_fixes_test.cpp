@@ -4,12 +4,15 @@
 // dead-reckons. Averaged as independent, 9 fixes of sigma 0.4 report 0.13 deg
 // and the true 0.4 deg error is outside 2 sigma; with
 // fix_error_correlation_s covering the standstill they count as one fix and
-// 2 sigma covers the error through the dead reckoning.
+// 2 sigma covers the error through the dead reckoning. The Gauss-Markov error
+// state (fix_error_gm_sigma_deg) does the same from a model of the error, in
+// batch and in the causal window, which carries the state in its prior.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "dualheading/io/angles.h"
@@ -57,6 +60,63 @@ TEST(GaoCorrelatedFixes, SharedStandstillErrorIsCoveredBySigma) {
       EXPECT_GT(coverage, 0.99) << coverage;
     }
   }
+}
+
+// The standstill case with the error modelled as a Gauss-Markov state (0.4
+// deg, tau 300 s: nearly constant over the 9 s): sigma is one fix's worth in
+// batch and causal mode alike (the causal window reported 0.13 deg when its
+// prior dropped the error state: each fix then looked independent).
+TEST(GaoCorrelatedFixes, GaussMarkovStateCoversTheSharedErrorInBatchAndCausalMode) {
+  test::GaoSimulation sim;
+  sim.fix_sigma_deg = 0.02;
+  sim.duration_s = 60.0;
+  sim.Generate();
+  std::vector<HeadingMeasurement> fixes;
+  for (auto h : sim.fixes) {
+    if (h.time_s >= 10.0) continue;
+    h.heading_deg = io::Wrap360_deg(h.heading_deg + 0.4);
+    h.sigma_deg = std::hypot(0.4, 0.02);
+    fixes.push_back(h);
+  }
+  for (const bool causal : {false, true}) {
+    auto o = sim.SmootherOptions();
+    o.fix_error_gm_sigma_deg = 0.4;
+    o.fix_error_gm_time_s = 300.0;
+    if (causal) {
+      o.batch = false;
+      o.window_steps = 30;
+      o.window_advance_steps = 1;
+      o.output_lag_steps = 0;
+    }
+    const auto r = GaoSmoother(o).Run(sim.imu, sim.wheels, fixes);
+    ASSERT_TRUE(r.summary.usable) << r.summary.BriefReport();
+    double max_z = 0.0, sigma_at_30 = 0.0;
+    for (const auto& s : r.states) {
+      if (s.time_s < 12.0) continue;
+      const double err = io::AngleDiff_deg(s.heading_deg, sim.TrueHeadingDeg(s.time_s));
+      max_z = std::max(max_z, std::abs(err) / s.sigma_heading_deg);
+      if (std::abs(s.time_s - 30.0) < 1e-6) sigma_at_30 = s.sigma_heading_deg;
+    }
+    std::printf("%s: sigma at 30 s %.3f deg, max |error| / sigma %.2f\n",
+                causal ? "causal" : "batch", sigma_at_30, max_z);
+    EXPECT_NEAR(sigma_at_30, 0.4, 0.04);
+    EXPECT_LT(max_z, 1.5);  // the 0.4 deg error is about 1 sigma
+  }
+}
+
+TEST(GaoCorrelatedFixes, GaussMarkovOptionsAreChecked) {
+  GaoSmoother::Options o;
+  std::string why;
+  o.fix_error_gm_sigma_deg = 0.2;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.fix_error_correlation_s = 5.0;  // two models of one error
+  EXPECT_FALSE(o.IsValid(&why));
+  o.fix_error_correlation_s = 0.0;
+  o.fix_error_gm_time_s = 0.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  o.fix_error_gm_time_s = 60.0;
+  o.fix_error_gm_sigma_deg = -1.0;
+  EXPECT_FALSE(o.IsValid(&why));
 }
 
 }  // namespace
