@@ -79,7 +79,8 @@ struct GaoSmootherOptions {
   // first-order Gauss-Markov process e (sigma fix_error_gm_sigma_deg,
   // correlation time fix_error_gm_time_s) plus a white rest, and the fix's
   // sigma is the total: the white part is sqrt(sigma^2 - sigma_gm^2), at
-  // least heading_sigma_floor_deg. One state e_j per fix, e_{j+1} = phi e_j
+  // least heading_sigma_floor_deg (a fix reporting less than sigma_gm is
+  // taken as sigma_gm plus that floor). One state e_j per fix, e_{j+1} = phi e_j
   // + w, phi = exp(-dt / tau), var w = sigma_gm^2 (1 - phi^2); the fix
   // measures heading + e_j. Fixes seconds apart then carry one error between
   // them (a standstill's fixes count as about one), fixes tau apart are
