@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <string>
 
 #include "dualheading/io/angles.h"
@@ -107,9 +108,15 @@ void ExpectWrongLengthWarned(const std::string& pair, const std::string& length,
   const std::string out = test::TmpPath("length_wrong.csv");
   const auto run = test::RunCliCapturingStderr("solve" + pair + " --baseline-length " + length +
                                                " --output " + out);
-  char fit[64];
-  std::snprintf(fit, sizeof fit, "the data fit a baseline of %.2f", true_length_m);
-  EXPECT_NE(run.err.find(std::string("warning: ") + fit), std::string::npos) << length << run.err;
+  // The length the data fit, within its sigma (and 2 mm) of the truth: read
+  // as a number (0.9999 for a true 1 m would fail a text match on "1.00").
+  std::smatch fit;
+  ASSERT_TRUE(std::regex_search(
+      run.err, fit, std::regex("warning: the data fit a baseline of ([0-9.]+) \\+- ([0-9.]+) m")))
+      << length << run.err;
+  EXPECT_NEAR(std::stod(fit[1].str()), true_length_m,
+              std::max(0.002, 3.0 * std::stod(fit[2].str())))
+      << run.err;
   EXPECT_NE(run.err.find("not --baseline-length " + length), std::string::npos) << run.err;
   int fixed = 0;
   for (const auto& r : io::HeadingCsv::Read(out)) {

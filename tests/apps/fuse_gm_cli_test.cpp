@@ -74,6 +74,15 @@ TEST(FuseGmCli, GaussMarkovFixErrorGivesOneFixWorthOfSigma) {
       test::TmpPath("fuse_gm_both.csv"));
   EXPECT_EQ(both.exit_code, 2) << both.err;
   EXPECT_NE(both.err.find("exclude each other"), std::string::npos) << both.err;
+  // The causal filter has no fix-error state: refused, not silently ignored.
+  const std::string causal_base =
+      "fuse --imu " + imu + " --wheels " + wheels + " --heading " + heading + " --causal";
+  for (const std::string option : {" --fix-gm-sigma-deg 0.4", " --fix-gm-time-s 300"}) {
+    const auto causal = test::RunCliCapturingStderr(causal_base + option + " --output " +
+                                                    test::TmpPath("fuse_gm_causal.csv"));
+    EXPECT_EQ(causal.exit_code, 2) << option << causal.err;
+    EXPECT_NE(causal.err.find("excludes"), std::string::npos) << causal.err;
+  }
 }
 
 }  // namespace
