@@ -18,6 +18,7 @@
 #include "dualheading/solver/dd/cramer_rao.h"
 #include "dualheading/solver/heading/ambiguity_validation.h"
 #include "dualheading/solver/heading/free_length_fit.h"
+#include "dualheading/solver/heading/sphere_fit.h"
 
 namespace dualheading::solver {
 namespace tracker_detail {
@@ -114,24 +115,10 @@ Fit FitWithIntegers(const DdSystem& system, const std::vector<Combo>& combos,
     g += hw.transpose() * yw;
     c += yw.squaredNorm();
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(fit.normal);
-  if (eig.info() != Eigen::Success) return fit;
-  const Eigen::Vector3d lam = eig.eigenvalues();  // ascending
-  const Eigen::Vector3d gh = eig.eigenvectors().transpose() * g;
-  auto b_of = [&](double t) {  // t = lambda_min - mu > 0
-    Eigen::Vector3d x;
-    for (int i = 0; i < 3; ++i) x(i) = gh(i) / (lam(i) - lam(0) + t);
-    return Eigen::Vector3d(eig.eigenvectors() * x);
-  };
-  double lo = std::abs(gh(0)) / length_m, hi = g.norm() / length_m;
-  if (!(hi > 0.0)) return fit;
-  lo = std::max(lo, 1e-12 * hi);
-  for (int it = 0; it < 200 && hi - lo > 1e-13 * hi; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (b_of(mid).norm() > length_m ? lo : hi) = mid;
-  }
-  Eigen::Vector3d b = b_of(0.5 * (lo + hi));
-  b *= length_m / b.norm();
+  const SphereFit sphere = SphereFit::Minimize(
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(fit.normal), g, c, length_m);
+  if (!sphere.ok) return fit;
+  Eigen::Vector3d b = sphere.b;
   (void)b_start;
   double prior = 0.0;
   if (length_sigma_m > 0.0) {
