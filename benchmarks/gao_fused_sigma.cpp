@@ -1,8 +1,9 @@
 // Monte-Carlo of the fused heading's accuracy and the honesty of its sigma
 // (issue 15) on the paper's simulated loop (nav::FusedHeadingExperiment:
 // Table I gyro stamped at the end of each 5 ms interval, 50 Hz wheel ticks),
-// for the smoother (one batch) and the causal estimator (lag 0, window
-// advancing one step):
+// for the smoother (one batch) and the two causal estimators - the live
+// chain's nav::OnlineHeadingFilter and the smoother's window at lag 0
+// advancing one step:
 //   - dead reckoning after a standstill alignment: nine standstill fixes
 //     sharing one 0.4 deg error; 2-sigma coverage while driving and the
 //     position error at the farthest point against eq. 3;
@@ -10,13 +11,18 @@
 //     white) with a 60 s outage: heading RMSE against the per-fix sigma,
 //     2-sigma coverage with fixes and inside the outage, and the outage's
 //     growth against the gyro-only prediction.
-// Also the smoother with white fixes assumed (fix_error_gm_sigma_deg = 0),
-// to show what the Gauss-Markov state changes. Prints a Markdown report.
+// Those are told the simulated model. Also, not judged: the filter and the
+// smoother with their default options (white fixes while moving, one error
+// per standstill) and the smoother with every fix taken as independent, to
+// show what the model changes. Prints a Markdown report.
 //
 //   gao_fused_sigma [--runs-dr N] [--runs-fix N] [--seed S] [--no-causal | --causal-only]
-//                   [--causal-window-steps W]
-// Exit code 0 if every criterion holds for both estimators, 1 if not, 2 on
-// bad usage.
+//                   [--no-lag0] [--white-fixes] [--causal-window-steps W]
+// --no-lag0 leaves the smoother's lag-0 row out (~2.6 s of CPU per run).
+// --white-fixes: the fixes throughout are white (0.1 deg, no Gauss-Markov
+// part), the case of the issue's own numbers.
+// Exit code 0 if every criterion holds for every judged estimator, 1 if not,
+// 2 on bad usage.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -32,6 +38,16 @@ namespace {
 
 using dualheading::nav::FusedHeadingExperiment;
 using dualheading::nav::FusedHeadingRun;
+using dualheading::nav::GaoSmootherOptions;
+
+// One row's estimator: the smoother (batch or lag 0) or the online filter.
+struct Estimator {
+  GaoSmootherOptions smoother;
+  bool filter = false;
+  FusedHeadingRun Run(const FusedHeadingExperiment& ex, unsigned long long seed, double e0) const {
+    return filter ? ex.Run(seed, e0, ex.FilterOptions(smoother)) : ex.Run(seed, e0, smoother);
+  }
+};
 
 double Rms(const std::vector<double>& v) {
   double s = 0.0;
@@ -73,16 +89,15 @@ struct FixFigures {
 };
 
 DrFigures RunDeadReckoning(const FusedHeadingExperiment& ex, int runs, unsigned long long seed,
-                           bool causal, bool model, int window) {
+                           Estimator est) {
   DrFigures f;
-  const auto opt = ex.EstimatorOptions(causal, model, window);
   // Stratified start errors: the RMS of the dominant eq. 1 term does not
   // scatter with the draw (see benchmarks/gao_monte_carlo.cpp).
   const std::vector<double> e0 = ex.paper().HeadingErrors(runs, /*stratified=*/true, seed);
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < runs; ++i) {
-    const FusedHeadingRun r = ex.Run(seed * 1000003ULL + static_cast<unsigned long long>(i),
-                                     e0[static_cast<std::size_t>(i)], opt);
+    const FusedHeadingRun r = est.Run(ex, seed * 1000003ULL + static_cast<unsigned long long>(i),
+                                      e0[static_cast<std::size_t>(i)]);
     if (!r.ok) {
       std::fprintf(stderr, "dead-reckoning run %d: %s\n", i, r.message.c_str());
       ++f.failed;
@@ -98,16 +113,15 @@ DrFigures RunDeadReckoning(const FusedHeadingExperiment& ex, int runs, unsigned 
 }
 
 FixFigures RunFixesThroughout(const FusedHeadingExperiment& ex, int runs, unsigned long long seed,
-                              bool causal, bool model, int window) {
+                              Estimator est) {
   FixFigures f;
-  const auto opt = ex.EstimatorOptions(causal, model, window);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n01(0.0, 1.0);
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < runs; ++i) {
     const double e0 = ex.scenario().fix_error.gm_sigma_deg * n01(rng);
     const FusedHeadingRun r =
-        ex.Run(seed * 2000003ULL + static_cast<unsigned long long>(i), e0, opt);
+        est.Run(ex, seed * 2000003ULL + static_cast<unsigned long long>(i), e0);
     if (!r.ok) {
       std::fprintf(stderr, "fixes-throughout run %d: %s\n", i, r.message.c_str());
       ++f.failed;
@@ -128,7 +142,7 @@ bool InCoverageBand(double c) { return c >= 0.90 && c <= 0.98; }
 int main(int argc, char** argv) {
   int runs_dr = 100, runs_fix = 50, window = 30;
   unsigned long long seed = 1;
-  bool with_causal = true, causal_only = false;
+  bool with_causal = true, causal_only = false, with_lag0 = true, white_fixes = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--runs-dr" && i + 1 < argc) {
@@ -141,12 +155,16 @@ int main(int argc, char** argv) {
       with_causal = false;
     } else if (a == "--causal-only") {
       causal_only = true;
+    } else if (a == "--no-lag0") {
+      with_lag0 = false;
+    } else if (a == "--white-fixes") {
+      white_fixes = true;
     } else if (a == "--causal-window-steps" && i + 1 < argc) {
       window = std::atoi(argv[++i]);
     } else {
       std::fprintf(stderr,
                    "usage: gao_fused_sigma [--runs-dr N] [--runs-fix N] [--seed S] [--no-causal | "
-                   "--causal-only] [--causal-window-steps W]\n");
+                   "--causal-only] [--no-lag0] [--white-fixes] [--causal-window-steps W]\n");
       return 2;
     }
   }
@@ -160,7 +178,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   const FusedHeadingExperiment dr(dualheading::nav::StandstillAlignmentScenario());
-  const FusedHeadingExperiment fx{dualheading::nav::FusedHeadingScenario()};
+  dualheading::nav::FusedHeadingScenario throughout;
+  if (white_fixes) throughout.fix_error = {0.0, 10.0, 0.1};
+  const FusedHeadingExperiment fx{throughout};
   if (!dr.ok() || !fx.ok()) {
     std::fprintf(stderr, "trajectory: %s\n", dr.paper().trajectory().message().c_str());
     return 1;
@@ -179,7 +199,7 @@ int main(int argc, char** argv) {
       "Dead reckoning: standstill fixes at 1 Hz for t < %.1f s with a Gauss-Markov error "
       "(%.2f deg, tau %.0f s, stratified start) plus %.2f deg white, then none. Fixes "
       "throughout: 1 Hz, Gauss-Markov %.3f deg / tau %.0f s plus %.4f deg white (%.3f deg "
-      "per fix), outage [%.0f, %.0f) s. Estimators are told the simulated model. Gyro-only "
+      "per fix), outage [%.0f, %.0f) s. Judged estimators are told the simulated model. Gyro-only "
       "growth over %.0f s: sqrt(N^2 T + (B T)^2) = %.4f deg (1 sigma); eq. 3 at the farthest "
       "point %.2f m.\n\n",
       dr.scenario().standstill_fixes_end_s, dr.scenario().fix_error.gm_sigma_deg,
@@ -194,15 +214,27 @@ int main(int argc, char** argv) {
   bool pass = true;
   struct Config {
     const char* name;
-    bool causal, model, judged;
+    bool causal, filter, model, share, judged;
   };
   std::vector<Config> configs;
-  if (!causal_only) configs.push_back({"smoother (batch)", false, true, true});
-  if (with_causal) configs.push_back({"causal (lag 0)", true, true, true});
-  if (!causal_only) configs.push_back({"smoother, fixes taken as white", false, false, false});
+  if (!causal_only) configs.push_back({"smoother (batch)", false, false, true, true, true});
+  if (with_causal) configs.push_back({"causal filter (live chain)", true, true, true, true, true});
+  if (with_causal && with_lag0)
+    configs.push_back({"causal smoother (lag 0)", true, false, true, true, true});
+  if (with_causal)
+    configs.push_back({"causal filter, default options", true, true, false, true, false});
+  if (!causal_only) {
+    configs.push_back({"smoother, default options", false, false, false, true, false});
+    configs.push_back({"smoother, every fix independent", false, false, false, false, false});
+  }
   for (const Config& c : configs) {
-    const DrFigures d = RunDeadReckoning(dr, runs_dr, seed, c.causal, c.model, window);
-    const FixFigures f = RunFixesThroughout(fx, runs_fix, seed, c.causal, c.model, window);
+    // Each scenario's estimator is told its own fix error model (or not).
+    Estimator e_dr{dr.EstimatorOptions(c.causal && !c.filter, c.model, window), c.filter};
+    Estimator e_fx{fx.EstimatorOptions(c.causal && !c.filter, c.model, window), c.filter};
+    e_dr.smoother.standstill_fixes_share_error = e_fx.smoother.standstill_fixes_share_error =
+        c.share;
+    const DrFigures d = RunDeadReckoning(dr, runs_dr, seed, e_dr);
+    const FixFigures f = RunFixesThroughout(fx, runs_fix, seed, e_fx);
     const double far_ratio = Rms(d.far_m) / eq3;
     const double rmse = Rms(f.with_fixes.errors);
     const double growth = Median(f.growth_deg) / (0.6745 * pred);

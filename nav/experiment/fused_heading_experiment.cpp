@@ -1,5 +1,6 @@
 // FusedHeadingExperiment: simulated fixes with Gauss-Markov errors, one
-// GaoSmoother run and the per-state heading errors against the trajectory.
+// GaoSmoother or OnlineHeadingFilter run and the per-state heading errors
+// against the trajectory.
 #include "dualheading/nav/experiment/fused_heading_experiment.h"
 
 #include <Eigen/Core>
@@ -58,24 +59,27 @@ double FusedHeadingExperiment::GyroOnlyGrowthSigmaDeg(double duration_s) const {
   return std::sqrt(n * n * duration_s + b * b * duration_s * duration_s) * io::kRadToDeg;
 }
 
-FusedHeadingRun FusedHeadingExperiment::Run(std::uint64_t seed, double first_gm_error_deg,
-                                            const GaoSmootherOptions& estimator) const {
-  FusedHeadingRun run;
-  if (!paper_.ok()) {
-    run.message = paper_.trajectory().message();
-    return run;
-  }
+OnlineHeadingFilterOptions FusedHeadingExperiment::FilterOptions(
+    const GaoSmootherOptions& smoother) const {
+  OnlineHeadingFilterOptions o = OnlineHeadingFilterOptions::FromSmoother(smoother);
+  o.output_interval_s = smoother.step_s;
+  o.fix_delay_s = 0.0;
+  return o;
+}
+
+FusedHeadingExperiment::Inputs FusedHeadingExperiment::Simulate(std::uint64_t seed,
+                                                                double first_gm_error_deg) const {
   const PaperExperimentOptions& p = paper_.options();
   const solver::VehicleTrajectory& traj = paper_.trajectory();
   const double duration = traj.duration_s();
-  const auto imu = SimulateIntegratingImu(traj, p.imu, duration, seed);
-  const auto wheels = solver::SimulateWheels(traj, p.wheels, 0.0, duration);
+  Inputs in;
+  in.imu = SimulateIntegratingImu(traj, p.imu, duration, seed);
+  in.wheels = solver::SimulateWheels(traj, p.wheels, 0.0, duration);
 
   // The fix errors: an exact discretisation of the Gauss-Markov process.
   const FixErrorModel& fe = scenario_.fix_error;
   std::mt19937_64 rng(seed * 40503ULL + 11ULL);
   std::normal_distribution<double> n01(0.0, 1.0);
-  std::vector<HeadingMeasurement> fixes;
   double e = first_gm_error_deg, t_prev = scenario_.first_fix_s;
   const double t_last =
       scenario_.fixes_throughout ? duration - 1.0 : scenario_.standstill_fixes_end_s;
@@ -90,21 +94,21 @@ FusedHeadingRun FusedHeadingExperiment::Run(std::uint64_t seed, double first_gm_
     h.heading_deg = io::Wrap360_deg(traj.StateAt(t).heading_deg + e + white);
     h.sigma_deg = fe.TotalSigmaDeg();
     h.status = HeadingMeasurement::Status::kFixed;
-    fixes.push_back(h);
+    in.fixes.push_back(h);
   }
+  return in;
+}
 
-  const auto gao = GaoSmoother(estimator).Run(imu, wheels, fixes);
-  if (!gao.summary.usable || gao.states.empty()) {
-    run.message = gao.summary.BriefReport();
-    return run;
-  }
+FusedHeadingRun FusedHeadingExperiment::Score(const std::vector<Estimate>& estimates) const {
+  FusedHeadingRun run;
+  const solver::VehicleTrajectory& traj = paper_.trajectory();
   double best_far = 1e300;
-  for (const auto& s : gao.states) {
+  for (const Estimate& s : estimates) {
     const solver::VehicleState truth = traj.StateAt(s.time_s);
     const double err = io::AngleDiff_deg(s.heading_deg, truth.heading_deg);
     run.time_s.push_back(s.time_s);
     run.error_deg.push_back(err);
-    run.sigma_deg.push_back(s.sigma_heading_deg);
+    run.sigma_deg.push_back(s.sigma_deg);
     if (scenario_.fixes_throughout && s.time_s < scenario_.outage_begin_s)
       run.error_outage_begin_deg = err;
     if (InOutage(s.time_s)) run.error_outage_end_deg = err;
@@ -114,7 +118,46 @@ FusedHeadingRun FusedHeadingExperiment::Run(std::uint64_t seed, double first_gm_
       run.far_error_m = std::hypot(s.east_m - truth.pos_enu_m.x(), s.north_m - truth.pos_enu_m.y());
     }
   }
-  run.ok = true;
+  run.ok = !estimates.empty();
+  if (!run.ok) run.message = "no estimate";
+  return run;
+}
+
+FusedHeadingRun FusedHeadingExperiment::Run(std::uint64_t seed, double first_gm_error_deg,
+                                            const GaoSmootherOptions& estimator) const {
+  FusedHeadingRun run;
+  if (!paper_.ok()) {
+    run.message = paper_.trajectory().message();
+    return run;
+  }
+  const Inputs in = Simulate(seed, first_gm_error_deg);
+  const auto gao = GaoSmoother(estimator).Run(in.imu, in.wheels, in.fixes);
+  if (!gao.summary.usable || gao.states.empty()) {
+    run.message = gao.summary.BriefReport();
+    return run;
+  }
+  std::vector<Estimate> estimates;
+  for (const auto& s : gao.states)
+    estimates.push_back({s.time_s, s.heading_deg, s.sigma_heading_deg, s.east_m, s.north_m});
+  return Score(estimates);
+}
+
+FusedHeadingRun FusedHeadingExperiment::Run(std::uint64_t seed, double first_gm_error_deg,
+                                            const OnlineHeadingFilterOptions& estimator) const {
+  FusedHeadingRun run;
+  if (!paper_.ok()) {
+    run.message = paper_.trajectory().message();
+    return run;
+  }
+  const Inputs in = Simulate(seed, first_gm_error_deg);
+  OnlineHeadingFilter::Summary sm;
+  const auto rows = OnlineHeadingFilter::Run(estimator, in.imu, in.wheels, in.fixes, &sm);
+  std::vector<Estimate> estimates;
+  for (const auto& s : rows)
+    if (s.aligned)
+      estimates.push_back({s.time_s, s.heading_deg, s.sigma_heading_deg, s.east_m, s.north_m});
+  run = Score(estimates);
+  if (!run.ok) run.message = sm.BriefReport();
   return run;
 }
 

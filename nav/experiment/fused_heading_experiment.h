@@ -2,7 +2,9 @@
 // trajectory, Table I gyro stamped at the end of each 5 ms interval, 50 Hz
 // wheel ticks) with dual-GNSS heading fixes whose errors are time-correlated
 // (a first-order Gauss-Markov part plus white noise), fused by
-// nav::GaoSmoother as a smoother or as the causal estimator. One run returns
+// nav::GaoSmoother as a smoother or as the causal estimator (its fixed-lag
+// window at lag 0, or nav::OnlineHeadingFilter, the live chain's Kalman
+// filter). One run returns
 // the heading error and the reported sigma at every state, which the
 // Monte-Carlo benchmark (benchmarks/gao_fused_sigma.cpp) and its ctest-sized
 // version turn into RMSE, 2-sigma coverage and outage growth.
@@ -14,6 +16,7 @@
 
 #include "dualheading/nav/experiment/paper_experiment.h"
 #include "dualheading/nav/fusion/gao_smoother.h"
+#include "dualheading/nav/fusion/online_heading_filter.h"
 
 namespace dualheading::nav {
 
@@ -58,6 +61,15 @@ struct FusedHeadingRun {
 };
 
 class FusedHeadingExperiment {
+  struct Estimate {  // one output of either estimator
+    double time_s, heading_deg, sigma_deg, east_m, north_m;
+  };
+  struct Inputs {
+    std::vector<io::ImuSample> imu;
+    std::vector<io::WheelSample> wheels;
+    std::vector<HeadingMeasurement> fixes;
+  };
+
  public:
   explicit FusedHeadingExperiment(const FusedHeadingScenario& scenario,
                                   const PaperExperimentOptions& paper = PaperExperimentOptions());
@@ -77,14 +89,23 @@ class FusedHeadingExperiment {
   // random walk and a bias known to its instability B, sqrt(N^2 T + (B T)^2).
   double GyroOnlyGrowthSigmaDeg(double duration_s) const;
 
+  // The online filter with the smoother's model (FromSmoother), a row every
+  // step_s and fixes in at their time (fix_delay_s 0).
+  OnlineHeadingFilterOptions FilterOptions(const GaoSmootherOptions& smoother) const;
+
   // One run: sensor noise from `seed`, the fix error process starting at
   // first_gm_error_deg (draw it from N(0, gm_sigma) for a stationary start).
   FusedHeadingRun Run(std::uint64_t seed, double first_gm_error_deg,
                       const GaoSmootherOptions& estimator) const;
+  FusedHeadingRun Run(std::uint64_t seed, double first_gm_error_deg,
+                      const OnlineHeadingFilterOptions& estimator) const;
 
   bool InOutage(double t_s) const;
 
  private:
+  Inputs Simulate(std::uint64_t seed, double first_gm_error_deg) const;
+  FusedHeadingRun Score(const std::vector<Estimate>& estimates) const;
+
   FusedHeadingScenario scenario_;
   PaperExperiment paper_;
 };

@@ -769,11 +769,34 @@ void LinkFixErrors(const GaoSmootherOptions& o, const std::vector<int>& stream,
   }
 }
 
+// The n fixes of one standstill (hfix in time order) count 1/n each: sigma
+// times sqrt(n). A lagged (causal) run counts the standstill's fixes so far.
+void ShareStandstillFixErrors(const std::vector<Step>& steps, bool causal,
+                              std::vector<Fix>* hfix) {
+  std::vector<int> segment(steps.size(), -1);  // per step: its standstill, -1 moving
+  for (std::size_t k = 0, id = 0; k < steps.size(); ++k) {
+    if (!steps[k].standstill) continue;
+    if (k == 0 || !steps[k - 1].standstill) ++id;
+    segment[k] = static_cast<int>(id);
+  }
+  const auto segment_of = [&](const Fix& f) { return segment[static_cast<std::size_t>(f.k)]; };
+  for (std::size_t lo = 0; lo < hfix->size();) {
+    const int id = segment_of((*hfix)[lo]);
+    std::size_t hi = lo + 1;
+    while (hi < hfix->size() && id >= 0 && segment_of((*hfix)[hi]) == id) ++hi;
+    for (std::size_t j = lo; j < hi; ++j)
+      (*hfix)[j].sigma *= std::sqrt(static_cast<double>(causal ? j - lo + 1 : hi - lo));
+    lo = hi;
+  }
+}
+
 // 3. Heading and position fixes onto the step grid (rejected ones counted);
-// heading sigmas inflated for fix errors shared over fix_error_correlation_s.
+// heading sigmas inflated for fix errors shared over fix_error_correlation_s
+// or one standstill.
 void PlaceFixes(const GaoSmootherOptions& o, const std::vector<HeadingMeasurement>& headings,
                 const std::vector<PositionMeasurement>& positions, const std::vector<double>& times,
-                bool causal, std::vector<Fix>* hfix_out, std::vector<double>* hfix_time_out,
+                const std::vector<Step>& steps, bool causal, std::vector<Fix>* hfix_out,
+                std::vector<double>* hfix_time_out,
                 std::vector<Fix>* pfix_out, GaoSmoother::Summary* summary) {
   std::vector<Fix>& hfix = *hfix_out;
   std::vector<double>& hfix_time = *hfix_time_out;
@@ -833,7 +856,10 @@ void PlaceFixes(const GaoSmootherOptions& o, const std::vector<HeadingMeasuremen
     for (std::size_t j = 0; j < hfix.size(); ++j) hfix[j].sigma = sigma[j];
   }
   sm.position_fixes_used = static_cast<int>(pfix.size());
-  if (o.fix_error_gm_sigma_deg > 0.0) LinkFixErrors(o, headings_stream, hfix_time, &hfix);
+  if (o.fix_error_gm_sigma_deg > 0.0)
+    LinkFixErrors(o, headings_stream, hfix_time, &hfix);
+  else if (o.standstill_fixes_share_error && o.fix_error_correlation_s == 0.0)
+    ShareStandstillFixErrors(steps, causal, &hfix);
 }
 
 // 4. Alignment at the opening standstill: gyro offset from the mean rate,
@@ -1098,7 +1124,7 @@ GaoSmoother::Result GaoSmoother::Run(const std::vector<io::ImuSample>& imu,
   const bool causal = !o.batch && o.output_lag_steps >= 0;
   std::vector<Fix> hfix, pfix;
   std::vector<double> hfix_time;
-  PlaceFixes(o, headings, positions, times, causal, &hfix, &hfix_time, &pfix, &sm);
+  PlaceFixes(o, headings, positions, times, steps, causal, &hfix, &hfix_time, &pfix, &sm);
 
   Chain pr{o, times, steps, hfix, pfix};
   pr.sign = o.gyro.HeadingSign();

@@ -1,5 +1,6 @@
 // OnlineHeadingFilter: readiness of each IMU interval, propagation with the
-// zero-angular-rate update, the gated fix update replayed from the history.
+// zero-angular-rate update, the fix error state, the gated fix update
+// replayed from the history.
 #include "dualheading/nav/fusion/online_heading_filter.h"
 
 #include <algorithm>
@@ -42,6 +43,11 @@ bool OnlineHeadingFilterOptions::IsValid(std::string* why) const {
   if (!(heading_sigma_floor_deg > 0.0)) return fail("heading_sigma_floor_deg must be > 0");
   if (!(fix_error_correlation_s >= 0.0) || !std::isfinite(fix_error_correlation_s))
     return fail("fix_error_correlation_s must be finite and >= 0");
+  if (!(fix_error_gm_sigma_deg >= 0.0) || !std::isfinite(fix_error_gm_sigma_deg) ||
+      !(fix_error_gm_time_s > 0.0) || !std::isfinite(fix_error_gm_time_s))
+    return fail("fix_error_gm: sigma finite and >= 0, time finite and > 0");
+  if (fix_error_gm_sigma_deg > 0.0 && fix_error_correlation_s > 0.0)
+    return fail("fix_error_gm_sigma_deg and fix_error_correlation_s exclude each other");
   if (!(fix_gate_sigma > 0.0) || !(fix_gate_min_deg >= 0.0))
     return fail("fix gate: sigma > 0, min_deg >= 0");
   if (realign_fixes < 1 || !(realign_window_s >= 0.0) || !std::isfinite(realign_window_s))
@@ -63,6 +69,9 @@ OnlineHeadingFilterOptions OnlineHeadingFilterOptions::FromSmoother(const GaoSmo
   f.baseline_yaw_offset_deg = o.baseline_yaw_offset_deg;
   f.heading_sigma_floor_deg = o.heading_sigma_floor_deg;
   f.fix_error_correlation_s = o.fix_error_correlation_s;
+  f.fix_error_gm_sigma_deg = o.fix_error_gm_sigma_deg;
+  f.fix_error_gm_time_s = o.fix_error_gm_time_s;
+  f.standstill_fixes_share_error = o.standstill_fixes_share_error;
   f.fix_gate_sigma = o.fix_gate_sigma;
   f.fix_gate_min_deg = o.fix_gate_min_deg;
   return f;
@@ -72,10 +81,11 @@ std::string OnlineHeadingFilter::Summary::BriefReport() const {
   char buf[400];
   std::snprintf(buf, sizeof buf,
                 "online filter: %ld IMU samples (%ld dropped), %ld wheel samples, %ld rows, %d "
-                "heading fixes used (%d unusable, %d rejected), %d realignments, standstill "
-                "%.1f s, %s",
+                "heading fixes used (%d unusable, %d rejected, %d late), %d realignments, "
+                "standstill %.1f s, %s",
                 imu_samples, imu_dropped, wheel_samples, outputs, heading_fixes_used,
-                heading_fixes_unusable, heading_fixes_rejected, realignments, standstill_duration_s,
+                heading_fixes_unusable, heading_fixes_rejected, heading_fixes_late, realignments,
+                standstill_duration_s,
                 std::isfinite(aligned_at_s) ? "aligned" : "never aligned");
   std::string out = buf;
   if (std::isfinite(aligned_at_s)) {
@@ -88,6 +98,7 @@ std::string OnlineHeadingFilter::Summary::BriefReport() const {
 OnlineHeadingFilter::OnlineHeadingFilter(const Options& options)
     : options_(options),
       heading_known_until_s_(-std::numeric_limits<double>::infinity()),
+      silent_until_s_(-std::numeric_limits<double>::infinity()),
       last_fix_s_(kNaN) {
   sign_ = options_.gyro.HeadingSign();
   arw_dps_rts_ = options_.gyro.arw_mdps_rthz * 1e-3;
@@ -116,6 +127,10 @@ void OnlineHeadingFilter::AddWheel(const io::WheelSample& sample) {
 }
 
 void OnlineHeadingFilter::AddHeading(const HeadingMeasurement& fix) {
+  if (fix.time_s < silent_until_s_) {
+    ++summary_.heading_fixes_late;
+    return;
+  }
   if (!(fix.time_s >= heading_known_until_s_)) {  // out of order (or NaN time)
     ++summary_.heading_fixes_unusable;
     return;
@@ -134,6 +149,18 @@ void OnlineHeadingFilter::AddHeading(const HeadingMeasurement& fix) {
   f.heading_deg = fix.heading_deg - options_.baseline_yaw_offset_deg;
   f.sigma_deg = std::max(fix.sigma_deg, options_.heading_sigma_floor_deg) * std::sqrt(n);
   fixes_.push_back(f);
+}
+
+void OnlineHeadingFilter::HeadingsSilentUntil(double time_s) {
+  if (!(time_s > silent_until_s_)) return;
+  silent_until_s_ = time_s;
+  heading_known_until_s_ = std::max(heading_known_until_s_, time_s);
+}
+
+double OnlineHeadingFilter::PendingImuTime() const {
+  // The first sample only starts the first interval: the next one waits.
+  if (!have_prev_) return imu_.size() > 1 ? imu_[1].time_s : kNaN;
+  return imu_.empty() ? kNaN : imu_.front().time_s;
 }
 
 bool OnlineHeadingFilter::Ready(double t1) const {
@@ -194,6 +221,9 @@ OnlineHeadingFilter::Interval OnlineHeadingFilter::MakeInterval(const io::ImuSam
   while (rates_.size() > 2 && rates_[1].first <= iv.t1 - options_.standstill_window_s)
     rates_.pop_front();
   iv.standstill = Standing(iv.t1);
+  if (iv.standstill && !standing_) ++segments_;
+  standing_ = iv.standstill;
+  iv.segment = iv.standstill ? segments_ : -1;
   return iv;
 }
 
@@ -201,8 +231,8 @@ void OnlineHeadingFilter::Propagate(const Interval& iv, double f0, double f1, Sn
   const double span = iv.t1 - iv.t0;
   const double dt = span * (f1 - f0);
   if (!(dt > 0.0)) return;
-  Eigen::Vector2d& x = s->x;
-  Eigen::Matrix2d& p = s->p;
+  Eigen::Vector3d& x = s->x;
+  Eigen::Matrix3d& p = s->p;
   const double psi_old = x(0);
   if (iv.standstill) {
     // Heading held; the mean rate over the interval measures the bias.
@@ -211,12 +241,12 @@ void OnlineHeadingFilter::Propagate(const Interval& iv, double f0, double f1, Sn
     const double z = iv.dtheta_deg / span;
     const double r = arw_dps_rts_ * arw_dps_rts_ / dt;
     const double innovation_var = p(1, 1) + r;
-    const Eigen::Vector2d k = p.col(1) / innovation_var;
+    const Eigen::Vector3d k = p.col(1) / innovation_var;
     x += k * (z - x(1));
     p -= k * p.row(1);
   } else {
     x(0) += sign_ * (iv.dtheta_deg * (f1 - f0) - x(1) * dt);
-    Eigen::Matrix2d f = Eigen::Matrix2d::Identity();
+    Eigen::Matrix3d f = Eigen::Matrix3d::Identity();
     f(0, 1) = -sign_ * dt;
     p = f * p * f.transpose();
     p(0, 0) += arw_dps_rts_ * arw_dps_rts_ * dt;
@@ -230,19 +260,64 @@ void OnlineHeadingFilter::Propagate(const Interval& iv, double f0, double f1, Sn
   }
 }
 
-void OnlineHeadingFilter::Update(double time_s, double heading_deg, double sigma_deg) {
+double OnlineHeadingFilter::PrepareFixError(double time_s, double sigma_deg, int segment,
+                                            Snapshot* s) const {
+  const double floor2 = options_.heading_sigma_floor_deg * options_.heading_sigma_floor_deg;
+  const double total2 = sigma_deg * sigma_deg;
+  const auto restart = [s](double variance) {
+    s->x(2) = 0.0;
+    s->p.row(2).setZero();
+    s->p.col(2).setZero();
+    s->p(2, 2) = variance;
+  };
+  const double gm = options_.fix_error_gm_sigma_deg;
+  double white2 = total2;
+  if (gm > 0.0) {
+    // A fix reporting less than sigma_gm still carries the error.
+    white2 = std::max(total2 - gm * gm, floor2);
+    if (!s->e_set) {
+      restart(gm * gm);  // stationary
+    } else {
+      const double phi = std::exp(-(time_s - s->e_time_s) / options_.fix_error_gm_time_s);
+      s->x(2) *= phi;
+      s->p.row(2) *= phi;
+      s->p.col(2) *= phi;  // p(2, 2) by phi^2
+      s->p(2, 2) += gm * gm * (1.0 - phi * phi);
+    }
+  } else if (options_.standstill_fixes_share_error && options_.fix_error_correlation_s == 0.0 &&
+             segment >= 0) {
+    white2 = std::min(floor2, total2);
+    if (!(s->e_set && s->e_segment == segment)) restart(total2 - white2);
+  } else {
+    restart(0.0);  // white: e plays no part
+  }
+  s->e_set = true;
+  s->e_time_s = time_s;
+  s->e_segment = segment;
+  return white2;
+}
+
+void OnlineHeadingFilter::Update(double time_s, double heading_deg, double sigma_deg,
+                                 int segment) {
   Snapshot& s = now_;
-  const double r = sigma_deg * sigma_deg;
+  const Snapshot before = s;  // a rejected fix leaves no trace
+  const double r = PrepareFixError(time_s, sigma_deg, segment, &s);
   const auto accept = [&] {
     rejected_run_.clear();
     ++summary_.heading_fixes_used;
     last_fix_s_ = time_s;
     accepted_times_.push_back(time_s);
   };
+  // psi from this fix alone: z - e - white, so var psi = var e + r and
+  // cov(psi, e) = -var e; the bias keeps its own.
   const auto start_at = [&] {
-    s.x(0) = heading_deg;
-    s.p(0, 0) = r;
-    s.p(0, 1) = s.p(1, 0) = 0.0;
+    const double ve = s.p(2, 2);
+    s.x(0) = heading_deg - s.x(2);
+    s.p.row(0).setZero();
+    s.p.col(0).setZero();
+    s.p(0, 0) = ve + r;
+    s.p(0, 2) = s.p(2, 0) = -ve;
+    s.p(1, 2) = s.p(2, 1) = 0.0;
     accept();
   };
   while (!accepted_times_.empty() && accepted_times_.front() < time_s - options_.realign_window_s)
@@ -254,17 +329,20 @@ void OnlineHeadingFilter::Update(double time_s, double heading_deg, double sigma
     summary_.aligned_at_s = time_s;
     return;
   }
-  const double innovation = io::Wrap180_deg(heading_deg - s.x(0));
-  const double innovation_var = s.p(0, 0) + r;
+  const Eigen::RowVector3d h(1.0, 0.0, 1.0);
+  const double innovation = io::Wrap180_deg(heading_deg - s.x(0) - s.x(2));
+  const double innovation_var = (h * s.p * h.transpose())(0, 0) + r;
   const double gate =
       std::max(options_.fix_gate_min_deg, options_.fix_gate_sigma * std::sqrt(innovation_var));
   if (std::abs(innovation) <= gate) {
-    const Eigen::Vector2d k = s.p.col(0) / innovation_var;
+    const Eigen::Vector3d k = s.p * h.transpose() / innovation_var;
     s.x += k * innovation;
-    s.p -= k * s.p.row(0);
+    s.p -= k * (h * s.p);
+    s.p = 0.5 * (s.p + s.p.transpose());
     accept();
     return;
   }
+  s = before;
   if (rejected_run_.empty()) accepted_before_run_ = static_cast<int>(accepted_times_.size());
   rejected_run_.emplace_back(time_s, innovation);
   // The run agrees with itself: the same offset from the gyro-carried state.
@@ -280,7 +358,11 @@ void OnlineHeadingFilter::Update(double time_s, double heading_deg, double sigma
   }
   const int run = static_cast<int>(rejected_run_.size());
   if (run >= options_.realign_fixes && run > accepted_before_run_) {
-    start_at();  // this fix restarts the heading; the run before it stays rejected
+    // This fix restarts the heading and its error; the run before it stays
+    // rejected.
+    s.e_set = false;
+    PrepareFixError(time_s, sigma_deg, segment, &s);
+    start_at();
     ++summary_.realignments;
     return;
   }
@@ -300,7 +382,7 @@ void OnlineHeadingFilter::ApplyFix(const HeadingMeasurement& fix) {
   now_ = it->before;
   const double f = (fix.time_s - it->t0) / (it->t1 - it->t0);
   Propagate(*it, 0.0, f, &now_);
-  Update(fix.time_s, fix.heading_deg, fix.sigma_deg);
+  Update(fix.time_s, fix.heading_deg, fix.sigma_deg, it->standstill ? it->segment : -1);
   Propagate(*it, f, 1.0, &now_);
   for (++it; it != history_.end(); ++it) {
     it->before = now_;

@@ -3,14 +3,23 @@
 // dual-GNSS heading fixes) and a fused state comes out per IMU sample (or at
 // a chosen output interval), using only data up to its time.
 //
-// A Kalman filter on x = (psi, b): vehicle heading [deg, clockwise from north]
-// and z-gyro bias [deg/s], the model of nav::GaoSmoother's chain without the
-// smoothing: the gyro increment propagates psi (F = [1, -s dt; 0, 1],
-// Q = diag(N^2 dt, q dt), s = GyroModel::HeadingSign), a heading fix updates
-// it (H = [1 0]) after the same gate GaoSmoother uses, and a standstill the
-// wheels and the gyro agree on holds psi and measures the bias from the mean
-// rate (the zero-angular-rate update). Position east/north is dead reckoned
-// from the rear-axle middle-wheel distance at the mean heading of each step.
+// A Kalman filter on x = (psi, b, e): vehicle heading [deg, clockwise from
+// north], z-gyro bias [deg/s] and the heading fixes' time-correlated error
+// [deg], the model of nav::GaoSmoother's chain without the smoothing: the gyro
+// increment propagates psi (F = [1, -s dt; 0, 1] on (psi, b), Q = diag(N^2 dt,
+// q dt), s = GyroModel::HeadingSign), a heading fix measures psi + e plus a
+// white rest (H = [1 0 1]) after the same gate GaoSmoother uses, and a
+// standstill the wheels and the gyro agree on holds psi and measures the bias
+// from the mean rate (the zero-angular-rate update). Position east/north is
+// dead reckoned from the rear-axle middle-wheel distance at the mean heading
+// of each step.
+//
+// The fix error e (see the options): a first-order Gauss-Markov process when
+// fix_error_gm_sigma_deg > 0, propagated from fix to fix; otherwise, by
+// default, the fixes of one standstill share one error (the same antennas,
+// multipath and satellites seconds apart: averaging them as independent made
+// a 0.4 deg common error look like 0.1 deg), so that a standstill's fixes
+// together carry what its first one carries, and a fix while moving is white.
 //
 // Deterministic and causal: an IMU interval (t_{i-1}, t_i] is processed once
 // the wheels are known past t_i (when wheels are used) and every heading fix
@@ -81,6 +90,14 @@ struct OnlineHeadingFilterOptions {
   // The n usable fixes of the past fix_error_correlation_s (this one
   // included) share one error: each counts with sigma x sqrt(n).
   double fix_error_correlation_s = 0.0;
+  // A Gauss-Markov fix error (GaoSmoother's model): sigma [deg] and
+  // correlation time [s]; the white rest of a fix is sqrt(sigma^2 - gm^2), at
+  // least heading_sigma_floor_deg. 0 = none. Excludes fix_error_correlation_s.
+  double fix_error_gm_sigma_deg = 0.0;
+  double fix_error_gm_time_s = 60.0;
+  // Without the two above: the fixes of one standstill share one error (all
+  // of the first one's sigma above the floor); false = every fix is white.
+  bool standstill_fixes_share_error = true;
   double fix_gate_sigma = 6.0;     // reject beyond max(min_deg, sigma x sqrt(S))
   double fix_gate_min_deg = 1.0;   // S: innovation variance
   int realign_fixes = 5;           // rejected fixes in a row that agree: restart, if they
@@ -115,6 +132,9 @@ class OnlineHeadingFilter {
     long outputs = 0;
     int heading_fixes_used = 0;
     int heading_fixes_unusable = 0;  // status, sigma, before the first IMU sample, out of order
+    // Fixes that came after the heading stream was declared silent past
+    // their time (HeadingsSilentUntil): the rows had gone on without them.
+    int heading_fixes_late = 0;
     // Fixes rejected by the gate, and the first kMaxNamed of them.
     int heading_fixes_rejected = 0;
     std::vector<GaoSmoother::Summary::RejectedFix> rejected_fixes;
@@ -137,6 +157,12 @@ class OnlineHeadingFilter {
   void EndWheels() { wheels_ended_ = true; }
   void EndHeadings() { headings_ended_ = true; }
   void EndAll() { imu_ended_ = wheels_ended_ = headings_ended_ = true; }
+  // The heading stream is silent: no fix before `time_s` is waited for (a
+  // live chain whose GNSS went quiet goes on with the gyro); a fix before it
+  // that comes later is dropped and counted late.
+  void HeadingsSilentUntil(double time_s);
+  // Time of the first IMU sample not yet processed (NaN: none waiting).
+  double PendingImuTime() const;
 
   // Processes what the data allow and appends the new rows to `out`.
   void Pop(std::vector<State>* out);
@@ -152,16 +178,20 @@ class OnlineHeadingFilter {
 
  private:
   struct Snapshot {
-    Eigen::Vector2d x = Eigen::Vector2d::Zero();
-    Eigen::Matrix2d p = Eigen::Matrix2d::Zero();
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();  // psi, b, e
+    Eigen::Matrix3d p = Eigen::Matrix3d::Zero();
     double east_m = 0.0, north_m = 0.0;
     bool aligned = false;
+    double e_time_s = 0.0;  // of the fix that set e
+    int e_segment = -1;     // its standstill (-1: none, or no fix yet)
+    bool e_set = false;     // a fix has set e
   };
   struct Interval {  // (t0, t1]
     double t0 = 0.0, t1 = 0.0;
     double dtheta_deg = 0.0;  // integrated z rate
     double distance_m = 0.0;  // middle wheel
     bool standstill = false;
+    int segment = -1;  // the standstill's number, -1 while moving
     Snapshot before;
   };
 
@@ -174,7 +204,11 @@ class OnlineHeadingFilter {
   // Applies a due fix at its time: back to the interval holding it, update,
   // forward again through the history.
   void ApplyFix(const HeadingMeasurement& fix);
-  void Update(double time_s, double heading_deg, double sigma_deg);
+  void Update(double time_s, double heading_deg, double sigma_deg, int segment);
+  // The fix error e at a fix of `segment` at `time_s`: propagated (Gauss-
+  // Markov), kept (the same standstill) or started afresh; returns the
+  // variance of the fix's white rest [deg^2].
+  double PrepareFixError(double time_s, double sigma_deg, int segment, Snapshot* s) const;
   State Output(double time_s, bool standstill) const;
 
   Options options_;
@@ -188,6 +222,9 @@ class OnlineHeadingFilter {
   std::deque<io::WheelSample> wheels_;
   std::deque<HeadingMeasurement> fixes_;  // usable, not yet applied
   double heading_known_until_s_;
+  double silent_until_s_;  // HeadingsSilentUntil
+  int segments_ = 0;       // standstills begun
+  bool standing_ = false;  // the last interval was one
   std::deque<double> fix_times_;                 // usable fixes of the past correlation time
   std::deque<Interval> history_;                 // processed intervals of the past fix_delay_s
   std::deque<std::pair<double, double>> rates_;  // (t, z rate [deg/s]) of the standstill window

@@ -2,9 +2,9 @@
 // sigma"): the standstill fixes at the start of the drive all carry the same
 // 0.4 deg error (same antennas, same multipath, seconds apart), then the car
 // dead-reckons. Averaged as independent, 9 fixes of sigma 0.4 report 0.13 deg
-// and the true 0.4 deg error is outside 2 sigma; with
-// fix_error_correlation_s covering the standstill they count as one fix and
-// 2 sigma covers the error through the dead reckoning. The Gauss-Markov error
+// and the true 0.4 deg error is outside 2 sigma; by default (one standstill,
+// one error), or with fix_error_correlation_s covering the standstill, they
+// count as one fix and 2 sigma covers the error through the dead reckoning. The Gauss-Markov error
 // state (fix_error_gm_sigma_deg) does the same from a model of the error, in
 // batch and in the causal window, which carries the state in its prior.
 #include <gtest/gtest.h>
@@ -35,9 +35,19 @@ TEST(GaoCorrelatedFixes, SharedStandstillErrorIsCoveredBySigma) {
     fixes.push_back(h);
   }
   ASSERT_EQ(fixes.size(), 9u);
-  for (const double tau_s : {0.0, 20.0}) {
+  // The default counts the standstill's fixes as one; so does a 20 s
+  // correlation time; taken as independent they report a third of it.
+  struct Case {
+    const char* name;
+    double correlation_s;
+    bool share;
+  };
+  for (const Case& c : {Case{"default (one standstill, one error)", 0.0, true},
+                        Case{"fix_error_correlation_s 20", 20.0, true},
+                        Case{"independent fixes", 0.0, false}}) {
     auto o = sim.SmootherOptions();
-    o.fix_error_correlation_s = tau_s;
+    o.fix_error_correlation_s = c.correlation_s;
+    o.standstill_fixes_share_error = c.share;
     const auto r = GaoSmoother(o).Run(sim.imu, sim.wheels, fixes);
     ASSERT_TRUE(r.summary.usable) << r.summary.BriefReport();
     int covered = 0, n = 0;
@@ -50,9 +60,9 @@ TEST(GaoCorrelatedFixes, SharedStandstillErrorIsCoveredBySigma) {
       if (std::abs(s.time_s - 12.0) < 1e-6) sigma_at_12 = s.sigma_heading_deg;
     }
     const double coverage = static_cast<double>(covered) / n;
-    std::printf("fix_error_correlation_s %.0f: sigma at 12 s %.3f deg, 2-sigma coverage %.3f\n",
-                tau_s, sigma_at_12, coverage);
-    if (tau_s == 0.0) {
+    std::printf("%s: sigma at 12 s %.3f deg, 2-sigma coverage %.3f\n", c.name, sigma_at_12,
+                coverage);
+    if (!c.share) {
       EXPECT_NEAR(sigma_at_12, fix_sigma_deg / 3.0, 0.02);  // 9 "independent" fixes
       EXPECT_LT(coverage, 0.5) << coverage;
     } else {

@@ -3,7 +3,9 @@
 // at t does not change when data after t change, pushing the samples in any
 // interleaving (as streams deliver them) gives the rows of the batch run bit
 // for bit, bad fixes are rejected (a flipped start is realigned), and the
-// gyro stamp convention is GyroModel's.
+// gyro stamp convention is GyroModel's. A standstill's fixes that share one
+// error count as one, and a heading stream declared silent lets the rows go
+// on (its late fixes counted).
 #include "dualheading/nav/fusion/online_heading_filter.h"
 
 #include <gtest/gtest.h>
@@ -177,6 +179,91 @@ TEST(OnlineHeadingFilter, WaitsForTheStreamsItNeeds) {
   EXPECT_NEAR(rows.back().time_s, sim.imu.back().time_s, 1e-9);
 }
 
+TEST(OnlineHeadingFilter, ASilentHeadingStreamLetsTheRowsGoOnAndLateFixesAreCounted) {
+  test::GaoSimulation sim;
+  sim.duration_s = 20.0;
+  sim.Generate();
+  const auto o = FilterOptions(sim);
+  OnlineHeadingFilter f(o);
+  for (const auto& w : sim.wheels) f.AddWheel(w);
+  for (const auto& s : sim.imu) f.AddImu(s);
+  f.AddHeading(sim.fixes[0]);  // 1 s, then the GNSS goes quiet
+  std::vector<State> rows;
+  f.Pop(&rows);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_NEAR(rows.back().time_s, 1.0 + o.fix_delay_s, 1e-9);
+  EXPECT_FALSE(std::isnan(f.PendingImuTime()));
+  // The chain declares the stream silent up to its newest IMU sample less
+  // the fix delay: every row up to there goes out, carried by the gyro.
+  const double newest = sim.imu.back().time_s;
+  f.HeadingsSilentUntil(newest - o.fix_delay_s);
+  f.Pop(&rows);
+  EXPECT_NEAR(rows.back().time_s, newest, 1e-9);
+  EXPECT_TRUE(rows.back().aligned);
+  EXPECT_NEAR(rows.back().since_fix_s, newest - 1.0, 1e-9);
+  // The fixes before that which come now are late: counted, not used.
+  int late = 0;
+  for (std::size_t i = 1; i < sim.fixes.size(); ++i) {
+    f.AddHeading(sim.fixes[i]);
+    late += sim.fixes[i].time_s < newest - o.fix_delay_s;
+  }
+  EXPECT_GT(late, 10);
+  EXPECT_EQ(f.summary().heading_fixes_late, late);
+  EXPECT_EQ(f.summary().heading_fixes_used, 1);
+}
+
+// Nine standstill fixes that share one 0.4 deg error, then dead reckoning:
+// by default (one standstill, one error) or with a Gauss-Markov error state,
+// sigma stays one fix's worth and covers the error; taken as independent the
+// nine report a third of it and the error is outside 2 sigma.
+TEST(OnlineHeadingFilter, SharedStandstillErrorIsCoveredBySigma) {
+  test::GaoSimulation sim;
+  sim.fix_sigma_deg = 0.02;
+  sim.Generate();
+  const double shared_deg = 0.4;
+  std::vector<HeadingMeasurement> fixes;
+  for (auto h : sim.fixes) {
+    if (h.time_s >= 10.0) continue;
+    h.heading_deg = io::Wrap360_deg(h.heading_deg + shared_deg);
+    h.sigma_deg = shared_deg;
+    fixes.push_back(h);
+  }
+  ASSERT_EQ(fixes.size(), 9u);
+  struct Case {
+    const char* name;
+    bool share;
+    double gm_sigma_deg;
+  };
+  for (const Case& c : {Case{"default", true, 0.0}, Case{"Gauss-Markov 0.4 deg / 300 s", true, 0.4},
+                        Case{"independent", false, 0.0}}) {
+    auto o = FilterOptions(sim);
+    o.standstill_fixes_share_error = c.share;
+    o.fix_error_gm_sigma_deg = c.gm_sigma_deg;
+    o.fix_error_gm_time_s = 300.0;
+    OnlineHeadingFilter::Summary sm;
+    const auto rows = OnlineHeadingFilter::Run(o, sim.imu, sim.wheels, fixes, &sm);
+    EXPECT_EQ(sm.heading_fixes_used, 9) << c.name;
+    int covered = 0, n = 0;
+    double sigma_at_12 = 0.0;
+    for (const auto& s : rows) {
+      if (s.time_s < 12.0 || s.time_s > 200.0) continue;
+      covered += std::abs(Error(sim, s)) <= 2.0 * s.sigma_heading_deg ? 1 : 0;
+      ++n;
+      if (sigma_at_12 == 0.0) sigma_at_12 = s.sigma_heading_deg;
+    }
+    const double coverage = static_cast<double>(covered) / n;
+    std::printf("%s: sigma at 12 s %.3f deg, 2-sigma coverage %.3f\n", c.name, sigma_at_12,
+                coverage);
+    if (c.share) {
+      EXPECT_NEAR(sigma_at_12, shared_deg, 0.04) << c.name;
+      EXPECT_GT(coverage, 0.99) << c.name;
+    } else {
+      EXPECT_NEAR(sigma_at_12, shared_deg / 3.0, 0.02);
+      EXPECT_LT(coverage, 0.5);
+    }
+  }
+}
+
 TEST(OnlineHeadingFilter, RejectsBadFixesAndRealignsAFlippedStart) {
   test::GaoSimulation sim;
   sim.Generate();
@@ -252,6 +339,14 @@ TEST(OnlineHeadingFilter, OptionsAreChecked) {
   EXPECT_FALSE(o.IsValid(&why));
   o = OnlineHeadingFilter::Options();
   o.realign_fixes = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = OnlineHeadingFilter::Options();
+  o.fix_error_gm_sigma_deg = 0.1;
+  o.fix_error_correlation_s = 10.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("exclude"), std::string::npos);
+  o.fix_error_correlation_s = 0.0;
+  o.fix_error_gm_time_s = 0.0;
   EXPECT_FALSE(o.IsValid(&why));
 }
 
