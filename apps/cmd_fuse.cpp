@@ -300,19 +300,8 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
                   "one (0 = independent fixes)")
       ->check(FiniteRange(0, 86400, "s"))
       ->capture_default_str();
-  // The Gauss-Markov fix-error state lives in the smoother's factor chain;
-  // the causal filter has none, so the pair is refused rather than ignored.
-  causal->excludes(
-      cmd->add_option("--fix-gm-sigma-deg", o.fix_error_gm_sigma_deg,
-                      "Time-correlated part of the heading-fix errors: a Gauss-Markov error "
-                      "state per fix stream with this sigma [deg], the rest of each fix's sigma "
-                      "white (0 = white fixes; excludes --fix-correlation-s and --causal)")
-          ->check(FiniteRange(0, 10, "deg"))
-          ->capture_default_str());
-  causal->excludes(cmd->add_option("--fix-gm-time-s", o.fix_error_gm_time_s,
-                                   "Correlation time of that Gauss-Markov fix error [s]")
-                       ->check(FiniteRange(0, 86400, "s", LowerBound::kExclusive))
-                       ->capture_default_str());
+  AddFixErrorModelOptions(cmd, &o.fix_error_gm_sigma_deg, &o.fix_error_gm_time_s,
+                          &o.standstill_fixes_share_error, "");
   cmd->add_option("--fix-gate-sigma", o.fix_gate_sigma,
                   "A heading fix further than this many sigma (and --fix-gate-min-deg) from the "
                   "gyro-propagated heading is rejected")

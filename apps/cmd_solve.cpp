@@ -407,7 +407,9 @@ int RunSolve(SolveArgs a) {
 // The --live-* options: how long to wait, when to end, how to reconnect.
 void AddLiveOptions(CLI::App* cmd, LiveSolveOptions* o) {
   cmd->add_option("--live-timeout-s", o->partner_timeout_s,
-                  "--live: wait this long for the partner epoch, then write the epoch as none")
+                  "--live: wait this long for the partner epoch, then write the epoch as none; with "
+                  "--imu, an IMU sample waits this long for the GNSS, then the fused rows go on "
+                  "without it (fixes that come later are counted late)")
       ->check(FiniteRange(0, 3600, "s", LowerBound::kExclusive))
       ->capture_default_str();
   cmd->add_option("--live-idle-exit-s", o->idle_exit_s,

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 #include "apps/option_checks.h"
 #include "apps/solve_output.h"
@@ -51,6 +52,27 @@ void AddOnlineFilterOptions(CLI::App* cmd, nav::OnlineHeadingFilter::Options* o,
       ->capture_default_str();
 }
 
+void AddFixErrorModelOptions(CLI::App* cmd, double* gm_sigma_deg, double* gm_time_s,
+                             bool* standstill_fixes_share_error, const std::string& help_prefix) {
+  cmd->add_option("--fix-gm-sigma-deg", *gm_sigma_deg,
+                  help_prefix +
+                      "time-correlated part of the heading-fix errors: a Gauss-Markov error "
+                      "state with this sigma [deg], the rest of each fix's sigma white (0 = "
+                      "none: white fixes while moving, one error per standstill; excludes "
+                      "--fix-correlation-s)")
+      ->check(FiniteRange(0, 10, "deg"))
+      ->capture_default_str();
+  cmd->add_option("--fix-gm-time-s", *gm_time_s,
+                  help_prefix + "correlation time of that Gauss-Markov fix error [s]")
+      ->check(FiniteRange(0, 86400, "s", LowerBound::kExclusive))
+      ->capture_default_str();
+  cmd->add_flag("!--independent-standstill-fixes", *standstill_fixes_share_error,
+                help_prefix +
+                    "count the fixes of one standstill as independent (default: they share "
+                    "one error - the same antennas, multipath and satellites - and together "
+                    "count as one fix)");
+}
+
 void AddOnlineFixOptions(CLI::App* cmd, nav::OnlineHeadingFilter::Options* o,
                          const std::string& help_prefix) {
   cmd->add_option("--wheel-circumference-m", o->wheel_circumference_m,
@@ -68,6 +90,8 @@ void AddOnlineFixOptions(CLI::App* cmd, nav::OnlineHeadingFilter::Options* o,
                       "of the past S count as one (0 = independent fixes)")
       ->check(FiniteRange(0, 86400, "s"))
       ->capture_default_str();
+  AddFixErrorModelOptions(cmd, &o->fix_error_gm_sigma_deg, &o->fix_error_gm_time_s,
+                          &o->standstill_fixes_share_error, help_prefix);
   cmd->add_option("--fix-gate-sigma", o->fix_gate_sigma,
                   help_prefix +
                       "a heading fix further than this many sigma (and "
@@ -110,8 +134,12 @@ std::vector<io::ExtraColumn> LiveFusion::Columns() {
   return columns;
 }
 
-LiveFusion::LiveFusion(const nav::OnlineHeadingFilter::Options& options, io::HeadingWriter* writer)
-    : filter_(options), writer_(writer) {}
+LiveFusion::LiveFusion(const nav::OnlineHeadingFilter::Options& options, double gnss_silence_s,
+                       io::HeadingWriter* writer)
+    : filter_(options),
+      fix_delay_s_(options.fix_delay_s),
+      gnss_silence_s_(gnss_silence_s),
+      writer_(writer) {}
 
 void LiveFusion::AddImu(const io::ImuSample& sample, double arrival_s) {
   const auto before = filter_.summary().imu_samples;
@@ -129,6 +157,19 @@ void LiveFusion::AddFix(const solver::HeadingFix& fix,
 void LiveFusion::Flush(double now_s) {
   rows_.clear();
   filter_.Pop(&rows_);
+  if (gnss_silence_s_ > 0.0 && std::isfinite(filter_.PendingImuTime())) {
+    // The newest waiting sample that arrived gnss_silence_s ago or earlier.
+    const double pending = filter_.PendingImuTime();
+    double silent_until = -std::numeric_limits<double>::infinity();
+    for (const auto& [t, arrival] : arrivals_) {
+      if (arrival > now_s - gnss_silence_s_) break;
+      if (t >= pending) silent_until = t;
+    }
+    if (std::isfinite(silent_until)) {
+      filter_.HeadingsSilentUntil(silent_until - fix_delay_s_);
+      filter_.Pop(&rows_);
+    }
+  }
   for (const auto& s : rows_) {
     while (!arrivals_.empty() && arrivals_.front().first < s.time_s) arrivals_.pop_front();
     const double arrival_s = arrivals_.empty() ? now_s : arrivals_.front().second;

@@ -47,6 +47,10 @@ void WriteFusedRow(const nav::OnlineHeadingFilter::State& s, int gps_week,
 // `fuse --causal` and `solve --live --imu` alike.
 void AddOnlineFilterOptions(CLI::App* cmd, nav::OnlineHeadingFilter::Options* o,
                             const std::string& help_prefix);
+// The heading-fix error model (--fix-gm-sigma-deg, --fix-gm-time-s,
+// --independent-standstill-fixes), of the smoother and the filter alike.
+void AddFixErrorModelOptions(CLI::App* cmd, double* gm_sigma_deg, double* gm_time_s,
+                             bool* standstill_fixes_share_error, const std::string& help_prefix);
 // What `fuse` has for its smoother and `solve --live --imu` needs for the
 // filter: wheels, standstill and fix handling (GaoSmoother's option names).
 void AddOnlineFixOptions(CLI::App* cmd, nav::OnlineHeadingFilter::Options* o,
@@ -57,7 +61,12 @@ class LiveFusion {
   // The extra columns of the live rows: latency_ms, then FusedColumns().
   static std::vector<io::ExtraColumn> Columns();
 
-  LiveFusion(const nav::OnlineHeadingFilter::Options& options, io::HeadingWriter* writer);
+  // gnss_silence_s: an IMU sample that has waited this long (wall time) for
+  // the heading stream is let go: the GNSS is taken as silent up to its time
+  // less the fix delay, so that the rows go on, carried by the gyro, when
+  // both receivers go quiet (0: wait for the heading stream however long).
+  LiveFusion(const nav::OnlineHeadingFilter::Options& options, double gnss_silence_s,
+             io::HeadingWriter* writer);
 
   void AddImu(const io::ImuSample& sample, double arrival_s);
   void AddWheel(const io::WheelSample& sample) { filter_.AddWheel(sample); }
@@ -75,6 +84,7 @@ class LiveFusion {
 
  private:
   nav::OnlineHeadingFilter filter_;
+  double fix_delay_s_, gnss_silence_s_;
   io::HeadingWriter* writer_;
   std::deque<std::pair<double, double>> arrivals_;  // (IMU time, wall arrival)
   int gps_week_ = 0;

@@ -132,7 +132,7 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
   std::vector<std::string> specs = {base, rover};
   io::LiveObsFeed::Options feed_options = FeedOptions(options, live, &specs);
   io::LiveObsFeed feed(specs, feed_options);
-  LiveFusion fusion(live.fusion, writer.get());
+  LiveFusion fusion(live.fusion, live.partner_timeout_s, writer.get());
   bool imu_ended = !fused;
   solver::LiveEpochPairer::Options pair_options;
   pair_options.partner_timeout_s = live.partner_timeout_s;

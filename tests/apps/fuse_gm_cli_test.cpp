@@ -1,13 +1,17 @@
 // `dualheading fuse --fix-gm-sigma-deg/--fix-gm-time-s` end to end: nine
 // standstill fixes sharing a 0.4 deg error, then 50 s of dead reckoning.
-// With the Gauss-Markov fix error the output sigma is one fix's 0.4 deg
-// (white fixes: 0.13 deg); with --fix-correlation-s as well the run is
-// refused as a usage error.
+// With the Gauss-Markov fix error, and by default (one standstill, one
+// error), the output sigma is one fix's 0.4 deg in the smoother and in the
+// causal filter; with --independent-standstill-fixes it is 0.13 deg; with
+// --fix-correlation-s as well as the Gauss-Markov error the run is refused
+// as a usage error.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "apps/popen_cli.h"
 #include "dualheading/io/angles.h"
@@ -37,6 +41,21 @@ double SigmaAt(const std::string& path, double t_s) {
   return -1.0;
 }
 
+// The same from `fuse --causal`'s rows (solve's columns: tow_s, then
+// sigma_heading_deg sixth).
+double CausalSigmaAt(const std::string& path, double t_s) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    if (f.size() > 5 && std::abs(std::stod(f[1]) - kTow0 - t_s) < 1e-6) return std::stod(f[5]);
+  }
+  return -1.0;
+}
+
 TEST(FuseGmCli, GaussMarkovFixErrorGivesOneFixWorthOfSigma) {
   test::GaoSimulation sim;
   sim.duration_s = 60.0;
@@ -59,30 +78,28 @@ TEST(FuseGmCli, GaussMarkovFixErrorGivesOneFixWorthOfSigma) {
   ASSERT_TRUE(io::HeadingCsv::Write(heading, recs));
   const std::string base =
       "fuse --imu " + imu + " --wheels " + wheels + " --heading " + heading + " --batch";
-  const std::string out_gm = test::TmpPath("fuse_gm_out.csv"),
-                    out_white = test::TmpPath("fuse_white_out.csv");
-  const auto gm = test::RunCliCapturingStderr(
-      base + " --fix-gm-sigma-deg 0.4 --fix-gm-time-s 300 --output " + out_gm);
-  ASSERT_EQ(gm.exit_code, 0) << gm.err;
-  const auto white = test::RunCliCapturingStderr(base + " --output " + out_white);
-  ASSERT_EQ(white.exit_code, 0) << white.err;
-  EXPECT_NEAR(SigmaAt(out_gm, 30.0), 0.4, 0.04);
-  EXPECT_NEAR(SigmaAt(out_white, 30.0), 0.4 / 3.0, 0.02);
+  const std::string out = test::TmpPath("fuse_gm_out.csv");
+  const std::string causal_base =
+      "fuse --imu " + imu + " --wheels " + wheels + " --heading " + heading + " --causal";
+  struct Case {
+    const char* options;
+    double sigma_deg;
+  };
+  for (const Case& c : {Case{" --fix-gm-sigma-deg 0.4 --fix-gm-time-s 300", 0.4}, Case{"", 0.4},
+                        Case{" --independent-standstill-fixes", 0.4 / 3.0}}) {
+    const auto smoother = test::RunCliCapturingStderr(base + c.options + " --output " + out);
+    ASSERT_EQ(smoother.exit_code, 0) << c.options << smoother.err;
+    EXPECT_NEAR(SigmaAt(out, 30.0), c.sigma_deg, 0.04) << c.options;
+    const auto causal = test::RunCliCapturingStderr(causal_base + c.options + " --output " + out);
+    ASSERT_EQ(causal.exit_code, 0) << c.options << causal.err;
+    EXPECT_NEAR(CausalSigmaAt(out, 30.0), c.sigma_deg, 0.04) << c.options;
+  }
 
   const auto both = test::RunCliCapturingStderr(
       base + " --fix-gm-sigma-deg 0.4 --fix-correlation-s 10 --output " +
       test::TmpPath("fuse_gm_both.csv"));
   EXPECT_EQ(both.exit_code, 2) << both.err;
   EXPECT_NE(both.err.find("exclude each other"), std::string::npos) << both.err;
-  // The causal filter has no fix-error state: refused, not silently ignored.
-  const std::string causal_base =
-      "fuse --imu " + imu + " --wheels " + wheels + " --heading " + heading + " --causal";
-  for (const std::string option : {" --fix-gm-sigma-deg 0.4", " --fix-gm-time-s 300"}) {
-    const auto causal = test::RunCliCapturingStderr(causal_base + option + " --output " +
-                                                    test::TmpPath("fuse_gm_causal.csv"));
-    EXPECT_EQ(causal.exit_code, 2) << option << causal.err;
-    EXPECT_NE(causal.err.find("excludes"), std::string::npos) << causal.err;
-  }
 }
 
 }  // namespace

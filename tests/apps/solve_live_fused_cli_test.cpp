@@ -6,10 +6,13 @@
 // `solve` CSV, byte for byte once the latency column is taken out. The
 // writers are unpaced `cat`s; the 30 s partner timeout keeps the pairing
 // independent of the machine's speed, and the filter's output never depends
-// on arrival times (nav::OnlineHeadingFilter). Every run is under `timeout`.
+// on arrival times (nav::OnlineHeadingFilter). Receivers that go quiet do
+// not stall the rows. Every run is under `timeout`.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
@@ -131,6 +134,67 @@ TEST(SolveLiveFusedCli, FourFifosGiveTheBatchCausalRowsWithLatency) {
   EXPECT_NEAR(heading_sum / aligned, 193.05, 0.05);
   EXPECT_EQ(after_gnss, 2000);  // continuous through the 20 s without GNSS
   EXPECT_LT(max_latency_ms, 60000.0);
+}
+
+// Writes the epochs of a RINEX 3 file before `split_prefix` (the header
+// included) to `first` and the rest to `second`.
+void SplitRinex3(const std::string& path, const std::string& split_prefix,
+                 const std::string& first, const std::string& second) {
+  std::stringstream in(test::Slurp(path));
+  std::string a, b;
+  bool past = false;
+  for (std::string line; std::getline(in, line);) {
+    past = past || line.rfind(split_prefix, 0) == 0;
+    (past ? b : a) += line + "\n";
+  }
+  ASSERT_FALSE(b.empty()) << split_prefix;
+  std::ofstream(first) << a;
+  std::ofstream(second) << b;
+}
+
+// Both receivers go quiet for 10 s after their first minute while the IMU is
+// all there: the rows go on without them once an IMU sample has waited the
+// --live-timeout-s (3 s), carried by the gyro, and the fixes that come after
+// the silence are counted late, not put into rows already written.
+TEST(SolveLiveFusedCli, SilentReceiversDoNotStallTheRows) {
+  const std::string imu = test::TmpPath("fused_imu3.csv"), wheels = test::TmpPath("fused_wh3.csv");
+  WriteSensors(imu, wheels);
+  const std::string d = test::TmpPath("fused_silent");
+  std::filesystem::create_directories(d);
+  const std::string minute = "> 2024 06 24 08 21  0.0";
+  SplitRinex3(kDir + "base.obs", minute, d + "/b1", d + "/b2");
+  SplitRinex3(kDir + "rover.obs", minute, d + "/r1", d + "/r2");
+  const std::string script =
+      "cd " + d +
+      " && mkfifo b r i w && ((cat b1; sleep 10; cat b2) > b &) && ((cat r1; sleep 10; cat r2) > "
+      "r &) && (cat " +
+      imu + " > i &) && (cat " + wheels + " > w &) && timeout -s KILL 120 " + test::CliPath() +
+      " solve --live --base b --rover r --imu i --wheels w " + kPair +
+      " --live-timeout-s 3 --output live.csv";
+  const auto live = test::RunProgramCapturingStderr("bash", "-c '" + script + "'");
+  ASSERT_EQ(live.exit_code, 0) << live.err;
+  EXPECT_NE(live.err.find("online filter: 32001 IMU samples"), std::string::npos) << live.err;
+  const auto late_at = live.err.find(" late)");
+  ASSERT_NE(late_at, std::string::npos) << live.err;
+  const int late = std::stoi(live.err.substr(live.err.rfind(' ', late_at - 1) + 1));
+  EXPECT_GT(late, 200) << live.err;  // the 241 epochs after the silence, less what came in time
+  const auto lines = Lines(test::Slurp(d + "/live.csv"));
+  ASSERT_EQ(lines.size(), 32001u);
+  int aligned_after = 0;
+  double max_off = 0.0, last_since = -1.0;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const auto f = Fields(lines[i]);
+    const double tow = std::stod(f[1]);
+    if (tow < kFirstTow_s + 70.0 || f[2] != "float") continue;
+    ++aligned_after;
+    max_off = std::max(max_off, std::abs(std::stod(f[3]) - 193.05));
+    const double since = std::stod(f.back());  // since_fix_s: no fix after the first minute
+    EXPECT_GT(since, last_since) << lines[i];
+    last_since = since;
+  }
+  EXPECT_GT(aligned_after, 24000);  // 116470 .. 116720 s at 100 Hz
+  EXPECT_LT(max_off, 1.0);
+  EXPECT_GT(last_since, 250.0);
 }
 
 TEST(SolveLiveFusedCli, OutputIntervalAndBadOptions) {
