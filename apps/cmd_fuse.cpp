@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,6 +23,7 @@
 #include "dualheading/io/csv/imu_csv.h"
 #include "dualheading/io/csv/wheel_csv.h"
 #include "dualheading/io/diagnostics.h"
+#include "dualheading/io/time_window.h"
 #include "dualheading/io/json/heading_jsonl.h"
 #include "dualheading/io/json/imu_calibration_file.h"
 #include "dualheading/io/output/heading_writer.h"
@@ -44,7 +47,30 @@ struct FuseArgs {
   bool causal = false;
   double lag_s = -1.0;
   nav::OnlineHeadingFilter::Options online;  // --causal: output interval, fix delay
+  std::string start, end;  // --start/--end: time_s or GPST; empty = no bound
 };
+
+// A --start/--end bound on the inputs' time scale: a number is time_s itself,
+// anything else a GPST time, taken to seconds of week (--heading-time tow,
+// weeks after week0 continuing past 604800 s) or GPS seconds (gps).
+std::optional<double> TimeBound(const std::string& text, bool gps_scale, int week0) {
+  char* end = nullptr;
+  const double seconds = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() && *end == '\0') {
+    if (std::isfinite(seconds)) return seconds;
+    return std::nullopt;
+  }
+  const auto t = io::ParseGpstTime(text);
+  if (!t) return std::nullopt;
+  if (gps_scale) return t->Week() * io::kSecondsPerWeek + t->Tow();
+  return t->Tow() + (t->Week() - week0) * io::kSecondsPerWeek;
+}
+
+// Keeps the samples with time in [t0, t1].
+template <typename Sample>
+void Trim(double t0, double t1, std::vector<Sample>* samples) {
+  std::erase_if(*samples, [&](const Sample& s) { return !(s.time_s >= t0 && s.time_s <= t1); });
+}
 
 // Smoother states at most: each costs memory and solve time (a step of
 // 1e-6 s over a few minutes of data once grew to 8 GB before failing).
@@ -189,6 +215,26 @@ int RunFuse(FuseArgs args) {
         r, args.heading_time == "gps" ? r.time_s
                                       : r.tow_s + (r.gps_week - week0) * io::kSecondsPerWeek));
 
+  if (!args.start.empty() || !args.end.empty()) {
+    const bool gps = args.heading_time == "gps";
+    const auto t0 = args.start.empty() ? std::optional<double>(-HUGE_VAL)
+                                       : TimeBound(args.start, gps, week0);
+    const auto t1 =
+        args.end.empty() ? std::optional<double>(HUGE_VAL) : TimeBound(args.end, gps, week0);
+    if (!t0 || !t1 || !(*t1 > *t0)) {
+      std::cerr << "dualheading fuse: --start/--end: "
+                << (!t0 || !t1 ? "not a time" : "--end must be after --start") << "\n";
+      return kExitUsage;
+    }
+    Trim(*t0, *t1, &imu);
+    Trim(*t0, *t1, &wheels);
+    Trim(*t0, *t1, &headings);
+    if (imu.size() < 2 || wheels.size() < 2) {
+      std::cerr << "dualheading fuse: --start/--end keep " << imu.size() << " IMU and "
+                << wheels.size() << " wheel samples; at least 2 of each are needed\n";
+      return kExitUsage;
+    }
+  }
   if (args.causal) return RunCausal(args, imu, wheels, headings, week0);
   args.options.batch = args.batch;
   if (args.lag_s >= 0.0) {
@@ -255,6 +301,19 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
                   "(week * 604800 + tow)")
       ->check(CLI::IsMember({"tow", "gps"}))
       ->capture_default_str();
+  const auto time_check = CLI::Validator(
+      [](std::string& text) {
+        if (TimeBound(text, false, 0)) return std::string();
+        return "\"" + text + "\" is neither a time_s [s] nor " + std::string(io::kGpstTimeForms);
+      },
+      "TIME");
+  cmd->add_option("--start", args->start,
+                  "Fuse only the data from this time on (included): a number is the inputs' "
+                  "time_s [s] (see --heading-time), anything else a GPST time (" +
+                      std::string(io::kGpstTimeForms) + ")")
+      ->check(time_check);
+  cmd->add_option("--end", args->end, "Fuse only the data up to this time (included), as --start")
+      ->check(time_check);
   cmd->add_option(
          "--step-s", o.step_s,
          "Smoother step [s]; at most 2e6 steps over the IMU/wheel overlap (2e5 with --batch)")

@@ -1,6 +1,7 @@
 // `dualheading fuse` end to end: the synthetic drive of
 // tests/nav/fusion/gao_simulation_fixture.h written as IMU, wheel and heading CSVs
-// (times as GPS seconds of week), fused in batch and window mode; and as an
+// (times as GPS seconds of week), fused in batch and window mode, and over a
+// --start/--end window; and as an
 // array of three distorted IMUs with their calibration file (--imu repeated,
 // --imu-calibration).
 #include <gtest/gtest.h>
@@ -134,6 +135,41 @@ TEST_F(FuseCli, BadInputExitsTwo) {
                 .exit_code,
             2);
   EXPECT_EQ(test::RunCli("fuse --imu " + files_->imu).exit_code, 2);
+}
+
+// --start/--end keep the data between them: the states then span the window
+// only, the same whether the bounds are time_s or GPST; bounds that are not
+// a time or end before they start are usage errors.
+TEST_F(FuseCli, StartAndEndKeepOnlyTheWindow) {
+  const std::string out = test::TmpPath("fuse_window.csv");
+  const std::string rest = " --wheels " + files_->wheels + " --heading " + files_->heading +
+                           " --batch --output " + out + " --imu " + files_->imu;
+  std::vector<std::vector<Row>> runs;
+  for (const std::string window :
+       {" --start 345650 --end 345750", " --start 2300:345650 --end 2300:345750",
+        " --start 2024-02-08T00:00:50 --end 2024-02-08T00:02:30"}) {
+    const auto r = test::RunCliCapturingStderr("fuse" + window + rest);
+    ASSERT_EQ(r.exit_code, 0) << window << r.err;
+    std::string header;
+    runs.push_back(ReadOutput(out, &header));
+    ASSERT_FALSE(runs.back().empty()) << window;
+    EXPECT_NEAR(runs.back().front().t, kTow0 + 50.0, 0.05) << window;
+    EXPECT_NEAR(runs.back().back().t, kTow0 + 150.0, 0.15) << window;
+    double sum2 = 0.0;
+    for (const auto& row : runs.back()) {
+      const double e = io::AngleDiff_deg(row.heading, sim_->TrueHeadingDeg(row.t - kTow0));
+      sum2 += e * e;
+    }
+    EXPECT_LT(std::sqrt(sum2 / runs.back().size()), sim_->fix_sigma_deg) << window;
+  }
+  ASSERT_EQ(runs[0].size(), runs[1].size());
+  ASSERT_EQ(runs[0].size(), runs[2].size());
+  for (const std::string bad : {" --start 345750 --end 345650", " --start yesterday",
+                                " --end nan", " --start 999999 --end 1000000"}) {
+    const auto r = test::RunCliCapturingStderr("fuse" + bad + rest);
+    EXPECT_EQ(r.exit_code, 2) << bad << r.err;
+    EXPECT_FALSE(r.err.empty()) << bad;
+  }
 }
 
 // Three IMUs, each distorted by its own offset, scale factor and cross-axis
