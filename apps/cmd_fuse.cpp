@@ -18,6 +18,8 @@
 #include "apps/fuse_live.h"
 #include "apps/gyro_model_options.h"
 #include "apps/option_checks.h"
+#include "apps/solve_live.h"
+#include "apps/solve_output.h"
 #include "dualheading/io/constants.h"
 #include "dualheading/io/csv/heading_csv.h"
 #include "dualheading/io/csv/imu_csv.h"
@@ -48,6 +50,9 @@ struct FuseArgs {
   double lag_s = -1.0;
   nav::OnlineHeadingFilter::Options online;  // --causal: output interval, fix delay
   std::string start, end;  // --start/--end: time_s or GPST; empty = no bound
+  bool live = false;       // --live: streams in, the causal rows out as they come
+  std::string format = "csv";
+  LiveSolveOptions live_options;
 };
 
 // A --start/--end bound on the inputs' time scale: a number is time_s itself,
@@ -122,16 +127,22 @@ void PrintRejected(const std::string& path,
               << " more heading fixes rejected\n";
 }
 
+// The causal filter's options: the smoother's model, --causal's own.
+nav::OnlineHeadingFilter::Options FilterOptions(const FuseArgs& args) {
+  nav::OnlineHeadingFilter::Options o =
+      nav::OnlineHeadingFilter::Options::FromSmoother(args.options);
+  o.output_interval_s = args.online.output_interval_s;
+  o.fix_delay_s = args.online.fix_delay_s;
+  return o;
+}
+
 // --causal: the live chain's estimator (nav::OnlineHeadingFilter) over the
 // recorded data; its rows are those `solve --live --imu` writes (without the
 // latency column).
 int RunCausal(const FuseArgs& args, const std::vector<io::ImuSample>& imu,
               const std::vector<io::WheelSample>& wheels,
               const std::vector<nav::HeadingMeasurement>& headings, int gps_week) {
-  nav::OnlineHeadingFilter::Options o =
-      nav::OnlineHeadingFilter::Options::FromSmoother(args.options);
-  o.output_interval_s = args.online.output_interval_s;
-  o.fix_delay_s = args.online.fix_delay_s;
+  const nav::OnlineHeadingFilter::Options o = FilterOptions(args);
   std::string why;
   if (!o.IsValid(&why)) {
     std::cerr << "dualheading fuse: " << why << "\n";
@@ -147,11 +158,34 @@ int RunCausal(const FuseArgs& args, const std::vector<io::ImuSample>& imu,
   }
   io::OutputFile::Options output;
   output.inputs = InputsOf(args);
-  io::HeadingWriter writer(args.output_path, io::HeadingFormat::kCsv, FusedColumns(), output);
+  io::HeadingWriter writer(args.output_path, FormatOf(args.format), FusedColumns(), output);
   writer.set_flush_each_line(false);
   for (const auto& s : rows) WriteFusedRow(s, gps_week, {}, std::nullopt, &writer);
   writer.Close();
   return kExitOk;
+}
+
+// --live: the IMU, wheel and heading inputs are streams.
+int RunFuseLive(FuseArgs args) {
+  const char* refused = args.imu_paths.size() != 1          ? "one --imu (no IMU array)"
+                        : !args.imu_calibration_path.empty() ? "no --imu-calibration"
+                        : !args.start.empty() || !args.end.empty() ? "no --start/--end"
+                                                                   : nullptr;
+  if (refused != nullptr) {
+    std::cerr << "dualheading fuse: --live takes " << refused << "\n";
+    return kExitUsage;
+  }
+  LiveSolveOptions& live = args.live_options;
+  live.imu = args.imu_paths.front();
+  live.wheels = args.wheels_path;
+  live.inputs = InputsOf(args);
+  live.fusion = FilterOptions(args);
+  if (std::string why; !live.fusion.IsValid(&why)) {
+    std::cerr << "dualheading fuse: " << why << "\n";
+    return kExitUsage;
+  }
+  return RunLiveFuse(args.heading_path, args.heading_time == "gps", args.output_path,
+                     FormatOf(args.format), live);
 }
 
 int RunFuse(FuseArgs args) {
@@ -160,6 +194,12 @@ int RunFuse(FuseArgs args) {
     std::cerr << "dualheading fuse: --output " << why << "\n";
     return kExitUsage;
   }
+  if (args.format != "csv" && !args.causal && !args.live) {
+    std::cerr << "dualheading fuse: --format " << args.format
+              << " is for the causal rows (--causal, --live); the smoother writes CSV\n";
+    return kExitUsage;
+  }
+  if (args.live) return RunFuseLive(std::move(args));
   io::WarningLog warnings;
   std::vector<std::vector<io::ImuSample>> imus;
   std::vector<io::ImuCalibration> calibrations;
@@ -352,7 +392,19 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
       "chain writes them (solve's columns + east_m, north_m, gyro_bias_dps, since_fix_s), per IMU "
       "sample or --output-interval-s. The smoother at lag 0 is --lag-s 0 --window-advance-steps 1");
   causal->excludes(lag);
-  AddOnlineFilterOptions(cmd, &args->online, "--causal: ");
+  auto* live = cmd->add_flag(
+      "--live", args->live,
+      "The --causal estimator on live streams: --imu, --wheels and --heading are growing "
+      "files, FIFOs, tcp://host:port or serial ports (the heading stream in solve's CSV, e.g. "
+      "another `solve --live`'s output); a row per IMU sample (or --output-interval-s) as the "
+      "data come, with latency_ms. The whole chain from the receivers is `solve --live --imu`");
+  live->excludes(lag);
+  cmd->add_option("--format", args->format,
+                  "--causal/--live rows: csv, jsonl or nmea (the smoother writes CSV)")
+      ->check(CLI::IsMember({"csv", "jsonl", "nmea"}))
+      ->capture_default_str();
+  AddLiveOptions(cmd, &args->live_options);
+  AddOnlineFilterOptions(cmd, &args->online, "--causal/--live: ");
   cmd->add_flag("--use-float", o.use_float_fixes, "Also use float heading solutions");
   cmd->add_option("--fix-correlation-s", o.fix_error_correlation_s,
                   "Heading-fix errors are shared over this time [s]: n fixes within it count as "

@@ -86,12 +86,6 @@ std::vector<io::ExtraColumn> TimeColumns(const std::string& name) {
   return {};
 }
 
-io::HeadingFormat FormatOf(const std::string& name) {
-  return name == "jsonl"  ? io::HeadingFormat::kJsonLines
-         : name == "nmea" ? io::HeadingFormat::kNmea
-                          : io::HeadingFormat::kCsv;
-}
-
 // A terminal device (a serial port): it never ends, so only --live reads it.
 // Other character devices (/dev/zero) go to the readers, whose limits refuse them.
 bool IsSerialPort(const std::string& path) {
@@ -404,39 +398,6 @@ int RunSolve(SolveArgs a) {
   return tally.AnySolution() ? kExitOk : kExitRuntime;
 }
 
-// The --live-* options: how long to wait, when to end, how to reconnect.
-void AddLiveOptions(CLI::App* cmd, LiveSolveOptions* o) {
-  cmd->add_option("--live-timeout-s", o->partner_timeout_s,
-                  "--live: wait this long for the partner epoch, then write the epoch as none; with "
-                  "--imu, an IMU sample waits this long for the GNSS, then the fused rows go on "
-                  "without it (fixes that come later are counted late)")
-      ->check(FiniteRange(0, 3600, "s", LowerBound::kExclusive))
-      ->capture_default_str();
-  cmd->add_option("--live-idle-exit-s", o->idle_exit_s,
-                  "--live: end after this long without an epoch from either stream (growing "
-                  "files, a FIFO without a writer, a silent server)")
-      ->check(FiniteRange(0, 86400, "s", LowerBound::kExclusive))
-      ->capture_default_str();
-  cmd->add_option("--live-max-duration-s", o->max_duration_s,
-                  "--live: end after this long in all (0: no limit)")
-      ->check(FiniteRange(0, 1e7, "s"))
-      ->capture_default_str();
-  cmd->add_option("--live-connect-timeout-s", o->connect_timeout_s,
-                  "--live, tcp://: retry a refused connection this long, then exit 2")
-      ->check(FiniteRange(0, 3600, "s"))
-      ->capture_default_str();
-  cmd->add_flag("--live-reconnect", o->reconnect,
-                "--live, tcp://: reconnect with back-off when the connection is refused or "
-                "lost (the run then ends by the idle or overall timeout)");
-  cmd->add_option("--live-reconnect-initial-s", o->reconnect_initial_s,
-                  "--live-reconnect: first back-off [s], doubled after each failure")
-      ->check(FiniteRange(0, 60, "s", LowerBound::kExclusive))
-      ->capture_default_str();
-  cmd->add_option("--live-reconnect-max-s", o->reconnect_max_s,
-                  "--live-reconnect: longest back-off [s]")
-      ->check(FiniteRange(0, 3600, "s", LowerBound::kExclusive))
-      ->capture_default_str();
-}
 
 }  // namespace
 

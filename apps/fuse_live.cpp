@@ -154,6 +154,11 @@ void LiveFusion::AddFix(const solver::HeadingFix& fix,
   filter_.AddHeading(ToMeasurement(fix));
 }
 
+void LiveFusion::AddHeading(const nav::HeadingMeasurement& heading, int gps_week) {
+  gps_week_ = gps_week;
+  filter_.AddHeading(heading);
+}
+
 void LiveFusion::Flush(double now_s) {
   rows_.clear();
   filter_.Pop(&rows_);

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <deque>
 #include <optional>
 #include <string>
@@ -73,11 +74,16 @@ class LiveFusion {
   // One per GNSS epoch, fixed or not (a none epoch tells the filter the
   // GNSS stream has reached its time).
   void AddFix(const solver::HeadingFix& fix, const std::optional<io::NmeaPosition>& position);
+  // A heading from another source (`fuse --live`'s heading stream), of GPS
+  // week `gps_week` (the rows' week).
+  void AddHeading(const nav::HeadingMeasurement& heading, int gps_week);
   void EndImu() { filter_.EndImu(); }
   void EndWheels() { filter_.EndWheels(); }
   void EndHeadings() { filter_.EndHeadings(); }
   // Writes the rows the filter releases; `now_s` is the wall time.
   void Flush(double now_s);
+  // An IMU sample waits for the other streams.
+  bool Waiting() const { return std::isfinite(filter_.PendingImuTime()); }
 
   const nav::OnlineHeadingFilter::Summary& summary() const { return filter_.summary(); }
   const std::vector<double>& latencies_ms() const { return latencies_ms_; }

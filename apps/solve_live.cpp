@@ -1,18 +1,22 @@
 // The live loop: LiveObsFeed (reader threads) -> LiveEpochPairer (decides
 // each base epoch) -> HeadingPipeline -> HeadingWriter, one flushed line per
 // base epoch; with --imu the pipeline's fixes and the sensor streams go
-// through LiveFusion instead, one flushed line per fused row.
+// through LiveFusion instead, one flushed line per fused row. `fuse --live`:
+// the sensor streams and a heading stream through LiveFusion.
 #include "apps/solve_live.h"
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "apps/commands.h"
 #include "apps/fuse_live.h"
+#include "apps/option_checks.h"
 #include "apps/solve_output.h"
+#include "dualheading/io/constants.h"
 #include "dualheading/io/stream/live_obs_feed.h"
 #include "dualheading/solver/gnss/live_epoch_pairer.h"
 
@@ -39,10 +43,8 @@ void PrintLatency(const char* what, const std::vector<double>& latencies_ms) {
       latencies_ms.size(), what);
 }
 
-// The feed's options; the fused chain's sensor streams appended to `specs`.
-io::LiveObsFeed::Options FeedOptions(const solver::HeadingPipeline::Options& options,
-                                     const LiveSolveOptions& live,
-                                     std::vector<std::string>* specs) {
+// How every live stream is opened and followed.
+io::LiveObsFeed::Options StreamOptions(const LiveSolveOptions& live) {
   io::LiveObsFeed::Options feed_options;
   feed_options.stream.follow = true;
   feed_options.stream.poll_interval_s = live.poll_interval_s;
@@ -50,6 +52,14 @@ io::LiveObsFeed::Options FeedOptions(const solver::HeadingPipeline::Options& opt
   feed_options.stream.reconnect = live.reconnect;
   feed_options.stream.reconnect_initial_s = live.reconnect_initial_s;
   feed_options.stream.reconnect_max_s = live.reconnect_max_s;
+  return feed_options;
+}
+
+// The feed's options; the fused chain's sensor streams appended to `specs`.
+io::LiveObsFeed::Options FeedOptions(const solver::HeadingPipeline::Options& options,
+                                     const LiveSolveOptions& live,
+                                     std::vector<std::string>* specs) {
+  io::LiveObsFeed::Options feed_options = StreamOptions(live);
   feed_options.rinex_filter = solver::PairDifferencer::ObservationsUsed(options.spp, options.dd);
   if (!live.imu.empty()) {
     using Kind = io::LiveObsFeed::SourceKind;
@@ -63,16 +73,18 @@ io::LiveObsFeed::Options FeedOptions(const solver::HeadingPipeline::Options& opt
   return feed_options;
 }
 
-// Per stream: format, items and the first warnings; the fused chain's summary.
+// Per stream (named in `names`; the first `gnss` are receivers): format, items
+// and the first warnings; the fused chain's summary.
 void PrintStreams(const io::LiveObsFeed& feed, const std::vector<long>& items_from,
-                  const LiveFusion* fusion) {
-  static const char* const kNames[] = {"base", "rover", "imu", "wheels"};
+                  const LiveFusion* fusion, const std::vector<const char*>& names = {"base", "rover",
+                                                                                     "imu", "wheels"},
+                  std::size_t gnss = 2) {
   for (std::size_t k = 0; k < items_from.size(); ++k) {
     const int i = static_cast<int>(k);
     const auto& w = feed.warnings(i);
-    std::fprintf(stderr, "%s: %s, %ld %s, warnings %zu\n", kNames[k],
-                 k < 2 ? io::ObsFormatName(feed.format(i)) : "CSV", items_from[k],
-                 k < 2 ? "epochs" : "samples", w.count());
+    std::fprintf(stderr, "%s: %s, %ld %s, warnings %zu\n", names[k],
+                 k < gnss ? io::ObsFormatName(feed.format(i)) : "CSV", items_from[k],
+                 k < gnss ? "epochs" : "rows", w.count());
     for (std::size_t j = 0; j < w.messages().size() && j < 3; ++j)
       std::fprintf(stderr, "  warning: %s\n", w.messages()[j].c_str());
   }
@@ -90,12 +102,13 @@ void PrintStreams(const io::LiveObsFeed& feed, const std::vector<long>& items_fr
 // A stream that failed or delivered nothing (a FIFO nobody wrote to, a silent
 // server, an empty file) makes the exit code.
 int ExitCode(const std::vector<std::string>& specs, const std::vector<bool>& failed,
-             const std::vector<long>& items_from, const char* ended_by) {
+             const std::vector<long>& items_from, const char* ended_by,
+             const char* command = "solve", std::size_t gnss = 2) {
   for (std::size_t k = 0; k < specs.size(); ++k) {
     if (failed[k]) return items_from[k] == 0 ? kExitUsage : kExitRuntime;
     if (items_from[k] == 0) {
-      std::fprintf(stderr, "solve: %s: no %s received (%s)\n", specs[k].c_str(),
-                   k < 2 ? "epoch" : "sample", ended_by ? ended_by : "the stream ended");
+      std::fprintf(stderr, "%s: %s: no %s received (%s)\n", command, specs[k].c_str(),
+                   k < gnss ? "epoch" : "row", ended_by ? ended_by : "the stream ended");
       return kExitUsage;
     }
   }
@@ -103,6 +116,40 @@ int ExitCode(const std::vector<std::string>& specs, const std::vector<bool>& fai
 }
 
 }  // namespace
+
+// The --live-* options: how long to wait, when to end, how to reconnect.
+void AddLiveOptions(CLI::App* cmd, LiveSolveOptions* o) {
+  cmd->add_option("--live-timeout-s", o->partner_timeout_s,
+                  "--live: wait this long for the partner epoch, then write the epoch as none; with "
+                  "--imu, an IMU sample waits this long for the GNSS, then the fused rows go on "
+                  "without it (fixes that come later are counted late)")
+      ->check(FiniteRange(0, 3600, "s", LowerBound::kExclusive))
+      ->capture_default_str();
+  cmd->add_option("--live-idle-exit-s", o->idle_exit_s,
+                  "--live: end after this long without an epoch from either stream (growing "
+                  "files, a FIFO without a writer, a silent server)")
+      ->check(FiniteRange(0, 86400, "s", LowerBound::kExclusive))
+      ->capture_default_str();
+  cmd->add_option("--live-max-duration-s", o->max_duration_s,
+                  "--live: end after this long in all (0: no limit)")
+      ->check(FiniteRange(0, 1e7, "s"))
+      ->capture_default_str();
+  cmd->add_option("--live-connect-timeout-s", o->connect_timeout_s,
+                  "--live, tcp://: retry a refused connection this long, then exit 2")
+      ->check(FiniteRange(0, 3600, "s"))
+      ->capture_default_str();
+  cmd->add_flag("--live-reconnect", o->reconnect,
+                "--live, tcp://: reconnect with back-off when the connection is refused or "
+                "lost (the run then ends by the idle or overall timeout)");
+  cmd->add_option("--live-reconnect-initial-s", o->reconnect_initial_s,
+                  "--live-reconnect: first back-off [s], doubled after each failure")
+      ->check(FiniteRange(0, 60, "s", LowerBound::kExclusive))
+      ->capture_default_str();
+  cmd->add_option("--live-reconnect-max-s", o->reconnect_max_s,
+                  "--live-reconnect: longest back-off [s]")
+      ->check(FiniteRange(0, 3600, "s", LowerBound::kExclusive))
+      ->capture_default_str();
+}
 
 int RunLiveSolve(const std::string& base, const std::string& rover,
                  const solver::HeadingPipeline::Options& options, solver::EphemerisStore* ephemeris,
@@ -251,6 +298,113 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
   if (writer->server() && !live.quiet)
     std::fprintf(stderr, "tcp output: %s\n", writer->server()->summary().BriefReport().c_str());
   return ExitCode(specs, failed, epochs_from, ended_by);
+}
+
+int RunLiveFuse(const std::string& heading, bool heading_time_gps, const std::string& output,
+                io::HeadingFormat format, const LiveSolveOptions& live) {
+  std::unique_ptr<io::HeadingWriter> writer;
+  io::OutputFile::Options output_options = io::HeadingWriter::DirectOutput();
+  output_options.inputs = live.inputs;
+  try {
+    writer = std::make_unique<io::HeadingWriter>(output, format, LiveFusion::Columns(),
+                                                 output_options);
+  } catch (const io::OutputError& e) {
+    std::fprintf(stderr, "fuse: %s\n", e.what());
+    return kExitRuntime;
+  }
+  if (writer->server() && !live.quiet)
+    std::fprintf(stderr, "fuse: serving the output on %s\n", writer->server()->address().c_str());
+  const auto t0 = Clock::now();
+  auto seconds = [t0](Clock::time_point t) {
+    return std::chrono::duration<double>(t - t0).count();
+  };
+  const std::vector<std::string> specs = {live.imu, live.wheels, heading};
+  enum { kImu, kWheels, kHeading };
+  io::LiveObsFeed::Options feed_options = StreamOptions(live);
+  using Kind = io::LiveObsFeed::SourceKind;
+  feed_options.kinds = {Kind::kImuCsv, Kind::kWheelCsv, Kind::kHeadingCsv};
+  io::LiveObsFeed feed(specs, feed_options);
+  LiveFusion fusion(live.fusion, live.partner_timeout_s, writer.get());
+  std::vector<long> rows_from(specs.size(), 0);
+  std::vector<bool> failed(specs.size(), false);
+  std::optional<int> week0;  // of the first heading row: the tow scale's origin
+  bool imu_ended = false;
+  auto last_item = Clock::now();
+  const auto after = [](Clock::time_point t, double s) {
+    return t + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+  };
+  const char* ended_by = nullptr;
+  // After the IMU's end its last samples may still wait for the heading
+  // stream (until it ends or the silence rule lets them go).
+  while (!imu_ended || fusion.Waiting()) {
+    fusion.Flush(seconds(Clock::now()));
+    if (imu_ended && !fusion.Waiting()) break;
+    auto deadline = std::min(Clock::now() + std::chrono::milliseconds(200),
+                             after(last_item, live.idle_exit_s));
+    if (live.max_duration_s > 0) deadline = std::min(deadline, after(t0, live.max_duration_s));
+    io::LiveObsFeed::Item item;
+    if (feed.Pop(deadline, &item)) {
+      last_item = Clock::now();
+      const int k = item.source;
+      switch (item.kind) {
+        case io::LiveObsFeed::Item::Kind::kImu:
+          ++rows_from[k];
+          fusion.AddImu(item.imu, seconds(item.arrival));
+          break;
+        case io::LiveObsFeed::Item::Kind::kWheel:
+          ++rows_from[k];
+          fusion.AddWheel(item.wheel);
+          break;
+        case io::LiveObsFeed::Item::Kind::kHeading: {
+          ++rows_from[k];
+          const io::HeadingRecord& r = item.heading;
+          if (!week0) week0 = r.gps_week;
+          const double t = heading_time_gps ? r.time_s
+                                            : r.tow_s + (r.gps_week - *week0) * io::kSecondsPerWeek;
+          fusion.AddHeading(ToMeasurement(r, t), *week0);
+          break;
+        }
+        case io::LiveObsFeed::Item::Kind::kError:
+          std::fprintf(stderr, "fuse: %s\n", item.error.c_str());
+          failed[k] = true;
+          // A stream that fails before its first row is a usage error: stop.
+          // Later the IMU carries the heading on.
+          if (rows_from[k] == 0) ended_by = "a stream failed before its first row";
+          break;
+        case io::LiveObsFeed::Item::Kind::kEnd:
+          if (k == kImu) {
+            fusion.EndImu();
+            imu_ended = true;
+          }
+          if (k == kWheels) fusion.EndWheels();
+          if (k == kHeading) fusion.EndHeadings();
+          break;
+        case io::LiveObsFeed::Item::Kind::kEpoch:
+          break;  // no observation streams here
+      }
+      if (ended_by) break;
+      continue;
+    }
+    const auto now = Clock::now();
+    if (live.max_duration_s > 0 && now >= after(t0, live.max_duration_s))
+      ended_by = "ended after --live-max-duration-s";
+    else if (now >= after(last_item, live.idle_exit_s))
+      ended_by = "ended after the idle timeout";
+    if (ended_by) break;
+  }
+  fusion.EndImu();
+  fusion.EndWheels();
+  fusion.EndHeadings();
+  fusion.Flush(seconds(Clock::now()));
+  feed.Stop();
+  if (!live.quiet) {
+    if (ended_by) std::fprintf(stderr, "fuse: %s\n", ended_by);
+    PrintStreams(feed, rows_from, &fusion, {"imu", "wheels", "heading"}, 0);
+  }
+  writer->Close();
+  if (writer->server() && !live.quiet)
+    std::fprintf(stderr, "tcp output: %s\n", writer->server()->summary().BriefReport().c_str());
+  return ExitCode(specs, failed, rows_from, ended_by, "fuse", 0);
 }
 
 }  // namespace dualheading::apps

@@ -15,6 +15,7 @@
 // follows it while it grows.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,21 @@ struct LiveSolveOptions {
   std::string imu, wheels;
   nav::OnlineHeadingFilter::Options fusion;
 };
+
+// `fuse --live`: the causal filter over an IMU stream, a wheel tick stream
+// and a heading stream in `solve`'s CSV (another `solve --live`, say, through
+// a FIFO or its tcp:// output), one flushed row per fused state as
+// `solve --live --imu` writes them. The heading time is GPS seconds of week
+// (weeks after the first heading's continuing past 604800 s) or, with
+// heading_time_gps, week * 604800 + tow, as the IMU/wheel time_s. Runs until
+// the IMU stream ends (or idles out); live.imu and live.wheels name the
+// streams, live.fusion the filter.
+int RunLiveFuse(const std::string& heading, bool heading_time_gps, const std::string& output,
+                io::HeadingFormat format, const LiveSolveOptions& live);
+
+// The --live-* options (how long to wait, when to end, how to reconnect) of
+// `solve --live` and `fuse --live`.
+void AddLiveOptions(CLI::App* cmd, LiveSolveOptions* o);
 
 // Runs until the base stream ends (or idles out) and returns the exit code.
 // The output gets a latency_ms column/field (not in NMEA): wall time from

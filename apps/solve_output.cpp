@@ -191,4 +191,10 @@ std::vector<std::string> ExplainRun(const SolveTally& t, const SolveContext& c) 
   return out;
 }
 
+io::HeadingFormat FormatOf(const std::string& name) {
+  return name == "jsonl"  ? io::HeadingFormat::kJsonLines
+         : name == "nmea" ? io::HeadingFormat::kNmea
+                          : io::HeadingFormat::kCsv;
+}
+
 }  // namespace dualheading::apps

@@ -12,6 +12,7 @@
 
 #include "dualheading/io/csv/heading_csv.h"
 #include "dualheading/io/gnss_time.h"
+#include "dualheading/io/output/heading_writer.h"
 #include "dualheading/io/output/nmea_writer.h"
 #include "dualheading/nav/fusion/gyro_aided_heading.h"
 #include "dualheading/solver/gnss/epoch_pairer.h"
@@ -76,5 +77,8 @@ std::vector<std::string> ExplainRun(const SolveTally& tally, const SolveContext&
 // tape-measured mount is good to a few mm; antenna phase centres differ by
 // about 1 mm).
 bool LengthContradicted(const SolveTally& tally, const SolveContext& context);
+
+// --format's name (csv, jsonl, nmea; checked by the option) as a format.
+io::HeadingFormat FormatOf(const std::string& name);
 
 }  // namespace dualheading::apps

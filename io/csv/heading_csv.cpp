@@ -43,8 +43,8 @@ std::vector<std::string> KnownExtraColumns() {
 }
 }  // namespace
 
-std::vector<HeadingRecord> HeadingCsv::Read(const std::string& path, WarningLog* warnings) {
-  CsvTable table(path, warnings);
+std::function<const char*(const CsvRow&, HeadingRecord*)> HeadingCsv::RowParser(
+    const CsvTable& table) {
   const auto col =
       table.RequireColumns({"gps_week", "tow_s", "status", "heading_deg", "pitch_deg",
                             "sigma_heading_deg", "sigma_pitch_deg", "baseline_e_m", "baseline_n_m",
@@ -53,8 +53,7 @@ std::vector<HeadingRecord> HeadingCsv::Read(const std::string& path, WarningLog*
   // Files written before these columns existed lack them.
   const int reason_col = table.Find("reason");
   const int chi2_col = table.Find("chi2_ratio");
-  const auto parse = [&col, reason_col, chi2_col](const CsvRow& row,
-                                                  HeadingRecord* r) -> const char* {
+  return [col, reason_col, chi2_col](const CsvRow& row, HeadingRecord* r) -> const char* {
     const auto f = [&](std::size_t i) -> const std::string& { return row.fields[col[i]]; };
     if (reason_col >= 0) r->reason = row.fields[reason_col];
     if (chi2_col >= 0 && !ParseFiniteDouble(row.fields[chi2_col], &r->chi2_ratio))
@@ -106,7 +105,11 @@ std::vector<HeadingRecord> HeadingCsv::Read(const std::string& path, WarningLog*
     if (!(r->sigma_heading_deg > 0.0)) return "sigma_heading_deg must be > 0, row skipped";
     return nullptr;
   };
-  return ReadRows<HeadingRecord>(table, kReorderWindow, warnings, parse);
+}
+
+std::vector<HeadingRecord> HeadingCsv::Read(const std::string& path, WarningLog* warnings) {
+  CsvTable table(path, warnings);
+  return ReadRows<HeadingRecord>(table, kReorderWindow, warnings, RowParser(table));
 }
 
 bool HeadingCsv::Write(const std::string& path, const std::vector<HeadingRecord>& records) {

@@ -20,10 +20,12 @@
 // counts. Rows up to 16 lines out of time order are re-sorted.
 #pragma once
 
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
 
+#include "dualheading/io/csv/csv_table.h"
 #include "dualheading/io/diagnostics.h"
 
 namespace dualheading::io {
@@ -58,6 +60,10 @@ class HeadingCsv {
   // Throws ParseError on an unreadable file, missing header, missing or
   // unknown column.
   static std::vector<HeadingRecord> Read(const std::string& path, WarningLog* warnings = nullptr);
+  // One row of `table` (its header read; throws ParseError as Read does):
+  // nullptr, or why the row is skipped. For row-by-row streams (`fuse --live`).
+  static std::function<const char*(const CsvRow&, HeadingRecord*)> RowParser(
+      const CsvTable& table);
   static bool Write(const std::string& path, const std::vector<HeadingRecord>& records);
 };
 

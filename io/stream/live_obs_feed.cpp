@@ -169,6 +169,9 @@ void LiveObsFeed::RunCsv(int index, SourceKind kind) {
   if (kind == SourceKind::kImuCsv) {
     CsvSampleStream<ImuSample> rows(&table, ImuCsv::RowParser(table), &s.warnings);
     while (rows.Next(&item.imu)) push(Item::Kind::kImu);
+  } else if (kind == SourceKind::kHeadingCsv) {
+    CsvSampleStream<HeadingRecord> rows(&table, HeadingCsv::RowParser(table), &s.warnings);
+    while (rows.Next(&item.heading)) push(Item::Kind::kHeading);
   } else {
     CsvSampleStream<WheelSample> rows(&table, WheelCsv::RowParser(table), &s.warnings);
     while (rows.Next(&item.wheel)) push(Item::Kind::kWheel);

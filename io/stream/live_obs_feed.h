@@ -5,7 +5,9 @@
 // reader and queues every epoch with its arrival time and the ephemerides
 // decoded on the way. The consumer pops items in arrival order. Sources of
 // kind kImuCsv / kWheelCsv are sensor CSV streams instead (io/csv/imu_csv.h,
-// wheel_csv.h, read row by row: `solve --live --imu`), queued as samples.
+// wheel_csv.h, read row by row: `solve --live --imu`), queued as samples, and
+// kHeadingCsv a heading stream in `solve`'s CSV (io/csv/heading_csv.h:
+// `fuse --live`), queued as records.
 #pragma once
 
 #include <chrono>
@@ -19,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "dualheading/io/csv/heading_csv.h"
 #include "dualheading/io/csv/imu_csv.h"
 #include "dualheading/io/csv/wheel_csv.h"
 #include "dualheading/io/diagnostics.h"
@@ -34,7 +37,7 @@ namespace dualheading::io {
 class LiveObsFeed {
  public:
   using Clock = std::chrono::steady_clock;
-  enum class SourceKind { kObservations, kImuCsv, kWheelCsv };
+  enum class SourceKind { kObservations, kImuCsv, kWheelCsv, kHeadingCsv };
   struct Options {
     // Per spec; specs beyond its size are observation streams.
     std::vector<SourceKind> kinds;
@@ -52,13 +55,14 @@ class LiveObsFeed {
     std::size_t max_queued_per_source = 256;
   };
   struct Item {
-    enum class Kind { kEpoch, kImu, kWheel, kEnd, kError };
+    enum class Kind { kEpoch, kImu, kWheel, kHeading, kEnd, kError };
     Kind kind = Kind::kEpoch;
     int source = 0;  // index into the specs
     ObsEpoch epoch;
     NavData nav;        // ephemerides decoded since this source's previous item
     ImuSample imu;      // kImu
     WheelSample wheel;  // kWheel
+    HeadingRecord heading;  // kHeading
     Clock::time_point arrival;
     std::string error;  // kError: what failed (the stream then ends)
   };

@@ -7,7 +7,8 @@
 // writers are unpaced `cat`s; the 30 s partner timeout keeps the pairing
 // independent of the machine's speed, and the filter's output never depends
 // on arrival times (nav::OnlineHeadingFilter). Receivers that go quiet do
-// not stall the rows. Every run is under `timeout`.
+// not stall the rows. `fuse --live` reads a heading stream that another
+// `solve --live` writes. Every run is under `timeout`.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -195,6 +196,73 @@ TEST(SolveLiveFusedCli, SilentReceiversDoNotStallTheRows) {
   EXPECT_GT(aligned_after, 24000);  // 116470 .. 116720 s at 100 Hz
   EXPECT_LT(max_off, 1.0);
   EXPECT_GT(last_since, 250.0);
+}
+
+// `fuse --live` fed by another process: `solve --live` writes its heading CSV
+// into a FIFO that `fuse --live` reads with the IMU and wheel FIFOs; the rows
+// are those of `fuse --causal` over the offline `solve` CSV, byte for byte
+// once the latency column is taken out. Also jsonl rows, and what --live
+// refuses.
+TEST(FuseLiveCli, HeadingStreamFromSolveLiveGivesTheCausalRows) {
+  const std::string imu = test::TmpPath("fl_imu.csv"), wheels = test::TmpPath("fl_wheels.csv");
+  WriteSensors(imu, wheels);
+  const std::string heading = test::TmpPath("fl_heading.csv"), batch = test::TmpPath("fl_batch.csv");
+  ASSERT_EQ(test::RunCli("solve --base " + kDir + "base.obs --rover " + kDir + "rover.obs " + kPair +
+                         " --output " + heading + " --quiet")
+                .exit_code,
+            0);
+  const auto fuse = test::RunCliCapturingStderr("fuse --causal --imu " + imu + " --wheels " +
+                                                wheels + " --heading " + heading +
+                                                " --output " + batch);
+  ASSERT_EQ(fuse.exit_code, 0) << fuse.err;
+  const std::string d = test::TmpPath("fl_fifos");
+  const std::string script =
+      "rm -rf " + d + " && mkdir -p " + d + " && cd " + d +
+      " && mkfifo b r h i w && (cat " + kDir + "base.obs > b &) && (cat " + kDir +
+      "rover.obs > r &) && (cat " + imu + " > i &) && (cat " + wheels +
+      " > w &) && (timeout -s KILL 120 " + test::CliPath() +
+      " solve --live --base b --rover r " + kPair +
+      " --live-timeout-s 30 --quiet --output h &) && timeout -s KILL 120 " + test::CliPath() +
+      " fuse --live --imu i --wheels w --heading h --live-timeout-s 30 --output live.csv";
+  const auto live = test::RunProgramCapturingStderr("bash", "-c '" + script + "'");
+  ASSERT_EQ(live.exit_code, 0) << live.err;
+  EXPECT_NE(live.err.find("heading: CSV, 301 rows"), std::string::npos) << live.err;
+  EXPECT_NE(live.err.find("latency per row [ms]"), std::string::npos) << live.err;
+  const auto live_lines = Lines(test::Slurp(d + "/live.csv"));
+  const auto batch_lines = Lines(test::Slurp(batch));
+  ASSERT_EQ(batch_lines.size(), 32001u);
+  ASSERT_EQ(live_lines.size(), batch_lines.size());
+  ASSERT_EQ(Fields(live_lines[0])[15], "latency_ms");
+  int differ = 0;
+  for (std::size_t i = 0; i < live_lines.size(); ++i)
+    if (Join(Fields(live_lines[i]), 15) != batch_lines[i] && ++differ <= 3)
+      ADD_FAILURE() << "row " << i << ":\n live  " << live_lines[i] << "\n batch " << batch_lines[i];
+  EXPECT_EQ(differ, 0);
+
+  // Recorded files are streams too (followed until idle); jsonl rows.
+  const std::string jsonl = test::TmpPath("fl_live.jsonl");
+  const auto j = test::RunCliCapturingStderr(
+      "fuse --live --imu " + imu + " --wheels " + wheels + " --heading " + heading +
+      " --live-idle-exit-s 0.5 --format jsonl --output-interval-s 1 --output " + jsonl);
+  EXPECT_EQ(j.exit_code, 0) << j.err;
+  const auto rows = Lines(test::Slurp(jsonl));
+  EXPECT_EQ(rows.size(), 321u);  // 1 Hz over the 320 s of IMU, both ends
+  ASSERT_FALSE(rows.empty());
+  EXPECT_NE(rows.back().find("\"since_fix_s\""), std::string::npos) << rows.back();
+
+  const std::string rest = " --wheels " + wheels + " --heading " + heading + " --output " +
+                           test::TmpPath("fl_bad.csv");
+  for (const std::string bad : {"fuse --live --imu " + imu + " --imu " + imu + rest,
+                                "fuse --live --start 116450 --imu " + imu + rest,
+                                "fuse --live --lag-s 1 --imu " + imu + rest,
+                                "fuse --format nmea --imu " + imu + rest,
+                                "fuse --live --imu " + imu + " --wheels " + wheels +
+                                    " --heading " + imu + " --output " +
+                                    test::TmpPath("fl_bad.csv")}) {
+    const auto b = test::RunCliCapturingStderr(bad);
+    EXPECT_EQ(b.exit_code, 2) << bad << ": " << b.err;
+    EXPECT_FALSE(b.err.empty()) << bad;
+  }
 }
 
 TEST(SolveLiveFusedCli, OutputIntervalAndBadOptions) {
