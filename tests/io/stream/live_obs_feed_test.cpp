@@ -2,7 +2,7 @@
 // time through a small bounded queue and a slow consumer, a source that
 // cannot be opened reports an error item and ends without blocking the
 // other, the format is detected from the stream, and Stop() ends followed
-// files that never end by themselves.
+// files that never end by themselves. A heading CSV source delivers records.
 #include "dualheading/io/stream/live_obs_feed.h"
 
 #include <gtest/gtest.h>
@@ -47,6 +47,8 @@ TEST(LiveObsFeed, DeliversEveryEpochInOrderAndReportsABadSource) {
       case LiveObsFeed::Item::Kind::kEnd:
         ++ends;
         break;
+      default:
+        ADD_FAILURE() << "a sensor or heading item from observation streams";
     }
   }
   feed.Stop();
@@ -81,6 +83,35 @@ TEST(LiveObsFeed, StopEndsFollowedFiles) {
   feed->Stop();
   EXPECT_LT(LiveObsFeed::Clock::now() - start, 2s);
   EXPECT_EQ(feed->format(1), ObsFormat::kUbx);
+}
+
+// A heading stream in solve's CSV (`fuse --live`): one record per good row in
+// order, a bad row skipped with a warning naming its line.
+TEST(LiveObsFeed, HeadingCsvRowsArriveAsRecords) {
+  const std::string path = test::WriteTmpFile(
+      "feed_heading.csv", std::string(HeadingCsv::kHeader) +
+                              "\n2320,116400.000,fixed,193.05,1.2,0.05,0.1,-0.22,-0.96,0.02,0.99,"
+                              "12,4.5\n2320,116401.000,fixed,x,1.2,0.05,0.1,-0.22,-0.96,0.02,0.99,12,"
+                              "4.5\n2320,116402.000,none,,,,,,,,,0,nan\n");
+  LiveObsFeed::Options o;
+  o.kinds = {LiveObsFeed::SourceKind::kHeadingCsv};
+  LiveObsFeed feed({path}, o);
+  std::vector<HeadingRecord> records;
+  LiveObsFeed::Item item;
+  const auto deadline = LiveObsFeed::Clock::now() + 30s;
+  while (feed.Pop(deadline, &item) && item.kind != LiveObsFeed::Item::Kind::kEnd) {
+    ASSERT_EQ(item.kind, LiveObsFeed::Item::Kind::kHeading) << item.error;
+    records.push_back(item.heading);
+  }
+  feed.Stop();
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(records[0].status, HeadingStatus::kFixed);
+  EXPECT_DOUBLE_EQ(records[0].heading_deg, 193.05);
+  EXPECT_DOUBLE_EQ(records[1].tow_s, 116402.0);
+  EXPECT_EQ(records[1].status, HeadingStatus::kNone);
+  ASSERT_EQ(feed.warnings(0).count(), 1u);
+  EXPECT_NE(feed.warnings(0).messages()[0].find(":3:"), std::string::npos)
+      << feed.warnings(0).messages()[0];
 }
 
 }  // namespace
