@@ -152,6 +152,7 @@ int RunCausal(const FuseArgs& args, const std::vector<io::ImuSample>& imu,
   const auto rows = nav::OnlineHeadingFilter::Run(o, imu, wheels, headings, &sm);
   PrintRejected(args.heading_path, sm.rejected_fixes, sm.heading_fixes_rejected);
   std::cerr << sm.BriefReport() << "\n";
+  for (const auto& d : sm.Diagnose()) std::cerr << "warning: " << args.heading_path << ": " << d << "\n";
   if (rows.empty()) {
     std::cerr << "dualheading fuse: no IMU interval to output\n";
     return kExitRuntime;

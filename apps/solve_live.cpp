@@ -96,6 +96,7 @@ void PrintStreams(const io::LiveObsFeed& feed, const std::vector<long>& items_fr
                  "gives\n",
                  r.time_s, r.residual_deg);
   std::fprintf(stderr, "%s\n", fs.BriefReport().c_str());
+  for (const auto& d : fs.Diagnose()) std::fprintf(stderr, "warning: %s\n", d.c_str());
   PrintLatency("row", fusion->latencies_ms());
 }
 

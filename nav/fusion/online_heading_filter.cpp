@@ -92,6 +92,37 @@ std::string OnlineHeadingFilter::Summary::BriefReport() const {
     std::snprintf(buf, sizeof buf, " at %.3f s", aligned_at_s);
     out += buf;
   }
+  if (std::isfinite(fix_nis_mean)) {
+    std::snprintf(buf, sizeof buf, "; moving fixes' innovations: NIS %.2f, lag-1 %.2f (%d fixes)",
+                  fix_nis_mean, fix_innovation_lag1, moving_fixes_scored);
+    out += buf;
+  }
+  return out;
+}
+
+std::vector<std::string> OnlineHeadingFilter::Summary::Diagnose() const {
+  std::vector<std::string> out;
+  char buf[400];
+  // Thresholds: with n >= 30 white innovations the lag-1 estimate scatters
+  // by ~1/sqrt(n) <= 0.18 and the mean square by sqrt(2/n) <= 0.26.
+  if (fix_innovation_lag1 > 0.3) {
+    std::snprintf(buf, sizeof buf,
+                  "consecutive heading fixes err alike (innovation lag-1 correlation %.2f over "
+                  "%d fixes while moving): their errors are time-correlated, and sigma taken "
+                  "from them as white is too small; model them (--fix-gm-sigma-deg, "
+                  "--fix-gm-time-s)",
+                  fix_innovation_lag1, moving_fixes_scored);
+    out.emplace_back(buf);
+  }
+  if (fix_nis_mean > 2.0 || fix_nis_mean < 0.5) {
+    std::snprintf(buf, sizeof buf,
+                  "the heading fixes scatter %.1f x as much as their sigma and the gyro say "
+                  "(normalised innovations' mean square %.2f over %d fixes while moving): their "
+                  "sigma is too %s",
+                  std::sqrt(fix_nis_mean), fix_nis_mean, moving_fixes_scored,
+                  fix_nis_mean > 2.0 ? "small" : "large");
+    out.emplace_back(buf);
+  }
   return out;
 }
 
@@ -99,7 +130,8 @@ OnlineHeadingFilter::OnlineHeadingFilter(const Options& options)
     : options_(options),
       heading_known_until_s_(-std::numeric_limits<double>::infinity()),
       silent_until_s_(-std::numeric_limits<double>::infinity()),
-      last_fix_s_(kNaN) {
+      last_fix_s_(kNaN),
+      last_nu_s_(kNaN) {
   sign_ = options_.gyro.HeadingSign();
   arw_dps_rts_ = options_.gyro.arw_mdps_rthz * 1e-3;
   q_bias_ = options_.gyro.BiasRandomWalkQ() * io::kRadToDeg * io::kRadToDeg;
@@ -335,6 +367,7 @@ void OnlineHeadingFilter::Update(double time_s, double heading_deg, double sigma
   const double gate =
       std::max(options_.fix_gate_min_deg, options_.fix_gate_sigma * std::sqrt(innovation_var));
   if (std::abs(innovation) <= gate) {
+    if (segment < 0) Score(time_s, innovation / std::sqrt(innovation_var));
     const Eigen::Vector3d k = s.p * h.transpose() / innovation_var;
     s.x += k * innovation;
     s.p -= k * (h * s.p);
@@ -369,6 +402,22 @@ void OnlineHeadingFilter::Update(double time_s, double heading_deg, double sigma
   ++summary_.heading_fixes_rejected;
   if (static_cast<int>(summary_.rejected_fixes.size()) < Summary::kMaxNamed)
     summary_.rejected_fixes.push_back({time_s, innovation});
+}
+
+void OnlineHeadingFilter::Score(double time_s, double nu) {
+  nis_sum_ += nu * nu;
+  // Consecutive: the next fix of a steady stream (a gap of at most 5 s).
+  if (time_s - last_nu_s_ <= 5.0) {
+    lag_sum_ += nu * last_nu_;
+    lag_norm_ += 0.5 * (nu * nu + last_nu_ * last_nu_);
+    ++lag_pairs_;
+  }
+  last_nu_ = nu;
+  last_nu_s_ = time_s;
+  Summary& sm = summary_;
+  ++sm.moving_fixes_scored;
+  if (sm.moving_fixes_scored >= Summary::kMinScored) sm.fix_nis_mean = nis_sum_ / sm.moving_fixes_scored;
+  if (lag_pairs_ >= Summary::kMinScored) sm.fix_innovation_lag1 = lag_sum_ / lag_norm_;
 }
 
 void OnlineHeadingFilter::ApplyFix(const HeadingMeasurement& fix) {

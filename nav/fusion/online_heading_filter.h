@@ -43,6 +43,7 @@
 
 #include <Eigen/Core>
 #include <deque>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -142,7 +143,20 @@ class OnlineHeadingFilter {
     int realignments = 0;
     double standstill_duration_s = 0.0;
     double aligned_at_s = 0.0;  // time of the first accepted fix (NaN: never)
+    // The innovations of the accepted fixes while moving, normalised by their
+    // predicted sigma: their mean square (1 when the fix sigmas are right)
+    // and the correlation of consecutive ones (0 when the fix errors are as
+    // white as the model takes them; the standstill's fixes are left out:
+    // their shared error is modelled). NaN with fewer than kMinScored.
+    int moving_fixes_scored = 0;
+    double fix_nis_mean = std::numeric_limits<double>::quiet_NaN();
+    double fix_innovation_lag1 = std::numeric_limits<double>::quiet_NaN();
+    static constexpr int kMinScored = 30;
     std::string BriefReport() const;
+    // What the innovations say about the fix error model, one sentence each
+    // (empty: nothing to say): time-correlated fix errors, or fix sigmas too
+    // small or too large.
+    std::vector<std::string> Diagnose() const;
   };
 
   explicit OnlineHeadingFilter(const Options& options = Options());
@@ -205,6 +219,8 @@ class OnlineHeadingFilter {
   // forward again through the history.
   void ApplyFix(const HeadingMeasurement& fix);
   void Update(double time_s, double heading_deg, double sigma_deg, int segment);
+  // Adds an accepted moving fix's normalised innovation to the summary.
+  void Score(double time_s, double nu);
   // The fix error e at a fix of `segment` at `time_s`: propagated (Gauss-
   // Markov), kept (the same standstill) or started afresh; returns the
   // variance of the fix's white rest [deg^2].
@@ -236,6 +252,10 @@ class OnlineHeadingFilter {
   std::vector<std::pair<double, double>> rejected_run_;
   int accepted_before_run_ = 0;
   std::deque<double> accepted_times_;  // of the past realign window
+  // Moving fixes' normalised innovations: sums for Summary's figures.
+  double nis_sum_ = 0.0, lag_sum_ = 0.0, lag_norm_ = 0.0;
+  double last_nu_ = 0.0, last_nu_s_;
+  int lag_pairs_ = 0;
 };
 
 }  // namespace dualheading::nav

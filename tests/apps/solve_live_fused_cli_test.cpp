@@ -153,9 +153,10 @@ void SplitRinex3(const std::string& path, const std::string& split_prefix,
   std::ofstream(second) << b;
 }
 
-// Both receivers go quiet for 10 s after their first minute while the IMU is
+// Both receivers go quiet for 12 s after their first minute while the IMU is
 // all there: the rows go on without them once an IMU sample has waited the
-// --live-timeout-s (3 s), carried by the gyro, and the fixes that come after
+// --live-timeout-s (5 s, ample for solving that minute under a sanitizer),
+// carried by the gyro, and the fixes that come after
 // the silence are counted late, not put into rows already written.
 TEST(SolveLiveFusedCli, SilentReceiversDoNotStallTheRows) {
   const std::string imu = test::TmpPath("fused_imu3.csv"), wheels = test::TmpPath("fused_wh3.csv");
@@ -167,11 +168,11 @@ TEST(SolveLiveFusedCli, SilentReceiversDoNotStallTheRows) {
   SplitRinex3(kDir + "rover.obs", minute, d + "/r1", d + "/r2");
   const std::string script =
       "cd " + d +
-      " && mkfifo b r i w && ((cat b1; sleep 10; cat b2) > b &) && ((cat r1; sleep 10; cat r2) > "
+      " && mkfifo b r i w && ((cat b1; sleep 12; cat b2) > b &) && ((cat r1; sleep 12; cat r2) > "
       "r &) && (cat " +
       imu + " > i &) && (cat " + wheels + " > w &) && timeout -s KILL 120 " + test::CliPath() +
       " solve --live --base b --rover r --imu i --wheels w " + kPair +
-      " --live-timeout-s 3 --output live.csv";
+      " --live-timeout-s 5 --output live.csv";
   const auto live = test::RunProgramCapturingStderr("bash", "-c '" + script + "'");
   ASSERT_EQ(live.exit_code, 0) << live.err;
   EXPECT_NE(live.err.find("online filter: 32001 IMU samples"), std::string::npos) << live.err;

@@ -264,6 +264,60 @@ TEST(OnlineHeadingFilter, SharedStandstillErrorIsCoveredBySigma) {
   }
 }
 
+// The moving fixes' innovations tell whether the fix error model holds:
+// white fixes with the right sigma score NIS ~1 and lag-1 ~0 and nothing is
+// said; fixes whose errors are mostly a slow Gauss-Markov process look
+// correlated to the default (white) model, which then says so, and not once
+// that model is given; fixes claiming a third of their true sigma are called
+// too small.
+TEST(OnlineHeadingFilter, InnovationsExplainAWrongFixErrorModel) {
+  test::GaoSimulation sim;
+  sim.fix_sigma_deg = 0.05;  // the white part
+  sim.Generate();
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double gm = 0.2, tau = 30.0;
+  std::vector<HeadingMeasurement> correlated = sim.fixes, too_small = sim.fixes;
+  double e = gm * n01(rng), t_prev = sim.fixes.front().time_s;
+  for (std::size_t i = 0; i < sim.fixes.size(); ++i) {
+    const double phi = std::exp(-(sim.fixes[i].time_s - t_prev) / tau);
+    e = phi * e + std::sqrt(1.0 - phi * phi) * gm * n01(rng);
+    t_prev = sim.fixes[i].time_s;
+    correlated[i].heading_deg = io::Wrap360_deg(correlated[i].heading_deg + e);
+    correlated[i].sigma_deg = std::hypot(gm, sim.fix_sigma_deg);
+    too_small[i].sigma_deg = sim.fix_sigma_deg / 3.0;
+  }
+  struct Case {
+    const char* name;
+    const std::vector<HeadingMeasurement>* fixes;
+    double gm_sigma_deg;
+    const char* says;  // nullptr: nothing
+  };
+  for (const Case& c : {Case{"white", &sim.fixes, 0.0, nullptr},
+                        Case{"correlated, taken as white", &correlated, 0.0, "time-correlated"},
+                        Case{"correlated, modelled", &correlated, gm, nullptr},
+                        Case{"sigma a third of the truth", &too_small, 0.0, "too small"}}) {
+    auto o = FilterOptions(sim);
+    o.fix_error_gm_sigma_deg = c.gm_sigma_deg;
+    o.fix_error_gm_time_s = tau;
+    o.fix_gate_sigma = 100.0;  // keep every fix: the model is what is judged
+    OnlineHeadingFilter::Summary sm;
+    OnlineHeadingFilter::Run(o, sim.imu, sim.wheels, *c.fixes, &sm);
+    const auto said = sm.Diagnose();
+    std::printf("%s: NIS %.2f, lag-1 %.2f over %d; %zu remarks\n", c.name, sm.fix_nis_mean,
+                sm.fix_innovation_lag1, sm.moving_fixes_scored, said.size());
+    EXPECT_GT(sm.moving_fixes_scored, 150) << c.name;
+    if (c.says == nullptr) {
+      EXPECT_TRUE(said.empty()) << c.name << ": " << (said.empty() ? "" : said.front());
+      EXPECT_NEAR(sm.fix_nis_mean, 1.0, 0.35) << c.name;
+      EXPECT_LT(std::abs(sm.fix_innovation_lag1), 0.2) << c.name;
+    } else {
+      ASSERT_FALSE(said.empty()) << c.name;
+      EXPECT_NE(said.front().find(c.says), std::string::npos) << said.front();
+    }
+  }
+}
+
 TEST(OnlineHeadingFilter, RejectsBadFixesAndRealignsAFlippedStart) {
   test::GaoSimulation sim;
   sim.Generate();
