@@ -25,11 +25,11 @@
 #include "dualheading/io/csv/imu_csv.h"
 #include "dualheading/io/csv/wheel_csv.h"
 #include "dualheading/io/diagnostics.h"
-#include "dualheading/io/time_window.h"
 #include "dualheading/io/json/heading_jsonl.h"
 #include "dualheading/io/json/imu_calibration_file.h"
 #include "dualheading/io/output/heading_writer.h"
 #include "dualheading/io/output/output_file.h"
+#include "dualheading/io/time_window.h"
 #include "dualheading/nav/fusion/gao_smoother.h"
 #include "dualheading/nav/fusion/online_heading_filter.h"
 #include "dualheading/nav/sensors/imu_array.h"
@@ -49,8 +49,8 @@ struct FuseArgs {
   bool causal = false;
   double lag_s = -1.0;
   nav::OnlineHeadingFilter::Options online;  // --causal: output interval, fix delay
-  std::string start, end;  // --start/--end: time_s or GPST; empty = no bound
-  bool live = false;       // --live: streams in, the causal rows out as they come
+  std::string start, end;                    // --start/--end: time_s or GPST; empty = no bound
+  bool live = false;                         // --live: streams in, the causal rows out as they come
   std::string format = "csv";
   LiveSolveOptions live_options;
 };
@@ -152,7 +152,8 @@ int RunCausal(const FuseArgs& args, const std::vector<io::ImuSample>& imu,
   const auto rows = nav::OnlineHeadingFilter::Run(o, imu, wheels, headings, &sm);
   PrintRejected(args.heading_path, sm.rejected_fixes, sm.heading_fixes_rejected);
   std::cerr << sm.BriefReport() << "\n";
-  for (const auto& d : sm.Diagnose()) std::cerr << "warning: " << args.heading_path << ": " << d << "\n";
+  for (const auto& d : sm.Diagnose())
+    std::cerr << "warning: " << args.heading_path << ": " << d << "\n";
   if (rows.empty()) {
     std::cerr << "dualheading fuse: no IMU interval to output\n";
     return kExitRuntime;
@@ -168,8 +169,8 @@ int RunCausal(const FuseArgs& args, const std::vector<io::ImuSample>& imu,
 
 // --live: the IMU, wheel and heading inputs are streams.
 int RunFuseLive(FuseArgs args) {
-  const char* refused = args.imu_paths.size() != 1          ? "one --imu (no IMU array)"
-                        : !args.imu_calibration_path.empty() ? "no --imu-calibration"
+  const char* refused = args.imu_paths.size() != 1                 ? "one --imu (no IMU array)"
+                        : !args.imu_calibration_path.empty()       ? "no --imu-calibration"
                         : !args.start.empty() || !args.end.empty() ? "no --start/--end"
                                                                    : nullptr;
   if (refused != nullptr) {
@@ -258,8 +259,8 @@ int RunFuse(FuseArgs args) {
 
   if (!args.start.empty() || !args.end.empty()) {
     const bool gps = args.heading_time == "gps";
-    const auto t0 = args.start.empty() ? std::optional<double>(-HUGE_VAL)
-                                       : TimeBound(args.start, gps, week0);
+    const auto t0 =
+        args.start.empty() ? std::optional<double>(-HUGE_VAL) : TimeBound(args.start, gps, week0);
     const auto t1 =
         args.end.empty() ? std::optional<double>(HUGE_VAL) : TimeBound(args.end, gps, week0);
     if (!t0 || !t1 || !(*t1 > *t0)) {

@@ -398,7 +398,6 @@ int RunSolve(SolveArgs a) {
   return tally.AnySolution() ? kExitOk : kExitRuntime;
 }
 
-
 }  // namespace
 
 void RegisterSolve(CLI::App& app, int& exit_code) {

@@ -7,8 +7,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <optional>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -76,8 +76,8 @@ io::LiveObsFeed::Options FeedOptions(const solver::HeadingPipeline::Options& opt
 // Per stream (named in `names`; the first `gnss` are receivers): format, items
 // and the first warnings; the fused chain's summary.
 void PrintStreams(const io::LiveObsFeed& feed, const std::vector<long>& items_from,
-                  const LiveFusion* fusion, const std::vector<const char*>& names = {"base", "rover",
-                                                                                     "imu", "wheels"},
+                  const LiveFusion* fusion,
+                  const std::vector<const char*>& names = {"base", "rover", "imu", "wheels"},
                   std::size_t gnss = 2) {
   for (std::size_t k = 0; k < items_from.size(); ++k) {
     const int i = static_cast<int>(k);
@@ -120,10 +120,11 @@ int ExitCode(const std::vector<std::string>& specs, const std::vector<bool>& fai
 
 // The --live-* options: how long to wait, when to end, how to reconnect.
 void AddLiveOptions(CLI::App* cmd, LiveSolveOptions* o) {
-  cmd->add_option("--live-timeout-s", o->partner_timeout_s,
-                  "--live: wait this long for the partner epoch, then write the epoch as none; with "
-                  "--imu, an IMU sample waits this long for the GNSS, then the fused rows go on "
-                  "without it (fixes that come later are counted late)")
+  cmd->add_option(
+         "--live-timeout-s", o->partner_timeout_s,
+         "--live: wait this long for the partner epoch, then write the epoch as none; with "
+         "--imu, an IMU sample waits this long for the GNSS, then the fused rows go on "
+         "without it (fixes that come later are counted late)")
       ->check(FiniteRange(0, 3600, "s", LowerBound::kExclusive))
       ->capture_default_str();
   cmd->add_option("--live-idle-exit-s", o->idle_exit_s,
@@ -307,8 +308,8 @@ int RunLiveFuse(const std::string& heading, bool heading_time_gps, const std::st
   io::OutputFile::Options output_options = io::HeadingWriter::DirectOutput();
   output_options.inputs = live.inputs;
   try {
-    writer = std::make_unique<io::HeadingWriter>(output, format, LiveFusion::Columns(),
-                                                 output_options);
+    writer =
+        std::make_unique<io::HeadingWriter>(output, format, LiveFusion::Columns(), output_options);
   } catch (const io::OutputError& e) {
     std::fprintf(stderr, "fuse: %s\n", e.what());
     return kExitRuntime;
@@ -340,8 +341,8 @@ int RunLiveFuse(const std::string& heading, bool heading_time_gps, const std::st
   while (!imu_ended || fusion.Waiting()) {
     fusion.Flush(seconds(Clock::now()));
     if (imu_ended && !fusion.Waiting()) break;
-    auto deadline = std::min(Clock::now() + std::chrono::milliseconds(200),
-                             after(last_item, live.idle_exit_s));
+    auto deadline =
+        std::min(Clock::now() + std::chrono::milliseconds(200), after(last_item, live.idle_exit_s));
     if (live.max_duration_s > 0) deadline = std::min(deadline, after(t0, live.max_duration_s));
     io::LiveObsFeed::Item item;
     if (feed.Pop(deadline, &item)) {
@@ -360,8 +361,8 @@ int RunLiveFuse(const std::string& heading, bool heading_time_gps, const std::st
           ++rows_from[k];
           const io::HeadingRecord& r = item.heading;
           if (!week0) week0 = r.gps_week;
-          const double t = heading_time_gps ? r.time_s
-                                            : r.tow_s + (r.gps_week - *week0) * io::kSecondsPerWeek;
+          const double t =
+              heading_time_gps ? r.time_s : r.tow_s + (r.gps_week - *week0) * io::kSecondsPerWeek;
           fusion.AddHeading(ToMeasurement(r, t), *week0);
           break;
         }

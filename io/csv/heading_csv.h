@@ -62,8 +62,7 @@ class HeadingCsv {
   static std::vector<HeadingRecord> Read(const std::string& path, WarningLog* warnings = nullptr);
   // One row of `table` (its header read; throws ParseError as Read does):
   // nullptr, or why the row is skipped. For row-by-row streams (`fuse --live`).
-  static std::function<const char*(const CsvRow&, HeadingRecord*)> RowParser(
-      const CsvTable& table);
+  static std::function<const char*(const CsvRow&, HeadingRecord*)> RowParser(const CsvTable& table);
   static bool Write(const std::string& path, const std::vector<HeadingRecord>& records);
 };
 

@@ -59,9 +59,9 @@ class LiveObsFeed {
     Kind kind = Kind::kEpoch;
     int source = 0;  // index into the specs
     ObsEpoch epoch;
-    NavData nav;        // ephemerides decoded since this source's previous item
-    ImuSample imu;      // kImu
-    WheelSample wheel;  // kWheel
+    NavData nav;            // ephemerides decoded since this source's previous item
+    ImuSample imu;          // kImu
+    WheelSample wheel;      // kWheel
     HeadingRecord heading;  // kHeading
     Clock::time_point arrival;
     std::string error;  // kError: what failed (the stream then ends)

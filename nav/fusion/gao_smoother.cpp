@@ -771,8 +771,7 @@ void LinkFixErrors(const GaoSmootherOptions& o, const std::vector<int>& stream,
 
 // The n fixes of one standstill (hfix in time order) count 1/n each: sigma
 // times sqrt(n). A lagged (causal) run counts the standstill's fixes so far.
-void ShareStandstillFixErrors(const std::vector<Step>& steps, bool causal,
-                              std::vector<Fix>* hfix) {
+void ShareStandstillFixErrors(const std::vector<Step>& steps, bool causal, std::vector<Fix>* hfix) {
   std::vector<int> segment(steps.size(), -1);  // per step: its standstill, -1 moving
   for (std::size_t k = 0, id = 0; k < steps.size(); ++k) {
     if (!steps[k].standstill) continue;
@@ -796,8 +795,8 @@ void ShareStandstillFixErrors(const std::vector<Step>& steps, bool causal,
 void PlaceFixes(const GaoSmootherOptions& o, const std::vector<HeadingMeasurement>& headings,
                 const std::vector<PositionMeasurement>& positions, const std::vector<double>& times,
                 const std::vector<Step>& steps, bool causal, std::vector<Fix>* hfix_out,
-                std::vector<double>* hfix_time_out,
-                std::vector<Fix>* pfix_out, GaoSmoother::Summary* summary) {
+                std::vector<double>* hfix_time_out, std::vector<Fix>* pfix_out,
+                GaoSmoother::Summary* summary) {
   std::vector<Fix>& hfix = *hfix_out;
   std::vector<double>& hfix_time = *hfix_time_out;
   std::vector<Fix>& pfix = *pfix_out;

@@ -85,8 +85,7 @@ std::string OnlineHeadingFilter::Summary::BriefReport() const {
                 "standstill %.1f s, %s",
                 imu_samples, imu_dropped, wheel_samples, outputs, heading_fixes_used,
                 heading_fixes_unusable, heading_fixes_rejected, heading_fixes_late, realignments,
-                standstill_duration_s,
-                std::isfinite(aligned_at_s) ? "aligned" : "never aligned");
+                standstill_duration_s, std::isfinite(aligned_at_s) ? "aligned" : "never aligned");
   std::string out = buf;
   if (std::isfinite(aligned_at_s)) {
     std::snprintf(buf, sizeof buf, " at %.3f s", aligned_at_s);
@@ -329,8 +328,7 @@ double OnlineHeadingFilter::PrepareFixError(double time_s, double sigma_deg, int
   return white2;
 }
 
-void OnlineHeadingFilter::Update(double time_s, double heading_deg, double sigma_deg,
-                                 int segment) {
+void OnlineHeadingFilter::Update(double time_s, double heading_deg, double sigma_deg, int segment) {
   Snapshot& s = now_;
   const Snapshot before = s;  // a rejected fix leaves no trace
   const double r = PrepareFixError(time_s, sigma_deg, segment, &s);
@@ -416,7 +414,8 @@ void OnlineHeadingFilter::Score(double time_s, double nu) {
   last_nu_s_ = time_s;
   Summary& sm = summary_;
   ++sm.moving_fixes_scored;
-  if (sm.moving_fixes_scored >= Summary::kMinScored) sm.fix_nis_mean = nis_sum_ / sm.moving_fixes_scored;
+  if (sm.moving_fixes_scored >= Summary::kMinScored)
+    sm.fix_nis_mean = nis_sum_ / sm.moving_fixes_scored;
   if (lag_pairs_ >= Summary::kMinScored) sm.fix_innovation_lag1 = lag_sum_ / lag_norm_;
 }
 

@@ -238,9 +238,9 @@ class OnlineHeadingFilter {
   std::deque<io::WheelSample> wheels_;
   std::deque<HeadingMeasurement> fixes_;  // usable, not yet applied
   double heading_known_until_s_;
-  double silent_until_s_;  // HeadingsSilentUntil
-  int segments_ = 0;       // standstills begun
-  bool standing_ = false;  // the last interval was one
+  double silent_until_s_;                        // HeadingsSilentUntil
+  int segments_ = 0;                             // standstills begun
+  bool standing_ = false;                        // the last interval was one
   std::deque<double> fix_times_;                 // usable fixes of the past correlation time
   std::deque<Interval> history_;                 // processed intervals of the past fix_delay_s
   std::deque<std::pair<double, double>> rates_;  // (t, z rate [deg/s]) of the standstill window

@@ -164,8 +164,8 @@ TEST_F(FuseCli, StartAndEndKeepOnlyTheWindow) {
   }
   ASSERT_EQ(runs[0].size(), runs[1].size());
   ASSERT_EQ(runs[0].size(), runs[2].size());
-  for (const std::string bad : {" --start 345750 --end 345650", " --start yesterday",
-                                " --end nan", " --start 999999 --end 1000000"}) {
+  for (const std::string bad : {" --start 345750 --end 345650", " --start yesterday", " --end nan",
+                                " --start 999999 --end 1000000"}) {
     const auto r = test::RunCliCapturingStderr("fuse" + bad + rest);
     EXPECT_EQ(r.exit_code, 2) << bad << r.err;
     EXPECT_FALSE(r.err.empty()) << bad;

@@ -139,8 +139,8 @@ TEST(SolveLiveFusedCli, FourFifosGiveTheBatchCausalRowsWithLatency) {
 
 // Writes the epochs of a RINEX 3 file before `split_prefix` (the header
 // included) to `first` and the rest to `second`.
-void SplitRinex3(const std::string& path, const std::string& split_prefix,
-                 const std::string& first, const std::string& second) {
+void SplitRinex3(const std::string& path, const std::string& split_prefix, const std::string& first,
+                 const std::string& second) {
   std::stringstream in(test::Slurp(path));
   std::string a, b;
   bool past = false;
@@ -207,21 +207,21 @@ TEST(SolveLiveFusedCli, SilentReceiversDoNotStallTheRows) {
 TEST(FuseLiveCli, HeadingStreamFromSolveLiveGivesTheCausalRows) {
   const std::string imu = test::TmpPath("fl_imu.csv"), wheels = test::TmpPath("fl_wheels.csv");
   WriteSensors(imu, wheels);
-  const std::string heading = test::TmpPath("fl_heading.csv"), batch = test::TmpPath("fl_batch.csv");
-  ASSERT_EQ(test::RunCli("solve --base " + kDir + "base.obs --rover " + kDir + "rover.obs " + kPair +
-                         " --output " + heading + " --quiet")
+  const std::string heading = test::TmpPath("fl_heading.csv"),
+                    batch = test::TmpPath("fl_batch.csv");
+  ASSERT_EQ(test::RunCli("solve --base " + kDir + "base.obs --rover " + kDir + "rover.obs " +
+                         kPair + " --output " + heading + " --quiet")
                 .exit_code,
             0);
-  const auto fuse = test::RunCliCapturingStderr("fuse --causal --imu " + imu + " --wheels " +
-                                                wheels + " --heading " + heading +
-                                                " --output " + batch);
+  const auto fuse =
+      test::RunCliCapturingStderr("fuse --causal --imu " + imu + " --wheels " + wheels +
+                                  " --heading " + heading + " --output " + batch);
   ASSERT_EQ(fuse.exit_code, 0) << fuse.err;
   const std::string d = test::TmpPath("fl_fifos");
   const std::string script =
-      "rm -rf " + d + " && mkdir -p " + d + " && cd " + d +
-      " && mkfifo b r h i w && (cat " + kDir + "base.obs > b &) && (cat " + kDir +
-      "rover.obs > r &) && (cat " + imu + " > i &) && (cat " + wheels +
-      " > w &) && (timeout -s KILL 120 " + test::CliPath() +
+      "rm -rf " + d + " && mkdir -p " + d + " && cd " + d + " && mkfifo b r h i w && (cat " + kDir +
+      "base.obs > b &) && (cat " + kDir + "rover.obs > r &) && (cat " + imu + " > i &) && (cat " +
+      wheels + " > w &) && (timeout -s KILL 120 " + test::CliPath() +
       " solve --live --base b --rover r " + kPair +
       " --live-timeout-s 30 --quiet --output h &) && timeout -s KILL 120 " + test::CliPath() +
       " fuse --live --imu i --wheels w --heading h --live-timeout-s 30 --output live.csv";
@@ -237,7 +237,8 @@ TEST(FuseLiveCli, HeadingStreamFromSolveLiveGivesTheCausalRows) {
   int differ = 0;
   for (std::size_t i = 0; i < live_lines.size(); ++i)
     if (Join(Fields(live_lines[i]), 15) != batch_lines[i] && ++differ <= 3)
-      ADD_FAILURE() << "row " << i << ":\n live  " << live_lines[i] << "\n batch " << batch_lines[i];
+      ADD_FAILURE() << "row " << i << ":\n live  " << live_lines[i] << "\n batch "
+                    << batch_lines[i];
   EXPECT_EQ(differ, 0);
 
   // Recorded files are streams too (followed until idle); jsonl rows.
@@ -251,15 +252,14 @@ TEST(FuseLiveCli, HeadingStreamFromSolveLiveGivesTheCausalRows) {
   ASSERT_FALSE(rows.empty());
   EXPECT_NE(rows.back().find("\"since_fix_s\""), std::string::npos) << rows.back();
 
-  const std::string rest = " --wheels " + wheels + " --heading " + heading + " --output " +
-                           test::TmpPath("fl_bad.csv");
-  for (const std::string bad : {"fuse --live --imu " + imu + " --imu " + imu + rest,
-                                "fuse --live --start 116450 --imu " + imu + rest,
-                                "fuse --live --lag-s 1 --imu " + imu + rest,
-                                "fuse --format nmea --imu " + imu + rest,
-                                "fuse --live --imu " + imu + " --wheels " + wheels +
-                                    " --heading " + imu + " --output " +
-                                    test::TmpPath("fl_bad.csv")}) {
+  const std::string rest =
+      " --wheels " + wheels + " --heading " + heading + " --output " + test::TmpPath("fl_bad.csv");
+  for (const std::string bad :
+       {"fuse --live --imu " + imu + " --imu " + imu + rest,
+        "fuse --live --start 116450 --imu " + imu + rest,
+        "fuse --live --lag-s 1 --imu " + imu + rest, "fuse --format nmea --imu " + imu + rest,
+        "fuse --live --imu " + imu + " --wheels " + wheels + " --heading " + imu + " --output " +
+            test::TmpPath("fl_bad.csv")}) {
     const auto b = test::RunCliCapturingStderr(bad);
     EXPECT_EQ(b.exit_code, 2) << bad << ": " << b.err;
     EXPECT_FALSE(b.err.empty()) << bad;

@@ -89,10 +89,11 @@ TEST(LiveObsFeed, StopEndsFollowedFiles) {
 // order, a bad row skipped with a warning naming its line.
 TEST(LiveObsFeed, HeadingCsvRowsArriveAsRecords) {
   const std::string path = test::WriteTmpFile(
-      "feed_heading.csv", std::string(HeadingCsv::kHeader) +
-                              "\n2320,116400.000,fixed,193.05,1.2,0.05,0.1,-0.22,-0.96,0.02,0.99,"
-                              "12,4.5\n2320,116401.000,fixed,x,1.2,0.05,0.1,-0.22,-0.96,0.02,0.99,12,"
-                              "4.5\n2320,116402.000,none,,,,,,,,,0,nan\n");
+      "feed_heading.csv",
+      std::string(HeadingCsv::kHeader) +
+          "\n2320,116400.000,fixed,193.05,1.2,0.05,0.1,-0.22,-0.96,0.02,0.99,"
+          "12,4.5\n2320,116401.000,fixed,x,1.2,0.05,0.1,-0.22,-0.96,0.02,0.99,12,"
+          "4.5\n2320,116402.000,none,,,,,,,,,0,nan\n");
   LiveObsFeed::Options o;
   o.kinds = {LiveObsFeed::SourceKind::kHeadingCsv};
   LiveObsFeed feed({path}, o);

@@ -143,8 +143,8 @@ TEST(FusedHeadingExperiment, TheCausalFilterCoversInDeadReckoningWithFixesAndInT
   std::printf(
       "filter: dead reckoning error/sigma RMS %.2f; with fixes RMSE %.4f deg (fix sigma %.3f), "
       "coverage %.3f, in outage %.3f, outage growth ratio %.2f\n",
-      drive.NormalisedRms(), with_fixes.Rmse(), fix_sigma, with_fixes.Coverage(),
-      outage.Coverage(), growth_ratio);
+      drive.NormalisedRms(), with_fixes.Rmse(), fix_sigma, with_fixes.Coverage(), outage.Coverage(),
+      growth_ratio);
   EXPECT_NEAR(drive.NormalisedRms(), 0.94, 0.15);
   EXPECT_LE(with_fixes.Rmse(), 0.4 * fix_sigma);
   EXPECT_GT(with_fixes.Coverage(), 0.85);

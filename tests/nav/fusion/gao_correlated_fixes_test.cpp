@@ -42,9 +42,9 @@ TEST(GaoCorrelatedFixes, SharedStandstillErrorIsCoveredBySigma) {
     double correlation_s;
     bool share;
   };
-  for (const Case& c : {Case{"default (one standstill, one error)", 0.0, true},
-                        Case{"fix_error_correlation_s 20", 20.0, true},
-                        Case{"independent fixes", 0.0, false}}) {
+  for (const Case& c :
+       {Case{"default (one standstill, one error)", 0.0, true},
+        Case{"fix_error_correlation_s 20", 20.0, true}, Case{"independent fixes", 0.0, false}}) {
     auto o = sim.SmootherOptions();
     o.fix_error_correlation_s = c.correlation_s;
     o.standstill_fixes_share_error = c.share;
