@@ -251,6 +251,8 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
           std::fprintf(stderr, "solve: %s\n", item.error.c_str());
           failed[k] = true;
           break;
+        case io::LiveObsFeed::Item::Kind::kHeading:
+          break;  // no heading streams here
         case io::LiveObsFeed::Item::Kind::kEnd:
           if (k == 0) pairer.EndBase();
           if (k == 1) pairer.EndRover();
