@@ -170,8 +170,9 @@ void LiveFusion::Flush(double now_s) {
       if (arrival > now_s - gnss_silence_s_) break;
       if (t >= pending) silent_until = t;
     }
-    if (std::isfinite(silent_until)) {
+    if (std::isfinite(silent_until)) {  // whichever stream it waits for
       filter_.HeadingsSilentUntil(silent_until - fix_delay_s_);
+      filter_.WheelsSilentUntil(silent_until);
       filter_.Pop(&rows_);
     }
   }

@@ -63,9 +63,10 @@ class LiveFusion {
   static std::vector<io::ExtraColumn> Columns();
 
   // gnss_silence_s: an IMU sample that has waited this long (wall time) for
-  // the heading stream is let go: the GNSS is taken as silent up to its time
-  // less the fix delay, so that the rows go on, carried by the gyro, when
-  // both receivers go quiet (0: wait for the heading stream however long).
+  // the heading or wheel stream is let go: the GNSS is taken as silent up to
+  // its time less the fix delay and the wheels up to its time, so that the
+  // rows go on, carried by the gyro, when both receivers or the wheel ticks go
+  // quiet (0: wait for them however long).
   LiveFusion(const nav::OnlineHeadingFilter::Options& options, double gnss_silence_s,
              io::HeadingWriter* writer);
 

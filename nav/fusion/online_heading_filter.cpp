@@ -91,6 +91,11 @@ std::string OnlineHeadingFilter::Summary::BriefReport() const {
     std::snprintf(buf, sizeof buf, " at %.3f s", aligned_at_s);
     out += buf;
   }
+  if (wheels_silent_s > 0.0 || wheel_samples_late > 0) {
+    std::snprintf(buf, sizeof buf, "; wheels silent %.1f s (%ld samples late)", wheels_silent_s,
+                  wheel_samples_late);
+    out += buf;
+  }
   if (std::isfinite(fix_nis_mean)) {
     std::snprintf(buf, sizeof buf, "; moving fixes' innovations: NIS %.2f, lag-1 %.2f (%d fixes)",
                   fix_nis_mean, fix_innovation_lag1, moving_fixes_scored);
@@ -129,6 +134,7 @@ OnlineHeadingFilter::OnlineHeadingFilter(const Options& options)
     : options_(options),
       heading_known_until_s_(-std::numeric_limits<double>::infinity()),
       silent_until_s_(-std::numeric_limits<double>::infinity()),
+      wheels_silent_until_s_(-std::numeric_limits<double>::infinity()),
       last_fix_s_(kNaN),
       last_nu_s_(kNaN) {
   sign_ = options_.gyro.HeadingSign();
@@ -153,6 +159,10 @@ void OnlineHeadingFilter::AddImu(const io::ImuSample& sample) {
 
 void OnlineHeadingFilter::AddWheel(const io::WheelSample& sample) {
   if (!wheels_.empty() && !(sample.time_s > wheels_.back().time_s)) return;
+  if (sample.time_s < wheels_silent_until_s_) {  // the rows went on without it
+    ++summary_.wheel_samples_late;
+    return;
+  }
   ++summary_.wheel_samples;
   wheels_.push_back(sample);
 }
@@ -188,6 +198,14 @@ void OnlineHeadingFilter::HeadingsSilentUntil(double time_s) {
   heading_known_until_s_ = std::max(heading_known_until_s_, time_s);
 }
 
+void OnlineHeadingFilter::WheelsSilentUntil(double time_s) {
+  if (!(time_s > wheels_silent_until_s_)) return;
+  const double known =
+      std::max(wheels_silent_until_s_, wheels_.empty() ? time_s : wheels_.back().time_s);
+  if (time_s > known) summary_.wheels_silent_s += time_s - known;
+  wheels_silent_until_s_ = time_s;
+}
+
 double OnlineHeadingFilter::PendingImuTime() const {
   // The first sample only starts the first interval: the next one waits.
   if (!have_prev_) return imu_.size() > 1 ? imu_[1].time_s : kNaN;
@@ -195,8 +213,8 @@ double OnlineHeadingFilter::PendingImuTime() const {
 }
 
 bool OnlineHeadingFilter::Ready(double t1) const {
-  const bool wheels =
-      !options_.use_wheels || wheels_ended_ || (!wheels_.empty() && wheels_.back().time_s >= t1);
+  const bool wheels = !options_.use_wheels || wheels_ended_ || wheels_silent_until_s_ >= t1 ||
+                      (!wheels_.empty() && wheels_.back().time_s >= t1);
   const bool headings =
       headings_ended_ || heading_known_until_s_ >= t1 - options_.fix_delay_s - kTimeEps_s;
   return wheels && headings;
@@ -220,6 +238,9 @@ double OnlineHeadingFilter::WheelDistance_m(double t) const {
 
 bool OnlineHeadingFilter::Standing(double t1) const {
   if (!options_.use_wheels || rates_.size() < 2) return false;
+  // Without wheel ticks up to t1 (silent or ended) a held distance is no
+  // standstill: a steady turn would pass for gyro bias.
+  if (wheels_.empty() || wheels_.back().time_s < t1 - kTimeEps_s) return false;
   const double w = options_.standstill_window_s;
   // The window must be full: samples since t1 - w, the first one before it.
   if (!(rates_.front().first <= t1 - w + kTimeEps_s)) return false;

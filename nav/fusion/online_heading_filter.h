@@ -136,6 +136,8 @@ class OnlineHeadingFilter {
     // Fixes that came after the heading stream was declared silent past
     // their time (HeadingsSilentUntil): the rows had gone on without them.
     int heading_fixes_late = 0;
+    long wheel_samples_late = 0;   // the same for wheel samples (WheelsSilentUntil)
+    double wheels_silent_s = 0.0;  // time declared without wheel ticks
     // Fixes rejected by the gate, and the first kMaxNamed of them.
     int heading_fixes_rejected = 0;
     std::vector<GaoSmoother::Summary::RejectedFix> rejected_fixes;
@@ -175,6 +177,10 @@ class OnlineHeadingFilter {
   // live chain whose GNSS went quiet goes on with the gyro); a fix before it
   // that comes later is dropped and counted late.
   void HeadingsSilentUntil(double time_s);
+  // The wheel stream is silent up to `time_s`: the intervals before it go on
+  // without wheel distance (position held, no standstill); wheel samples
+  // before it that come later are dropped and counted late.
+  void WheelsSilentUntil(double time_s);
   // Time of the first IMU sample not yet processed (NaN: none waiting).
   double PendingImuTime() const;
 
@@ -239,6 +245,7 @@ class OnlineHeadingFilter {
   std::deque<HeadingMeasurement> fixes_;  // usable, not yet applied
   double heading_known_until_s_;
   double silent_until_s_;                        // HeadingsSilentUntil
+  double wheels_silent_until_s_;                 // WheelsSilentUntil
   int segments_ = 0;                             // standstills begun
   bool standing_ = false;                        // the last interval was one
   std::deque<double> fix_times_;                 // usable fixes of the past correlation time

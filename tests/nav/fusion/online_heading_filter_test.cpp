@@ -212,6 +212,43 @@ TEST(OnlineHeadingFilter, ASilentHeadingStreamLetsTheRowsGoOnAndLateFixesAreCoun
   EXPECT_EQ(f.summary().heading_fixes_used, 1);
 }
 
+// Wheel ticks that stop at 50 s while the IMU and the fixes go on: declared
+// silent, the rows go on with the heading (no standstill made up from the
+// held distance, the position held), and the ticks that come later are late.
+TEST(OnlineHeadingFilter, SilentWheelsLetTheRowsGoOnWithoutAStandstill) {
+  test::GaoSimulation sim;
+  sim.duration_s = 100.0;
+  sim.Generate();
+  const auto o = FilterOptions(sim);
+  OnlineHeadingFilter f(o);
+  for (const auto& w : sim.wheels)
+    if (w.time_s <= 50.0) f.AddWheel(w);
+  for (const auto& h : sim.fixes) f.AddHeading(h);
+  f.EndHeadings();
+  for (const auto& s : sim.imu) f.AddImu(s);
+  std::vector<State> rows;
+  f.Pop(&rows);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_NEAR(rows.back().time_s, 50.0, 0.01);  // waiting for the wheels
+  f.WheelsSilentUntil(sim.imu.back().time_s);
+  f.Pop(&rows);
+  EXPECT_NEAR(rows.back().time_s, sim.imu.back().time_s, 1e-9);
+  double max_error = 0.0, east_after_m = std::nan("");
+  for (const auto& s : rows) {
+    if (s.time_s <= 50.0) continue;
+    // Held once the fixes replayed into the last driven intervals are in.
+    if (std::isnan(east_after_m) && s.time_s > 50.0 + o.fix_delay_s + 0.1) east_after_m = s.east_m;
+    EXPECT_FALSE(s.standstill) << s.time_s;  // the car drives on at 5.8 m/s
+    max_error = std::max(max_error, std::abs(Error(sim, s)));
+  }
+  EXPECT_LT(max_error, 0.5);
+  EXPECT_NEAR(rows.back().east_m, east_after_m, 1e-9);  // held
+  EXPECT_NEAR(f.summary().wheels_silent_s, sim.imu.back().time_s - 50.0, 0.05);
+  for (const auto& w : sim.wheels)
+    if (w.time_s > 50.0) f.AddWheel(w);
+  EXPECT_GT(f.summary().wheel_samples_late, 2000);
+}
+
 // Nine standstill fixes that share one 0.4 deg error, then dead reckoning:
 // by default (one standstill, one error) or with a Gauss-Markov error state,
 // sigma stays one fix's worth and covers the error; taken as independent the
