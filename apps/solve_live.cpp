@@ -43,6 +43,44 @@ void PrintLatency(const char* what, const std::vector<double>& latencies_ms) {
       latencies_ms.size(), what);
 }
 
+// The wall clock of a live run: seconds since its start, and when it ends
+// for want of items (idle exit) or of time (--live-max-duration-s).
+class LiveClock {
+ public:
+  explicit LiveClock(const LiveSolveOptions& live)
+      : idle_exit_s_(live.idle_exit_s), max_duration_s_(live.max_duration_s) {}
+  double Seconds(Clock::time_point t) const {
+    return std::chrono::duration<double>(t - t0_).count();
+  }
+  double Now() const { return Seconds(Clock::now()); }
+  // An item arrived.
+  void Touch() { last_item_ = Clock::now(); }
+  // How long a wait for the next item may last: 200 ms, the idle exit, the
+  // overall end and `due_s` (run seconds), whichever comes first.
+  Clock::time_point Deadline(std::optional<double> due_s = std::nullopt) const {
+    auto deadline =
+        std::min(Clock::now() + std::chrono::milliseconds(200), After(last_item_, idle_exit_s_));
+    if (due_s) deadline = std::min(deadline, After(t0_, *due_s));
+    if (max_duration_s_ > 0) deadline = std::min(deadline, After(t0_, max_duration_s_));
+    return deadline;
+  }
+  // Why the run ends now, or nullptr.
+  const char* Expired() const {
+    const auto now = Clock::now();
+    if (max_duration_s_ > 0 && now >= After(t0_, max_duration_s_))
+      return "ended after --live-max-duration-s";
+    if (now >= After(last_item_, idle_exit_s_)) return "ended after the idle timeout";
+    return nullptr;
+  }
+
+ private:
+  static Clock::time_point After(Clock::time_point t, double s) {
+    return t + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+  }
+  double idle_exit_s_, max_duration_s_;
+  Clock::time_point t0_ = Clock::now(), last_item_ = t0_;
+};
+
 // How every live stream is opened and followed.
 io::LiveObsFeed::Options StreamOptions(const LiveSolveOptions& live) {
   io::LiveObsFeed::Options feed_options;
@@ -174,10 +212,7 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
   if (writer->server() && !live.quiet)
     std::fprintf(stderr, "solve: serving the output on %s\n", writer->server()->address().c_str());
   const bool nmea = format == io::HeadingFormat::kNmea;
-  const auto t0 = Clock::now();
-  auto seconds = [t0](Clock::time_point t) {
-    return std::chrono::duration<double>(t - t0).count();
-  };
+  LiveClock clock(live);
   std::vector<std::string> specs = {base, rover};
   io::LiveObsFeed::Options feed_options = FeedOptions(options, live, &specs);
   io::LiveObsFeed feed(specs, feed_options);
@@ -194,7 +229,7 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
   std::vector<bool> failed(specs.size(), false);
   auto flush = [&] {
     solver::LiveEpochPairer::Decision d;
-    while (pairer.Pop(seconds(Clock::now()), &d)) {
+    while (pairer.Pop(clock.Now(), &d)) {
       const auto result = pipeline.Process(d.base, d.rover ? &*d.rover : nullptr);
       const auto position = nmea ? NmeaPositionOf(result.base_spp) : std::nullopt;
       tally.Add(result.fix, result.message);
@@ -202,19 +237,15 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
         fusion.AddFix(result.fix, position);
         continue;
       }
-      const double latency_ms = 1e3 * (seconds(Clock::now()) - d.ready_s);
+      const double latency_ms = 1e3 * (clock.Now() - d.ready_s);
       writer->Write(ToRecord(result.fix), {latency_ms}, position);
       latencies_ms.push_back(latency_ms);
     }
     if (!fused) return;
     if (pairer.Finished()) fusion.EndHeadings();
-    fusion.Flush(seconds(Clock::now()));
+    fusion.Flush(clock.Now());
   };
 
-  auto last_item = Clock::now();
-  const auto after = [](Clock::time_point t, double s) {
-    return t + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
-  };
   const char* ended_by = nullptr;  // why the loop ended early, for the summary
   // The fused chain goes on through the end of the GNSS streams: the IMU
   // carries the heading.
@@ -222,18 +253,14 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
   while (running()) {
     flush();
     if (!running()) break;
-    auto deadline = Clock::now() + std::chrono::milliseconds(200);
-    if (const auto due = pairer.NextDeadline()) deadline = std::min(deadline, after(t0, *due));
-    deadline = std::min(deadline, after(last_item, live.idle_exit_s));
-    if (live.max_duration_s > 0) deadline = std::min(deadline, after(t0, live.max_duration_s));
     io::LiveObsFeed::Item item;
-    if (feed.Pop(deadline, &item)) {
-      last_item = Clock::now();
+    if (feed.Pop(clock.Deadline(pairer.NextDeadline()), &item)) {
+      clock.Touch();
       const int k = item.source;
       switch (item.kind) {
         case io::LiveObsFeed::Item::Kind::kImu:
           ++epochs_from[k];
-          fusion.AddImu(item.imu, seconds(item.arrival));
+          fusion.AddImu(item.imu, clock.Seconds(item.arrival));
           break;
         case io::LiveObsFeed::Item::Kind::kWheel:
           ++epochs_from[k];
@@ -243,9 +270,9 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
           if (!item.nav.kepler.empty() || !item.nav.glonass.empty()) ephemeris->Add(item.nav);
           ++epochs_from[k];
           if (k == 0)
-            pairer.AddBase(std::move(item.epoch), seconds(item.arrival));
+            pairer.AddBase(std::move(item.epoch), clock.Seconds(item.arrival));
           else
-            pairer.AddRover(std::move(item.epoch), seconds(item.arrival));
+            pairer.AddRover(std::move(item.epoch), clock.Seconds(item.arrival));
           break;
         case io::LiveObsFeed::Item::Kind::kError:
           std::fprintf(stderr, "solve: %s\n", item.error.c_str());
@@ -265,11 +292,7 @@ int RunLiveSolve(const std::string& base, const std::string& rover,
       }
       continue;
     }
-    const auto now = Clock::now();
-    if (live.max_duration_s > 0 && now >= after(t0, live.max_duration_s))
-      ended_by = "ended after --live-max-duration-s";
-    else if (now >= after(last_item, live.idle_exit_s))
-      ended_by = "ended after the idle timeout";
+    ended_by = clock.Expired();
     if (ended_by) {
       pairer.EndBase();
       pairer.EndRover();
@@ -318,10 +341,7 @@ int RunLiveFuse(const std::string& heading, bool heading_time_gps, const std::st
   }
   if (writer->server() && !live.quiet)
     std::fprintf(stderr, "fuse: serving the output on %s\n", writer->server()->address().c_str());
-  const auto t0 = Clock::now();
-  auto seconds = [t0](Clock::time_point t) {
-    return std::chrono::duration<double>(t - t0).count();
-  };
+  LiveClock clock(live);
   const std::vector<std::string> specs = {live.imu, live.wheels, heading};
   enum { kImu, kWheels, kHeading };
   io::LiveObsFeed::Options feed_options = StreamOptions(live);
@@ -333,27 +353,20 @@ int RunLiveFuse(const std::string& heading, bool heading_time_gps, const std::st
   std::vector<bool> failed(specs.size(), false);
   std::optional<int> week0;  // of the first heading row: the tow scale's origin
   bool imu_ended = false;
-  auto last_item = Clock::now();
-  const auto after = [](Clock::time_point t, double s) {
-    return t + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
-  };
   const char* ended_by = nullptr;
   // After the IMU's end its last samples may still wait for the heading
   // stream (until it ends or the silence rule lets them go).
   while (!imu_ended || fusion.Waiting()) {
-    fusion.Flush(seconds(Clock::now()));
+    fusion.Flush(clock.Now());
     if (imu_ended && !fusion.Waiting()) break;
-    auto deadline =
-        std::min(Clock::now() + std::chrono::milliseconds(200), after(last_item, live.idle_exit_s));
-    if (live.max_duration_s > 0) deadline = std::min(deadline, after(t0, live.max_duration_s));
     io::LiveObsFeed::Item item;
-    if (feed.Pop(deadline, &item)) {
-      last_item = Clock::now();
+    if (feed.Pop(clock.Deadline(), &item)) {
+      clock.Touch();
       const int k = item.source;
       switch (item.kind) {
         case io::LiveObsFeed::Item::Kind::kImu:
           ++rows_from[k];
-          fusion.AddImu(item.imu, seconds(item.arrival));
+          fusion.AddImu(item.imu, clock.Seconds(item.arrival));
           break;
         case io::LiveObsFeed::Item::Kind::kWheel:
           ++rows_from[k];
@@ -389,17 +402,13 @@ int RunLiveFuse(const std::string& heading, bool heading_time_gps, const std::st
       if (ended_by) break;
       continue;
     }
-    const auto now = Clock::now();
-    if (live.max_duration_s > 0 && now >= after(t0, live.max_duration_s))
-      ended_by = "ended after --live-max-duration-s";
-    else if (now >= after(last_item, live.idle_exit_s))
-      ended_by = "ended after the idle timeout";
+    ended_by = clock.Expired();
     if (ended_by) break;
   }
   fusion.EndImu();
   fusion.EndWheels();
   fusion.EndHeadings();
-  fusion.Flush(seconds(Clock::now()));
+  fusion.Flush(clock.Now());
   feed.Stop();
   if (!live.quiet) {
     if (ended_by) std::fprintf(stderr, "fuse: %s\n", ended_by);

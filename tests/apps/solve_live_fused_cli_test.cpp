@@ -172,7 +172,7 @@ TEST(SolveLiveFusedCli, SilentReceiversDoNotStallTheRows) {
       "r &) && (cat " +
       imu + " > i &) && (cat " + wheels + " > w &) && timeout -s KILL 120 " + test::CliPath() +
       " solve --live --base b --rover r --imu i --wheels w " + kPair +
-      " --live-timeout-s 5 --output live.csv";
+      " --live-timeout-s 5 --live-idle-exit-s 60 --output live.csv";
   const auto live = test::RunProgramCapturingStderr("bash", "-c '" + script + "'");
   ASSERT_EQ(live.exit_code, 0) << live.err;
   EXPECT_NE(live.err.find("online filter: 32001 IMU samples"), std::string::npos) << live.err;
