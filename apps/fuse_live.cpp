@@ -114,8 +114,11 @@ void WriteFusedRow(const nav::OnlineHeadingFilter::State& s, int gps_week,
   io::HeadingRecord r;
   r.gps_week = gps_week;
   r.tow_s = s.time_s;
-  r.status = s.aligned ? io::HeadingStatus::kFloat : io::HeadingStatus::kNone;
-  r.reason = s.aligned ? "" : "gyro_alignment";
+  // In doubt (the fixes contradict the gyro-carried heading and may take
+  // over): none, with the heading kept for the curious.
+  const bool usable = s.aligned && !s.in_doubt;
+  r.status = usable ? io::HeadingStatus::kFloat : io::HeadingStatus::kNone;
+  r.reason = usable ? "" : s.aligned ? "gyro_disagrees" : "gyro_alignment";
   r.heading_deg = s.heading_deg;
   r.sigma_heading_deg = s.sigma_heading_deg;
   r.pitch_deg = r.sigma_pitch_deg = io::kMissing;
@@ -124,7 +127,7 @@ void WriteFusedRow(const nav::OnlineHeadingFilter::State& s, int gps_week,
   extras.insert(extras.end(), {s.east_m, s.north_m, s.gyro_bias_dps, s.since_fix_s});
   writer->Write(
       r, extras, position,
-      s.aligned ? io::NmeaWriter::HeadingMode::kEstimated : io::NmeaWriter::HeadingMode::kInvalid);
+      usable ? io::NmeaWriter::HeadingMode::kEstimated : io::NmeaWriter::HeadingMode::kInvalid);
 }
 
 std::vector<io::ExtraColumn> LiveFusion::Columns() {

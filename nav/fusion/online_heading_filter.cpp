@@ -81,11 +81,12 @@ std::string OnlineHeadingFilter::Summary::BriefReport() const {
   char buf[400];
   std::snprintf(buf, sizeof buf,
                 "online filter: %ld IMU samples (%ld dropped), %ld wheel samples, %ld rows, %d "
-                "heading fixes used (%d unusable, %d rejected, %d late), %d realignments, "
-                "standstill %.1f s, %s",
+                "heading fixes used (%d unusable, %d rejected, %d late), %d realignments, %ld "
+                "rows in doubt, standstill %.1f s, %s",
                 imu_samples, imu_dropped, wheel_samples, outputs, heading_fixes_used,
                 heading_fixes_unusable, heading_fixes_rejected, heading_fixes_late, realignments,
-                standstill_duration_s, std::isfinite(aligned_at_s) ? "aligned" : "never aligned");
+                rows_in_doubt, standstill_duration_s,
+                std::isfinite(aligned_at_s) ? "aligned" : "never aligned");
   std::string out = buf;
   if (std::isfinite(aligned_at_s)) {
     std::snprintf(buf, sizeof buf, " at %.3f s", aligned_at_s);
@@ -459,6 +460,11 @@ void OnlineHeadingFilter::ApplyFix(const HeadingMeasurement& fix) {
   }
 }
 
+bool OnlineHeadingFilter::InDoubt() const {
+  const int run = static_cast<int>(rejected_run_.size());
+  return run >= 2 && 2 * run >= accepted_before_run_;
+}
+
 OnlineHeadingFilter::State OnlineHeadingFilter::Output(double time_s, bool standstill) const {
   State st;
   st.time_s = time_s;
@@ -470,6 +476,7 @@ OnlineHeadingFilter::State OnlineHeadingFilter::Output(double time_s, bool stand
   st.gyro_bias_dps = now_.x(1);
   st.standstill = standstill;
   st.since_fix_s = time_s - last_fix_s_;
+  st.in_doubt = InDoubt();
   return st;
 }
 
@@ -497,6 +504,7 @@ void OnlineHeadingFilter::Pop(std::vector<State>* out) {
     if (cur.time_s >= next_output_s_ - kTimeEps_s) {
       out->push_back(Output(cur.time_s, iv.standstill));
       ++summary_.outputs;
+      summary_.rows_in_doubt += out->back().in_doubt;
       const double step = options_.output_interval_s;
       if (step > 0.0)
         while (next_output_s_ <= cur.time_s + kTimeEps_s) next_output_s_ += step;

@@ -124,6 +124,10 @@ class OnlineHeadingFilter {
     double gyro_bias_dps = 0.0;
     bool standstill = false;
     double since_fix_s = 0.0;  // since the last accepted fix (NaN: none yet)
+    // The latest fixes agree with each other but not with this heading, and
+    // they are at least half as many as the fixes it rests on: a realignment
+    // may be coming, so the heading is in doubt (a flipped start).
+    bool in_doubt = false;
   };
 
   struct Summary {
@@ -143,6 +147,7 @@ class OnlineHeadingFilter {
     std::vector<GaoSmoother::Summary::RejectedFix> rejected_fixes;
     static constexpr int kMaxNamed = 20;
     int realignments = 0;
+    long rows_in_doubt = 0;  // rows output with State::in_doubt
     double standstill_duration_s = 0.0;
     double aligned_at_s = 0.0;  // time of the first accepted fix (NaN: never)
     // The innovations of the accepted fixes while moving, normalised by their
@@ -232,6 +237,7 @@ class OnlineHeadingFilter {
   // variance of the fix's white rest [deg^2].
   double PrepareFixError(double time_s, double sigma_deg, int segment, Snapshot* s) const;
   State Output(double time_s, bool standstill) const;
+  bool InDoubt() const;
 
   Options options_;
   Summary summary_;

@@ -383,9 +383,21 @@ TEST(OnlineHeadingFilter, RejectsBadFixesAndRealignsAFlippedStart) {
   EXPECT_NEAR(std::abs(sm.rejected_fixes.front().residual_deg), 180.0, 2.0);
   const double realigned_s = 2.0 * flipped_start + 1.0;  // the 31st right fix
   double max_after = 0.0;
-  for (const auto& s : rows)
+  long doubted = 0, wrong = 0;
+  for (const auto& s : rows) {
     if (s.time_s > realigned_s + 3.0) max_after = std::max(max_after, std::abs(Error(sim, s)));
+    wrong += std::abs(Error(sim, s)) > 90.0;
+    if (!s.in_doubt) continue;
+    ++doubted;
+    // Only while the right fixes grow to half the flipped ones and more:
+    // never for the rejected fixes later (a long agreeing history).
+    EXPECT_GT(s.time_s, flipped_start * 1.5) << s.time_s;
+    EXPECT_LT(s.time_s, realigned_s + 3.0) << s.time_s;
+    EXPECT_GT(std::abs(Error(sim, s)), 90.0) << s.time_s;  // in doubt, and rightly so
+  }
   EXPECT_LT(max_after, 0.3);
+  EXPECT_EQ(sm.rows_in_doubt, doubted);
+  EXPECT_GT(doubted, wrong / 4) << wrong;  // the last quarter of the wrong rows or more
   const auto clean = OnlineHeadingFilter::Run(FilterOptions(sim), sim.imu, sim.wheels, sim.fixes);
   double max_diff = 0.0;
   for (std::size_t k = 0; k < rows.size(); ++k)
