@@ -3,7 +3,7 @@
 # the pybind11 extension _dualheading beside it; PYTHONPATH=build/python.
 # NO_EXTRAS: no LTO (its link took over a minute; the work is in our static libraries).
 pybind11_add_module(dualheading_python MODULE NO_EXTRAS module.cpp options.cpp log_pair.cpp
-  logs.cpp pipeline.cpp solve.cpp
+  logs.cpp pipeline.cpp solve.cpp fusion.cpp
   ${PROJECT_SOURCE_DIR}/apps/log_inputs.cpp ${PROJECT_SOURCE_DIR}/apps/solve_output.cpp)
 set(_package_dir ${CMAKE_BINARY_DIR}/python/dualheading)
 set_target_properties(dualheading_python PROPERTIES OUTPUT_NAME _dualheading

@@ -10,5 +10,6 @@ void BindOptions(pybind11::module_& m);   // options.cpp: PipelineOptions and it
 void BindLogs(pybind11::module_& m);      // logs.cpp: ObsEpoch, Ephemeris, LogPair
 void BindPipeline(pybind11::module_& m);  // pipeline.cpp: HeadingFix, EpochResult, Pipeline
 void BindSolve(pybind11::module_& m);     // solve.cpp: _solve, a whole log pair
+void BindFusion(pybind11::module_& m);    // fusion.cpp: OnlineHeadingFilter and its options
 
 }  // namespace dualheading::python

@@ -28,4 +28,5 @@ PYBIND11_MODULE(_dualheading, m) {
   dualheading::python::BindLogs(m);
   dualheading::python::BindPipeline(m);
   dualheading::python::BindSolve(m);
+  dualheading::python::BindFusion(m);
 }

@@ -15,6 +15,12 @@ or epoch by epoch:
     for base_epoch, rover_epoch in pair:
         fix = pipeline.process(base_epoch, rover_epoch).fix
 
+and the live chain's causal heading filter for navigation code:
+
+    f = dualheading.OnlineHeadingFilter(dualheading.OnlineFilterOptions())
+    f.add_imu(t, gyro_radps=(wx, wy, wz)); f.add_heading(t_fix, 193.05, 0.05)
+    for state in f.pop(): print(state.time_s, state.heading_deg, state.sigma_heading_deg)
+
 Bad input raises dualheading.ParseError (a ValueError; message "file:line: ...",
 attributes file and line); invalid options raise ValueError naming the field.
 """
@@ -29,12 +35,17 @@ from ._dualheading import (
     EpochResult,
     Ephemeris,
     FixStatus,
+    FusedState,
     GridSearchOptions,
+    GyroModel,
     HeadingFix,
     HeadingMode,
     HeadingSolverOptions,
     LogPair,
     ObsEpoch,
+    OnlineFilterOptions,
+    OnlineFilterSummary,
+    OnlineHeadingFilter,
     ParseError,
     Pipeline,
     PipelineOptions,
@@ -50,8 +61,9 @@ from ._dualheading import (
 
 __all__ = [
     "COLUMNS", "DirectSearchOptions", "DoubleDifferenceOptions", "EpochResult", "Ephemeris",
-    "FixStatus", "GridSearchOptions", "HeadingFix", "HeadingMode", "HeadingSolverOptions",
-    "LogPair", "ObsEpoch", "ParseError", "Pipeline", "PipelineOptions", "SearchMethod",
+    "FixStatus", "FusedState", "GridSearchOptions", "GyroModel", "HeadingFix", "HeadingMode",
+    "HeadingSolverOptions", "LogPair", "ObsEpoch", "OnlineFilterOptions", "OnlineFilterSummary",
+    "OnlineHeadingFilter", "ParseError", "Pipeline", "PipelineOptions", "SearchMethod",
     "SolveResult", "SphereRefinerOptions", "SppOptions", "TrackerOptions", "ValidationOptions",
     "VarianceFactorOptions", "__version__", "solve",
 ]
