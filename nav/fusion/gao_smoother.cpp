@@ -140,13 +140,15 @@ struct Fix {
   double alpha = 0.0;
   double value = 0.0, value2 = 0.0;  // heading [rad], or east/north [m]
   double sigma = 0.0;                // total (gates, screening, consistency)
-  // Heading fixes with a Gauss-Markov error state (gm_stream >= 0): the white
-  // part's sigma, the previous fix of the stream (-1: none) and the step
-  // from its error to this one.
+  // Heading fixes with an error state (gm_stream >= 0: a Gauss-Markov stream,
+  // or one standstill's shared error): the white part's sigma, the previous
+  // fix of the chain (-1: none), the step from its error to this one, and
+  // the sigma of the error where a chain starts (or its carried prior) [rad].
   double sigma_white = 0.0;
   int gm_stream = -1;
   int gm_prev = -1;
   double gm_phi = 0.0, gm_inv_sigma = 0.0;
+  double gm_sigma = 0.0;
 };
 
 struct Prior {
@@ -247,9 +249,9 @@ struct WindowOutcome {
 };
 
 // Independent priors on psi (if sigma_psi > 0), b and p of state k0.
-// The carried fix errors get their stationary sigma gm_sigma_rad.
-void AddDiagonalPrior(const Prior& prior, int k0, double gm_sigma_rad, ceres::Problem* problem,
-                      Estimates* est) {
+// The carried fix errors get the sigma of their chain (`headings`).
+void AddDiagonalPrior(const Prior& prior, int k0, const std::vector<Fix>& headings,
+                      ceres::Problem* problem, Estimates* est) {
   if (prior.sigma_psi > 0.0)
     problem->AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
                                   new PriorFactor<1>{{prior.psi}, {1.0 / prior.sigma_psi}}),
@@ -261,10 +263,13 @@ void AddDiagonalPrior(const Prior& prior, int k0, double gm_sigma_rad, ceres::Pr
       new ceres::AutoDiffCostFunction<PriorFactor<2>, 2, 2>(new PriorFactor<2>{
           {prior.east, prior.north}, {1.0 / prior.sigma_pos, 1.0 / prior.sigma_pos}}),
       nullptr, est->pos[static_cast<std::size_t>(k0)].data());
-  for (std::size_t i = 0; i < prior.gm_fix.size(); ++i)
-    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
-                                  new PriorFactor<1>{{prior.gm_mean[i]}, {1.0 / gm_sigma_rad}}),
-                              nullptr, &est->gm[static_cast<std::size_t>(prior.gm_fix[i])]);
+  for (std::size_t i = 0; i < prior.gm_fix.size(); ++i) {
+    const auto j = static_cast<std::size_t>(prior.gm_fix[i]);
+    problem->AddResidualBlock(
+        new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
+            new PriorFactor<1>{{prior.gm_mean[i]}, {1.0 / headings[j].gm_sigma}}),
+        nullptr, &est->gm[j]);
+  }
 }
 
 // Builds and solves the chain over states [k0, k1] with `prior` on k0, then
@@ -297,7 +302,7 @@ void AddWindowPriors(const Chain& pr, int k0, const Prior& prior, ceres::Problem
     problem->AddResidualBlock(new JointPriorFactor(mean, llt.matrixL().transpose()), nullptr,
                               blocks);
   } else {
-    AddDiagonalPrior(prior, k0, o.fix_error_gm_sigma_deg * kDegToRad, problem, est);
+    AddDiagonalPrior(prior, k0, pr.headings, problem, est);
   }
   if (pr.estimate_scale)
     problem->AddResidualBlock(
@@ -361,10 +366,9 @@ std::vector<std::pair<std::size_t, ceres::ResidualBlockId>> AddFixFactors(
                                       new GaussMarkovFactor{f.gm_phi, f.gm_inv_sigma}),
                                   nullptr, &est->gm[static_cast<std::size_t>(prev)], e);
       else
-        problem->AddResidualBlock(
-            new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
-                new PriorFactor<1>{{0.0}, {1.0 / (o.fix_error_gm_sigma_deg * kDegToRad)}}),
-            nullptr, e);
+        problem->AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor<1>, 1, 1>(
+                                      new PriorFactor<1>{{0.0}, {1.0 / f.gm_sigma}}),
+                                  nullptr, e);
     }
     if ((*pr.fix_bad)[j]) continue;
     ceres::LossFunction* loss =
@@ -516,20 +520,15 @@ WindowOutcome SolveWindow(const Chain& pr, int k0, int k1, const Prior& prior, i
     out.marginal.bias = bias[marginal_k];
     out.marginal.east = est->pos[static_cast<std::size_t>(marginal_k)][0];
     out.marginal.north = est->pos[static_cast<std::size_t>(marginal_k)][1];
-    // Per stream the last fix before marginal_k: the next window's first
-    // fixes link to its error (it is in this window or carried by its prior).
-    std::vector<int> last;
-    for (std::size_t j = 0; j < pr.headings.size(); ++j) {
-      const Fix& f = pr.headings[j];
-      if (f.gm_stream < 0 || f.k >= marginal_k) continue;
-      if (f.gm_stream >= static_cast<int>(last.size()))
-        last.resize(static_cast<std::size_t>(f.gm_stream) + 1, -1);
-      last[static_cast<std::size_t>(f.gm_stream)] = static_cast<int>(j);
-    }
-    for (const int j : last) {
-      if (j < 0) continue;
-      out.marginal.gm_fix.push_back(j);
-      out.marginal.gm_mean.push_back(est->gm[static_cast<std::size_t>(j)]);
+    // The errors of fixes before marginal_k that a fix from there on links
+    // to (per chain its last one; it is in this window or carried by its
+    // prior): a chain that has ended (a past standstill) is not carried.
+    for (const Fix& f : pr.headings) {
+      if (f.k < marginal_k || f.gm_prev < 0) continue;
+      const auto j = static_cast<std::size_t>(f.gm_prev);
+      if (pr.headings[j].k >= marginal_k) continue;
+      out.marginal.gm_fix.push_back(f.gm_prev);
+      out.marginal.gm_mean.push_back(est->gm[j]);
     }
   }
 
@@ -759,6 +758,7 @@ void LinkFixErrors(const GaoSmootherOptions& o, const std::vector<int>& stream,
     f.sigma_white = std::max(std::sqrt(std::max(0.0, f.sigma * f.sigma - s_gm * s_gm)), floor);
     f.sigma = std::hypot(f.sigma_white, s_gm);  // a fix below sigma_gm still carries the error
     f.gm_prev = last[si];
+    f.gm_sigma = s_gm;
     if (f.gm_prev >= 0) {
       const double dt = fix_t[j] - fix_t[static_cast<std::size_t>(f.gm_prev)];
       f.gm_phi = std::exp(-dt / o.fix_error_gm_time_s);
@@ -769,23 +769,40 @@ void LinkFixErrors(const GaoSmootherOptions& o, const std::vector<int>& stream,
   }
 }
 
-// The n fixes of one standstill (hfix in time order) count 1/n each: sigma
-// times sqrt(n). A lagged (causal) run counts the standstill's fixes so far.
-void ShareStandstillFixErrors(const std::vector<Step>& steps, bool causal, std::vector<Fix>* hfix) {
+// The fixes of one standstill (hfix in time order) share one error: a chain
+// of error states held equal (phi 1, a tiny jitter) that starts at the
+// standstill's first fix with that fix's sigma above the floor; the white
+// rest is the floor. Fixes while moving stay white. Batch, window and lag
+// alike then carry one fix's information per standstill.
+void LinkStandstillFixErrors(const GaoSmootherOptions& o, const std::vector<Step>& steps,
+                             std::vector<Fix>* hfix) {
   std::vector<int> segment(steps.size(), -1);  // per step: its standstill, -1 moving
   for (std::size_t k = 0, id = 0; k < steps.size(); ++k) {
     if (!steps[k].standstill) continue;
     if (k == 0 || !steps[k - 1].standstill) ++id;
     segment[k] = static_cast<int>(id);
   }
-  const auto segment_of = [&](const Fix& f) { return segment[static_cast<std::size_t>(f.k)]; };
-  for (std::size_t lo = 0; lo < hfix->size();) {
-    const int id = segment_of((*hfix)[lo]);
-    std::size_t hi = lo + 1;
-    while (hi < hfix->size() && id >= 0 && segment_of((*hfix)[hi]) == id) ++hi;
-    for (std::size_t j = lo; j < hi; ++j)
-      (*hfix)[j].sigma *= std::sqrt(static_cast<double>(causal ? j - lo + 1 : hi - lo));
-    lo = hi;
+  const double floor = o.heading_sigma_floor_deg * kDegToRad;
+  int last = -1, last_segment = -1;
+  double chain_sigma = 0.0;
+  for (std::size_t j = 0; j < hfix->size(); ++j) {
+    Fix& f = (*hfix)[j];
+    const int id = segment[static_cast<std::size_t>(f.k)];
+    if (id < 0) continue;
+    f.gm_stream = id;
+    f.sigma_white = std::min(floor, f.sigma);
+    if (id != last_segment) {
+      chain_sigma = std::sqrt(
+          std::max(f.sigma * f.sigma - f.sigma_white * f.sigma_white, 1e-6 * f.sigma * f.sigma));
+    } else {
+      f.gm_prev = last;
+      f.gm_phi = 1.0;
+      f.gm_inv_sigma = 1.0 / (chain_sigma * 1e-4);
+    }
+    f.gm_sigma = chain_sigma;
+    f.sigma = std::hypot(f.sigma_white, chain_sigma);
+    last = static_cast<int>(j);
+    last_segment = id;
   }
 }
 
@@ -858,7 +875,7 @@ void PlaceFixes(const GaoSmootherOptions& o, const std::vector<HeadingMeasuremen
   if (o.fix_error_gm_sigma_deg > 0.0)
     LinkFixErrors(o, headings_stream, hfix_time, &hfix);
   else if (o.standstill_fixes_share_error && o.fix_error_correlation_s == 0.0)
-    ShareStandstillFixErrors(steps, causal, &hfix);
+    LinkStandstillFixErrors(o, steps, &hfix);
 }
 
 // 4. Alignment at the opening standstill: gyro offset from the mean rate,

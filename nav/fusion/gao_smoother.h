@@ -90,11 +90,13 @@ struct GaoSmootherOptions {
   // benchmarks/results/gao_fused_sigma.md). Excludes fix_error_correlation_s.
   double fix_error_gm_sigma_deg = 0.0;
   double fix_error_gm_time_s = 60.0;
-  // Without the two above: the n fixes of one standstill share one error
-  // (the same antennas, multipath and satellites seconds apart; averaged as
-  // independent, a standstill with a 0.4 deg common error reported ~0.1 deg),
-  // so each counts 1/n (sigma times sqrt(n)) and together they carry one
-  // fix's information. false = standstill fixes are independent.
+  // Without the two above: the fixes of one standstill share one error (the
+  // same antennas, multipath and satellites seconds apart; averaged as
+  // independent, a standstill with a 0.4 deg common error reported ~0.1 deg):
+  // a chain of equal error states from the standstill's first fix (its sigma
+  // above heading_sigma_floor_deg; the floor is the white rest), so that
+  // together they carry one fix's information in batch, window and lag
+  // alike. Fixes while moving stay white. false = every fix is independent.
   bool standstill_fixes_share_error = true;
   // Huber loss width on the whitened heading residual; <= 0 disables.
   double heading_huber = 3.0;

@@ -4,9 +4,10 @@
 // dead-reckons. Averaged as independent, 9 fixes of sigma 0.4 report 0.13 deg
 // and the true 0.4 deg error is outside 2 sigma; by default (one standstill,
 // one error), or with fix_error_correlation_s covering the standstill, they
-// count as one fix and 2 sigma covers the error through the dead reckoning. The Gauss-Markov error
-// state (fix_error_gm_sigma_deg) does the same from a model of the error, in
-// batch and in the causal window, which carries the state in its prior.
+// count as one fix and 2 sigma covers the error through the dead reckoning.
+// The Gauss-Markov error state (fix_error_gm_sigma_deg) does the same from a
+// model of the error, in batch and in the causal window, which carries the
+// state in its prior; so does the default's chain of equal error states.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -76,7 +77,7 @@ TEST(GaoCorrelatedFixes, SharedStandstillErrorIsCoveredBySigma) {
 // deg, tau 300 s: nearly constant over the 9 s): sigma is one fix's worth in
 // batch and causal mode alike (the causal window reported 0.13 deg when its
 // prior dropped the error state: each fix then looked independent).
-TEST(GaoCorrelatedFixes, GaussMarkovStateCoversTheSharedErrorInBatchAndCausalMode) {
+TEST(GaoCorrelatedFixes, ErrorStateCoversTheSharedErrorInBatchAndCausalMode) {
   test::GaoSimulation sim;
   sim.fix_sigma_deg = 0.02;
   sim.duration_s = 60.0;
@@ -88,10 +89,15 @@ TEST(GaoCorrelatedFixes, GaussMarkovStateCoversTheSharedErrorInBatchAndCausalMod
     h.sigma_deg = std::hypot(0.4, 0.02);
     fixes.push_back(h);
   }
-  for (const bool causal : {false, true}) {
+  // Told the Gauss-Markov model, or by default (one standstill, one error:
+  // a chain of equal error states, which the causal window carries too).
+  for (const auto& [causal, gm] : {std::pair{false, true}, std::pair{true, true},
+                                   std::pair{false, false}, std::pair{true, false}}) {
     auto o = sim.SmootherOptions();
-    o.fix_error_gm_sigma_deg = 0.4;
-    o.fix_error_gm_time_s = 300.0;
+    if (gm) {
+      o.fix_error_gm_sigma_deg = 0.4;
+      o.fix_error_gm_time_s = 300.0;
+    }
     if (causal) {
       o.batch = false;
       o.window_steps = 30;
@@ -107,8 +113,8 @@ TEST(GaoCorrelatedFixes, GaussMarkovStateCoversTheSharedErrorInBatchAndCausalMod
       max_z = std::max(max_z, std::abs(err) / s.sigma_heading_deg);
       if (std::abs(s.time_s - 30.0) < 1e-6) sigma_at_30 = s.sigma_heading_deg;
     }
-    std::printf("%s: sigma at 30 s %.3f deg, max |error| / sigma %.2f\n",
-                causal ? "causal" : "batch", sigma_at_30, max_z);
+    std::printf("%s, %s: sigma at 30 s %.3f deg, max |error| / sigma %.2f\n",
+                causal ? "causal" : "batch", gm ? "Gauss-Markov" : "default", sigma_at_30, max_z);
     EXPECT_NEAR(sigma_at_30, 0.4, 0.04);
     EXPECT_LT(max_z, 1.5);  // the 0.4 deg error is about 1 sigma
   }
