@@ -337,7 +337,8 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
                   "Output CSV, - for stdout; written as OUTPUT.partial and renamed at the end; "
                   "never one of the inputs")
       ->required();
-  cmd->add_flag("--batch", args->batch, "One batch solve instead of the fixed-lag window");
+  auto* batch =
+      cmd->add_flag("--batch", args->batch, "One batch solve instead of the fixed-lag window");
   cmd->add_option("--heading-time", args->heading_time,
                   "Heading time scale matching IMU/wheel time_s: tow (seconds of week) or gps "
                   "(week * 604800 + tow)")
@@ -394,6 +395,7 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
       "chain writes them (solve's columns + east_m, north_m, gyro_bias_dps, since_fix_s), per IMU "
       "sample or --output-interval-s. The smoother at lag 0 is --lag-s 0 --window-advance-steps 1");
   causal->excludes(lag);
+  causal->excludes(batch);
   auto* live = cmd->add_flag(
       "--live", args->live,
       "The --causal estimator on live streams: --imu, --wheels and --heading are growing "
@@ -401,6 +403,7 @@ void RegisterFuse(CLI::App& app, int& exit_code) {
       "another `solve --live`'s output); a row per IMU sample (or --output-interval-s) as the "
       "data come, with latency_ms. The whole chain from the receivers is `solve --live --imu`");
   live->excludes(lag);
+  live->excludes(batch);
   cmd->add_option("--format", args->format,
                   "--causal/--live rows: csv, jsonl or nmea (the smoother writes CSV)")
       ->check(CLI::IsMember({"csv", "jsonl", "nmea"}))

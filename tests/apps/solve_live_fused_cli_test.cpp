@@ -258,6 +258,7 @@ TEST(FuseLiveCli, HeadingStreamFromSolveLiveGivesTheCausalRows) {
        {"fuse --live --imu " + imu + " --imu " + imu + rest,
         "fuse --live --start 116450 --imu " + imu + rest,
         "fuse --live --lag-s 1 --imu " + imu + rest, "fuse --format nmea --imu " + imu + rest,
+        "fuse --live --batch --imu " + imu + rest, "fuse --causal --batch --imu " + imu + rest,
         "fuse --live --imu " + imu + " --wheels " + wheels + " --heading " + imu + " --output " +
             test::TmpPath("fl_bad.csv")}) {
     const auto b = test::RunCliCapturingStderr(bad);
