@@ -139,10 +139,7 @@ std::vector<io::ExtraColumn> LiveFusion::Columns() {
 
 LiveFusion::LiveFusion(const nav::OnlineHeadingFilter::Options& options, double gnss_silence_s,
                        io::HeadingWriter* writer)
-    : filter_(options),
-      fix_delay_s_(options.fix_delay_s),
-      gnss_silence_s_(gnss_silence_s),
-      writer_(writer) {}
+    : filter_(options), gnss_silence_s_(gnss_silence_s), writer_(writer) {}
 
 void LiveFusion::AddImu(const io::ImuSample& sample, double arrival_s) {
   const auto before = filter_.summary().imu_samples;
@@ -174,7 +171,7 @@ void LiveFusion::Flush(double now_s) {
       if (t >= pending) silent_until = t;
     }
     if (std::isfinite(silent_until)) {  // whichever stream it waits for
-      filter_.HeadingsSilentUntil(silent_until - fix_delay_s_);
+      filter_.HeadingsSilentUntil(silent_until - filter_.options().fix_delay_s);
       filter_.WheelsSilentUntil(silent_until);
       filter_.Pop(&rows_);
     }

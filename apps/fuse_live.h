@@ -91,7 +91,7 @@ class LiveFusion {
 
  private:
   nav::OnlineHeadingFilter filter_;
-  double fix_delay_s_, gnss_silence_s_;
+  double gnss_silence_s_;
   io::HeadingWriter* writer_;
   std::deque<std::pair<double, double>> arrivals_;  // (IMU time, wall arrival)
   int gps_week_ = 0;
