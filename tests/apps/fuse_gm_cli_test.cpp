@@ -69,10 +69,8 @@ TEST(FuseGmCli, GaussMarkovFixErrorGivesOneFixWorthOfSigma) {
   auto wheel_s = sim.wheels;
   for (auto& w : wheel_s) w.time_s += kTow0;
   std::vector<io::HeadingRecord> recs;
-  for (const auto& h : sim.fixes)
-    if (h.time_s < 10.0)
-      recs.push_back(test::FixedHeadingRecord(kWeek, h.time_s + kTow0,
-                                              io::Wrap360_deg(h.heading_deg + 0.4), 0.4));
+  for (const auto& h : sim.StandstillFixesSharing(0.4, 0.4))
+    recs.push_back(test::FixedHeadingRecord(kWeek, h.time_s + kTow0, h.heading_deg, h.sigma_deg));
   ASSERT_TRUE(io::ImuCsv::Write(imu, imu_s));
   ASSERT_TRUE(io::WheelCsv::Write(wheels, wheel_s));
   ASSERT_TRUE(io::HeadingCsv::Write(heading, recs));

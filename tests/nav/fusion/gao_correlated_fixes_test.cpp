@@ -28,13 +28,7 @@ TEST(GaoCorrelatedFixes, SharedStandstillErrorIsCoveredBySigma) {
   sim.fix_sigma_deg = 0.02;  // small white part; the shared error dominates
   sim.Generate();
   const double shared_deg = 0.4, fix_sigma_deg = 0.4;
-  std::vector<HeadingMeasurement> fixes;
-  for (auto h : sim.fixes) {
-    if (h.time_s >= 10.0) continue;  // fixes only while standing at the start
-    h.heading_deg = io::Wrap360_deg(h.heading_deg + shared_deg);
-    h.sigma_deg = fix_sigma_deg;
-    fixes.push_back(h);
-  }
+  const auto fixes = sim.StandstillFixesSharing(shared_deg, fix_sigma_deg);
   ASSERT_EQ(fixes.size(), 9u);
   // The default counts the standstill's fixes as one; so does a 20 s
   // correlation time; taken as independent they report a third of it.
@@ -82,13 +76,7 @@ TEST(GaoCorrelatedFixes, ErrorStateCoversTheSharedErrorInBatchAndCausalMode) {
   sim.fix_sigma_deg = 0.02;
   sim.duration_s = 60.0;
   sim.Generate();
-  std::vector<HeadingMeasurement> fixes;
-  for (auto h : sim.fixes) {
-    if (h.time_s >= 10.0) continue;
-    h.heading_deg = io::Wrap360_deg(h.heading_deg + 0.4);
-    h.sigma_deg = std::hypot(0.4, 0.02);
-    fixes.push_back(h);
-  }
+  const auto fixes = sim.StandstillFixesSharing(0.4, std::hypot(0.4, 0.02));
   // Told the Gauss-Markov model, or by default (one standstill, one error:
   // a chain of equal error states, which the causal window carries too).
   for (const auto& [causal, gm] : {std::pair{false, true}, std::pair{true, true},

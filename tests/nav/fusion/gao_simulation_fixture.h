@@ -140,6 +140,20 @@ struct GaoSimulation {
   double TrueEast(double t) const { return Lookup(fine_east, t); }
   double TrueNorth(double t) const { return Lookup(fine_north, t); }
 
+  // The fixes while standing at the start (t < 10 s), each shared_deg off the
+  // truth and reporting sigma_deg: a standstill's shared error.
+  std::vector<nav::HeadingMeasurement> StandstillFixesSharing(double shared_deg,
+                                                              double sigma_deg) const {
+    std::vector<nav::HeadingMeasurement> out;
+    for (auto h : fixes) {
+      if (h.time_s >= 10.0) continue;
+      h.heading_deg = io::Wrap360_deg(h.heading_deg + shared_deg);
+      h.sigma_deg = sigma_deg;
+      out.push_back(h);
+    }
+    return out;
+  }
+
   nav::GaoSmoother::Options SmootherOptions() const {
     nav::GaoSmoother::Options o;
     o.gyro.arw_mdps_rthz = arw_mdps_rthz;

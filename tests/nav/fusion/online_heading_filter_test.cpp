@@ -258,13 +258,7 @@ TEST(OnlineHeadingFilter, SharedStandstillErrorIsCoveredBySigma) {
   sim.fix_sigma_deg = 0.02;
   sim.Generate();
   const double shared_deg = 0.4;
-  std::vector<HeadingMeasurement> fixes;
-  for (auto h : sim.fixes) {
-    if (h.time_s >= 10.0) continue;
-    h.heading_deg = io::Wrap360_deg(h.heading_deg + shared_deg);
-    h.sigma_deg = shared_deg;
-    fixes.push_back(h);
-  }
+  const auto fixes = sim.StandstillFixesSharing(shared_deg, shared_deg);
   ASSERT_EQ(fixes.size(), 9u);
   struct Case {
     const char* name;
